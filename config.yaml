@@ -1,0 +1,109 @@
+# quadtether: the default scenario.
+# The drone hovers at 5 m with the package on 1 m of rope, then flies 2 m to the
+# right, climbs 1 m and pays the rope out to 1.5 m, all at once.
+# Units are SI; angles are in radians. Every key is optional: a key left out takes
+# the built-in value shown here. An unknown or misspelt key is an error.
+
+model:
+  m_q: 1.5                 # quad mass [kg]
+  I_q: 0.03                # quad pitch inertia [kg m^2]
+  m_p: 0.5                 # payload mass [kg]
+  g: 9.81                  # gravitational acceleration [m/s^2]
+  d: 0.2                   # arm, centre of mass to rotor thrust line [m]
+  tension: exact           # rope tension: exact (closed form) | iterate (the seed's iteration)
+  tension_iterations: 2    # passes per step when tension is iterate [-], 2..1000
+
+winch:
+  model: first_order       # first_order (l'' = omega (u_l - l')) | algebraic (l' = u_l)
+  omega: 10.0              # first-order winch bandwidth [1/s]
+  rate_max: 1.0            # largest |u_l| [m/s]
+  length_min: 0.2          # shortest rope [m]
+  length_max: 10.0         # longest rope [m]
+
+rotors:
+  thrust_max: 8.0          # per-rotor thrust limit [N]; hover needs 4.9 N each
+
+initial:                   # state at t = 0; any key left out starts at 0 (l at reference.l)
+  x_q: 0.0                 # quad x [m]
+  z_q: 5.0                 # quad z, up [m]
+  theta: 0.0               # pitch, counter-clockwise [rad]
+  xdot_q: 0.0              # [m/s]
+  zdot_q: 0.0              # [m/s]
+  thetadot: 0.0            # [rad/s]
+  l: 1.0                   # rope length [m]
+  phi: 0.0                 # swing from vertical, > 0 payload to +x [rad]
+  ldot: 0.0                # rope rate [m/s]
+  phidot: 0.0              # [rad/s]
+
+reference:                 # what the controller holds
+  x: 2.0                   # quad x [m]
+  z: 6.0                   # quad z [m]
+  l: 1.5                   # rope length [m]
+
+sim:
+  dt: 0.001                # RK4 step [s]
+  duration: 10.0           # run length [s]
+  control_dt: 0.001        # controller period [s], a whole multiple of dt
+
+controller:
+  type: pid                # pid | open_loop
+  inputs: ""               # open_loop: CSV t,T1,T2,T3,T4,u_l, relative to this file
+  pid:
+    # kp, ki, kd >= 0: the signs live in the cascade. out_min/out_max limit the
+    # output; tf [s] low-passes the derivative term (0 = off).
+    x:                     # x error [m] -> tilt toward +x [rad]
+      kp: 0.2
+      ki: 0.0
+      kd: 0.35
+      out_min: -0.35
+      out_max: 0.35
+      tf: 0.0
+    z:                     # z error [m] -> thrust above hover [N]
+      kp: 25.0
+      ki: 1.0
+      kd: 12.0
+      out_min: -10.0
+      out_max: 10.0
+      tf: 0.0
+    theta:                 # pitch error [rad] -> torque [N m]
+      kp: 18.0
+      ki: 0.0
+      kd: 1.2
+      out_min: -3.0
+      out_max: 3.0
+      tf: 0.0
+    phi:                   # swing [rad] -> tilt toward the payload [rad]
+      kp: 1.0
+      ki: 0.0
+      kd: 0.4
+      out_min: -0.3
+      out_max: 0.3
+      tf: 0.0
+    l:                     # rope length error [m] -> winch command [m/s]
+      kp: 3.0
+      ki: 0.0
+      kd: 0.0
+      out_min: -1.0
+      out_max: 1.0
+      tf: 0.0
+
+safety:
+  tension_max: 15.0        # winch overload limit [N]
+
+dashboard:
+  ref_step: 0.5            # x / z reference step per arrow key [m]
+  rope_step: 0.1           # rope reference step per [ or ] [m]
+  refresh_hz: 30           # screen refresh [Hz]
+  speed: 1.0               # initial real-time factor, 0.1..10
+
+render:
+  width: 1280              # frame width [px], even
+  height: 720              # frame height [px], even
+  fps: 30                  # frames per second of simulated time [1/s]
+  out_dir: frames          # folder for frame_000000.png ...
+  png_compression: 1       # zlib level 0 (none) .. 9 (smallest, slowest)
+  antialias: 4             # multisamples: 0 (analytic edges only), 2, 4, 8, 16
+  camera: fixed            # fixed (fitted to the scenario) | follow (the drone)
+  hud: true                # time, tension, swing, rope and events overlay
+  plot: true               # strip plot of tension and swing
+  trail: 3.0               # payload trail length [s]

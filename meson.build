@@ -1,0 +1,51 @@
+project('quadtether', 'c',
+  version: '0.1.0',
+  license: 'MIT',
+  meson_version: '>=1.0.0',
+  default_options: [
+    'c_std=c11',
+    'warning_level=3',
+    'buildtype=debugoptimized',
+    'b_ndebug=false',
+    'b_lto=true',
+  ],
+)
+
+cc = meson.get_compiler('c')
+
+add_project_arguments('-D_POSIX_C_SOURCE=200809L', language: 'c')
+add_project_arguments(cc.get_supported_arguments([
+  '-Wshadow',
+  '-Wstrict-prototypes',
+  '-Wmissing-prototypes',
+  '-Wpointer-arith',
+  '-Wformat=2',
+  '-Wvla',
+  '-Wundef',
+  '-Wwrite-strings',
+  '-Wnull-dereference',
+  '-Wimplicit-fallthrough',
+  '-Werror=implicit-function-declaration',
+  '-Werror=return-type',
+  '-Werror=incompatible-pointer-types',
+  '-Werror=int-conversion',
+]), language: 'c')
+
+m_dep = cc.find_library('m', required: false)
+yaml_dep = dependency('yaml-0.1')
+thread_dep = dependency('threads')
+
+inc = include_directories('src')
+
+# data files (shaders, font) are found here when installed
+datadir = get_option('prefix') / get_option('datadir') / meson.project_name()
+
+subdir('src/core')
+subdir('src/config')
+subdir('src/app')
+subdir('tests')
+
+summary({
+  'dashboard': false,
+  'render': false,
+}, section: 'features')

@@ -1,0 +1,107 @@
+#include "cli.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+int cli_value(int argc, char **argv, int *i, const char *name, const char **val) {
+    const char *a = argv[*i];
+    size_t n = strlen(name);
+    if (strncmp(a, name, n) != 0) {
+        return 0;
+    }
+    if (a[n] == '=') {
+        *val = a + n + 1;
+        return 1;
+    }
+    if (a[n] != '\0') {
+        return 0;
+    }
+    if (*i + 1 >= argc) {
+        fprintf(stderr, PROG ": %s needs a value\n", name);
+        return -1;
+    }
+    *val = argv[++*i];
+    return 1;
+}
+
+int cli_common(int argc, char **argv, int *i, CliCommon *c) {
+    const char *v;
+    int r = cli_value(argc, argv, i, "--config", &v);
+    if (r != 0) {
+        if (r > 0) {
+            c->config = v;
+        }
+        return r;
+    }
+    r = cli_value(argc, argv, i, "--set", &v);
+    if (r > 0) {
+        if (c->nsets == CLI_SETS_MAX) {
+            fprintf(stderr, PROG ": too many --set options (at most %d)\n", CLI_SETS_MAX);
+            return -1;
+        }
+        c->sets[c->nsets++] = v;
+    }
+    return r;
+}
+
+int cli_load_config(const CliCommon *c, const char *const *extra, const char *inputs, Config *cfg) {
+    char err[1600];
+    cfg_defaults(cfg);
+    const char *path = c->config ? c->config : "config.yaml";
+    if (cfg_load(cfg, path, err, sizeof err) != 0) {
+        fprintf(stderr, "%s\n", err);
+        return 2;
+    }
+    for (int k = 0; k < c->nsets; k++) {
+        if (cfg_set(cfg, c->sets[k], err, sizeof err) != 0) {
+            fprintf(stderr, "%s\n", err);
+            return 2;
+        }
+    }
+    for (int k = 0; extra && extra[k]; k++) {
+        if (cfg_set(cfg, extra[k], err, sizeof err) != 0) {
+            fprintf(stderr, "%s\n", err);
+            return 2;
+        }
+    }
+    if (inputs) {
+        if (strlen(inputs) >= sizeof cfg->inputs_path) {
+            fprintf(stderr, PROG ": --inputs: path too long\n");
+            return 2;
+        }
+        snprintf(cfg->inputs_path, sizeof cfg->inputs_path, "%s", inputs);
+    }
+    if (cfg_finish(cfg, err, sizeof err) != 0) {
+        fprintf(stderr, "%s\n", err);
+        cfg_fini(cfg);
+        return 2;
+    }
+    return 0;
+}
+
+int cli_double(const char *opt, const char *text, double *out) {
+    char *end;
+    errno = 0;
+    double v = strtod(text, &end);
+    if (end == text || *end != '\0' || !isfinite(v) || errno == ERANGE) {
+        fprintf(stderr, PROG ": %s: expected a number, got '%s'\n", opt, text);
+        return -1;
+    }
+    *out = v;
+    return 0;
+}
+
+int cli_long(const char *opt, const char *text, long *out) {
+    char *end;
+    errno = 0;
+    long v = strtol(text, &end, 10);
+    if (end == text || *end != '\0' || errno == ERANGE) {
+        fprintf(stderr, PROG ": %s: expected a whole number, got '%s'\n", opt, text);
+        return -1;
+    }
+    *out = v;
+    return 0;
+}

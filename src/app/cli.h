@@ -1,0 +1,36 @@
+// Command-line helpers shared by the subcommands: option matching and config loading.
+#pragma once
+
+#include <stdbool.h>
+
+#include "config/config.h"
+
+#define CLI_SETS_MAX 64
+
+// options every subcommand that runs a scenario takes
+typedef struct {
+    const char *config;             // --config FILE (default ./config.yaml)
+    const char *sets[CLI_SETS_MAX]; // --set k=v, in order
+    int nsets;
+} CliCommon;
+
+// does argv[*i] name option name, as "--name VALUE" or "--name=VALUE"? Returns 1 and sets
+// *val (advancing *i past a separate value), 0 when it is another option, -1 (with a message
+// on stderr) when the value is missing.
+int cli_value(int argc, char **argv, int *i, const char *name, const char **val);
+
+// take --config and --set at argv[*i]: 1 taken, 0 not these, -1 error (message printed)
+int cli_common(int argc, char **argv, int *i, CliCommon *c);
+
+// load the config of c into cfg: defaults, the file, the --set overrides, then extra
+// assignments (NULL-terminated, may be NULL), then the checks. inputs, when not NULL, is an
+// open-loop CSV named on the command line (relative to the working folder). Prints the
+// one-line error and returns 2 on failure, 0 on success.
+int cli_load_config(const CliCommon *c, const char *const *extra, const char *inputs, Config *cfg);
+
+// parse a number option value; prints an error naming the option and returns -1 on failure
+int cli_double(const char *opt, const char *text, double *out);
+int cli_long(const char *opt, const char *text, long *out);
+
+// the program's name in messages
+#define PROG "quadtether"

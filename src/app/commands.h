@@ -1,0 +1,6 @@
+// The subcommands of quadtether; each takes the arguments after its name and returns the
+// process exit status (0 success, 1 runtime failure, 2 usage or config error).
+#pragma once
+
+int cmd_run(int argc, char **argv);
+int cmd_bench(int argc, char **argv);

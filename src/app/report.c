@@ -1,0 +1,191 @@
+#include "report.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "core/dynamics.h"
+
+#define RAD2DEG (180.0 / QT_PI)
+
+void report_csv_header(FILE *f) {
+    fputs("t", f);
+    for (int i = 0; i < ST_COUNT; i++) {
+        fprintf(f, ",%s", state_names[i]);
+    }
+    fputs(",Q", f);
+    for (int i = 0; i < IN_COUNT; i++) {
+        fprintf(f, ",%s", input_names[i]);
+    }
+    fputs(",x_ref,z_ref,l_ref,x_p,z_p,saturated\n", f);
+}
+
+void report_csv_row(FILE *f, const Sim *sim) {
+    double pos[2], vel[2];
+    dyn_payload(&sim->s, pos, vel);
+    fprintf(f, "%.17g", sim_time(sim));
+    for (int i = 0; i < ST_COUNT; i++) {
+        fprintf(f, ",%.17g", sim->s.s[i]);
+    }
+    fprintf(f, ",%.17g", sim->q);
+    for (int i = 0; i < IN_COUNT; i++) {
+        fprintf(f, ",%.17g", sim->u.u[i]);
+    }
+    fprintf(f, ",%.17g,%.17g,%.17g,%.17g,%.17g,%d\n", sim->ref.x, sim->ref.z, sim->ref.l, pos[0],
+            pos[1], sim->saturated ? 1 : 0);
+}
+
+static const char *status_name(SimStatus s) {
+    switch (s) {
+    case SIM_OK:
+        return "ok";
+    case SIM_DIVERGED:
+        return "diverged";
+    default:
+        return "iteration_failed";
+    }
+}
+
+// an angle state is shown in degrees
+static bool is_angle(int i) {
+    return i == ST_TH || i == ST_THD || i == ST_PHI || i == ST_PHID;
+}
+
+static const char *const state_units[ST_COUNT] = {
+    "m", "m", "deg", "m/s", "m/s", "deg/s", "m", "deg", "m/s", "deg/s",
+};
+
+void report_summary_text(FILE *f, const Sim *sim, const ReportInfo *info) {
+    const SimStats *st = &sim->stats;
+    const SimDef *d = &sim->def;
+    fprintf(f, "%s: %s controller, %.6g s simulated (%ld steps of %g s) in %.3f s wall",
+            info->config, sim->ctrl.ops->name, sim_time(sim), sim->step, d->dt, info->wall);
+    if (info->wall > 0) {
+        fprintf(f, " (%.3g steps/s)", (double)sim->step / info->wall);
+    }
+    fputc('\n', f);
+    if (sim->status != SIM_OK) {
+        fprintf(f, "status      %s: %s\n", status_name(sim->status), sim->reason);
+    }
+    fputs("final      ", f);
+    for (int i = 0; i < ST_COUNT; i++) {
+        double v = is_angle(i) ? sim->s.s[i] * RAD2DEG : sim->s.s[i];
+        fprintf(f, " %s=%.4f %s", state_names[i], v, state_units[i]);
+        if (i == ST_THD) {
+            fputs("\n           ", f);
+        }
+    }
+    fputc('\n', f);
+    fprintf(f, "reference   x=%.4f m  z=%.4f m  l=%.4f m\n", sim->ref.x, sim->ref.z, sim->ref.l);
+    fprintf(f, "tension     min %.4f N  max %.4f N  (hover m_p g = %.4f N, limit %.4g N)\n",
+            st->q_min, st->q_max, d->params.m_p * d->params.g, info->tension_max);
+    fprintf(f, "swing       max |phi| %.3f deg\n", st->phi_absmax * RAD2DEG);
+    fprintf(f, "saturation  %.4f s with an actuator at a limit\n", st->sat_time);
+    fputs("settling   ", f);
+    for (int k = 0; k < LOOP_COUNT; k++) {
+        if (st->settled[k]) {
+            fprintf(f, " %s %.3f s", loop_names[k], st->settle[k]);
+        } else {
+            fprintf(f, " %s not settled", loop_names[k]);
+        }
+        fputc(k + 1 < LOOP_COUNT ? ',' : '\n', f);
+    }
+    fputs("            (bands: x 5 cm, z 2 cm, theta 1 deg, phi 2 deg, l 2 cm)\n", f);
+    fprintf(f, "slack       %lu event%s\n", st->slack_count, st->slack_count == 1 ? "" : "s");
+
+    unsigned long n = sim->log.count;
+    fprintf(f, "events      %lu\n", n);
+    unsigned long first = n > SIM_EVENT_CAP ? n - SIM_EVENT_CAP : 0;
+    unsigned long shown = 0;
+    for (unsigned long seq = first; seq < n && shown < 40; seq++, shown++) {
+        const Event *e = sim_event(sim, seq);
+        fprintf(f, "  %-16s %10.4f - %-10.4f s  peak %.6g%s\n", event_names[e->kind], e->t0, e->t1,
+                e->peak, e->open ? "  (still on at the end)" : "");
+    }
+    if (n - first > shown) {
+        fprintf(f, "  ... %lu more\n", n - first - shown);
+    }
+}
+
+static void json_string(FILE *f, const char *s) {
+    fputc('"', f);
+    for (; *s; s++) {
+        unsigned char c = (unsigned char)*s;
+        if (c == '"' || c == '\\') {
+            fprintf(f, "\\%c", c);
+        } else if (c < 0x20) {
+            fprintf(f, "\\u%04x", c);
+        } else {
+            fputc(c, f);
+        }
+    }
+    fputc('"', f);
+}
+
+// a number, or null when it is not finite (JSON has no NaN)
+static void json_num(FILE *f, double v) {
+    if (isfinite(v)) {
+        fprintf(f, "%.17g", v);
+    } else {
+        fputs("null", f);
+    }
+}
+
+void report_summary_json(FILE *f, const Sim *sim, const ReportInfo *info) {
+    const SimStats *st = &sim->stats;
+    fputs("{\"config\":", f);
+    json_string(f, info->config);
+    fprintf(f, ",\"controller\":\"%s\",\"status\":\"%s\",\"reason\":", sim->ctrl.ops->name,
+            status_name(sim->status));
+    json_string(f, sim->reason);
+    fputs(",\"t\":", f);
+    json_num(f, sim_time(sim));
+    fprintf(f, ",\"steps\":%ld,\"dt\":", sim->step);
+    json_num(f, sim->def.dt);
+    fputs(",\"wall_s\":", f);
+    json_num(f, info->wall);
+    fputs(",\"final\":{", f);
+    for (int i = 0; i < ST_COUNT; i++) {
+        fprintf(f, "%s\"%s\":", i ? "," : "", state_names[i]);
+        json_num(f, sim->s.s[i]);
+    }
+    fputs("},\"reference\":{\"x\":", f);
+    json_num(f, sim->ref.x);
+    fputs(",\"z\":", f);
+    json_num(f, sim->ref.z);
+    fputs(",\"l\":", f);
+    json_num(f, sim->ref.l);
+    fputs("},\"tension\":{\"min\":", f);
+    json_num(f, st->q_min);
+    fputs(",\"max\":", f);
+    json_num(f, st->q_max);
+    fputs(",\"limit\":", f);
+    json_num(f, info->tension_max);
+    fputs("},\"phi_absmax_deg\":", f);
+    json_num(f, st->phi_absmax * RAD2DEG);
+    fputs(",\"saturation_s\":", f);
+    json_num(f, st->sat_time);
+    fputs(",\"settling_s\":{", f);
+    for (int k = 0; k < LOOP_COUNT; k++) {
+        fprintf(f, "%s\"%s\":", k ? "," : "", loop_names[k]);
+        if (st->settled[k]) {
+            json_num(f, st->settle[k]);
+        } else {
+            fputs("null", f);
+        }
+    }
+    fprintf(f, "},\"slack_count\":%lu,\"events_total\":%lu,\"events\":[", st->slack_count,
+            sim->log.count);
+    unsigned long n = sim->log.count;
+    unsigned long first = n > SIM_EVENT_CAP ? n - SIM_EVENT_CAP : 0;
+    for (unsigned long seq = first; seq < n; seq++) {
+        const Event *e = sim_event(sim, seq);
+        fprintf(f, "%s{\"kind\":\"%s\",\"start\":", seq > first ? "," : "", event_names[e->kind]);
+        json_num(f, e->t0);
+        fputs(",\"end\":", f);
+        json_num(f, e->t1);
+        fputs(",\"peak\":", f);
+        json_num(f, e->peak);
+        fprintf(f, ",\"open\":%s}", e->open ? "true" : "false");
+    }
+    fputs("]}\n", f);
+}

@@ -1,0 +1,23 @@
+// What a headless run writes: the telemetry CSV and the end-of-run summary.
+#pragma once
+
+#include <stdio.h>
+
+#include "core/sim.h"
+
+// context the summary shows besides the Sim
+typedef struct {
+    const char *config; // config file
+    double wall;        // wall time of the run [s]
+    double tension_max; // overload limit [N]
+} ReportInfo;
+
+// the CSV header: t, the ten states, Q, the five inputs, the references, then extras
+void report_csv_header(FILE *f);
+
+// one row: the state at t, the input applied over [t, t+dt) and the tension of both (%.17g)
+void report_csv_row(FILE *f, const Sim *sim);
+
+// the end-of-run summary as text or as one JSON object
+void report_summary_text(FILE *f, const Sim *sim, const ReportInfo *info);
+void report_summary_json(FILE *f, const Sim *sim, const ReportInfo *info);

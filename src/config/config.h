@@ -1,0 +1,87 @@
+// config.yaml: the schema, strict loading with libyaml, --set overrides, saving gains in place.
+// Every error is one line "FILE:LINE:COL: key.path: what is wrong" written into the caller's
+// buffer; nothing here prints or exits.
+#pragma once
+
+#include <stdbool.h>
+#include <stddef.h>
+
+#include "core/sim.h"
+
+#define CFG_PATH_MAX 1024
+#define CFG_KEYS_MAX 128
+
+typedef enum { CAM_FIXED, CAM_FOLLOW } CameraMode;
+
+// render: headless frames (see the renderer)
+typedef struct {
+    int width, height;          // frame size [px]
+    double fps;                 // frames per second of simulation time
+    char out_dir[CFG_PATH_MAX]; // folder for frame_NNNNNN.png, relative to the working folder
+    int png_level;              // zlib level 0..9
+    int msaa;                   // multisample count: 0 (analytic edges only), 2, 4, 8
+    CameraMode camera;          // fixed window or following the drone
+    bool hud;                   // text overlay
+    bool plot;                  // tension / swing strip plot
+    double trail;               // payload trail length [s]
+} RenderSettings;
+
+// dashboard: the live terminal UI
+typedef struct {
+    double ref_step;   // x / z reference step per key press [m]
+    double rope_step;  // rope-length reference step per key press [m]
+    double refresh_hz; // screen refresh [Hz]
+    double speed;      // initial real-time factor
+} DashSettings;
+
+// safety: limits the run is judged against
+typedef struct {
+    double tension_max; // winch overload limit [N]
+} SafetySettings;
+
+typedef enum { CFG_SRC_DEFAULT, CFG_SRC_FILE, CFG_SRC_SET } CfgSource;
+
+// where a value came from, for messages about it
+typedef struct {
+    CfgSource src;
+    int line, col;      // 1-based position in the file (CFG_SRC_FILE)
+    const char *assign; // the --set argument (CFG_SRC_SET); points into the caller's string
+} CfgOrigin;
+
+typedef struct {
+    SimDef sim; // the run; sim.rows points at rows below
+    RenderSettings render;
+    DashSettings dash;
+    SafetySettings safety;
+    char path[CFG_PATH_MAX];        // the config file ("" before cfg_load)
+    char inputs[CFG_PATH_MAX];      // controller.inputs as written
+    char inputs_path[CFG_PATH_MAX]; // file actually read; set it before cfg_finish to override
+    InputRow *rows;                 // open-loop commands, owned
+    CfgOrigin origin[CFG_KEYS_MAX]; // per schema key
+} Config;
+
+// the built-in defaults (equal to the shipped config.yaml's physics); owns nothing yet.
+void cfg_defaults(Config *cfg);
+
+// read path over the values already in cfg. Returns 0, or -1 with the error in err.
+int cfg_load(Config *cfg, const char *path, char *err, size_t errsz);
+
+// apply one "key.path=value" with the same checks as the file. assign must outlive cfg.
+int cfg_set(Config *cfg, const char *assign, char *err, size_t errsz);
+
+// fill derived defaults (initial.l from reference.l), check the keys against each other and
+// load the open-loop CSV. Call once, after cfg_load and the cfg_set calls.
+int cfg_finish(Config *cfg, char *err, size_t errsz);
+
+// free what cfg owns.
+void cfg_fini(Config *cfg);
+
+// write gains into the config file at path: only the kp, ki, kd scalars of
+// controller.pid.<loop> change, every other byte stays. Through a temporary file and a rename.
+int cfg_save_gains(const char *path, const PidGains gains[LOOP_COUNT], char *err, size_t errsz);
+
+// shortest text of v that reads back as the same double
+void cfg_format_double(double v, char *buf, size_t n);
+
+// the name of a controller type as written in the file
+const char *cfg_controller_name(ControllerType t);

@@ -1,0 +1,100 @@
+#include "control.h"
+
+#include <math.h>
+
+#include "mixer.h"
+
+void cascade_init(Cascade *c, const PidGains gains[LOOP_COUNT]) {
+    *c = (Cascade){0};
+    for (int k = 0; k < LOOP_COUNT; k++) {
+        pid_init(&c->loop[k], &gains[k]);
+    }
+}
+
+static void cascade_reset(void *self) {
+    Cascade *c = self;
+    for (int k = 0; k < LOOP_COUNT; k++) {
+        pid_reset(&c->loop[k]);
+    }
+    c->theta_ref = c->ttot = c->tau = 0.0;
+    c->mixer_limited = false;
+}
+
+static double clamp(double v, double lo, double hi) {
+    return v < lo ? lo : (v > hi ? hi : v);
+}
+
+static void cascade_update(void *self, const CtrlIn *in, Input *out) {
+    Cascade *c = self;
+    const double *s = in->meas->s;
+    const Params *p = in->p;
+    double dt = in->dt;
+
+    // outer position loop and swing damping, both as a tilt toward +x
+    double tilt_x = pid_update(&c->loop[LOOP_X], in->ref->x, s[ST_XQ], s[ST_XQD], dt);
+    double tilt_phi = pid_update(&c->loop[LOOP_PHI], 0.0, s[ST_PHI], s[ST_PHID], dt);
+    const PidGains *gx = &c->loop[LOOP_X].g;
+    double tilt = clamp(tilt_x - tilt_phi, gx->out_min, gx->out_max);
+    c->theta_ref = -tilt;
+
+    // altitude around the hover feed-forward, compensated for the tilt
+    double uz = pid_update(&c->loop[LOOP_Z], in->ref->z, s[ST_ZQ], s[ST_ZQD], dt);
+    double ct = fmax(cos(s[ST_TH]), 0.5);
+    c->ttot = ((p->m_q + p->m_p) * p->g + uz) / ct;
+
+    // inner attitude loop
+    c->tau = pid_update(&c->loop[LOOP_THETA], c->theta_ref, s[ST_TH], s[ST_THD], dt);
+
+    // rope length
+    out->u[IN_UL] = pid_update(&c->loop[LOOP_L], in->ref->l, s[ST_L], s[ST_LD], dt);
+
+    double t[4];
+    c->mixer_limited = mixer_mix(c->ttot, c->tau, p->d, p->thrust_max, t);
+    for (int i = 0; i < 4; i++) {
+        out->u[IN_T1 + i] = t[i];
+    }
+}
+
+const ControllerOps cascade_ops = {
+    .name = "pid",
+    .reset = cascade_reset,
+    .update = cascade_update,
+};
+
+void openloop_init(OpenLoop *o, const InputRow *rows, size_t n) {
+    *o = (OpenLoop){.rows = rows, .n = n, .cursor = 0};
+}
+
+size_t openloop_row_at(const OpenLoop *o, size_t from, double t) {
+    // times computed as step * dt may sit an ulp below a row's time: allow a hair
+    double tol = 1e-9 * (1.0 + fabs(t));
+    size_t k = from < o->n ? from : 0;
+    if (k > 0 && o->rows[k].t > t + tol) {
+        k = 0; // time went back (a reset): search from the start
+    }
+    while (k + 1 < o->n && o->rows[k + 1].t <= t + tol) {
+        k++;
+    }
+    return k;
+}
+
+static void openloop_reset(void *self) {
+    OpenLoop *o = self;
+    o->cursor = 0;
+}
+
+static void openloop_update(void *self, const CtrlIn *in, Input *out) {
+    OpenLoop *o = self;
+    if (o->n == 0) {
+        *out = (Input){0};
+        return;
+    }
+    o->cursor = openloop_row_at(o, o->cursor, in->t);
+    *out = o->rows[o->cursor].u;
+}
+
+const ControllerOps openloop_ops = {
+    .name = "open_loop",
+    .reset = openloop_reset,
+    .update = openloop_update,
+};

@@ -1,0 +1,72 @@
+// Controllers: one small interface, the seed's PID cascade (§3.2) and an open-loop replay.
+#pragma once
+
+#include <stdbool.h>
+#include <stddef.h>
+
+#include "pid.h"
+#include "types.h"
+
+// what a controller sees at an update
+typedef struct {
+    double t;             // time [s]
+    double dt;            // time since the previous update [s]
+    const Params *p;      // model parameters (for feed-forward terms)
+    const State *meas;    // measured state
+    const Reference *ref; // references to hold
+} CtrlIn;
+
+// a controller is a table of functions and its own data; any other controller (a trained
+// network, say) plugs in by providing these. update writes all five inputs; the simulation
+// clamps them to the actuator limits afterwards, whatever the controller.
+typedef struct {
+    const char *name;
+    void (*reset)(void *self);
+    void (*update)(void *self, const CtrlIn *in, Input *out);
+} ControllerOps;
+
+typedef struct {
+    const ControllerOps *ops;
+    void *self;
+} Controller;
+
+// the cascade of seed §3.2, in PHYSICS.md's sign convention:
+//   x loop     x_ref - x_q  -> tilt toward +x [rad]          (gains in rad/m, rad/(m s), rad s/m)
+//   phi loop   0 - phi      -> tilt toward +x [rad], subtracted: the quad moves under the
+//                              payload, which damps the swing
+//   tilt is limited to the x loop's [out_min, out_max]; theta_ref = -tilt (a positive
+//   theta tilts the thrust toward -x)
+//   z loop     z_ref - z_q  -> thrust [N] added to the hover feed-forward (m_q + m_p) g,
+//                              the sum divided by cos(theta)
+//   theta loop theta_ref - theta -> pitch torque [N m]
+//   l loop     l_ref - l    -> winch command u_l [m/s]
+//   then the mixer (mixer.h): attitude torque first, collective thrust clipped around it.
+typedef struct {
+    Pid loop[LOOP_COUNT];
+    double theta_ref;   // pitch reference of the last update [rad]
+    double ttot, tau;   // total thrust [N] and torque [N m] asked of the mixer
+    bool mixer_limited; // the mixer could not give both
+} Cascade;
+
+void cascade_init(Cascade *c, const PidGains gains[LOOP_COUNT]);
+extern const ControllerOps cascade_ops;
+
+// one row of recorded actuator commands
+typedef struct {
+    double t; // time from which the row applies [s]
+    Input u;
+} InputRow;
+
+// zero-order hold over rows sorted by t: the row with the largest t <= now applies.
+// The rows belong to the caller and must outlive the controller.
+typedef struct {
+    const InputRow *rows;
+    size_t n;
+    size_t cursor; // index of the row in force
+} OpenLoop;
+
+void openloop_init(OpenLoop *o, const InputRow *rows, size_t n);
+extern const ControllerOps openloop_ops;
+
+// the row of o that applies at time t [s] (rows[0] before the first time)
+size_t openloop_row_at(const OpenLoop *o, size_t from, double t);

@@ -1,0 +1,9 @@
+# the model, integrator and control: libc and libm only, no I/O
+core_lib = static_library('qtcore',
+  'types.c', 'dynamics.c', 'pid.c', 'mixer.c', 'control.c', 'sim.c',
+  include_directories: inc,
+  # errno from libm is never read here; without it sqrt inlines and sin/cos pair up
+  c_args: cc.get_supported_arguments(['-fno-math-errno', '-O3']),
+  dependencies: m_dep,
+)
+core_dep = declare_dependency(link_with: core_lib, include_directories: inc, dependencies: m_dep)
