@@ -43,6 +43,15 @@ datadir = get_option('prefix') / get_option('datadir') / meson.project_name()
 subdir('src/core')
 subdir('src/config')
 subdir('src/app')
+
+# the program sits at the top of the build folder: ./build/quadtether
+quadtether = executable('quadtether', app_src,
+  include_directories: inc,
+  c_args: app_args,
+  dependencies: app_deps,
+  install: true,
+)
+
 subdir('tests')
 
 summary({

@@ -1,8 +1,4 @@
+# the command-line front end; the executable itself is declared at the top level
 app_src = files('main.c', 'cli.c', 'run.c', 'report.c', 'bench.c')
-
-quadtether = executable('quadtether', app_src,
-  include_directories: inc,
-  c_args: ['-DQT_VERSION="' + meson.project_version() + '"'],
-  dependencies: [config_dep],
-  install: true,
-)
+app_args = ['-DQT_VERSION="' + meson.project_version() + '"']
+app_deps = [config_dep]
