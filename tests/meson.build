@@ -1,1 +1,24 @@
+# one executable per suite; QT_SOURCE_DIR lets them find the shipped config.yaml
+test_args = ['-DQT_SOURCE_DIR="' + meson.project_source_root() + '"']
 
+core_suites = {
+  'dynamics': [core_dep],
+  'pid': [core_dep],
+  'control': [config_dep],
+  'config': [config_dep],
+}
+foreach name, deps : core_suites
+  exe = executable('test_' + name, 'test_' + name + '.c',
+    include_directories: inc,
+    c_args: test_args,
+    dependencies: deps,
+  )
+  test(name, exe, suite: 'core', timeout: 120)
+endforeach
+
+test('cli', find_program('test_cli.sh'),
+  args: [quadtether.full_path(), meson.project_source_root()],
+  depends: quadtether,
+  suite: 'core',
+  timeout: 120,
+)

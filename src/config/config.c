@@ -299,6 +299,11 @@ static int value_set(Config *cfg, const Key *k, const char *text, bool quoted, c
         char *end;
         errno = 0;
         double v = strtod(text, &end);
+        // YAML spells infinity and NaN .inf and .nan
+        const char *bare = text + (text[0] == '-' || text[0] == '+');
+        if (!quoted && (strcasecmp(bare, ".inf") == 0 || strcasecmp(bare, ".nan") == 0)) {
+            return errf(what, n, "must be a finite number (got '%s')", text);
+        }
         if (quoted || end == text || *end != '\0') {
             return errf(what, n, "expected a number, got '%s'", text);
         }
@@ -797,6 +802,12 @@ int cfg_save_gains(const char *path, const PidGains gains[LOOP_COUNT], char *err
                           "saved in place; add the key and save again",
                           path, loop_names[l], which[j]);
                 break;
+            }
+            // a value that did not change keeps its spelling ("0.0" stays "0.0")
+            char *end;
+            double was = strtod((const char *)n->data.scalar.value, &end);
+            if (*end == '\0' && end != (char *)n->data.scalar.value && was == v[j]) {
+                continue;
             }
             Patch *p = &patches[np++];
             p->start = byte_offset(text, len, n->start_mark.line, n->start_mark.column);

@@ -79,6 +79,7 @@ double dyn_derivs(const DynCtx *ctx, const State *s, State *ds) {
     double ldd = dyn_winch_accel(p, s, ctx->u->u[IN_UL]);
     double q = p->tension == TENSION_EXACT ? tension_closed(c, s, &f, ldd) : ctx->q_frozen;
     double l = s->s[ST_L], ld = s->s[ST_LD], phid = s->s[ST_PHID];
+    double inv_l = 1.0 / l; // independent of the trig above, so it overlaps with it
 
     // quad: m_q a_q = F + Q u - m_q g e_z   (seed §2.6a)
     double ax = (f.fqx + q * f.ux) * c->inv_mq;
@@ -87,7 +88,7 @@ double dyn_derivs(const DynCtx *ctx, const State *s, State *ds) {
     // swing: l phi'' + 2 l' phi' = f_p.t/m_p - f_q.t/m_q   (PHYSICS.md, a_q.t eliminated)
     double fpt = f.fpx * f.tx + f.fpz * f.tz;
     double fqt = f.fqx * f.tx + f.fqz * f.tz;
-    double phidd = (fpt * c->inv_mp - fqt * c->inv_mq - 2.0 * ld * phid) / l;
+    double phidd = (fpt * c->inv_mp - fqt * c->inv_mq - 2.0 * ld * phid) * inv_l;
 
     ds->s[ST_XQ] = s->s[ST_XQD];
     ds->s[ST_ZQ] = s->s[ST_ZQD];

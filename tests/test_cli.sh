@@ -1,0 +1,162 @@
+#!/bin/bash
+# End to end: the real binary, its options, outputs and exit codes.
+#   test_cli.sh QUADTETHER SOURCE_DIR
+set -u
+Q=$1
+SRC=$2
+CFG=$SRC/config.yaml
+T=$(mktemp -d /tmp/qt-cli-XXXXXX)
+trap 'chmod -R u+w "$T"; rm -rf "$T"' EXIT
+passed=0
+failed=0
+
+check() { # name, then a command that must succeed
+    local name=$1
+    shift
+    if "$@"; then
+        passed=$((passed + 1))
+        echo "ok   $name" >&2
+    else
+        failed=$((failed + 1))
+        echo "FAIL $name" >&2
+    fi
+}
+
+# status CODE CMD...: CMD exits with CODE (its stderr in $T/err, stdout in $T/out)
+status() {
+    local want=$1
+    shift
+    "$@" >"$T/out" 2>"$T/err"
+    local got=$?
+    if [ "$got" != "$want" ]; then
+        echo "  exit $got, wanted $want: $*" >&2
+        sed 's/^/  | /' "$T/err" >&2
+        return 1
+    fi
+}
+
+has() { grep -q -- "$1" "$2" || { echo "  '$1' not in $2:" >&2; sed 's/^/  | /' "$2" | head -20 >&2; return 1; }; }
+one_line() { [ "$(wc -l <"$1")" = 1 ] || { echo "  not one line:" >&2; cat "$1" >&2; return 1; }; }
+
+t_help() {
+    status 0 "$Q" --help && has "run" "$T/out" &&
+        status 0 "$Q" run --help && has "--log-every" "$T/out" &&
+        status 0 "$Q" --version && has "quadtether" "$T/out" &&
+        status 2 "$Q" frobnicate && has "unknown command" "$T/err" &&
+        status 2 "$Q" run --frobnicate && has "unknown option" "$T/err"
+}
+
+t_run_shipped() {
+    status 0 "$Q" run --config "$CFG" && has "settling" "$T/out" && has "tension" "$T/out"
+}
+
+t_csv_header_and_time() {
+    status 0 "$Q" run --config "$CFG" --duration 0.5 --csv "$T/a.csv" --quiet || return 1
+    local want="t,x_q,z_q,theta,xdot_q,zdot_q,thetadot,l,phi,ldot,phidot,Q,T1,T2,T3,T4,u_l,x_ref,z_ref,l_ref"
+    [ "$(head -c ${#want} "$T/a.csv")" = "$want" ] || { echo "  header: $(head -1 "$T/a.csv")" >&2; return 1; }
+    # 501 rows: t = 0 ... 0.5, each t = step * dt printed with 17 digits
+    python3 - "$T/a.csv" <<'EOF'
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert len(rows) == 501, len(rows)
+for k, r in enumerate(rows):
+    assert r['t'] == '%.17g' % (k * 0.001), (k, r['t'])
+assert float(rows[0]['z_q']) == 5.0 and float(rows[0]['Q']) > 0
+# the input in a row is the one applied over [t, t+dt): at t = 0 the controller already acts
+assert float(rows[0]['T1']) != float(rows[0]['T3']) or float(rows[0]['T1']) > 0
+EOF
+}
+
+t_log_every_and_stdout() {
+    "$Q" run --config "$CFG" --duration 1 --csv - --log-every 100 >"$T/b.csv" 2>"$T/err" || return 1
+    [ "$(wc -l <"$T/b.csv")" = 12 ] || { echo "  $(wc -l <"$T/b.csv") lines" >&2; return 1; }
+    has "settling" "$T/err" # the summary goes to stderr when the CSV takes stdout
+}
+
+t_json_and_set() {
+    status 0 "$Q" run --config "$CFG" --summary json --set reference.x=-1 --set reference.l=1 \
+        --duration 12 || return 1
+    python3 - "$T/out" <<'EOF'
+import json, sys
+j = json.load(open(sys.argv[1]))
+assert j['status'] == 'ok' and j['controller'] == 'pid', j
+assert abs(j['final']['x_q'] + 1) < 0.05, j['final']
+assert abs(j['reference']['x'] + 1) < 1e-12
+assert j['settling_s']['x'] is not None and j['settling_s']['x'] < 8
+assert j['tension']['min'] > 0 and j['phi_absmax_deg'] < 15
+assert isinstance(j['events'], list)
+EOF
+}
+
+t_bad_config() {
+    printf 'model:\n  m_q: 1.5\n  mq: 2\n' >"$T/bad.yaml"
+    status 2 "$Q" run --config "$T/bad.yaml" && one_line "$T/err" &&
+        has "bad.yaml:3:3: model.mq: unknown key" "$T/err" &&
+        status 2 "$Q" run --config "$CFG" --set model.m_p=-1 && one_line "$T/err" &&
+        has "model.m_p: must be > 0" "$T/err" &&
+        status 2 "$Q" run --config "$T/none.yaml" && has "cannot open" "$T/err" &&
+        status 2 "$Q" run --config "$CFG" --duration abc && has "expected a number" "$T/err"
+}
+
+t_iteration_fails() {
+    status 1 "$Q" run --config "$CFG" --set model.tension=iterate --set model.m_p=3 &&
+        has "does not converge" "$T/err" && has "t=" "$T/err"
+}
+
+t_divergence() {
+    status 1 "$Q" run --config "$CFG" --set initial.phidot=1e200 --csv "$T/d.csv" &&
+        has "not finite" "$T/err" && has "phidot=" "$T/err"
+}
+
+t_unwritable_csv() {
+    mkdir -p "$T/ro" && chmod a-w "$T/ro"
+    if [ "$(id -u)" = 0 ]; then
+        # root writes anywhere: use a path under a file instead
+        : >"$T/plain"
+        status 1 "$Q" run --config "$CFG" --csv "$T/plain/x.csv" --quiet && has "cannot write" "$T/err"
+    else
+        status 1 "$Q" run --config "$CFG" --csv "$T/ro/x.csv" --quiet && has "cannot write" "$T/err" &&
+            [ -z "$(ls "$T/ro")" ]
+    fi
+}
+
+t_inputs_replay() {
+    printf 't,T1,T2,T3,T4,u_l\n0,4.905,4.905,4.905,4.905,0\n' >"$T/hover.csv"
+    status 0 "$Q" run --config "$CFG" --inputs "$T/hover.csv" --duration 2 --summary json || return 1
+    python3 - "$T/out" <<'EOF'
+import json, sys
+j = json.load(open(sys.argv[1]))
+assert j['controller'] == 'open_loop', j['controller']
+f = j['final']
+assert abs(f['z_q'] - 5) < 1e-9 and abs(f['x_q']) < 1e-12 and abs(f['l'] - 1) < 1e-12, f
+EOF
+    printf 't,T1,T2,T3,T4,u_l\n0,4.9,4.9,4.9,4.9,0\n1,4.9,4.9,' >"$T/trunc.csv"
+    status 2 "$Q" run --config "$CFG" --inputs "$T/trunc.csv" && one_line "$T/err" &&
+        has "trunc.csv:3: expected 6 values" "$T/err"
+}
+
+t_no_partial_csv_on_error() {
+    # a config error leaves no telemetry file at all
+    status 2 "$Q" run --config "$CFG" --set sim.dt=0 --csv "$T/none.csv" && [ ! -e "$T/none.csv" ] &&
+        [ -z "$(ls "$T" | grep 'none.csv')" ]
+}
+
+t_bench() {
+    status 0 "$Q" bench --config "$CFG" --steps 20000 --repeat 1 && has "Msteps/s" "$T/out" &&
+        has "ns/step" "$T/out"
+}
+
+check help t_help
+check run_shipped t_run_shipped
+check csv_header_and_time t_csv_header_and_time
+check log_every_and_stdout t_log_every_and_stdout
+check json_and_set t_json_and_set
+check bad_config t_bad_config
+check iteration_fails t_iteration_fails
+check divergence t_divergence
+check unwritable_csv t_unwritable_csv
+check inputs_replay t_inputs_replay
+check no_partial_csv_on_error t_no_partial_csv_on_error
+check bench t_bench
+echo "$passed passed, $failed failed, 0 skipped" >&2
+[ "$failed" = 0 ]

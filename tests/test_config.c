@@ -1,0 +1,346 @@
+// config.yaml loading, --set, the open-loop CSV and saving gains in place.
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "config/config.h"
+#include "config/inputs.h"
+#include "harness.h"
+
+static char tmpdir[256];
+
+static const char *write_file(const char *name, const char *text) {
+    static char path[512];
+    snprintf(path, sizeof path, "%s/%s", tmpdir, name);
+    FILE *f = fopen(path, "w");
+    if (f == NULL) {
+        abort();
+    }
+    fputs(text, f);
+    fclose(f);
+    return path;
+}
+
+static char *read_text(const char *path) {
+    FILE *f = fopen(path, "rb");
+    if (f == NULL) {
+        return NULL;
+    }
+    static char buf[65536];
+    size_t n = fread(buf, 1, sizeof buf - 1, f);
+    buf[n] = '\0';
+    fclose(f);
+    return strdup(buf);
+}
+
+// load text as a config; returns 0 or -1 with err
+static int load_text(const char *text, Config *cfg, char *err, size_t n) {
+    const char *path = write_file("c.yaml", text);
+    cfg_defaults(cfg);
+    if (cfg_load(cfg, path, err, n) != 0) {
+        return -1;
+    }
+    return cfg_finish(cfg, err, n);
+}
+
+// the shipped file loads and says what the built-in defaults say
+static void test_shipped_config(void) {
+    Config cfg;
+    char err[512] = "";
+    cfg_defaults(&cfg);
+    int rc = cfg_load(&cfg, QT_SOURCE_DIR "/config.yaml", err, sizeof err);
+    if (rc != 0) {
+        fprintf(stderr, "  %s\n", err);
+    }
+    ENSURE(rc == 0);
+    ENSURE(cfg_finish(&cfg, err, sizeof err) == 0);
+    SimDef d = simdef_defaults();
+    ENSURE(memcmp(&cfg.sim.params, &d.params, sizeof d.params) == 0);
+    for (int l = 0; l < LOOP_COUNT; l++) {
+        ENSURE(memcmp(&cfg.sim.gains[l], &d.gains[l], sizeof d.gains[l]) == 0);
+    }
+    ENSURE_NEAR(cfg.sim.dt, 1e-3, 0);
+    ENSURE(cfg.sim.controller == CTRL_PID);
+    ENSURE_NEAR(cfg.sim.initial.s[ST_ZQ], 5.0, 0);
+    cfg_fini(&cfg);
+}
+
+// each class of bad file: the one-line message names file, line, column and key
+static void test_bad_files(void) {
+    static const struct {
+        const char *text;
+        const char *expect; // after "FILE:"
+    } cases[] = {
+        {"model:\n  m_q: 1.5\n  mq: 2\n", "3:3: model.mq: unknown key (did you mean 'model.m_q'?)"},
+        {"modle:\n  m_q: 1.5\n", "1:1: modle: unknown key (did you mean 'model'?)"},
+        {"model:\n  m_q: heavy\n", "2:8: model.m_q: expected a number, got 'heavy'"},
+        {"model:\n  m_q: \"1.5\"\n", "2:8: model.m_q: expected a number"},
+        {"model:\n  m_q: [1, 2]\n", "2:8: model.m_q: expected a number, got a list"},
+        {"model:\n  m_q: 1\n  m_q: 2\n", "3:3: model.m_q: duplicate key (first given on line 2)"},
+        {"model:\n  m_q: -1\n", "2:8: model.m_q: must be > 0 (got -1)"},
+        {"model:\n  I_q: 0\n", "2:8: model.I_q: must be > 0 (got 0)"},
+        {"model:\n  m_p: -0.5\n", "2:8: model.m_p: must be > 0"},
+        {"model:\n  m_q: .nan\n", "2:8: model.m_q: must be a finite number"},
+        {"model:\n  m_q:\n", "model.m_q: missing value"},
+        {"model:\n  tension: approx\n", "2:12: model.tension: expected exact | iterate, got 'approx'"},
+        {"model:\n  tension_iterations: 1\n", "2:23: model.tension_iterations: must be >= 2"},
+        {"model:\n  tension_iterations: 2.5\n", "model.tension_iterations: expected a whole number"},
+        {"sim:\n  dt: 0\n", "2:7: sim.dt: must be > 0 (got 0)"},
+        {"sim:\n  dt: -0.001\n", "2:7: sim.dt: must be > 0"},
+        {"sim:\n  dt: 0.1\n", "2:7: sim.dt: must be <= 0.05"},
+        {"sim:\n  dt: 0.04\n", "2:7: sim.dt: 0.04 s is too large"},
+        {"sim:\n  dt: 0.001\n  control_dt: 0.0015\n", "3:15: sim.control_dt: must be a whole multiple"},
+        {"reference:\n  l: 0\n", "2:6: reference.l: must be > 0"},
+        {"initial:\n  l: -1\n", "2:6: initial.l: must be > 0"},
+        {"initial:\n  l: 20\n", "2:6: initial.l: initial rope length 20 m is outside"},
+        {"winch:\n  length_min: 2\n  length_max: 1\n", "3:15: winch.length_max: must be greater"},
+        {"controller:\n  pid:\n    x:\n      kp: -1\n", "4:11: controller.pid.x.kp: must be >= 0"},
+        {"controller:\n  pid:\n    x:\n      out_min: 1\n      out_max: 0\n",
+         "5:16: controller.pid.x.out_max: must be greater than out_min"},
+        {"controller:\n  pid:\n    y:\n      kp: 1\n", "3:5: controller.pid.y: unknown key"},
+        {"controller:\n  type: open_loop\n", "controller.inputs (built-in default): controller.type is "
+                                              "open_loop but no CSV"},
+        {"controller:\n  type: open_loop\n  inputs: missing.csv\n", "missing.csv: cannot open"},
+        {"render:\n  width: 641\n", "2:10: render.width: must be even"},
+        {"render:\n  hud: maybe\n", "2:8: render.hud: expected true or false, got 'maybe'"},
+        {"model: 3\n", "1:8: model: expected a mapping of keys, got a value"},
+        {"- a\n- b\n", "1:1: (top): expected a mapping of sections, got a list"},
+        {"", "1:1: (top): the file is empty"},
+        {"model:\n  m_q: [1\n", "(yaml): did not find expected ',' or ']'"},
+        {"model:\n\tm_q: 1\n", "(yaml):"},
+    };
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+        Config cfg;
+        char err[1024] = "";
+        int rc = load_text(cases[k].text, &cfg, err, sizeof err);
+        cfg_fini(&cfg);
+        if (rc == 0) {
+            fprintf(stderr, "  case %zu loaded: %s", k, cases[k].text);
+        }
+        ENSURE(rc != 0);
+        ENSURE(strchr(err, '\n') == NULL);
+        ENSURE_CONTAINS(err, tmpdir); // names the file
+        ENSURE_CONTAINS(err, cases[k].expect);
+    }
+}
+
+// a good file: any subset of keys, the rest default; l starts at reference.l
+static void test_partial_file(void) {
+    Config cfg;
+    char err[512] = "";
+    int rc = load_text("model:\n  m_p: 0.8\nreference:\n  l: 2.5\n# a comment\n", &cfg, err,
+                       sizeof err);
+    if (rc != 0) {
+        fprintf(stderr, "  %s\n", err);
+    }
+    ENSURE(rc == 0);
+    ENSURE_NEAR(cfg.sim.params.m_p, 0.8, 0);
+    ENSURE_NEAR(cfg.sim.params.m_q, 1.5, 0);
+    ENSURE_NEAR(cfg.sim.initial.s[ST_L], 2.5, 0);
+    ENSURE_NEAR(cfg.sim.initial.s[ST_ZQ], 0.0, 0);
+    ENSURE_NEAR(cfg.sim.control_dt, cfg.sim.dt, 0);
+    cfg_fini(&cfg);
+}
+
+// --set: same checks as the file, applied over it
+static void test_set(void) {
+    Config cfg;
+    char err[512] = "";
+    const char *path = write_file("s.yaml", "model:\n  m_p: 0.8\n");
+    cfg_defaults(&cfg);
+    ENSURE(cfg_load(&cfg, path, err, sizeof err) == 0);
+    ENSURE(cfg_set(&cfg, "model.m_p=0.6", err, sizeof err) == 0);
+    ENSURE(cfg_set(&cfg, "model.tension=iterate", err, sizeof err) == 0);
+    ENSURE(cfg_set(&cfg, "render.hud=false", err, sizeof err) == 0);
+    ENSURE(cfg_set(&cfg, "sim.dt=0.002", err, sizeof err) == 0);
+    ENSURE(cfg_finish(&cfg, err, sizeof err) == 0);
+    ENSURE_NEAR(cfg.sim.params.m_p, 0.6, 0);
+    ENSURE(cfg.sim.params.tension == TENSION_ITERATE);
+    ENSURE(!cfg.render.hud);
+    ENSURE_NEAR(cfg.sim.control_dt, 0.002, 0);
+
+    ENSURE(cfg_set(&cfg, "model.m_p=-2", err, sizeof err) != 0);
+    ENSURE_STR(err, "--set model.m_p=-2: model.m_p: must be > 0 (got -2)");
+    ENSURE(cfg_set(&cfg, "model.mp=2", err, sizeof err) != 0);
+    ENSURE_CONTAINS(err, "unknown key (did you mean 'model.m_p'?)");
+    ENSURE(cfg_set(&cfg, "model=2", err, sizeof err) != 0);
+    ENSURE_CONTAINS(err, "is a section");
+    ENSURE(cfg_set(&cfg, "model.m_p", err, sizeof err) != 0);
+    ENSURE_CONTAINS(err, "expected key.path=value");
+
+    // a cross-key error caused by --set names the --set
+    cfg_defaults(&cfg);
+    ENSURE(cfg_load(&cfg, path, err, sizeof err) == 0);
+    ENSURE(cfg_set(&cfg, "sim.control_dt=0.0025", err, sizeof err) == 0);
+    ENSURE(cfg_finish(&cfg, err, sizeof err) != 0);
+    ENSURE_CONTAINS(err, "--set sim.control_dt=0.0025: sim.control_dt: must be a whole multiple");
+    cfg_fini(&cfg);
+}
+
+static void test_inputs_csv(void) {
+    InputRow *rows = NULL;
+    size_t n = 0;
+    char err[512] = "";
+    const char *p = write_file("ok.csv", "t,T1,T2,T3,T4,u_l\n0,1,2,3,4,0.1\n0.5, 5,5,5,5,-0.2\n"
+                                         "1.0,6,6,6,6,0\n");
+    ENSURE(inputs_load(p, &rows, &n, err, sizeof err) == 0);
+    ENSURE(n == 3);
+    ENSURE_NEAR(rows[1].t, 0.5, 0);
+    ENSURE_NEAR(rows[1].u.u[IN_UL], -0.2, 0);
+    ENSURE_NEAR(rows[0].u.u[IN_T4], 4.0, 0);
+    free(rows);
+
+    static const struct {
+        const char *text, *expect;
+    } bad[] = {
+        {"time,T1,T2,T3,T4,u_l\n0,1,1,1,1,0\n", ":1: expected the header t,T1,T2,T3,T4,u_l"},
+        {"t,T1,T2,T3,T4,u_l\n0,1,1,1,1,0\n0.1,1,1,", ":3: expected 6 values (t,T1,T2,T3,T4,u_l), "
+                                                   "found 4 (file truncated?)"},
+        {"t,T1,T2,T3,T4,u_l\n0,1,1,x,1,0\n", ":2: T3: expected a finite number, got 'x'"},
+        {"t,T1,T2,T3,T4,u_l\n0,1,1,1,1,0\n0.5,1,1,1,1,0\n0.2,1,1,1,1,0\n", ":4: t=0.2 s is before"},
+        {"t,T1,T2,T3,T4,u_l\n0.5,1,1,1,1,0\n", ":2: the first row is at t=0.5 s"},
+        {"t,T1,T2,T3,T4,u_l\n0,1,1,1,1,0,7\n", ":2: expected 6 values (t,T1,T2,T3,T4,u_l), found more"},
+        {"t,T1,T2,T3,T4,u_l\n", ":2: no command rows"},
+        {"", ":1: empty file"},
+    };
+    for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+        const char *path = write_file("bad.csv", bad[k].text);
+        ENSURE(inputs_load(path, &rows, &n, err, sizeof err) != 0);
+        ENSURE_CONTAINS(err, "bad.csv");
+        ENSURE_CONTAINS(err, bad[k].expect);
+    }
+}
+
+// an open-loop config reads its CSV relative to the config file's folder
+static void test_open_loop_config(void) {
+    write_file("cmds.csv", "t,T1,T2,T3,T4,u_l\n0,4.905,4.905,4.905,4.905,0\n");
+    Config cfg;
+    char err[512] = "";
+    int rc = load_text("controller:\n  type: open_loop\n  inputs: cmds.csv\n", &cfg, err, sizeof err);
+    if (rc != 0) {
+        fprintf(stderr, "  %s\n", err);
+    }
+    ENSURE(rc == 0);
+    ENSURE(cfg.sim.nrows == 1);
+    ENSURE(cfg.sim.rows == cfg.rows);
+    ENSURE_CONTAINS(cfg.inputs_path, tmpdir);
+    cfg_fini(&cfg);
+}
+
+// saving gains changes those scalars and not one other byte
+static void test_save_gains(void) {
+    char *orig = read_text(QT_SOURCE_DIR "/config.yaml");
+    ENSURE(orig != NULL);
+    const char *path = write_file("save.yaml", orig);
+    chmod(path, 0640);
+    Config cfg;
+    char err[512] = "";
+    cfg_defaults(&cfg);
+    ENSURE(cfg_load(&cfg, path, err, sizeof err) == 0);
+    PidGains g[LOOP_COUNT];
+    memcpy(g, cfg.sim.gains, sizeof g);
+    g[LOOP_X].kd = 0.123456789;
+    g[LOOP_PHI].kp = 2.5;
+    ENSURE(cfg_save_gains(path, g, err, sizeof err) == 0);
+    char *now = read_text(path);
+    ENSURE(now != NULL);
+
+    // the new text is the old with exactly two scalars replaced
+    char expect[65536];
+    snprintf(expect, sizeof expect, "%s", orig);
+    char *x = strstr(expect, "    x:");
+    char *kd = strstr(x, "kd: 0.35");
+    ENSURE(kd != NULL);
+    memmove(kd + strlen("kd: 0.123456789"), kd + strlen("kd: 0.35"), strlen(kd + strlen("kd: 0.35")) + 1);
+    memcpy(kd, "kd: 0.123456789", strlen("kd: 0.123456789"));
+    char *phi = strstr(expect, "    phi:");
+    char *kp = strstr(phi, "kp: 1.0");
+    ENSURE(kp != NULL);
+    memmove(kp + strlen("kp: 2.5"), kp + strlen("kp: 1.0"), strlen(kp + strlen("kp: 1.0")) + 1);
+    memcpy(kp, "kp: 2.5", strlen("kp: 2.5"));
+    ENSURE_STR(now, expect);
+
+    // reads back to the same gains, mode kept
+    Config back;
+    cfg_defaults(&back);
+    ENSURE(cfg_load(&back, path, err, sizeof err) == 0);
+    ENSURE_NEAR(back.sim.gains[LOOP_X].kd, 0.123456789, 0);
+    ENSURE_NEAR(back.sim.gains[LOOP_PHI].kp, 2.5, 0);
+    struct stat st;
+    ENSURE(stat(path, &st) == 0 && (st.st_mode & 0777) == 0640);
+    free(orig);
+    free(now);
+}
+
+// multi-byte characters before a scalar: libyaml counts characters, the file has bytes
+static void test_save_gains_utf8(void) {
+    const char *text = "# r\xc3\xa9glage \xe2\x80\x94 gains\ncontroller:\n  pid:\n"
+                       "    x: {kp: 0.2, ki: 0, kd: 0.35}  # \xc2\xb0\n"
+                       "    z: {kp: 25, ki: 1, kd: 12}\n    theta: {kp: 18, ki: 0, kd: 1.2}\n"
+                       "    phi: {kp: 1, ki: 0, kd: 0.4}\n    l: {kp: 3, ki: 0, kd: 0}\n";
+    const char *path = write_file("u.yaml", text);
+    PidGains g[LOOP_COUNT] = {0};
+    double v[LOOP_COUNT][3] = {{0.2, 0, 0.35}, {25, 1, 12}, {18, 0, 1.2}, {1, 0, 0.4}, {3, 0, 0}};
+    for (int l = 0; l < LOOP_COUNT; l++) {
+        g[l].kp = v[l][0];
+        g[l].ki = v[l][1];
+        g[l].kd = v[l][2];
+    }
+    g[LOOP_X].ki = 0.05;
+    char err[256];
+    ENSURE(cfg_save_gains(path, g, err, sizeof err) == 0);
+    char *now = read_text(path);
+    char *x = strstr(now, "x: {kp: 0.2, ki: 0.05, kd: 0.35}  # \xc2\xb0\n");
+    ENSURE(x != NULL);
+    ENSURE(strncmp(now, text, (size_t)(x - now)) == 0);
+    free(now);
+
+    // a file without a gain key cannot be saved in place: an error, the file untouched
+    path = write_file("m.yaml", "controller:\n  pid:\n    x:\n      kp: 1\n");
+    ENSURE(cfg_save_gains(path, g, err, sizeof err) != 0);
+    ENSURE_CONTAINS(err, "controller.pid.x.ki: not in the file");
+    now = read_text(path);
+    ENSURE_STR(now, "controller:\n  pid:\n    x:\n      kp: 1\n");
+    free(now);
+}
+
+static void test_format_double(void) {
+    char buf[40];
+    static const double v[] = {0.1, 1.0, 2.5, 0.123456789, 1e-7, 123456789.0, 1.0 / 3.0};
+    for (size_t k = 0; k < sizeof v / sizeof v[0]; k++) {
+        cfg_format_double(v[k], buf, sizeof buf);
+        ENSURE_NEAR(strtod(buf, NULL), v[k], 0);
+    }
+    cfg_format_double(0.1, buf, sizeof buf);
+    ENSURE_STR(buf, "0.1");
+}
+
+static const TestCase cases[] = {
+    {"shipped_config", test_shipped_config},
+    {"bad_files", test_bad_files},
+    {"partial_file", test_partial_file},
+    {"set", test_set},
+    {"inputs_csv", test_inputs_csv},
+    {"open_loop_config", test_open_loop_config},
+    {"save_gains", test_save_gains},
+    {"save_gains_utf8", test_save_gains_utf8},
+    {"format_double", test_format_double},
+    {0},
+};
+
+int main(int argc, char **argv) {
+    snprintf(tmpdir, sizeof tmpdir, "/tmp/qt-config-XXXXXX");
+    if (mkdtemp(tmpdir) == NULL) {
+        perror("mkdtemp");
+        return 1;
+    }
+    int rc = harness_main(argc, argv, cases);
+    char cmd[300];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
+    if (system(cmd) != 0) {
+        fprintf(stderr, "could not remove %s\n", tmpdir);
+    }
+    return rc;
+}
