@@ -12,16 +12,30 @@ model:
   d: 0.2                   # arm, centre of mass to rotor thrust line [m]
   tension: exact           # rope tension: exact (closed form) | iterate (the seed's iteration)
   tension_iterations: 2    # passes per step when tension is iterate [-], 2..1000
+  tension_check: false     # also run the seed's iteration beside the exact tension and
+                           # report where it would diverge (an event; the run goes on)
 
 winch:
   model: first_order       # first_order (l'' = omega (u_l - l')) | algebraic (l' = u_l)
   omega: 10.0              # first-order winch bandwidth [1/s]
-  rate_max: 1.0            # largest |u_l| [m/s]
+  rate_max: 0.5            # largest |u_l| [m/s]
   length_min: 0.2          # shortest rope [m]
   length_max: 10.0         # longest rope [m]
 
 rotors:
   thrust_max: 8.0          # per-rotor thrust limit [N]; hover needs 4.9 N each
+
+world:
+  tether: slack            # slack: a rope that goes slack and snaps taut | taut: always
+                           # taut, as the seed assumes (Q < 0 is only reported)
+  ground: none             # ground height [m], or none; the delivery scenarios use 0
+  gear: 0.3                # drone centre of mass above the ground when landed [m]
+  crash_speed: 1.5         # touching the ground faster than this is a crash [m/s]
+  friction: 0.6            # payload-ground friction coefficient [-]
+  restitution: 0.0         # rope snapping taut: 0 inelastic .. 1 elastic [-]
+  pad_x: 0.0               # take-off and landing pad [m]
+  target_x: 0.0            # delivery target on the ground [m]
+  hook_mass: 0.05          # what the rope carries after the package is released [kg]
 
 initial:                   # state at t = 0; any key left out starts at 0 (l at reference.l)
   x_q: 0.0                 # quad x [m]
@@ -44,6 +58,7 @@ sim:
   dt: 0.001                # RK4 step [s]
   duration: 10.0           # run length [s]
   control_dt: 0.001        # controller period [s], a whole multiple of dt
+  seed: 1                  # random turbulence and sensor noise: same seed, same run [-]
 
 controller:
   type: pid                # pid | open_loop
@@ -87,8 +102,56 @@ controller:
       out_max: 1.0
       tf: 0.0
 
-safety:
+disturbances:              # all off here; the gust scenario turns some on
+  wind:
+    x: 0.0                 # mean wind [m/s]
+    z: 0.0                 # [m/s]
+  gusts: []                # [{t: start [s], duration: [s], x: peak [m/s], z: peak [m/s]}],
+                           # each a 1 - cos bump
+  turbulence:
+    sigma: 0.0             # random wind, standard deviation per axis [m/s]
+    tau: 1.0               # its correlation time [s]
+  drag:                    # force = -(linear + quadratic |v - wind|) (v - wind)
+    quad_linear: 0.0       # [N s/m]
+    quad_quadratic: 0.0    # [N s^2/m^2]
+    payload_linear: 0.0    # [N s/m]
+    payload_quadratic: 0.0 # [N s^2/m^2]
+  rope_damping: 0.0        # damps the swing between drone and payload [N s/m]
+  noise:                   # Gaussian sensor noise, standard deviation per measurement
+    x_q: 0.0               # [m]
+    z_q: 0.0               # [m]
+    theta: 0.0             # [rad]
+    xdot_q: 0.0            # [m/s]
+    zdot_q: 0.0            # [m/s]
+    thetadot: 0.0          # [rad/s]
+    l: 0.0                 # [m]
+    phi: 0.0               # [rad]
+    ldot: 0.0              # [m/s]
+    phidot: 0.0            # [rad/s]
+    Q: 0.0                 # tension [N]
+  sensor_delay: 0.0        # the controller sees the state this late [s]
+  actuator_delay: 0.0      # commands act this late [s]
+  rotor_tau: 0.0           # first-order rotor thrust lag [s], 0 = instant
+
+safety:                    # each violation is an event with start, end and peak
+  swing_max: 0.2618        # largest |phi| with a package in the air [rad] (15 deg)
+  tension_min: 0.5         # least tension with a package in the air [N] (slack)
   tension_max: 15.0        # winch overload limit [N]
+  tilt_max: 0.6109         # largest |theta| [rad] (35 deg)
+  altitude_min: 0.5        # least drone height above the ground, off the pad [m]
+  pad_radius: 1.0          # around world.pad_x, where altitude_min does not apply [m]
+  touchdown_speed_max: 0.5 # fastest payload speed reaching the ground [m/s]
+  saturation_time_max: 1.0 # longest stretch with an actuator at a limit [s]
+  action: warn             # on a violation: warn | hold (freeze the references, hover) |
+                           # abort (stop the run, exit 1)
+
+scenario:                  # a schedule of references; none here (see scenarios/)
+  name: default
+  description: fly 2 m right, climb 1 m and pay the rope out to 1.5 m, all at once
+  touchdown_fraction: 0.5  # the package is down when the tension stays below this
+  touchdown_time: 0.2      # share of m_p g for this long [s]
+  steps: []                # [{wait: s} | {move: s, x: m, z: m, l: m, until: touchdown},
+                           #  release: true, set: {phi.kd: 0.4}]
 
 dashboard:
   ref_step: 0.5            # x / z reference step per arrow key [m]

@@ -369,7 +369,7 @@ static void test_actuator_limits(void) {
     ENSURE_NEAR(sim->u.u[IN_T2], d.params.thrust_max, 0);
     ENSURE_NEAR(sim->u.u[IN_UL], d.params.winch_rate_max, 0);
     double lmax = 0, lmin = 10;
-    for (long k = 0; k < 4000; k++) {
+    for (long k = 0; k < 6000; k++) {
         ENSURE(sim_step(sim) == SIM_OK);
         lmax = fmax(lmax, sim->s.s[ST_L]);
         lmin = fmin(lmin, sim->s.s[ST_L]);
@@ -381,10 +381,12 @@ static void test_actuator_limits(void) {
     free(sim);
 }
 
-// Q < 0 is reported as a slack event with its start, end and minimum
+// with the seed's always-taut rope, Q < 0 is reported as a slack event with its start, end
+// and minimum, and the run goes on under the taut model
 static void test_slack_event(void) {
     SimDef d = simdef_defaults();
-    // zero thrust and a winch pulling the rope in hard: Q = mu (l phi'^2 - l'') < 0 at first
+    d.params.slack = false;
+    // zero thrust and the winch paying out at full rate: Q = mu (l phi'^2 - l'') < 0 at first
     InputRow rows[2] = {{.t = 0, .u = {{0, 0, 0, 0, 1.0}}}, {.t = 0.3, .u = {{0, 0, 0, 0, 0.0}}}};
     d.controller = CTRL_OPEN_LOOP;
     d.rows = rows;
@@ -405,9 +407,9 @@ static void test_slack_event(void) {
     ENSURE(e != NULL);
     ENSURE_NEAR(e->t0, 0.0, 0);
     ENSURE(e->t1 > 0.0 && !e->open);
-    // l'' = omega (1 - l') is largest at t = 0: Q = -mu omega
+    // l'' = omega (rate_max - l') is largest at t = 0: Q = -mu omega rate_max
     double mu = d.params.m_q * d.params.m_p / (d.params.m_q + d.params.m_p);
-    ENSURE_NEAR(e->peak, -mu * d.params.winch_omega, 1e-9);
+    ENSURE_NEAR(e->peak, -mu * d.params.winch_omega * d.params.winch_rate_max, 1e-9);
     free(sim);
 }
 

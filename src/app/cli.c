@@ -36,6 +36,13 @@ int cli_common(int argc, char **argv, int *i, CliCommon *c) {
         }
         return r;
     }
+    r = cli_value(argc, argv, i, "--scenario", &v);
+    if (r != 0) {
+        if (r > 0) {
+            c->scenario = v;
+        }
+        return r;
+    }
     r = cli_value(argc, argv, i, "--set", &v);
     if (r > 0) {
         if (c->nsets == CLI_SETS_MAX) {
@@ -54,6 +61,23 @@ int cli_load_config(const CliCommon *c, const char *const *extra, const char *in
     if (cfg_load(cfg, path, err, sizeof err) != 0) {
         fprintf(stderr, "%s\n", err);
         return 2;
+    }
+    if (c->scenario) {
+        // beside the config, then $QUADTETHER_DATA, the installed data, the source tree
+        const char *env = getenv("QUADTETHER_DATA");
+        const char *dirs[4] = {0};
+        int nd = 0;
+        if (env && env[0]) {
+            dirs[nd++] = env;
+        }
+        dirs[nd++] = QT_DATA_DIR;
+        dirs[nd++] = QT_SOURCE_DIR;
+        char spath[CFG_PATH_MAX];
+        if (cfg_find_scenario(cfg, c->scenario, dirs, spath, sizeof spath, err, sizeof err) != 0 ||
+            cfg_load_scenario(cfg, spath, err, sizeof err) != 0) {
+            fprintf(stderr, "%s\n", err);
+            return 2;
+        }
     }
     for (int k = 0; k < c->nsets; k++) {
         if (cfg_set(cfg, c->sets[k], err, sizeof err) != 0) {

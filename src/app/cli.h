@@ -10,6 +10,7 @@
 // options every subcommand that runs a scenario takes
 typedef struct {
     const char *config;             // --config FILE (default ./config.yaml)
+    const char *scenario;           // --scenario NAME: a scenario file laid over it
     const char *sets[CLI_SETS_MAX]; // --set k=v, in order
     int nsets;
 } CliCommon;
@@ -19,10 +20,10 @@ typedef struct {
 // on stderr) when the value is missing.
 int cli_value(int argc, char **argv, int *i, const char *name, const char **val);
 
-// take --config and --set at argv[*i]: 1 taken, 0 not these, -1 error (message printed)
+// take --config, --scenario and --set at argv[*i]: 1 taken, 0 not these, -1 error (message printed)
 int cli_common(int argc, char **argv, int *i, CliCommon *c);
 
-// load the config of c into cfg: defaults, the file, the --set overrides, then extra
+// load the config of c into cfg: defaults, the file, the scenario, the --set overrides, extra
 // assignments (NULL-terminated, may be NULL), then the checks. inputs, when not NULL, is an
 // open-loop CSV named on the command line (relative to the working folder). Prints the
 // one-line error and returns 2 on failure, 0 on success.

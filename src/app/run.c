@@ -216,7 +216,7 @@ int cmd_run(int argc, char **argv) {
     }
     if (!quiet) {
         FILE *out = csv && strcmp(csv, "-") == 0 ? stderr : stdout;
-        ReportInfo info = {.config = cfg.path, .wall = wall, .tension_max = cfg.safety.tension_max};
+        ReportInfo info = {.config = cfg.path, .wall = wall, .tension_max = cfg.sim.safety.tension_max};
         if (strcmp(summary, "json") == 0) {
             report_summary_json(out, sim, &info);
         } else {

@@ -17,7 +17,17 @@
 
 // --- the schema ------------------------------------------------------------------------
 
-typedef enum { KT_DOUBLE, KT_INT, KT_BOOL, KT_ENUM, KT_STRING } KeyType;
+typedef enum {
+    KT_DOUBLE,
+    KT_INT,
+    KT_U64,
+    KT_BOOL,
+    KT_ENUM,
+    KT_STRING,
+    KT_GROUND, // a height, or none
+    KT_STEPS,  // the scenario schedule: a list of steps
+    KT_GUSTS,  // a list of gusts
+} KeyType;
 
 // range flags: which bounds apply and whether they are strict
 enum { R_GT = 1, R_GE = 2, R_LT = 4, R_LE = 8 };
@@ -28,14 +38,16 @@ typedef struct {
     size_t off;               // offset of the value in Config
     unsigned range;           // R_* flags
     double lo, hi;            // bounds
-    const char *const *names; // KT_ENUM: accepted words, NULL-terminated, stored as int
-    size_t size;              // KT_STRING: buffer size
+    const char *const *names; // KT_ENUM: accepted words, NULL-terminated, stored as int or bool
+    size_t size;              // KT_STRING, KT_ENUM: size of the field
 } Key;
 
 static const char *const tension_names[] = {"exact", "iterate", NULL};
 static const char *const winch_names[] = {"first_order", "algebraic", NULL};
 static const char *const ctrl_names[] = {"pid", "open_loop", NULL};
 static const char *const camera_names[] = {"fixed", "follow", NULL};
+static const char *const tether_names[] = {"taut", "slack", NULL};
+static const char *const action_names[] = {"warn", "hold", "abort", NULL};
 
 #define OFF(field) offsetof(Config, field)
 #define DBL(p, f, r, lo, hi)                                                                       \
@@ -45,9 +57,14 @@ static const char *const camera_names[] = {"fixed", "follow", NULL};
 #define BOOL(p, f)                                                                                 \
     { p, KT_BOOL, OFF(f), 0, 0, 0, NULL, 0 }
 #define ENUM(p, f, n)                                                                              \
-    { p, KT_ENUM, OFF(f), 0, 0, 0, n, 0 }
+    { p, KT_ENUM, OFF(f), 0, 0, 0, n, sizeof(((Config *)0)->f) }
 #define STR(p, f)                                                                                  \
     { p, KT_STRING, OFF(f), 0, 0, 0, NULL, sizeof(((Config *)0)->f) }
+#define U64(p, f)                                                                                  \
+    { p, KT_U64, OFF(f), 0, 0, 0, NULL, 0 }
+#define SPECIAL(p, t, f)                                                                           \
+    { p, t, OFF(f), 0, 0, 0, NULL, 0 }
+#define NOISE(name, idx) DBL("disturbances.noise." name, sim.disturb.noise[idx], R_GE, 0, 0)
 #define INITIAL(name, idx) DBL("initial." name, sim.initial.s[idx], 0, 0, 0)
 #define PID(loop, idx)                                                                             \
     DBL("controller.pid." loop ".kp", sim.gains[idx].kp, R_GE, 0, 0),                              \
@@ -94,7 +111,55 @@ static const Key keys[] = {
     PID("theta", LOOP_THETA),
     PID("phi", LOOP_PHI),
     PID("l", LOOP_L),
-    DBL("safety.tension_max", safety.tension_max, R_GT, 0, 0),
+    ENUM("world.tether", sim.params.slack, tether_names),
+    SPECIAL("world.ground", KT_GROUND, sim.params.ground_z),
+    DBL("world.gear", sim.params.gear, R_GE, 0, 0),
+    DBL("world.crash_speed", sim.params.crash_speed, R_GT, 0, 0),
+    DBL("world.friction", sim.params.friction, R_GE, 0, 0),
+    DBL("world.restitution", sim.params.restitution, R_GE | R_LE, 0, 1),
+    DBL("world.pad_x", sim.pad_x, 0, 0, 0),
+    DBL("world.target_x", sim.target_x, 0, 0, 0),
+    DBL("world.hook_mass", sim.hook_mass, R_GT, 0, 0),
+    BOOL("model.tension_check", sim.tension_check),
+    U64("sim.seed", sim.seed),
+    DBL("disturbances.wind.x", sim.disturb.wind[0], 0, 0, 0),
+    DBL("disturbances.wind.z", sim.disturb.wind[1], 0, 0, 0),
+    SPECIAL("disturbances.gusts", KT_GUSTS, sim.disturb.gusts),
+    DBL("disturbances.turbulence.sigma", sim.disturb.turb_sigma, R_GE, 0, 0),
+    DBL("disturbances.turbulence.tau", sim.disturb.turb_tau, R_GT, 0, 0),
+    DBL("disturbances.drag.quad_linear", sim.params.drag_q_lin, R_GE, 0, 0),
+    DBL("disturbances.drag.quad_quadratic", sim.params.drag_q_quad, R_GE, 0, 0),
+    DBL("disturbances.drag.payload_linear", sim.params.drag_p_lin, R_GE, 0, 0),
+    DBL("disturbances.drag.payload_quadratic", sim.params.drag_p_quad, R_GE, 0, 0),
+    DBL("disturbances.rope_damping", sim.params.rope_damping, R_GE, 0, 0),
+    NOISE("x_q", ST_XQ),
+    NOISE("z_q", ST_ZQ),
+    NOISE("theta", ST_TH),
+    NOISE("xdot_q", ST_XQD),
+    NOISE("zdot_q", ST_ZQD),
+    NOISE("thetadot", ST_THD),
+    NOISE("l", ST_L),
+    NOISE("phi", ST_PHI),
+    NOISE("ldot", ST_LD),
+    NOISE("phidot", ST_PHID),
+    DBL("disturbances.noise.Q", sim.disturb.noise_q, R_GE, 0, 0),
+    DBL("disturbances.sensor_delay", sim.disturb.sensor_delay, R_GE | R_LE, 0, 1),
+    DBL("disturbances.actuator_delay", sim.disturb.actuator_delay, R_GE | R_LE, 0, 1),
+    DBL("disturbances.rotor_tau", sim.params.rotor_tau, R_GE | R_LE, 0, 1),
+    DBL("safety.swing_max", sim.safety.swing_max, R_GT, 0, 0),
+    DBL("safety.tension_min", sim.safety.tension_min, 0, 0, 0),
+    DBL("safety.tension_max", sim.safety.tension_max, R_GT, 0, 0),
+    DBL("safety.tilt_max", sim.safety.tilt_max, R_GT, 0, 0),
+    DBL("safety.altitude_min", sim.safety.altitude_min, 0, 0, 0),
+    DBL("safety.pad_radius", sim.safety.pad_radius, R_GE, 0, 0),
+    DBL("safety.touchdown_speed_max", sim.safety.touchdown_speed_max, R_GT, 0, 0),
+    DBL("safety.saturation_time_max", sim.safety.saturation_time_max, R_GT, 0, 0),
+    ENUM("safety.action", sim.safety.action, action_names),
+    STR("scenario.name", scenario_name),
+    STR("scenario.description", scenario_text),
+    DBL("scenario.touchdown_fraction", sim.scenario.touchdown_fraction, R_GT | R_LT, 0, 1),
+    DBL("scenario.touchdown_time", sim.scenario.touchdown_time, R_GE, 0, 0),
+    SPECIAL("scenario.steps", KT_STEPS, sim.scenario),
     DBL("dashboard.ref_step", dash.ref_step, R_GT, 0, 0),
     DBL("dashboard.rope_step", dash.rope_step, R_GT, 0, 0),
     DBL("dashboard.refresh_hz", dash.refresh_hz, R_GE | R_LE, 1, 240),
@@ -141,7 +206,6 @@ const char *cfg_controller_name(ControllerType t) {
 void cfg_defaults(Config *cfg) {
     memset(cfg, 0, sizeof *cfg);
     cfg->sim = simdef_defaults();
-    cfg->safety.tension_max = 15.0;
     cfg->dash = (DashSettings){.ref_step = 0.5, .rope_step = 0.1, .refresh_hz = 30.0, .speed = 1.0};
     cfg->render = (RenderSettings){
         .width = 1280,
@@ -178,6 +242,9 @@ static int errf(char *err, size_t n, const char *fmt, ...) {
 static void origin_prefix(const Config *cfg, int k, char *buf, size_t n) {
     const CfgOrigin *o = &cfg->origin[k];
     const char *file = cfg->path[0] ? cfg->path : "config";
+    if (o->src == CFG_SRC_FILE && o->file == 1) {
+        file = cfg->scenario_path;
+    }
     switch (o->src) {
     case CFG_SRC_FILE:
         snprintf(buf, n, "%s:%d:%d: %s", file, o->line, o->col, keys[k].path);
@@ -265,6 +332,13 @@ static const char *type_word(const Key *k) {
         return "true or false";
     case KT_ENUM:
         return "one of the listed words";
+    case KT_U64:
+        return "a whole number >= 0";
+    case KT_GROUND:
+        return "a height or none";
+    case KT_STEPS:
+    case KT_GUSTS:
+        return "a list";
     default:
         return "a string";
     }
@@ -347,7 +421,11 @@ static int value_set(Config *cfg, const Key *k, const char *text, bool quoted, c
         char list[160] = "";
         for (int i = 0; k->names[i]; i++) {
             if (strcmp(text, k->names[i]) == 0) {
-                *(int *)(void *)base = i;
+                if (k->size == sizeof(bool)) {
+                    *(bool *)(void *)base = i != 0;
+                } else {
+                    *(int *)(void *)base = i;
+                }
                 return 0;
             }
             size_t l = strlen(list);
@@ -355,6 +433,34 @@ static int value_set(Config *cfg, const Key *k, const char *text, bool quoted, c
         }
         return errf(what, n, "expected %s, got '%s'", list, text);
     }
+    case KT_U64: {
+        char *end;
+        errno = 0;
+        unsigned long long v = strtoull(text, &end, 10);
+        if (quoted || end == text || *end != '\0' || text[0] == '-' || errno == ERANGE) {
+            return errf(what, n, "expected a whole number >= 0, got '%s'", text);
+        }
+        *(uint64_t *)(void *)base = (uint64_t)v;
+        return 0;
+    }
+    case KT_GROUND: {
+        // world.ground: a height, or none for no ground at all
+        if (!quoted && strcmp(text, "none") == 0) {
+            cfg->sim.params.ground = false;
+            return 0;
+        }
+        char *end;
+        double v = strtod(text, &end);
+        if (quoted || end == text || *end != '\0' || !isfinite(v)) {
+            return errf(what, n, "expected a height [m] or none, got '%s'", text);
+        }
+        cfg->sim.params.ground = true;
+        cfg->sim.params.ground_z = v;
+        return 0;
+    }
+    case KT_STEPS:
+    case KT_GUSTS:
+        return errf(what, n, "is a list: give it in a file");
     case KT_STRING:
         if (strlen(text) >= k->size) {
             return errf(what, n, "too long (at most %zu characters)", k->size - 1);
@@ -371,8 +477,10 @@ typedef struct {
     Config *cfg;
     yaml_document_t *doc;
     const char *file;
+    int file_index; // 0 the config file, 1 a scenario file
     char *err;
     size_t errsz;
+    unsigned char step_kw[SCN_STEPS_MAX]; // per scenario step: 1 move, 2 wait, 0 neither
 } Loader;
 
 static int at(Loader *L, yaml_mark_t m, const char *path, const char *fmt, ...) {
@@ -394,6 +502,216 @@ static const char *node_kind(const yaml_node_t *n) {
     default:
         return "a value";
     }
+}
+
+// a key of map given twice: the error for the second
+static int dup_check(Loader *L, yaml_node_t *map, yaml_node_pair_t *pr, const char *path) {
+    yaml_node_t *kn = yaml_document_get_node(L->doc, pr->key);
+    for (yaml_node_pair_t *q = map->data.mapping.pairs.start; q < pr; q++) {
+        yaml_node_t *qk = yaml_document_get_node(L->doc, q->key);
+        if (qk->type == YAML_SCALAR_NODE && kn->type == YAML_SCALAR_NODE &&
+            strcmp((const char *)qk->data.scalar.value, (const char *)kn->data.scalar.value) == 0) {
+            return at(L, kn->start_mark, path, "duplicate key (first given on line %zu)",
+                      qk->start_mark.line + 1);
+        }
+    }
+    return 0;
+}
+
+// a plain scalar that is a finite number
+static int node_number(Loader *L, yaml_node_t *n, const char *path, double *v) {
+    if (n->type != YAML_SCALAR_NODE || n->data.scalar.style != YAML_PLAIN_SCALAR_STYLE) {
+        return at(L, n->start_mark, path, "expected a number, got %s",
+                  n->type == YAML_SCALAR_NODE ? "a quoted string" : node_kind(n));
+    }
+    const char *text = (const char *)n->data.scalar.value;
+    char *end;
+    *v = strtod(text, &end);
+    if (end == text || *end != '\0' || !isfinite(*v)) {
+        return at(L, n->start_mark, path, "expected a finite number, got '%s'", text);
+    }
+    return 0;
+}
+
+// the items of a list of mappings; each visits its pairs through fn
+typedef int (*ItemFn)(Loader *L, void *item, const char *name, yaml_node_t *v, const char *path);
+
+static int parse_list(Loader *L, yaml_node_t *seq, const char *path, int max, void *items,
+                      size_t item_size, int *count, ItemFn fn, int (*done)(Loader *, void *,
+                                                                           yaml_node_t *,
+                                                                           const char *)) {
+    *count = 0;
+    for (yaml_node_item_t *it = seq->data.sequence.items.start; it < seq->data.sequence.items.top;
+         it++) {
+        yaml_node_t *n = yaml_document_get_node(L->doc, *it);
+        char ipath[300];
+        snprintf(ipath, sizeof ipath, "%s[%d]", path, *count);
+        if (*count == max) {
+            return at(L, n->start_mark, ipath, "too many items (at most %d)", max);
+        }
+        if (n->type != YAML_MAPPING_NODE) {
+            return at(L, n->start_mark, ipath, "expected a mapping, got %s", node_kind(n));
+        }
+        void *item = (char *)items + (size_t)*count * item_size;
+        memset(item, 0, item_size);
+        for (yaml_node_pair_t *pr = n->data.mapping.pairs.start; pr < n->data.mapping.pairs.top;
+             pr++) {
+            yaml_node_t *kn = yaml_document_get_node(L->doc, pr->key);
+            if (kn->type != YAML_SCALAR_NODE) {
+                return at(L, kn->start_mark, ipath, "keys must be plain names");
+            }
+            char kpath[400];
+            snprintf(kpath, sizeof kpath, "%s.%s", ipath, (const char *)kn->data.scalar.value);
+            if (dup_check(L, n, pr, kpath) != 0 ||
+                fn(L, item, (const char *)kn->data.scalar.value,
+                   yaml_document_get_node(L->doc, pr->value), kpath) != 0) {
+                return -1;
+            }
+        }
+        if (done(L, item, n, ipath) != 0) {
+            return -1;
+        }
+        (*count)++;
+    }
+    return 0;
+}
+
+static int unknown_in(Loader *L, yaml_node_t *v, const char *path, const char *known) {
+    const char *dot = strrchr(path, '.');
+    yaml_mark_t m = v->start_mark;
+    return at(L, m, path, "unknown key '%s' (known: %s)", dot ? dot + 1 : path, known);
+}
+
+// disturbances.gusts: [{t, duration, x, z}, ...]
+static int gust_item(Loader *L, void *item, const char *name, yaml_node_t *v, const char *path) {
+    Gust *g = item;
+    double *dst = strcmp(name, "t") == 0          ? &g->t0
+                  : strcmp(name, "duration") == 0 ? &g->duration
+                  : strcmp(name, "x") == 0        ? &g->vx
+                  : strcmp(name, "z") == 0        ? &g->vz
+                                                  : NULL;
+    if (dst == NULL) {
+        return unknown_in(L, v, path, "t, duration, x, z");
+    }
+    return node_number(L, v, path, dst);
+}
+
+static int gust_done(Loader *L, void *item, yaml_node_t *n, const char *path) {
+    Gust *g = item;
+    if (!(g->duration > 0.0) || g->t0 < 0.0) {
+        return at(L, n->start_mark, path, "a gust needs t >= 0 and duration > 0 [s]");
+    }
+    return 0;
+}
+
+// scenario.steps: [{wait: s} | {move: s, x, z, l, until}, release, set: {loop.gain: v}]
+static int step_set(Loader *L, ScnStep *st, yaml_node_t *v, const char *path) {
+    if (v->type != YAML_MAPPING_NODE) {
+        return at(L, v->start_mark, path, "expected a mapping of gains, e.g. {phi.kd: 0}");
+    }
+    for (yaml_node_pair_t *pr = v->data.mapping.pairs.start; pr < v->data.mapping.pairs.top; pr++) {
+        yaml_node_t *kn = yaml_document_get_node(L->doc, pr->key);
+        const char *name = kn->type == YAML_SCALAR_NODE ? (const char *)kn->data.scalar.value : "";
+        char kpath[400];
+        snprintf(kpath, sizeof kpath, "%s.%s", path, name);
+        const char *dot = strchr(name, '.');
+        int loop = -1, gain = -1;
+        for (int l = 0; dot && l < LOOP_COUNT; l++) {
+            if (strlen(loop_names[l]) == (size_t)(dot - name) &&
+                strncmp(name, loop_names[l], (size_t)(dot - name)) == 0) {
+                loop = l;
+            }
+        }
+        static const char *const gains[] = {"kp", "ki", "kd"};
+        for (int k = 0; dot && k < 3; k++) {
+            if (strcmp(dot + 1, gains[k]) == 0) {
+                gain = k;
+            }
+        }
+        if (loop < 0 || gain < 0) {
+            return at(L, kn->start_mark, kpath, "expected LOOP.GAIN with LOOP x, z, theta, phi or l "
+                      "and GAIN kp, ki or kd");
+        }
+        if (st->nset == SCN_SETS_MAX) {
+            return at(L, kn->start_mark, kpath, "too many gain changes in one step (at most %d)",
+                      SCN_SETS_MAX);
+        }
+        double val;
+        yaml_node_t *vn = yaml_document_get_node(L->doc, pr->value);
+        if (node_number(L, vn, kpath, &val) != 0) {
+            return -1;
+        }
+        if (val < 0.0) {
+            return at(L, vn->start_mark, kpath, "must be >= 0 (got %g)", val);
+        }
+        st->set[st->nset++] = (ScnSet){.loop = (Loop)loop, .gain = (ScnGain)gain, .value = val};
+    }
+    return 0;
+}
+
+static int step_item(Loader *L, void *item, const char *name, yaml_node_t *v, const char *path) {
+    ScnStep *st = item;
+    unsigned char *kw = &L->step_kw[st - L->cfg->sim.scenario.steps];
+    static const char *const axes[3] = {"x", "z", "l"};
+    for (int i = 0; i < 3; i++) {
+        if (strcmp(name, axes[i]) == 0) {
+            st->has[i] = true;
+            return node_number(L, v, path, &st->target[i]);
+        }
+    }
+    if (strcmp(name, "wait") == 0 || strcmp(name, "move") == 0) {
+        if (*kw != 0) {
+            return at(L, v->start_mark, path, "a step either waits or moves, not both");
+        }
+        if (node_number(L, v, path, &st->duration) != 0) {
+            return -1;
+        }
+        if (!(st->duration > 0.0)) {
+            return at(L, v->start_mark, path, "must be > 0 [s] (got %g)", st->duration);
+        }
+        *kw = name[0] == 'm' ? 1 : 2;
+        return 0;
+    }
+    if (strcmp(name, "until") == 0) {
+        if (v->type != YAML_SCALAR_NODE || strcmp((const char *)v->data.scalar.value, "touchdown")) {
+            return at(L, v->start_mark, path, "expected touchdown");
+        }
+        st->until = SCN_UNTIL_TOUCHDOWN;
+        return 0;
+    }
+    if (strcmp(name, "release") == 0) {
+        const char *t = v->type == YAML_SCALAR_NODE ? (const char *)v->data.scalar.value : "";
+        if (strcmp(t, "true") != 0 && strcmp(t, "false") != 0) {
+            return at(L, v->start_mark, path, "expected true or false");
+        }
+        st->release = t[0] == 't';
+        return 0;
+    }
+    if (strcmp(name, "set") == 0) {
+        return step_set(L, st, v, path);
+    }
+    return unknown_in(L, v, path, "wait, move, x, z, l, until, release, set");
+}
+
+static int step_done(Loader *L, void *item, yaml_node_t *n, const char *path) {
+    ScnStep *st = item;
+    unsigned char *kw = &L->step_kw[st - L->cfg->sim.scenario.steps];
+    bool move = *kw == 1, wait = *kw == 2;
+    *kw = 0;
+    bool target = st->has[0] || st->has[1] || st->has[2];
+    if (target && !move) {
+        return at(L, n->start_mark, path, "targets x, z, l need move: SECONDS");
+    }
+    if (move && !target) {
+        return at(L, n->start_mark, path, "move needs a target x, z or l (or use wait)");
+    }
+    if (!move && !wait && st->nset == 0 && !st->release) {
+        return at(L, n->start_mark, path, "an empty step: give wait, move, release or set");
+    }
+    if (st->until != SCN_UNTIL_NONE && !move && !wait) {
+        return at(L, n->start_mark, path, "until needs a wait or a move to end early");
+    }
+    return 0;
 }
 
 static int walk(Loader *L, yaml_node_t *map, const char *prefix) {
@@ -419,7 +737,30 @@ static int walk(Loader *L, yaml_node_t *map, const char *prefix) {
         }
 
         int k = key_find(path);
-        if (k >= 0) {
+        if (k >= 0 && (keys[k].type == KT_STEPS || keys[k].type == KT_GUSTS)) {
+            if (vn->type != YAML_SEQUENCE_NODE) {
+                return at(L, vn->start_mark, path, "expected a list, got %s", node_kind(vn));
+            }
+            int rc;
+            if (keys[k].type == KT_STEPS) {
+                Scenario *sc = &L->cfg->sim.scenario;
+                rc = parse_list(L, vn, path, SCN_STEPS_MAX, sc->steps, sizeof sc->steps[0],
+                                &sc->nsteps, step_item, step_done);
+            } else {
+                Disturb *d = &L->cfg->sim.disturb;
+                rc = parse_list(L, vn, path, GUSTS_MAX, d->gusts, sizeof d->gusts[0], &d->ngusts,
+                                gust_item, gust_done);
+            }
+            if (rc != 0) {
+                return -1;
+            }
+            L->cfg->origin[k] = (CfgOrigin){
+                .src = CFG_SRC_FILE,
+                .file = L->file_index,
+                .line = (int)vn->start_mark.line + 1,
+                .col = (int)vn->start_mark.column + 1,
+            };
+        } else if (k >= 0) {
             if (vn->type != YAML_SCALAR_NODE) {
                 return at(L, vn->start_mark, path, "expected %s, got %s", type_word(&keys[k]),
                           node_kind(vn));
@@ -436,6 +777,7 @@ static int walk(Loader *L, yaml_node_t *map, const char *prefix) {
             }
             L->cfg->origin[k] = (CfgOrigin){
                 .src = CFG_SRC_FILE,
+                .file = L->file_index,
                 .line = (int)vn->start_mark.line + 1,
                 .col = (int)vn->start_mark.column + 1,
             };
@@ -480,16 +822,13 @@ static int parse_file(const char *path, yaml_document_t *doc, char *err, size_t 
     return rc;
 }
 
-int cfg_load(Config *cfg, const char *path, char *err, size_t errsz) {
-    if (strlen(path) >= sizeof cfg->path) {
-        return errf(err, errsz, "%s: path too long", path);
-    }
-    snprintf(cfg->path, sizeof cfg->path, "%s", path);
+static int load_into(Config *cfg, const char *path, int file_index, char *err, size_t errsz) {
     yaml_document_t doc;
     if (parse_file(path, &doc, err, errsz) != 0) {
         return -1;
     }
-    Loader L = {.cfg = cfg, .doc = &doc, .file = path, .err = err, .errsz = errsz};
+    Loader L = {.cfg = cfg, .doc = &doc, .file = path, .file_index = file_index, .err = err,
+                .errsz = errsz};
     yaml_node_t *root = yaml_document_get_root_node(&doc);
     int rc = 0;
     if (root == NULL) {
@@ -502,6 +841,47 @@ int cfg_load(Config *cfg, const char *path, char *err, size_t errsz) {
     }
     yaml_document_delete(&doc);
     return rc;
+}
+
+int cfg_load(Config *cfg, const char *path, char *err, size_t errsz) {
+    if (strlen(path) >= sizeof cfg->path) {
+        return errf(err, errsz, "%s: path too long", path);
+    }
+    snprintf(cfg->path, sizeof cfg->path, "%s", path);
+    return load_into(cfg, path, 0, err, errsz);
+}
+
+int cfg_load_scenario(Config *cfg, const char *path, char *err, size_t errsz) {
+    if (strlen(path) >= sizeof cfg->scenario_path) {
+        return errf(err, errsz, "%s: path too long", path);
+    }
+    snprintf(cfg->scenario_path, sizeof cfg->scenario_path, "%s", path);
+    return load_into(cfg, path, 1, err, errsz);
+}
+
+int cfg_find_scenario(const Config *cfg, const char *name, const char *const *dirs, char *out,
+                      size_t outsz, char *err, size_t errsz) {
+    size_t n = strlen(name);
+    if (strchr(name, '/') != NULL || (n > 5 && strcmp(name + n - 5, ".yaml") == 0)) {
+        snprintf(out, outsz, "%s", name);
+        return 0;
+    }
+    // beside the config file first, then the data folders
+    char here[CFG_PATH_MAX];
+    const char *slash = strrchr(cfg->path, '/');
+    snprintf(here, sizeof here, "%.*s", slash ? (int)(slash - cfg->path) : 1,
+             slash ? cfg->path : ".");
+    char tried[1024] = "";
+    for (int k = -1; k < 0 || (dirs && dirs[k]); k++) {
+        const char *dir = k < 0 ? here : dirs[k];
+        int w = snprintf(out, outsz, "%s/scenarios/%s.yaml", dir, name);
+        if (w > 0 && (size_t)w < outsz && access(out, R_OK) == 0) {
+            return 0;
+        }
+        size_t tl = strlen(tried);
+        snprintf(tried + tl, sizeof tried - tl, "%s%s/scenarios", tl ? ", " : "", dir);
+    }
+    return errf(err, errsz, "--scenario %s: no %s.yaml in %s", name, name, tried);
 }
 
 int cfg_set(Config *cfg, const char *assign, char *err, size_t errsz) {
@@ -630,6 +1010,41 @@ int cfg_finish(Config *cfg, char *err, size_t errsz) {
             snprintf(path, sizeof path, "controller.pid.%s.out_max", loop_names[l]);
             return key_err(cfg, K(path), err, errsz, "must be greater than out_min (%g), got %g",
                            d->gains[l].out_min, d->gains[l].out_max);
+        }
+    }
+    // the world: a ground needs a rope that can go slack, and nothing may start below it
+    if (p->ground) {
+        if (!p->slack) {
+            return key_err(cfg, K("world.tether"), err, errsz,
+                           "a ground (world.ground) needs tether: slack, so the payload can rest "
+                           "on it");
+        }
+        double pz = d->initial.s[ST_ZQ] - d->initial.s[ST_L] * cos(d->initial.s[ST_PHI]);
+        if (d->initial.s[ST_ZQ] < p->ground_z + p->gear - 1e-9) {
+            return key_err(cfg, K("initial.z_q"), err, errsz,
+                           "the drone starts below its landing height (world.ground + world.gear "
+                           "= %g m)",
+                           p->ground_z + p->gear);
+        }
+        if (pz < p->ground_z - 1e-9) {
+            return key_err(cfg, K("initial.z_q"), err, errsz,
+                           "the payload starts at z = %g m, below the ground at %g m", pz,
+                           p->ground_z);
+        }
+    }
+    if (d->disturb.sensor_delay / d->dt >= SIM_DELAY_MAX - 1 ||
+        d->disturb.actuator_delay / d->dt >= SIM_DELAY_MAX - 1) {
+        int k = d->disturb.sensor_delay >= d->disturb.actuator_delay ? K("disturbances.sensor_delay")
+                                                                    : K("disturbances.actuator_delay");
+        return key_err(cfg, k, err, errsz, "at most %d steps of sim.dt", SIM_DELAY_MAX - 2);
+    }
+    for (int k = 0; k < d->scenario.nsteps; k++) {
+        const ScnStep *st = &d->scenario.steps[k];
+        if (st->has[2] && (st->target[2] < p->length_min || st->target[2] > p->length_max)) {
+            return key_err(cfg, K("scenario.steps"), err, errsz,
+                           "step %d: rope target %g m is outside [winch.length_min, "
+                           "winch.length_max] = [%g, %g] m",
+                           k, st->target[2], p->length_min, p->length_max);
         }
     }
     if (cfg->render.width % 2 || cfg->render.height % 2) {

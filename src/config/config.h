@@ -34,26 +34,24 @@ typedef struct {
     double speed;      // initial real-time factor
 } DashSettings;
 
-// safety: limits the run is judged against
-typedef struct {
-    double tension_max; // winch overload limit [N]
-} SafetySettings;
-
 typedef enum { CFG_SRC_DEFAULT, CFG_SRC_FILE, CFG_SRC_SET } CfgSource;
 
 // where a value came from, for messages about it
 typedef struct {
     CfgSource src;
+    int file;           // 0: the config file, 1: the scenario file (CFG_SRC_FILE)
     int line, col;      // 1-based position in the file (CFG_SRC_FILE)
     const char *assign; // the --set argument (CFG_SRC_SET); points into the caller's string
 } CfgOrigin;
 
 typedef struct {
-    SimDef sim; // the run; sim.rows points at rows below
+    SimDef sim; // the run, safety limits in sim.safety; sim.rows points at rows below
     RenderSettings render;
     DashSettings dash;
-    SafetySettings safety;
-    char path[CFG_PATH_MAX];        // the config file ("" before cfg_load)
+    char path[CFG_PATH_MAX];          // the config file ("" before cfg_load)
+    char scenario_path[CFG_PATH_MAX]; // the scenario file laid over it ("" for none)
+    char scenario_name[64];           // scenario.name
+    char scenario_text[256];          // scenario.description
     char inputs[CFG_PATH_MAX];      // controller.inputs as written
     char inputs_path[CFG_PATH_MAX]; // file actually read; set it before cfg_finish to override
     InputRow *rows;                 // open-loop commands, owned
@@ -65,6 +63,16 @@ void cfg_defaults(Config *cfg);
 
 // read path over the values already in cfg. Returns 0, or -1 with the error in err.
 int cfg_load(Config *cfg, const char *path, char *err, size_t errsz);
+
+// read a scenario file over cfg (after cfg_load): any keys of the config, usually a
+// scenario: section with the schedule plus what the scenario changes.
+int cfg_load_scenario(Config *cfg, const char *path, char *err, size_t errsz);
+
+// the scenario file for name: name itself when it holds a '/' or ends in .yaml, else
+// name.yaml in the scenarios/ folder beside the config file, then in each of dirs
+// (NULL-terminated; the data directories). Returns 0 with the path in out, or -1 with err.
+int cfg_find_scenario(const Config *cfg, const char *name, const char *const *dirs, char *out,
+                      size_t outsz, char *err, size_t errsz);
 
 // apply one "key.path=value" with the same checks as the file. assign must outlive cfg.
 int cfg_set(Config *cfg, const char *assign, char *err, size_t errsz);

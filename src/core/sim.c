@@ -4,12 +4,68 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "dynamics.h"
 #include "rk4.h"
 
-const char *const event_names[EV_KIND_COUNT] = {
-    "slack", "rope_push", "saturation", "length_limit", "diverged", "iteration_failed",
+const char *const sim_status_names[] = {
+    "ok", "diverged", "iteration_failed", "crashed", "aborted",
 };
+
+const char *const event_names[EV_KIND_COUNT] = {
+    [EV_SLACK] = "slack",
+    [EV_ROPE_PUSH] = "rope_push",
+    [EV_SATURATION] = "saturation",
+    [EV_LENGTH_LIMIT] = "length_limit",
+    [EV_SNAP] = "snap",
+    [EV_TOUCHDOWN] = "touchdown",
+    [EV_TOUCHDOWN_SEEN] = "touchdown_seen",
+    [EV_RELEASE] = "release",
+    [EV_LANDED] = "landed",
+    [EV_ITER_CHECK] = "iteration_check",
+    [EV_HOLD] = "hold",
+    [EV_SAFE_SWING] = "swing_limit",
+    [EV_SAFE_SLACK] = "tension_low",
+    [EV_SAFE_OVERLOAD] = "overload",
+    [EV_SAFE_TILT] = "tilt_limit",
+    [EV_SAFE_ALTITUDE] = "altitude_low",
+    [EV_SAFE_TOUCHDOWN] = "touchdown_fast",
+    [EV_SAFE_SATURATION] = "saturation_long",
+    [EV_CRASH] = "crash",
+    [EV_DIVERGED] = "diverged",
+    [EV_ITER_FAILED] = "iteration_failed",
+    [EV_ABORT] = "abort",
+};
+
+const char *const event_units[EV_KIND_COUNT] = {
+    [EV_SLACK] = "N",
+    [EV_ROPE_PUSH] = "N s",
+    [EV_SATURATION] = "N",
+    [EV_LENGTH_LIMIT] = "m",
+    [EV_SNAP] = "N s",
+    [EV_TOUCHDOWN] = "m/s",
+    [EV_TOUCHDOWN_SEEN] = "N",
+    [EV_RELEASE] = "m",
+    [EV_LANDED] = "m/s",
+    [EV_ITER_CHECK] = "",
+    [EV_HOLD] = "",
+    [EV_SAFE_SWING] = "rad",
+    [EV_SAFE_SLACK] = "N",
+    [EV_SAFE_OVERLOAD] = "N",
+    [EV_SAFE_TILT] = "rad",
+    [EV_SAFE_ALTITUDE] = "m",
+    [EV_SAFE_TOUCHDOWN] = "m/s",
+    [EV_SAFE_SATURATION] = "s",
+    [EV_CRASH] = "m/s",
+    [EV_DIVERGED] = "",
+    [EV_ITER_FAILED] = "",
+    [EV_ABORT] = "",
+};
+
+Severity event_severity(EventKind k) {
+    if (k >= EV_CRASH) {
+        return SEV_FATAL;
+    }
+    return k >= EV_SAFE_SWING && k <= EV_SAFE_SATURATION ? SEV_VIOLATION : SEV_INFO;
+}
 
 const double sim_settle_band[LOOP_COUNT] = {
     [LOOP_X] = 0.05,
@@ -32,15 +88,23 @@ SimDef simdef_defaults(void) {
                 .tension_iterations = 2,
                 .winch = WINCH_FIRST_ORDER,
                 .winch_omega = 10.0,
-                .winch_rate_max = 1.0,
+                .winch_rate_max = 0.5,
                 .length_min = 0.2,
                 .length_max = 10.0,
                 .thrust_max = 8.0,
+                .slack = true,
+                .ground = false,
+                .ground_z = 0.0,
+                .gear = 0.3,
+                .crash_speed = 1.5,
+                .friction = 0.6,
+                .restitution = 0.0,
             },
         .ref = {.x = 0.0, .z = 0.0, .l = 1.0},
         .dt = 1e-3,
         .control_dt = 1e-3,
         .duration = 10.0,
+        .seed = 1,
         .controller = CTRL_PID,
         .gains =
             {
@@ -50,6 +114,21 @@ SimDef simdef_defaults(void) {
                 [LOOP_PHI] = {.kp = 1.0, .ki = 0.0, .kd = 0.4, .out_min = -0.3, .out_max = 0.3},
                 [LOOP_L] = {.kp = 3.0, .ki = 0.0, .kd = 0.0, .out_min = -1.0, .out_max = 1.0},
             },
+        .safety =
+            {
+                .swing_max = 0.2618,
+                .tension_min = 0.5,
+                .tension_max = 15.0,
+                .tilt_max = 0.6109,
+                .altitude_min = 0.5,
+                .pad_radius = 1.0,
+                .touchdown_speed_max = 0.5,
+                .saturation_time_max = 1.0,
+                .action = SAFETY_WARN,
+            },
+        .disturb = {.turb_tau = 1.0},
+        .scenario = {.touchdown_fraction = 0.5, .touchdown_time = 0.2},
+        .hook_mass = 0.05,
     };
     d.initial.s[ST_L] = d.ref.l;
     return d;
@@ -75,7 +154,17 @@ void sim_format_state(const State *s, char *buf, size_t n) {
     }
 }
 
+void sim_payload(const Sim *sim, double pos[2], double vel[2]) {
+    pos[0] = sim->x[X_XP];
+    pos[1] = sim->x[X_ZP];
+    vel[0] = sim->x[X_VXP];
+    vel[1] = sim->x[X_VZP];
+}
+
 // --- events -------------------------------------------------------------------------------
+
+// events of one kind that come back within this long are one event (a chattering contact)
+#define EVENT_MERGE_S 0.05
 
 const Event *sim_event(const Sim *sim, unsigned long seq) {
     const EventLog *log = &sim->log;
@@ -85,16 +174,20 @@ const Event *sim_event(const Sim *sim, unsigned long seq) {
     return &log->ev[seq % SIM_EVENT_CAP];
 }
 
-static Event *event_open_get(Sim *sim, EventKind k) {
-    unsigned long seq1 = sim->log.open_seq[k];
-    if (seq1 == 0) {
-        return NULL;
+static Event *event_at(Sim *sim, unsigned long seq1) {
+    return seq1 == 0 ? NULL : (Event *)sim_event(sim, seq1 - 1);
+}
+
+// 1 + the sequence number of the latest event of kind k if it ended within the merge window
+// before t, else 0
+static unsigned long event_recent(Sim *sim, EventKind k, double t) {
+    for (unsigned long n = sim->log.count; n > 0 && sim->log.count - n < 8; n--) {
+        Event *e = event_at(sim, n);
+        if (e != NULL && e->kind == k) {
+            return t - e->t1 <= EVENT_MERGE_S ? n : 0;
+        }
     }
-    Event *e = (Event *)sim_event(sim, seq1 - 1);
-    if (e == NULL) {
-        sim->log.open_seq[k] = 0; // pushed out of the log while open
-    }
-    return e;
+    return 0;
 }
 
 static Event *event_push(Sim *sim, EventKind k, double t, double value, bool open) {
@@ -102,53 +195,92 @@ static Event *event_push(Sim *sim, EventKind k, double t, double value, bool ope
     Event *e = &log->ev[log->count % SIM_EVENT_CAP];
     *e = (Event){.kind = k, .t0 = t, .t1 = t, .peak = value, .open = open};
     log->count++;
+    log->per_kind[k]++;
     log->open_seq[k] = open ? log->count : 0;
+    if (k == EV_SLACK) {
+        sim->stats.slack_count++;
+    }
     return e;
 }
 
+static void peak_update(Event *e, double v, bool lower_is_worse) {
+    if (lower_is_worse ? v < e->peak : v > e->peak) {
+        e->peak = v;
+    }
+}
+
 // track an interval event of kind k: active now or not, with value v (peak keeps the
-// smallest when lower_is_worse, else the largest)
-static void event_track(Sim *sim, EventKind k, bool active, double t, double v,
-                        bool lower_is_worse) {
-    Event *e = event_open_get(sim, k);
+// smallest when lower_is_worse, else the largest). Returns true when it has just started.
+static bool event_change(Sim *sim, EventKind k, bool active, double t, double v,
+                         bool lower_is_worse) {
+    Event *e = event_at(sim, sim->log.open_seq[k]);
+    if (e == NULL) {
+        sim->log.open_seq[k] = 0; // none, or pushed out of the log while open
+    }
     if (active) {
         if (e == NULL) {
-            event_push(sim, k, t, v, true);
-            if (k == EV_SLACK) {
-                sim->stats.slack_count++;
+            unsigned long back = event_recent(sim, k, t);
+            if (back == 0) {
+                event_push(sim, k, t, v, true);
+                return true;
             }
-            return;
+            // it stopped only a moment ago: the same event goes on
+            e = event_at(sim, back);
+            e->open = true;
+            sim->log.open_seq[k] = back;
         }
         e->t1 = t;
-        if (lower_is_worse ? v < e->peak : v > e->peak) {
-            e->peak = v;
-        }
+        peak_update(e, v, lower_is_worse);
     } else if (e != NULL) {
         e->t1 = t;
         e->open = false;
         sim->log.open_seq[k] = 0;
     }
+    return false;
 }
 
-// --- the step -------------------------------------------------------------------------------
+// event_change, with the common case (nothing on, nothing open) kept cheap
+static inline bool event_track(Sim *sim, EventKind k, bool active, double t, double v,
+                               bool lower_is_worse) {
+    if (!active && sim->log.open_seq[k] == 0) {
+        return false;
+    }
+    return event_change(sim, k, active, t, v, lower_is_worse);
+}
+
+// an instantaneous event; repeats within the merge window widen the last one
+static void event_pulse(Sim *sim, EventKind k, double t, double v, bool lower_is_worse) {
+    Event *back = event_at(sim, event_recent(sim, k, t));
+    if (back != NULL && !back->open) {
+        back->t1 = t;
+        peak_update(back, v, lower_is_worse);
+        return;
+    }
+    event_push(sim, k, t, v, false);
+}
+
+// --- stopping -------------------------------------------------------------------------------
 
 // a NaN or Inf anywhere makes the sum NaN or Inf (so would finite values near DBL_MAX,
 // which are a blow-up all the same)
-static bool state_finite(const State *s) {
+static bool finite_all(const double *v, int n) {
     double sum = 0.0;
-    for (int i = 0; i < ST_COUNT; i++) {
-        sum += s->s[i];
+    for (int i = 0; i < n; i++) {
+        sum += v[i];
     }
     return isfinite(sum);
 }
 
-static void sim_stop(Sim *sim, SimStatus status, EventKind k, const char *what, const State *s) {
+static void sim_stop(Sim *sim, SimStatus status, EventKind k, double peak, const char *what,
+                     const State *s) {
     char st[400];
     sim_format_state(s, st, sizeof st);
     snprintf(sim->reason, sizeof sim->reason, "%s at t=%.6g s; state: %s", what, sim_time(sim), st);
     sim->status = status;
-    event_push(sim, k, sim_time(sim), 0.0, false);
+    event_push(sim, k, sim_time(sim), peak, false);
 }
+
+// --- pieces of a step ----------------------------------------------------------------------
 
 // the actuator limits of every mode: rotors in [0, thrust_max], |u_l| <= rate_max and no
 // feed beyond the rope-length limits. Returns true when something was limited.
@@ -168,55 +300,211 @@ static bool apply_limits(const Params *p, const State *s, Input *u) {
     return limited;
 }
 
-// everything between two steps: controller, winch impulses, rope stops, tension, checks.
-// On return (s, u, q, k1) describe the start of the next step.
+// set the rope rate: with the rope's impulse when taut, freely when slack (no load)
+static double rope_rate_set(Sim *sim, double ldot) {
+    if (sim->tether == TETHER_TAUT) {
+        double j = dyn_rope_rate_jump(&sim->p, &sim->s, ldot);
+        dyn_payload_to_x(&sim->s, sim->x + X_XP);
+        return j;
+    }
+    sim->s.s[ST_LD] = ldot;
+    return 0.0;
+}
+
+static void release_package(Sim *sim, double t) {
+    if (sim->released) {
+        return;
+    }
+    sim->released = true;
+    sim->package[0] = sim->x[X_XP];
+    sim->package[1] = sim->x[X_ZP];
+    // the rope now carries the empty hook
+    sim->p.m_p = sim->def.hook_mass;
+    sim->dc = dyn_const(&sim->p);
+    event_push(sim, EV_RELEASE, t, fabs(sim->package[0] - sim->def.target_x), false);
+}
+
+// the scenario's references and actions for time t
+static void scenario_update(Sim *sim, double t) {
+    const Scenario *sc = &sim->def.scenario;
+    if (sc->nsteps == 0 || sim->manual || sim->hold) {
+        return;
+    }
+    Reference ref = sim->ref;
+    const ScnStep *st = scn_advance(&sim->player, sc, t, sim->touchdown_seen, &ref);
+    sim->ref = ref;
+    if (st == NULL) {
+        return;
+    }
+    for (int k = 0; k < st->nset; k++) {
+        PidGains g = sim->def.gains[st->set[k].loop];
+        double *f = st->set[k].gain == SCN_GAIN_KP ? &g.kp : (st->set[k].gain == SCN_GAIN_KI ? &g.ki : &g.kd);
+        *f = st->set[k].value;
+        sim_set_gains(sim, st->set[k].loop, &g);
+    }
+    if (st->release) {
+        release_package(sim, t);
+    }
+}
+
+// what the controller sees: the true state sensor_delay ago, plus noise
+static void measure(Sim *sim, State *meas) {
+    if (sim->delay_s == 0) {
+        *meas = sim->s;
+    } else {
+        long k = sim->step >= sim->delay_s ? sim->step - sim->delay_s : 0;
+        *meas = sim->hist_s[k % SIM_DELAY_MAX];
+    }
+    const Disturb *d = &sim->def.disturb;
+    for (int i = 0; sim->noisy && i < ST_COUNT; i++) {
+        if (d->noise[i] > 0.0) {
+            meas->s[i] += d->noise[i] * rng_gauss(&sim->noise);
+        }
+    }
+}
+
+static void control_update(Sim *sim, double t) {
+    const Params *p = &sim->p;
+    State meas;
+    measure(sim, &meas);
+    double mq = sim->q;
+    if (sim->def.disturb.noise_q > 0.0) {
+        mq += sim->def.disturb.noise_q * rng_gauss(&sim->noise);
+    }
+    CtrlIn in = {.t = t, .dt = sim->def.control_dt, .p = p, .meas = &meas, .ref = &sim->ref};
+    Input cmd;
+    sim->ctrl.ops->update(sim->ctrl.self, &in, &cmd);
+    sim->meas = meas;
+    sim->meas_q = mq;
+    if (!finite_all(cmd.u, IN_COUNT)) {
+        sim_stop(sim, SIM_DIVERGED, EV_DIVERGED, 0.0, "controller output is not finite", &sim->s);
+        return;
+    }
+    bool limited = apply_limits(p, &sim->s, &cmd);
+    if (sim->ctrl.self == &sim->cascade) {
+        limited |= sim->cascade.mixer_limited;
+    }
+    sim->cmd = cmd;
+    sim->saturated = limited;
+}
+
+// the safety rules of this state
+static void safety_check(Sim *sim, double t) {
+    const SafetyLimits *lim = &sim->def.safety;
+    const State *s = &sim->s;
+    bool attached = !sim->released, airborne = sim->tether != TETHER_RESTING;
+    double phi = fabs(s->s[ST_PHI]), th = fabs(s->s[ST_TH]);
+    bool fired = false;
+    fired |= event_track(sim, EV_SAFE_SWING, attached && airborne && phi > lim->swing_max, t, phi, false);
+    fired |= event_track(sim, EV_SAFE_SLACK, attached && airborne && sim->q < lim->tension_min, t,
+                         sim->q, true);
+    fired |= event_track(sim, EV_SAFE_OVERLOAD, sim->q > lim->tension_max, t, sim->q, false);
+    fired |= event_track(sim, EV_SAFE_TILT, th > lim->tilt_max, t, th, false);
+    const Params *p = &sim->p;
+    double h = s->s[ST_ZQ] - p->ground_z;
+    bool low = p->ground && !sim->landed && fabs(s->s[ST_XQ] - sim->def.pad_x) > lim->pad_radius &&
+               h < lim->altitude_min;
+    fired |= event_track(sim, EV_SAFE_ALTITUDE, low, t, h, true);
+    fired |= event_track(sim, EV_SAFE_SATURATION, sim->sat_run > lim->saturation_time_max, t,
+                         sim->sat_run, false);
+    if (!fired || lim->action == SAFETY_WARN) {
+        return;
+    }
+    if (lim->action == SAFETY_HOLD && !sim->hold) {
+        // freeze the references where the drone is and hover
+        sim->hold = true;
+        sim->ref = (Reference){.x = s->s[ST_XQ], .z = s->s[ST_ZQ], .l = s->s[ST_L]};
+        event_push(sim, EV_HOLD, t, 0.0, false);
+    } else if (lim->action == SAFETY_ABORT) {
+        sim_stop(sim, SIM_ABORTED, EV_ABORT, 0.0, "safety limit violated (safety.action: abort)", s);
+    }
+}
+
+// the tension drop that says the package is on the ground, armed while a step waits for it
+static void touchdown_detect(Sim *sim, double t) {
+    const Scenario *sc = &sim->def.scenario;
+    bool armed = !sim->released && !sim->manual && sim->player.step < sc->nsteps &&
+                 sc->steps[sim->player.step].until == SCN_UNTIL_TOUCHDOWN;
+    if (!armed) {
+        sim->low_q_time = 0.0;
+        sim->touchdown_seen = false;
+        return;
+    }
+    bool low = sim->meas_q < sc->touchdown_fraction * sim->p.m_p * sim->p.g;
+    sim->low_q_time = low ? sim->low_q_time + sim->def.dt : 0.0;
+    bool seen = sim->low_q_time >= sc->touchdown_time;
+    if (seen && !sim->touchdown_seen) {
+        event_push(sim, EV_TOUCHDOWN_SEEN, t, sim->meas_q, false);
+    }
+    sim->touchdown_seen = seen;
+}
+
+// everything between two steps: scenario, controller, winch, tension, checks.
+// On return (s, u, q, x, k1) describe the start of the next step.
 static SimStatus sim_prepare(Sim *sim) {
-    const Params *p = &sim->def.params;
+    const Params *p = &sim->p;
     State *s = &sim->s;
     double t = sim_time(sim);
 
-    // rope at a length limit: the winch stops it (position held, rate by impulse)
+    // rope at a length limit: the winch stops it there
     bool at_limit = false;
     if (s->s[ST_L] >= p->length_max || s->s[ST_L] <= p->length_min) {
         double lim = s->s[ST_L] >= p->length_max ? p->length_max : p->length_min;
         bool outward = lim == p->length_max ? s->s[ST_LD] > 0.0 : s->s[ST_LD] < 0.0;
         s->s[ST_L] = lim;
+        if (sim->tether == TETHER_TAUT) {
+            dyn_payload_to_x(s, sim->x + X_XP);
+        }
         if (outward) {
-            dyn_rope_rate_jump(p, s, 0.0);
+            rope_rate_set(sim, 0.0);
         }
         at_limit = true;
     }
     event_track(sim, EV_LENGTH_LIMIT, at_limit, t, s->s[ST_L], false);
 
+    if (sim->delay_s > 0) {
+        sim->hist_s[sim->step % SIM_DELAY_MAX] = *s;
+    }
+    touchdown_detect(sim, t);
+    scenario_update(sim, t);
+
     if (sim->step % sim->ctrl_every == 0) {
-        CtrlIn in = {.t = t, .dt = sim->def.control_dt, .p = p, .meas = s, .ref = &sim->ref};
-        Input cmd;
-        sim->ctrl.ops->update(sim->ctrl.self, &in, &cmd);
-        for (int i = 0; i < IN_COUNT; i++) {
-            if (!isfinite(cmd.u[i])) {
-                sim_stop(sim, SIM_DIVERGED, EV_DIVERGED, "controller output is not finite", s);
-                return sim->status;
-            }
+        control_update(sim, t);
+        if (sim->status != SIM_OK) {
+            return sim->status;
         }
-        bool limited = apply_limits(p, s, &cmd);
-        if (sim->ctrl.self == &sim->cascade) {
-            limited |= sim->cascade.mixer_limited;
+    }
+    // the actuators act on the command actuator_delay ago
+    if (sim->delay_u == 0) {
+        sim->u = sim->cmd;
+    } else {
+        sim->hist_u[sim->step % SIM_DELAY_MAX] = sim->cmd;
+        long k = sim->step >= sim->delay_u ? sim->step - sim->delay_u : 0;
+        sim->u = sim->hist_u[k % SIM_DELAY_MAX];
+    }
+    if (sim->step == 0 && p->rotor_tau > 0.0) {
+        for (int i = 0; i < 4; i++) {
+            sim->x[X_T1 + i] = sim->u.u[IN_T1 + i]; // spinning at the first command
         }
-        sim->u = cmd;
-        sim->saturated = limited;
     }
 
     // algebraic winch: l' = u_l, with the rope impulse at each jump of u_l
     if (p->winch == WINCH_ALGEBRAIC && s->s[ST_LD] != sim->u.u[IN_UL]) {
-        double j = dyn_rope_rate_jump(p, s, sim->u.u[IN_UL]);
+        double j = rope_rate_set(sim, sim->u.u[IN_UL]);
         if (j < 0.0) {
-            event_push(sim, EV_ROPE_PUSH, t, j, false);
+            event_pulse(sim, EV_ROPE_PUSH, t, j, true);
         }
     }
 
+    // the wind of this step
+    wind_sample(&sim->def.disturb, &sim->turb, t, sim->def.dt, sim->wind);
+
     // tension: closed form inside the derivative, or the seed's iteration frozen over the step
-    DynCtx ctx = {.p = p, .c = &sim->dc, .u = &sim->u, .q_frozen = 0.0};
-    if (p->tension == TENSION_ITERATE) {
+    memcpy(sim->x, s->s, sizeof s->s);
+    DynCtx ctx = {.p = p, .c = &sim->dc, .u = &sim->u, .wind = {sim->wind[0], sim->wind[1]},
+                  .mode = sim->tether};
+    dyn_ctx_finish(&ctx);
+    if (p->tension == TENSION_ITERATE && sim->tether == TETHER_TAUT) {
         double q0 = sim->step == 0 ? p->m_p * p->g * cos(s->s[ST_PHI]) : sim->q;
         if (dyn_tension_iterate(p, s, &sim->u, q0, &ctx.q_frozen) != 0) {
             char what[160];
@@ -224,23 +512,41 @@ static SimStatus sim_prepare(Sim *sim) {
                      "tension iteration does not converge (slope m_p/m_q = %.3g >= 1; "
                      "use model.tension: exact)",
                      p->m_p / p->m_q);
-            sim_stop(sim, SIM_ITER_FAILED, EV_ITER_FAILED, what, s);
+            sim_stop(sim, SIM_ITER_FAILED, EV_ITER_FAILED, p->m_p / p->m_q, what, s);
             return sim->status;
         }
     }
-    sim->q = dyn_derivs(&ctx, s, &sim->k1);
-    if (!isfinite(sim->q) || !state_finite(&sim->k1)) {
-        sim_stop(sim, SIM_DIVERGED, EV_DIVERGED, "state derivative is not finite", s);
+    double q = dyn_derivs_x(&ctx, sim->x, sim->k1);
+    bool rope_pushes = sim->tether == TETHER_TAUT && q < 0.0;
+    if (rope_pushes && p->slack) {
+        // a rope cannot push: it goes slack and the payload flies free
+        sim->tether = TETHER_FREE;
+        ctx.mode = TETHER_FREE;
+        dyn_derivs_x(&ctx, sim->x, sim->k1);
+    }
+    sim->q = sim->tether == TETHER_TAUT ? q : 0.0;
+    if (!isfinite(q) || !finite_all(sim->k1, X_COUNT)) {
+        sim_stop(sim, SIM_DIVERGED, EV_DIVERGED, 0.0, "state derivative is not finite", s);
         return sim->status;
+    }
+
+    // the seed's iteration beside the exact tension, for teaching
+    if (sim->def.tension_check && !sim->check_failed && sim->tether == TETHER_TAUT) {
+        double q0 = sim->step == 0 ? q : sim->q_check;
+        if (dyn_tension_iterate(p, s, &sim->u, q0, &sim->q_check) != 0) {
+            sim->check_failed = true;
+            event_push(sim, EV_ITER_CHECK, t, p->m_p / p->m_q, false);
+        }
     }
 
     // checks and statistics of this state
     SimStats *st = &sim->stats;
     double phi = s->s[ST_PHI];
-    event_track(sim, EV_SLACK, sim->q < 0.0, t, sim->q, true);
-    double tmax =
-        fmax(fmax(sim->u.u[IN_T1], sim->u.u[IN_T2]), fmax(sim->u.u[IN_T3], sim->u.u[IN_T4]));
+    bool slack = !sim->released && (sim->tether == TETHER_FREE || rope_pushes);
+    event_track(sim, EV_SLACK, slack, t, q, true);
+    double tmax = fmax(fmax(sim->u.u[IN_T1], sim->u.u[IN_T2]), fmax(sim->u.u[IN_T3], sim->u.u[IN_T4]));
     event_track(sim, EV_SATURATION, sim->saturated, t, tmax, false);
+    sim->sat_run = sim->saturated ? sim->sat_run + (sim->step > 0 ? sim->def.dt : 0.0) : 0.0;
     if (sim->step == 0 || sim->q < st->q_min) {
         st->q_min = sim->q;
     }
@@ -249,8 +555,10 @@ static SimStatus sim_prepare(Sim *sim) {
     }
     st->phi_absmax = fmax(st->phi_absmax, fabs(phi));
     double err[LOOP_COUNT] = {
-        [LOOP_X] = s->s[ST_XQ] - sim->ref.x, [LOOP_Z] = s->s[ST_ZQ] - sim->ref.z,
-        [LOOP_THETA] = s->s[ST_TH],          [LOOP_PHI] = phi,
+        [LOOP_X] = s->s[ST_XQ] - sim->ref.x,
+        [LOOP_Z] = s->s[ST_ZQ] - sim->ref.z,
+        [LOOP_THETA] = s->s[ST_TH],
+        [LOOP_PHI] = phi,
         [LOOP_L] = s->s[ST_L] - sim->ref.l,
     };
     for (int k = 0; k < LOOP_COUNT; k++) {
@@ -259,27 +567,135 @@ static SimStatus sim_prepare(Sim *sim) {
             st->settle[k] = t;
         }
     }
-    return SIM_OK;
+    safety_check(sim, t);
+    return sim->status;
+}
+
+// the quad at or below its landing height: a soft touch lands it, a hard one crashes it
+static bool quad_ground(Sim *sim, double t) {
+    const Params *p = &sim->p;
+    State *s = &sim->s;
+    double floor_z = p->ground_z + p->gear;
+    if (!p->ground || s->s[ST_ZQ] > floor_z) {
+        sim->landed = false;
+        return true;
+    }
+    double speed = -s->s[ST_ZQD];
+    if (speed > p->crash_speed) {
+        char what[128];
+        snprintf(what, sizeof what, "the drone hit the ground at %.3g m/s (world.crash_speed %.3g m/s)",
+                 speed, p->crash_speed);
+        sim_stop(sim, SIM_CRASHED, EV_CRASH, speed, what, s);
+        return false;
+    }
+    if (!sim->landed && speed > 0.0) {
+        event_pulse(sim, EV_LANDED, t, speed, false);
+    }
+    // resting on its gear: level and still; lifting off needs thrust
+    s->s[ST_ZQ] = floor_z;
+    s->s[ST_TH] = 0.0;
+    s->s[ST_THD] = 0.0;
+    if (sim->tether == TETHER_TAUT) {
+        dyn_quad_velocity_set(s, 0.0, fmax(s->s[ST_ZQD], 0.0));
+        dyn_payload_to_x(s, sim->x + X_XP);
+    } else {
+        s->s[ST_XQD] = 0.0;
+        s->s[ST_ZQD] = fmax(s->s[ST_ZQD], 0.0);
+    }
+    sim->landed = true;
+    return true;
+}
+
+// the payload at the ground: it stops there (inelastic) and rests; the rope goes slack
+static void payload_ground(Sim *sim, double t) {
+    const Params *p = &sim->p;
+    double *pay = sim->x + X_XP;
+    if (!p->ground) {
+        return;
+    }
+    if (sim->tether == TETHER_RESTING) {
+        pay[1] = p->ground_z;
+        pay[3] = 0.0;
+        return;
+    }
+    if (pay[1] >= p->ground_z) {
+        return;
+    }
+    double speed = sqrt(pay[2] * pay[2] + pay[3] * pay[3]);
+    if (!sim->released) {
+        event_pulse(sim, EV_TOUCHDOWN, t, speed, false);
+        if (sim->stats.touchdown_speed < 0.0) {
+            sim->stats.touchdown_speed = speed;
+            sim->stats.touchdown_x = pay[0];
+        }
+        if (speed > sim->def.safety.touchdown_speed_max) {
+            event_pulse(sim, EV_SAFE_TOUCHDOWN, t, speed, false);
+        }
+    }
+    pay[1] = p->ground_z;
+    pay[3] = 0.0;
+    sim->tether = TETHER_RESTING;
+    sim->r = dyn_line_from_payload(&sim->s, pay, &sim->rdot);
 }
 
 SimStatus sim_step(Sim *sim) {
     if (sim->status != SIM_OK) {
         return sim->status;
     }
-    DynCtx ctx = {.p = &sim->def.params, .c = &sim->dc, .u = &sim->u, .q_frozen = sim->q};
+    const Params *p = &sim->p;
+    DynCtx ctx = {.p = p, .c = &sim->dc, .u = &sim->u, .q_frozen = sim->q,
+                  .wind = {sim->wind[0], sim->wind[1]}, .mode = sim->tether};
+    dyn_ctx_finish(&ctx);
     State before = sim->s;
-    rk4_step(dyn_derivs_rk4, &ctx, sim->s.s, sim->k1.s, ST_COUNT, sim->def.dt);
+    double vx_before = sim->x[X_VXP];
+    int n = dyn_size(&ctx);
+    rk4_step(dyn_derivs_x_rk4, &ctx, sim->x, sim->k1, n, sim->def.dt);
     if (sim->saturated) {
         sim->stats.sat_time += sim->def.dt;
     }
     sim->step++;
-    if (!state_finite(&sim->s)) {
+    double t = sim_time(sim);
+    if (!finite_all(sim->x, n)) {
         char what[96];
         snprintf(what, sizeof what, "state became NaN or Inf in the step from t=%.6g s",
                  (double)(sim->step - 1) * sim->def.dt);
         sim->s = before;
-        sim_stop(sim, SIM_DIVERGED, EV_DIVERGED, what, &before);
+        sim_stop(sim, SIM_DIVERGED, EV_DIVERGED, 0.0, what, &before);
         return sim->status;
+    }
+    memcpy(sim->s.s, sim->x, sizeof sim->s.s);
+    double *pay = sim->x + X_XP;
+    if (sim->tether == TETHER_TAUT) {
+        dyn_payload_to_x(&sim->s, pay);
+        sim->r = sim->s.s[ST_L];
+        sim->rdot = sim->s.s[ST_LD];
+    } else {
+        if (sim->tether == TETHER_RESTING && vx_before * pay[2] < 0.0) {
+            pay[2] = 0.0; // friction stops the slide; it does not reverse it
+        }
+        sim->r = dyn_line_from_payload(&sim->s, pay, &sim->rdot);
+    }
+
+    if (!quad_ground(sim, t)) {
+        return sim->status;
+    }
+    payload_ground(sim, t);
+    if (sim->tether != TETHER_TAUT) {
+        sim->r = dyn_line_from_payload(&sim->s, pay, &sim->rdot);
+    }
+
+    // slack rope straight again: it snaps taut
+    if (sim->tether != TETHER_TAUT && sim->r >= sim->s.s[ST_L]) {
+        bool taut;
+        double j = dyn_snap(p, &sim->s, pay, &taut);
+        if (j > 0.0) {
+            event_pulse(sim, EV_SNAP, t, j, false);
+        }
+        sim->r = sim->s.s[ST_L];
+        if (taut) {
+            sim->tether = TETHER_TAUT;
+            dyn_payload_to_x(&sim->s, pay);
+        }
     }
     return sim_prepare(sim);
 }
@@ -299,6 +715,19 @@ void sim_set_controller(Sim *sim, Controller ctrl) {
 
 void sim_set_reference(Sim *sim, const Reference *ref) {
     sim->ref = *ref;
+    if (sim->def.scenario.nsteps > 0 && sim->player.step < sim->def.scenario.nsteps) {
+        sim->manual = true;
+    }
+}
+
+void sim_resume_scenario(Sim *sim) {
+    if (!sim->manual) {
+        return;
+    }
+    // the step in progress starts over from where the references are now
+    sim->manual = false;
+    sim->player.from = sim->ref;
+    sim->player.t_start = sim_time(sim);
 }
 
 void sim_set_gains(Sim *sim, Loop loop, const PidGains *g) {
@@ -307,34 +736,62 @@ void sim_set_gains(Sim *sim, Loop loop, const PidGains *g) {
 }
 
 void sim_reset(Sim *sim) {
+    sim->p = sim->def.params;
+    sim->dc = dyn_const(&sim->p);
     sim->s = sim->def.initial;
     sim->ref = sim->def.ref;
     sim->step = 0;
     sim->q = 0.0;
-    sim->u = (Input){0};
-    sim->saturated = false;
+    sim->u = sim->cmd = (Input){0};
+    memset(sim->x, 0, sizeof sim->x);
+    memcpy(sim->x, sim->s.s, sizeof sim->s.s);
+    dyn_payload_to_x(&sim->s, sim->x + X_XP);
+    sim->tether = TETHER_TAUT;
+    sim->r = sim->s.s[ST_L];
+    sim->rdot = sim->s.s[ST_LD];
+    sim->landed = sim->released = false;
+    sim->package[0] = sim->package[1] = 0.0;
+    sim->wind[0] = sim->wind[1] = 0.0;
+    sim->saturated = sim->manual = sim->hold = sim->touchdown_seen = false;
+    sim->low_q_time = sim->sat_run = sim->q_check = 0.0;
+    sim->check_failed = false;
     sim->status = SIM_OK;
     sim->reason[0] = '\0';
     memset(&sim->log, 0, sizeof sim->log);
-    sim->stats = (SimStats){0};
+    sim->stats = (SimStats){.touchdown_speed = -1.0};
+    turb_init(&sim->turb, sim->def.seed);
+    rng_seed(&sim->noise, sim->def.seed, 2);
+    scn_start(&sim->player, 0.0, &sim->ref);
     sim->ctrl.ops->reset(sim->ctrl.self);
+    for (int l = 0; l < LOOP_COUNT; l++) {
+        pid_set_gains(&sim->cascade.loop[l], &sim->def.gains[l]);
+    }
+    // the quad may start on the ground
+    quad_ground(sim, 0.0);
     sim_prepare(sim);
 }
 
 int sim_init(Sim *sim, const SimDef *def) {
     memset(sim, 0, sizeof *sim);
     sim->def = *def;
-    sim->dc = dyn_const(&def->params);
     double ratio = def->control_dt / def->dt;
     sim->ctrl_every = (long)llround(ratio);
     if (!(def->dt > 0.0) || sim->ctrl_every < 1 || fabs(ratio - (double)sim->ctrl_every) > 1e-6) {
         snprintf(sim->reason, sizeof sim->reason,
-                 "control_dt (%g s) must be a whole multiple of dt (%g s)", def->control_dt,
-                 def->dt);
+                 "control_dt (%g s) must be a whole multiple of dt (%g s)", def->control_dt, def->dt);
         return -1;
     }
     if (!(def->initial.s[ST_L] > 0.0)) {
         snprintf(sim->reason, sizeof sim->reason, "initial rope length must be > 0");
+        return -1;
+    }
+    for (int i = 0; i < ST_COUNT; i++) {
+        sim->noisy |= def->disturb.noise[i] > 0.0;
+    }
+    sim->delay_s = llround(def->disturb.sensor_delay / def->dt);
+    sim->delay_u = llround(def->disturb.actuator_delay / def->dt);
+    if (sim->delay_s >= SIM_DELAY_MAX || sim->delay_u >= SIM_DELAY_MAX) {
+        snprintf(sim->reason, sizeof sim->reason, "delays must be under %d steps", SIM_DELAY_MAX);
         return -1;
     }
     cascade_init(&sim->cascade, def->gains);
