@@ -150,6 +150,7 @@ scenario:                  # a schedule of references; none here (see scenarios/
   description: fly 2 m right, climb 1 m and pay the rope out to 1.5 m, all at once
   touchdown_fraction: 0.5  # the package is down when the tension stays below this
   touchdown_time: 0.2      # share of m_p g for this long [s]
+  touchdown_slack: 0.3     # rope paid out beyond where the lowering stopped [m]
   steps: []                # [{wait: s} | {move: s, x: m, z: m, l: m, until: touchdown},
                            #  release: true, set: {phi.kd: 0.4}]
 

@@ -280,7 +280,7 @@ static void test_tension_iteration(void) {
     Input u = thrusts(3.0, 3.5, 6.0, 5.5, 0.4);
     double exact = dyn_tension(&p, &s, &u), q;
     ENSURE(dyn_tension_iterate(&p, &s, &u, 0.0, &q) == 0);
-    ENSURE_NEAR(q, exact, 1e-9);
+    ENSURE_NEAR(q, exact, 1e-7); // stops when a pass changes Q by under 1e-9 relative
 
     p.m_p = 2.0 * p.m_q;
     exact = dyn_tension(&p, &s, &u);

@@ -16,12 +16,14 @@ void report_csv_header(FILE *f) {
     for (int i = 0; i < IN_COUNT; i++) {
         fprintf(f, ",%s", input_names[i]);
     }
-    fputs(",x_ref,z_ref,l_ref,x_p,z_p,saturated\n", f);
+    fputs(",x_ref,z_ref,l_ref,x_p,z_p,xdot_p,zdot_p,r,tether,landed,wind_x,wind_z,"
+          "T1_act,T2_act,T3_act,T4_act,saturated\n",
+          f);
 }
 
 void report_csv_row(FILE *f, const Sim *sim) {
     double pos[2], vel[2];
-    dyn_payload(&sim->s, pos, vel);
+    sim_payload(sim, pos, vel);
     fprintf(f, "%.17g", sim_time(sim));
     for (int i = 0; i < ST_COUNT; i++) {
         fprintf(f, ",%.17g", sim->s.s[i]);
@@ -30,20 +32,30 @@ void report_csv_row(FILE *f, const Sim *sim) {
     for (int i = 0; i < IN_COUNT; i++) {
         fprintf(f, ",%.17g", sim->u.u[i]);
     }
-    fprintf(f, ",%.17g,%.17g,%.17g,%.17g,%.17g,%d\n", sim->ref.x, sim->ref.z, sim->ref.l, pos[0],
-            pos[1], sim->saturated ? 1 : 0);
+    // tether: 0 taut, 1 free (slack, payload in the air), 2 resting on the ground
+    fprintf(f, ",%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%d,%.17g,%.17g", sim->ref.x,
+            sim->ref.z, sim->ref.l, pos[0], pos[1], vel[0], vel[1], sim->r, (int)sim->tether,
+            sim->landed ? 1 : 0, sim->wind[0], sim->wind[1]);
+    bool lag = sim->p.rotor_tau > 0.0;
+    for (int i = 0; i < 4; i++) {
+        fprintf(f, ",%.17g", lag ? sim->x[X_T1 + i] : sim->u.u[IN_T1 + i]);
+    }
+    fprintf(f, ",%d\n", sim->saturated ? 1 : 0);
 }
 
-static const char *status_name(SimStatus s) {
-    switch (s) {
-    case SIM_OK:
-        return "ok";
-    case SIM_DIVERGED:
-        return "diverged";
-    default:
-        return "iteration_failed";
+static const char *const severity_names[] = {"info", "violation", "fatal"};
+
+void report_events_csv(FILE *f, const Sim *sim) {
+    fputs("kind,severity,start,end,peak,unit\n", f);
+    unsigned long n = sim->log.count;
+    for (unsigned long seq = n > SIM_EVENT_CAP ? n - SIM_EVENT_CAP : 0; seq < n; seq++) {
+        const Event *e = sim_event(sim, seq);
+        fprintf(f, "%s,%s,%.17g,%.17g,%.17g,%s\n", event_names[e->kind],
+                severity_names[event_severity(e->kind)], e->t0, e->t1, e->peak,
+                event_units[e->kind]);
     }
 }
+
 
 // an angle state is shown in degrees
 static bool is_angle(int i) {
@@ -57,14 +69,24 @@ static const char *const state_units[ST_COUNT] = {
 void report_summary_text(FILE *f, const Sim *sim, const ReportInfo *info) {
     const SimStats *st = &sim->stats;
     const SimDef *d = &sim->def;
-    fprintf(f, "%s: %s controller, %.6g s simulated (%ld steps of %g s) in %.3f s wall",
-            info->config, sim->ctrl.ops->name, sim_time(sim), sim->step, d->dt, info->wall);
+    fprintf(f, "%s%s%s: %s controller, %.6g s simulated (%ld steps of %g s) in %.3f s wall",
+            info->config, info->scenario[0] ? " + " : "", info->scenario, sim->ctrl.ops->name,
+            sim_time(sim), sim->step, d->dt, info->wall);
     if (info->wall > 0) {
         fprintf(f, " (%.3g steps/s)", (double)sim->step / info->wall);
     }
     fputc('\n', f);
+    if (info->name[0]) {
+        fprintf(f, "scenario    %s: %s\n", info->name, info->description);
+    }
+    if (d->scenario.nsteps > 0) {
+        int done = sim->player.step;
+        fprintf(f, "            step %d of %d%s%s\n", done < d->scenario.nsteps ? done + 1 : done,
+                d->scenario.nsteps, done >= d->scenario.nsteps ? " (done)" : "",
+                sim->hold ? ", safety hold" : "");
+    }
     if (sim->status != SIM_OK) {
-        fprintf(f, "status      %s: %s\n", status_name(sim->status), sim->reason);
+        fprintf(f, "status      %s: %s\n", sim_status_names[sim->status], sim->reason);
     }
     fputs("final      ", f);
     for (int i = 0; i < ST_COUNT; i++) {
@@ -77,7 +99,12 @@ void report_summary_text(FILE *f, const Sim *sim, const ReportInfo *info) {
     fputc('\n', f);
     fprintf(f, "reference   x=%.4f m  z=%.4f m  l=%.4f m\n", sim->ref.x, sim->ref.z, sim->ref.l);
     fprintf(f, "tension     min %.4f N  max %.4f N  (hover m_p g = %.4f N, limit %.4g N)\n",
-            st->q_min, st->q_max, d->params.m_p * d->params.g, info->tension_max);
+            st->q_min, st->q_max, d->params.m_p * d->params.g, d->safety.tension_max);
+    if (st->touchdown_speed >= 0.0) {
+        fprintf(f, "payload     touched down at x = %.3f m (target %.3f m) at %.3f m/s%s\n",
+                st->touchdown_x, d->target_x, st->touchdown_speed,
+                sim->released ? ", released" : "");
+    }
     fprintf(f, "swing       max |phi| %.3f deg\n", st->phi_absmax * RAD2DEG);
     fprintf(f, "saturation  %.4f s with an actuator at a limit\n", st->sat_time);
     fputs("settling   ", f);
@@ -91,6 +118,18 @@ void report_summary_text(FILE *f, const Sim *sim, const ReportInfo *info) {
     }
     fputs("            (bands: x 5 cm, z 2 cm, theta 1 deg, phi 2 deg, l 2 cm)\n", f);
     fprintf(f, "slack       %lu event%s\n", st->slack_count, st->slack_count == 1 ? "" : "s");
+    unsigned long nviol = 0;
+    for (int k = 0; k < EV_KIND_COUNT; k++) {
+        nviol += event_severity((EventKind)k) == SEV_VIOLATION ? sim->log.per_kind[k] : 0;
+    }
+    fprintf(f, "safety      %lu violation%s", nviol, nviol == 1 ? "" : "s");
+    for (int k = 0; k < EV_KIND_COUNT; k++) {
+        if (event_severity((EventKind)k) == SEV_VIOLATION && sim->log.per_kind[k] > 0) {
+            fprintf(f, "; %s x%lu, worst %.4g %s", event_names[k], sim->log.per_kind[k],
+                    sim->log.worst[k], event_units[k]);
+        }
+    }
+    fputc('\n', f);
 
     unsigned long n = sim->log.count;
     fprintf(f, "events      %lu\n", n);
@@ -98,8 +137,10 @@ void report_summary_text(FILE *f, const Sim *sim, const ReportInfo *info) {
     unsigned long shown = 0;
     for (unsigned long seq = first; seq < n && shown < 40; seq++, shown++) {
         const Event *e = sim_event(sim, seq);
-        fprintf(f, "  %-16s %10.4f - %-10.4f s  peak %.6g%s\n", event_names[e->kind], e->t0, e->t1,
-                e->peak, e->open ? "  (still on at the end)" : "");
+        fprintf(f, "  %-16s %10.4f - %-10.4f s  peak %.6g %s%s%s\n", event_names[e->kind], e->t0,
+                e->t1, e->peak, event_units[e->kind],
+                event_severity(e->kind) == SEV_VIOLATION ? "  [violation]" : "",
+                e->open ? "  (still on at the end)" : "");
     }
     if (n - first > shown) {
         fprintf(f, "  ... %lu more\n", n - first - shown);
@@ -134,8 +175,12 @@ void report_summary_json(FILE *f, const Sim *sim, const ReportInfo *info) {
     const SimStats *st = &sim->stats;
     fputs("{\"config\":", f);
     json_string(f, info->config);
+    fputs(",\"scenario\":", f);
+    json_string(f, info->name);
+    fputs(",\"scenario_file\":", f);
+    json_string(f, info->scenario);
     fprintf(f, ",\"controller\":\"%s\",\"status\":\"%s\",\"reason\":", sim->ctrl.ops->name,
-            status_name(sim->status));
+            sim_status_names[sim->status]);
     json_string(f, sim->reason);
     fputs(",\"t\":", f);
     json_num(f, sim_time(sim));
@@ -159,7 +204,7 @@ void report_summary_json(FILE *f, const Sim *sim, const ReportInfo *info) {
     fputs(",\"max\":", f);
     json_num(f, st->q_max);
     fputs(",\"limit\":", f);
-    json_num(f, info->tension_max);
+    json_num(f, sim->def.safety.tension_max);
     fputs("},\"phi_absmax_deg\":", f);
     json_num(f, st->phi_absmax * RAD2DEG);
     fputs(",\"saturation_s\":", f);
@@ -173,19 +218,54 @@ void report_summary_json(FILE *f, const Sim *sim, const ReportInfo *info) {
             fputs("null", f);
         }
     }
-    fprintf(f, "},\"slack_count\":%lu,\"events_total\":%lu,\"events\":[", st->slack_count,
+    fputs("},\"touchdown\":", f);
+    if (st->touchdown_speed >= 0.0) {
+        fputs("{\"x\":", f);
+        json_num(f, st->touchdown_x);
+        fputs(",\"speed\":", f);
+        json_num(f, st->touchdown_speed);
+        fputs(",\"target_x\":", f);
+        json_num(f, sim->def.target_x);
+        fprintf(f, ",\"released\":%s}", sim->released ? "true" : "false");
+    } else {
+        fputs("null", f);
+    }
+    fprintf(f, ",\"scenario_step\":%d,\"scenario_steps\":%d,\"hold\":%s,\"landed\":%s",
+            sim->player.step, sim->def.scenario.nsteps, sim->hold ? "true" : "false",
+            sim->landed ? "true" : "false");
+    fputs(",\"safety\":{", f);
+    bool first = true;
+    unsigned long nviol = 0;
+    for (int k = 0; k < EV_KIND_COUNT; k++) {
+        if (event_severity((EventKind)k) != SEV_VIOLATION) {
+            continue;
+        }
+        nviol += sim->log.per_kind[k];
+        fprintf(f, "%s\"%s\":{\"count\":%lu,\"worst\":", first ? "" : ",", event_names[k],
+                sim->log.per_kind[k]);
+        if (sim->log.per_kind[k] > 0) {
+            json_num(f, sim->log.worst[k]);
+        } else {
+            fputs("null", f);
+        }
+        fputc('}', f);
+        first = false;
+    }
+    fprintf(f, "},\"violations\":%lu", nviol);
+    fprintf(f, ",\"slack_count\":%lu,\"events_total\":%lu,\"events\":[", st->slack_count,
             sim->log.count);
     unsigned long n = sim->log.count;
-    unsigned long first = n > SIM_EVENT_CAP ? n - SIM_EVENT_CAP : 0;
-    for (unsigned long seq = first; seq < n; seq++) {
+    unsigned long first_seq = n > SIM_EVENT_CAP ? n - SIM_EVENT_CAP : 0;
+    for (unsigned long seq = first_seq; seq < n; seq++) {
         const Event *e = sim_event(sim, seq);
-        fprintf(f, "%s{\"kind\":\"%s\",\"start\":", seq > first ? "," : "", event_names[e->kind]);
+        fprintf(f, "%s{\"kind\":\"%s\",\"start\":", seq > first_seq ? "," : "", event_names[e->kind]);
         json_num(f, e->t0);
         fputs(",\"end\":", f);
         json_num(f, e->t1);
         fputs(",\"peak\":", f);
         json_num(f, e->peak);
-        fprintf(f, ",\"open\":%s}", e->open ? "true" : "false");
+        fprintf(f, ",\"unit\":\"%s\",\"severity\":\"%s\",\"open\":%s}", event_units[e->kind],
+                severity_names[event_severity(e->kind)], e->open ? "true" : "false");
     }
     fputs("]}\n", f);
 }

@@ -7,9 +7,11 @@
 
 // context the summary shows besides the Sim
 typedef struct {
-    const char *config; // config file
-    double wall;        // wall time of the run [s]
-    double tension_max; // overload limit [N]
+    const char *config;      // config file
+    const char *scenario;    // scenario file ("" for none)
+    const char *name;        // scenario.name
+    const char *description; // scenario.description
+    double wall;             // wall time of the run [s]
 } ReportInfo;
 
 // the CSV header: t, the ten states, Q, the five inputs, the references, then extras
@@ -17,6 +19,9 @@ void report_csv_header(FILE *f);
 
 // one row: the state at t, the input applied over [t, t+dt) and the tension of both (%.17g)
 void report_csv_row(FILE *f, const Sim *sim);
+
+// every event in the log, one CSV row each: kind,severity,start,end,peak,unit
+void report_events_csv(FILE *f, const Sim *sim);
 
 // the end-of-run summary as text or as one JSON object
 void report_summary_text(FILE *f, const Sim *sim, const ReportInfo *info);

@@ -20,7 +20,11 @@ static const char run_usage[] =
     "  --config FILE      config file (default ./config.yaml)\n"
     "  --duration S       simulated time [s] (default sim.duration)\n"
     "  --inputs CSV       replay actuator commands t,T1,T2,T3,T4,u_l (implies open loop)\n"
-    "  --csv FILE         write telemetry to FILE ('-' for stdout)\n"
+    "  --scenario NAME    lay scenarios/NAME.yaml over the config (delivery, swing, heavy,\n"
+    "                     gust, slack) or a scenario file\n"
+    "  --csv FILE         write telemetry to FILE ('-' for stdout); the events go beside it\n"
+    "                     in FILE's name with .events.csv\n"
+    "  --events FILE      write the events (kind,severity,start,end,peak,unit) to FILE\n"
     "  --log-every N      steps between telemetry rows (default 1)\n"
     "  --set KEY=VALUE    override a config key, e.g. --set model.m_p=0.8 (repeatable)\n"
     "  --summary FORMAT   text (default) or json\n"
@@ -30,63 +34,68 @@ static const char run_usage[] =
     "Exit status: 0 success, 1 runtime failure (divergence, tension iteration), 2 usage or\n"
     "config error.\n";
 
-// --- telemetry -------------------------------------------------------------------------
+// --- output files ----------------------------------------------------------------------
 
+// a file written under a temporary name beside its final one and renamed when complete,
+// or stdout
 typedef struct {
     FILE *f;
     const char *path; // final name, or NULL for stdout
     char tmp[CFG_PATH_MAX + 16];
-} Telemetry;
+} OutFile;
 
-static int tel_open(Telemetry *t, const char *path) {
-    *t = (Telemetry){0};
+static int out_open(OutFile *o, const char *path) {
+    *o = (OutFile){0};
     if (strcmp(path, "-") == 0) {
-        t->f = stdout;
-    } else {
-        // a temporary name beside the final one, renamed when complete
-        t->path = path;
-        snprintf(t->tmp, sizeof t->tmp, "%s.XXXXXX", path);
-        int fd = mkstemp(t->tmp);
-        if (fd < 0 || (t->f = fdopen(fd, "w")) == NULL) {
-            fprintf(stderr, PROG ": %s: cannot write: %s\n", path, strerror(errno));
-            if (fd >= 0) {
-                close(fd);
-                unlink(t->tmp);
-            }
-            return -1;
-        }
+        o->f = stdout;
+        return 0;
     }
-    static char buf[1 << 16];
-    setvbuf(t->f, buf, _IOFBF, sizeof buf);
-    report_csv_header(t->f);
+    o->path = path;
+    snprintf(o->tmp, sizeof o->tmp, "%s.XXXXXX", path);
+    int fd = mkstemp(o->tmp);
+    if (fd < 0 || (o->f = fdopen(fd, "w")) == NULL) {
+        fprintf(stderr, PROG ": %s: cannot write: %s\n", path, strerror(errno));
+        if (fd >= 0) {
+            close(fd);
+            unlink(o->tmp);
+        }
+        return -1;
+    }
     return 0;
 }
 
 // finish the file; on failure or when !keep, nothing is left under the final name
-static int tel_close(Telemetry *t, bool keep) {
-    if (t->f == NULL) {
+static int out_close(OutFile *o, bool keep) {
+    if (o->f == NULL) {
         return 0;
     }
-    bool ok = fflush(t->f) == 0 && !ferror(t->f);
+    bool ok = fflush(o->f) == 0 && !ferror(o->f);
     int saved = errno;
-    if (t->path == NULL) {
-        t->f = NULL;
+    if (o->path == NULL) {
+        o->f = NULL;
         if (!ok) {
-            fprintf(stderr, PROG ": writing telemetry to stdout failed: %s\n", strerror(saved));
+            fprintf(stderr, PROG ": writing to stdout failed: %s\n", strerror(saved));
         }
         return ok ? 0 : -1;
     }
-    ok = fclose(t->f) == 0 && ok;
-    t->f = NULL;
-    if (ok && keep && rename(t->tmp, t->path) == 0) {
+    ok = fclose(o->f) == 0 && ok;
+    o->f = NULL;
+    if (ok && keep && rename(o->tmp, o->path) == 0) {
         return 0;
     }
     saved = ok ? errno : saved;
-    unlink(t->tmp);
+    unlink(o->tmp);
     if (keep) {
-        fprintf(stderr, PROG ": %s: cannot write: %s\n", t->path, strerror(saved));
+        fprintf(stderr, PROG ": %s: cannot write: %s\n", o->path, strerror(saved));
     }
     return keep ? -1 : 0;
+}
+
+// run.csv -> run.events.csv (the extension, if any, replaced)
+static void events_name(const char *csv, char *out, size_t n) {
+    const char *slash = strrchr(csv, '/'), *dot = strrchr(csv, '.');
+    size_t stem = dot && (!slash || dot > slash) ? (size_t)(dot - csv) : strlen(csv);
+    snprintf(out, n, "%.*s.events.csv", (int)stem, csv);
 }
 
 // --- the command -------------------------------------------------------------------------
@@ -99,7 +108,7 @@ static double now_s(void) {
 
 int cmd_run(int argc, char **argv) {
     CliCommon common = {0};
-    const char *csv = NULL, *inputs = NULL, *duration = NULL, *summary = "text";
+    const char *csv = NULL, *inputs = NULL, *duration = NULL, *summary = "text", *events = NULL;
     long log_every = 1;
     bool quiet = false;
 
@@ -125,6 +134,11 @@ int cmd_run(int argc, char **argv) {
                 return 2;
             }
             csv = v;
+        } else if ((r = cli_value(argc, argv, &i, "--events", &v)) != 0) {
+            if (r < 0) {
+                return 2;
+            }
+            events = v;
         } else if ((r = cli_value(argc, argv, &i, "--log-every", &v)) != 0) {
             if (r < 0 || cli_long("--log-every", v, &log_every) != 0) {
                 return 2;
@@ -187,11 +201,23 @@ int cmd_run(int argc, char **argv) {
         return 2;
     }
 
-    Telemetry tel = {0};
-    if (csv && tel_open(&tel, csv) != 0) {
+    // the events file: named, or beside the telemetry
+    char evname[CFG_PATH_MAX + 16];
+    if (events == NULL && csv && strcmp(csv, "-") != 0) {
+        events_name(csv, evname, sizeof evname);
+        events = evname;
+    }
+    OutFile tel = {0}, evf = {0};
+    if ((csv && out_open(&tel, csv) != 0) || (events && out_open(&evf, events) != 0)) {
+        out_close(&tel, false);
         free(sim);
         cfg_fini(&cfg);
         return 1;
+    }
+    if (tel.f) {
+        static char buf[1 << 16];
+        setvbuf(tel.f, buf, _IOFBF, sizeof buf);
+        report_csv_header(tel.f);
     }
 
     long total = sim_steps_total(sim);
@@ -207,7 +233,10 @@ int cmd_run(int argc, char **argv) {
     double wall = now_s() - t0;
 
     rc = 0;
-    if (tel_close(&tel, true) != 0) {
+    if (evf.f) {
+        report_events_csv(evf.f, sim);
+    }
+    if (out_close(&tel, true) != 0 || out_close(&evf, true) != 0) {
         rc = 1;
     }
     if (sim->status != SIM_OK) {
@@ -216,7 +245,13 @@ int cmd_run(int argc, char **argv) {
     }
     if (!quiet) {
         FILE *out = csv && strcmp(csv, "-") == 0 ? stderr : stdout;
-        ReportInfo info = {.config = cfg.path, .wall = wall, .tension_max = cfg.sim.safety.tension_max};
+        ReportInfo info = {
+            .config = cfg.path,
+            .scenario = cfg.scenario_path,
+            .name = cfg.scenario_name,
+            .description = cfg.scenario_text,
+            .wall = wall,
+        };
         if (strcmp(summary, "json") == 0) {
             report_summary_json(out, sim, &info);
         } else {

@@ -159,6 +159,7 @@ static const Key keys[] = {
     STR("scenario.description", scenario_text),
     DBL("scenario.touchdown_fraction", sim.scenario.touchdown_fraction, R_GT | R_LT, 0, 1),
     DBL("scenario.touchdown_time", sim.scenario.touchdown_time, R_GE, 0, 0),
+    DBL("scenario.touchdown_slack", sim.scenario.touchdown_slack, R_GE, 0, 0),
     SPECIAL("scenario.steps", KT_STEPS, sim.scenario),
     DBL("dashboard.ref_step", dash.ref_step, R_GT, 0, 0),
     DBL("dashboard.rope_step", dash.rope_step, R_GT, 0, 0),

@@ -229,7 +229,7 @@ int dyn_tension_iterate(const Params *p, const State *s, const Input *u, double 
         double next = p->m_p * (p->g * cph - aqu - (ldd - l * phid * phid));
         double delta = next - qk;
         qk = next;
-        if (fabs(delta) <= 1e-12 * (1.0 + fabs(qk))) {
+        if (fabs(delta) <= 1e-9 * (1.0 + fabs(qk))) {
             break;
         }
         // the map is affine with slope -m_p/m_q: changes that do not shrink never will

@@ -38,8 +38,11 @@ const ScnStep *scn_advance(ScnPlayer *pl, const Scenario *sc, double t, bool tou
         double s = st->duration > 0.0 ? (t - pl->t_start) / st->duration : 1.0;
         bool cut = st->until == SCN_UNTIL_TOUCHDOWN && touchdown;
         if (cut) {
-            // stop where the references are now
+            // stop where the references are now, with some slack so the package stays down
             blend(st, &pl->from, s, ref);
+            if (st->has[2]) {
+                ref->l += sc->touchdown_slack;
+            }
         } else if (s < 1.0) {
             blend(st, &pl->from, s, ref);
             return started;

@@ -35,6 +35,7 @@ typedef struct {
     ScnStep steps[SCN_STEPS_MAX];
     double touchdown_fraction; // touchdown: measured tension below this share of m_p g ...
     double touchdown_time;     // ... for this long [s]
+    double touchdown_slack;    // rope paid out beyond where a lowering stopped at touchdown [m]
 } Scenario;
 
 // where a scenario is

@@ -60,6 +60,14 @@ const char *const event_units[EV_KIND_COUNT] = {
     [EV_ABORT] = "",
 };
 
+// kinds whose peak is the smallest value seen (the rest keep the largest)
+static const bool event_lower_worse[EV_KIND_COUNT] = {
+    [EV_SLACK] = true,
+    [EV_ROPE_PUSH] = true,
+    [EV_SAFE_SLACK] = true,
+    [EV_SAFE_ALTITUDE] = true,
+};
+
 Severity event_severity(EventKind k) {
     if (k >= EV_CRASH) {
         return SEV_FATAL;
@@ -127,7 +135,7 @@ SimDef simdef_defaults(void) {
                 .action = SAFETY_WARN,
             },
         .disturb = {.turb_tau = 1.0},
-        .scenario = {.touchdown_fraction = 0.5, .touchdown_time = 0.2},
+        .scenario = {.touchdown_fraction = 0.5, .touchdown_time = 0.2, .touchdown_slack = 0.3},
         .hook_mass = 0.05,
     };
     d.initial.s[ST_L] = d.ref.l;
@@ -190,12 +198,28 @@ static unsigned long event_recent(Sim *sim, EventKind k, double t) {
     return 0;
 }
 
+// keep the worse of the event's peak and v, and the worst of its kind
+static void peak_update(Sim *sim, Event *e, double v) {
+    bool low = event_lower_worse[e->kind];
+    if (low ? v < e->peak : v > e->peak) {
+        e->peak = v;
+    }
+    double *w = &sim->log.worst[e->kind];
+    if (low ? e->peak < *w : e->peak > *w) {
+        *w = e->peak;
+    }
+}
+
 static Event *event_push(Sim *sim, EventKind k, double t, double value, bool open) {
     EventLog *log = &sim->log;
     Event *e = &log->ev[log->count % SIM_EVENT_CAP];
     *e = (Event){.kind = k, .t0 = t, .t1 = t, .peak = value, .open = open};
+    if (log->per_kind[k] == 0) {
+        log->worst[k] = value;
+    }
     log->count++;
     log->per_kind[k]++;
+    peak_update(sim, e, value);
     log->open_seq[k] = open ? log->count : 0;
     if (k == EV_SLACK) {
         sim->stats.slack_count++;
@@ -203,16 +227,9 @@ static Event *event_push(Sim *sim, EventKind k, double t, double value, bool ope
     return e;
 }
 
-static void peak_update(Event *e, double v, bool lower_is_worse) {
-    if (lower_is_worse ? v < e->peak : v > e->peak) {
-        e->peak = v;
-    }
-}
-
-// track an interval event of kind k: active now or not, with value v (peak keeps the
-// smallest when lower_is_worse, else the largest). Returns true when it has just started.
-static bool event_change(Sim *sim, EventKind k, bool active, double t, double v,
-                         bool lower_is_worse) {
+// track an interval event of kind k: active now or not, with value v (the peak keeps the
+// worst). Returns true when it has just started.
+static bool event_change(Sim *sim, EventKind k, bool active, double t, double v) {
     Event *e = event_at(sim, sim->log.open_seq[k]);
     if (e == NULL) {
         sim->log.open_seq[k] = 0; // none, or pushed out of the log while open
@@ -230,7 +247,7 @@ static bool event_change(Sim *sim, EventKind k, bool active, double t, double v,
             sim->log.open_seq[k] = back;
         }
         e->t1 = t;
-        peak_update(e, v, lower_is_worse);
+        peak_update(sim, e, v);
     } else if (e != NULL) {
         e->t1 = t;
         e->open = false;
@@ -240,20 +257,19 @@ static bool event_change(Sim *sim, EventKind k, bool active, double t, double v,
 }
 
 // event_change, with the common case (nothing on, nothing open) kept cheap
-static inline bool event_track(Sim *sim, EventKind k, bool active, double t, double v,
-                               bool lower_is_worse) {
+static inline bool event_track(Sim *sim, EventKind k, bool active, double t, double v) {
     if (!active && sim->log.open_seq[k] == 0) {
         return false;
     }
-    return event_change(sim, k, active, t, v, lower_is_worse);
+    return event_change(sim, k, active, t, v);
 }
 
 // an instantaneous event; repeats within the merge window widen the last one
-static void event_pulse(Sim *sim, EventKind k, double t, double v, bool lower_is_worse) {
+static void event_pulse(Sim *sim, EventKind k, double t, double v) {
     Event *back = event_at(sim, event_recent(sim, k, t));
     if (back != NULL && !back->open) {
         back->t1 = t;
-        peak_update(back, v, lower_is_worse);
+        peak_update(sim, back, v);
         return;
     }
     event_push(sim, k, t, v, false);
@@ -395,18 +411,18 @@ static void safety_check(Sim *sim, double t) {
     bool attached = !sim->released, airborne = sim->tether != TETHER_RESTING;
     double phi = fabs(s->s[ST_PHI]), th = fabs(s->s[ST_TH]);
     bool fired = false;
-    fired |= event_track(sim, EV_SAFE_SWING, attached && airborne && phi > lim->swing_max, t, phi, false);
+    fired |= event_track(sim, EV_SAFE_SWING, attached && airborne && phi > lim->swing_max, t, phi);
     fired |= event_track(sim, EV_SAFE_SLACK, attached && airborne && sim->q < lim->tension_min, t,
-                         sim->q, true);
-    fired |= event_track(sim, EV_SAFE_OVERLOAD, sim->q > lim->tension_max, t, sim->q, false);
-    fired |= event_track(sim, EV_SAFE_TILT, th > lim->tilt_max, t, th, false);
+                         sim->q);
+    fired |= event_track(sim, EV_SAFE_OVERLOAD, sim->q > lim->tension_max, t, sim->q);
+    fired |= event_track(sim, EV_SAFE_TILT, th > lim->tilt_max, t, th);
     const Params *p = &sim->p;
     double h = s->s[ST_ZQ] - p->ground_z;
     bool low = p->ground && !sim->landed && fabs(s->s[ST_XQ] - sim->def.pad_x) > lim->pad_radius &&
                h < lim->altitude_min;
-    fired |= event_track(sim, EV_SAFE_ALTITUDE, low, t, h, true);
+    fired |= event_track(sim, EV_SAFE_ALTITUDE, low, t, h);
     fired |= event_track(sim, EV_SAFE_SATURATION, sim->sat_run > lim->saturation_time_max, t,
-                         sim->sat_run, false);
+                         sim->sat_run);
     if (!fired || lim->action == SAFETY_WARN) {
         return;
     }
@@ -460,7 +476,7 @@ static SimStatus sim_prepare(Sim *sim) {
         }
         at_limit = true;
     }
-    event_track(sim, EV_LENGTH_LIMIT, at_limit, t, s->s[ST_L], false);
+    event_track(sim, EV_LENGTH_LIMIT, at_limit, t, s->s[ST_L]);
 
     if (sim->delay_s > 0) {
         sim->hist_s[sim->step % SIM_DELAY_MAX] = *s;
@@ -492,7 +508,7 @@ static SimStatus sim_prepare(Sim *sim) {
     if (p->winch == WINCH_ALGEBRAIC && s->s[ST_LD] != sim->u.u[IN_UL]) {
         double j = rope_rate_set(sim, sim->u.u[IN_UL]);
         if (j < 0.0) {
-            event_pulse(sim, EV_ROPE_PUSH, t, j, true);
+            event_pulse(sim, EV_ROPE_PUSH, t, j);
         }
     }
 
@@ -543,9 +559,9 @@ static SimStatus sim_prepare(Sim *sim) {
     SimStats *st = &sim->stats;
     double phi = s->s[ST_PHI];
     bool slack = !sim->released && (sim->tether == TETHER_FREE || rope_pushes);
-    event_track(sim, EV_SLACK, slack, t, q, true);
+    event_track(sim, EV_SLACK, slack, t, q);
     double tmax = fmax(fmax(sim->u.u[IN_T1], sim->u.u[IN_T2]), fmax(sim->u.u[IN_T3], sim->u.u[IN_T4]));
-    event_track(sim, EV_SATURATION, sim->saturated, t, tmax, false);
+    event_track(sim, EV_SATURATION, sim->saturated, t, tmax);
     sim->sat_run = sim->saturated ? sim->sat_run + (sim->step > 0 ? sim->def.dt : 0.0) : 0.0;
     if (sim->step == 0 || sim->q < st->q_min) {
         st->q_min = sim->q;
@@ -589,7 +605,7 @@ static bool quad_ground(Sim *sim, double t) {
         return false;
     }
     if (!sim->landed && speed > 0.0) {
-        event_pulse(sim, EV_LANDED, t, speed, false);
+        event_pulse(sim, EV_LANDED, t, speed);
     }
     // resting on its gear: level and still; lifting off needs thrust
     s->s[ST_ZQ] = floor_z;
@@ -623,13 +639,13 @@ static void payload_ground(Sim *sim, double t) {
     }
     double speed = sqrt(pay[2] * pay[2] + pay[3] * pay[3]);
     if (!sim->released) {
-        event_pulse(sim, EV_TOUCHDOWN, t, speed, false);
+        event_pulse(sim, EV_TOUCHDOWN, t, speed);
         if (sim->stats.touchdown_speed < 0.0) {
             sim->stats.touchdown_speed = speed;
             sim->stats.touchdown_x = pay[0];
         }
         if (speed > sim->def.safety.touchdown_speed_max) {
-            event_pulse(sim, EV_SAFE_TOUCHDOWN, t, speed, false);
+            event_pulse(sim, EV_SAFE_TOUCHDOWN, t, speed);
         }
     }
     pay[1] = p->ground_z;
@@ -689,7 +705,7 @@ SimStatus sim_step(Sim *sim) {
         bool taut;
         double j = dyn_snap(p, &sim->s, pay, &taut);
         if (j > 0.0) {
-            event_pulse(sim, EV_SNAP, t, j, false);
+            event_pulse(sim, EV_SNAP, t, j);
         }
         sim->r = sim->s.s[ST_L];
         if (taut) {

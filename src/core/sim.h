@@ -116,6 +116,7 @@ typedef struct {
     unsigned long count;
     unsigned long open_seq[EV_KIND_COUNT]; // 1 + sequence number of the open event, 0 = none
     unsigned long per_kind[EV_KIND_COUNT]; // events of each kind, in all
+    double worst[EV_KIND_COUNT];           // the worst peak of each kind, in all
 } EventLog;
 
 // settling bands: |error| within these counts as settled (x, z, l in m; theta, phi in rad)
