@@ -6,6 +6,8 @@ core_suites = {
   'pid': [core_dep],
   'control': [config_dep],
   'config': [config_dep],
+  'world': [core_dep],
+  'scenarios': [config_dep],
 }
 foreach name, deps : core_suites
   exe = executable('test_' + name, 'test_' + name + '.c',

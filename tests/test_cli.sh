@@ -146,6 +146,43 @@ t_bench() {
         has "ns/step" "$T/out"
 }
 
+t_scenarios() {
+    for name in delivery swing heavy gust slack; do
+        status 0 "$Q" run --config "$CFG" --scenario "$name" --summary json || return 1
+        python3 - "$T/out" "$name" <<'EOF'
+import json, sys
+j = json.load(open(sys.argv[1]))
+assert j['scenario'] == sys.argv[2] and j['status'] == 'ok', (j['scenario'], j['status'])
+assert j['scenario_step'] == j['scenario_steps'], j
+EOF
+    done
+    status 2 "$Q" run --config "$CFG" --scenario nosuch && has "no nosuch.yaml in" "$T/err"
+}
+
+t_events_file() {
+    status 0 "$Q" run --config "$CFG" --scenario delivery --csv "$T/del.csv" --quiet || return 1
+    [ -f "$T/del.events.csv" ] || { echo "  no events file" >&2; return 1; }
+    head -1 "$T/del.events.csv" | grep -q '^kind,severity,start,end,peak,unit$' &&
+        grep -q '^touchdown,info,' "$T/del.events.csv" && grep -q '^release,info,' "$T/del.events.csv" &&
+        status 0 "$Q" run --config "$CFG" --scenario swing --events "$T/sw.events" --quiet &&
+        grep -q '^swing_limit,violation,' "$T/sw.events"
+}
+
+t_same_seed_same_bytes() {
+    local args=(run --config "$CFG" --scenario gust --set disturbances.noise.x_q=0.01 --quiet)
+    "$Q" "${args[@]}" --csv "$T/g1.csv" && "$Q" "${args[@]}" --csv "$T/g2.csv" &&
+        cmp -s "$T/g1.csv" "$T/g2.csv" && cmp -s "$T/g1.events.csv" "$T/g2.events.csv" &&
+        "$Q" "${args[@]}" --set sim.seed=2 --csv "$T/g3.csv" && ! cmp -s "$T/g1.csv" "$T/g3.csv"
+}
+
+t_scenario_file_errors() {
+    mkdir -p "$T/sc/scenarios"
+    cp "$CFG" "$T/sc/config.yaml"
+    printf 'scenario:\n  steps:\n    - {wait: 1}\n    - {move: 2, y: 3}\n' >"$T/sc/scenarios/bad.yaml"
+    status 2 "$Q" run --config "$T/sc/config.yaml" --scenario bad && one_line "$T/err" &&
+        has "bad.yaml:4:17: scenario.steps\[1\].y: unknown key 'y'" "$T/err"
+}
+
 check help t_help
 check run_shipped t_run_shipped
 check csv_header_and_time t_csv_header_and_time
@@ -158,5 +195,9 @@ check unwritable_csv t_unwritable_csv
 check inputs_replay t_inputs_replay
 check no_partial_csv_on_error t_no_partial_csv_on_error
 check bench t_bench
+check scenarios t_scenarios
+check events_file t_events_file
+check same_seed_same_bytes t_same_seed_same_bytes
+check scenario_file_errors t_scenario_file_errors
 echo "$passed passed, $failed failed, 0 skipped" >&2
 [ "$failed" = 0 ]

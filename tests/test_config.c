@@ -84,14 +84,17 @@ static void test_bad_files(void) {
         {"model:\n  m_p: -0.5\n", "2:8: model.m_p: must be > 0"},
         {"model:\n  m_q: .nan\n", "2:8: model.m_q: must be a finite number"},
         {"model:\n  m_q:\n", "model.m_q: missing value"},
-        {"model:\n  tension: approx\n", "2:12: model.tension: expected exact | iterate, got 'approx'"},
+        {"model:\n  tension: approx\n",
+         "2:12: model.tension: expected exact | iterate, got 'approx'"},
         {"model:\n  tension_iterations: 1\n", "2:23: model.tension_iterations: must be >= 2"},
-        {"model:\n  tension_iterations: 2.5\n", "model.tension_iterations: expected a whole number"},
+        {"model:\n  tension_iterations: 2.5\n",
+         "model.tension_iterations: expected a whole number"},
         {"sim:\n  dt: 0\n", "2:7: sim.dt: must be > 0 (got 0)"},
         {"sim:\n  dt: -0.001\n", "2:7: sim.dt: must be > 0"},
         {"sim:\n  dt: 0.1\n", "2:7: sim.dt: must be <= 0.05"},
         {"sim:\n  dt: 0.04\n", "2:7: sim.dt: 0.04 s is too large"},
-        {"sim:\n  dt: 0.001\n  control_dt: 0.0015\n", "3:15: sim.control_dt: must be a whole multiple"},
+        {"sim:\n  dt: 0.001\n  control_dt: 0.0015\n",
+         "3:15: sim.control_dt: must be a whole multiple"},
         {"reference:\n  l: 0\n", "2:6: reference.l: must be > 0"},
         {"initial:\n  l: -1\n", "2:6: initial.l: must be > 0"},
         {"initial:\n  l: 20\n", "2:6: initial.l: initial rope length 20 m is outside"},
@@ -100,11 +103,43 @@ static void test_bad_files(void) {
         {"controller:\n  pid:\n    x:\n      out_min: 1\n      out_max: 0\n",
          "5:16: controller.pid.x.out_max: must be greater than out_min"},
         {"controller:\n  pid:\n    y:\n      kp: 1\n", "3:5: controller.pid.y: unknown key"},
-        {"controller:\n  type: open_loop\n", "controller.inputs (built-in default): controller.type is "
-                                              "open_loop but no CSV"},
+        {"controller:\n  type: open_loop\n",
+         "controller.inputs (built-in default): controller.type is "
+         "open_loop but no CSV"},
         {"controller:\n  type: open_loop\n  inputs: missing.csv\n", "missing.csv: cannot open"},
         {"render:\n  width: 641\n", "2:10: render.width: must be even"},
         {"render:\n  hud: maybe\n", "2:8: render.hud: expected true or false, got 'maybe'"},
+        {"world:\n  ground: soil\n",
+         "2:11: world.ground: expected a height [m] or none, got 'soil'"},
+        {"world:\n  ground: 0\n  tether: taut\n",
+         "3:11: world.tether: a ground (world.ground) needs"},
+        {"world:\n  ground: 0\ninitial:\n  z_q: 0.5\n",
+         "4:8: initial.z_q: the payload starts at z = -0.5 m, below the ground at 0 m"},
+        {"world:\n  ground: 0\n", "initial.z_q (built-in default): the drone starts below its "
+                                  "landing height"},
+        {"world:\n  restitution: 2\n", "2:16: world.restitution: must be <= 1"},
+        {"scenario:\n  steps:\n    - {move: 2}\n",
+         "3:7: scenario.steps[0]: move needs a target x, z or l (or use wait)"},
+        {"scenario:\n  steps:\n    - {wait: 1}\n    - {wait: 1, x: 2}\n",
+         "4:7: scenario.steps[1]: targets x, z, l need move"},
+        {"scenario:\n  steps:\n    - {wait: 1, move: 2, x: 1}\n",
+         "3:23: scenario.steps[0].move: a step either waits or moves, not both"},
+        {"scenario:\n  steps:\n    - {set: {phi.kx: 1}}\n",
+         "3:14: scenario.steps[0].set.phi.kx: expected LOOP.GAIN"},
+        {"scenario:\n  steps:\n    - {move: 2, until: landing, z: 1}\n",
+         "3:24: scenario.steps[0].until: expected touchdown"},
+        {"scenario:\n  steps: 3\n", "2:10: scenario.steps: expected a list, got a value"},
+        {"scenario:\n  steps:\n    - {move: 2, l: 50}\n",
+         "scenario.steps: step 0: rope target 50 m is outside"},
+        {"disturbances:\n  gusts:\n    - {t: 1}\n",
+         "3:7: disturbances.gusts[0]: a gust needs t >= 0 and duration > 0"},
+        {"disturbances:\n  gusts:\n    - {t: 1, duration: 2, speed: 3}\n",
+         "3:27: disturbances.gusts[0].speed: unknown key 'speed' (known: t, duration, x, z)"},
+        {"disturbances:\n  noise:\n    x_q: -0.1\n", "3:10: disturbances.noise.x_q: must be >= 0"},
+        {"disturbances:\n  sensor_delay: 2\n", "2:17: disturbances.sensor_delay: must be <= 1"},
+        {"safety:\n  action: panic\n", "2:11: safety.action: expected warn | hold | abort, got "
+                                       "'panic'"},
+        {"sim:\n  seed: -3\n", "2:9: sim.seed: expected a whole number >= 0, got '-3'"},
         {"model: 3\n", "1:8: model: expected a mapping of keys, got a value"},
         {"- a\n- b\n", "1:1: (top): expected a mapping of sections, got a list"},
         {"", "1:1: (top): the file is empty"},
@@ -130,8 +165,8 @@ static void test_bad_files(void) {
 static void test_partial_file(void) {
     Config cfg;
     char err[512] = "";
-    int rc = load_text("model:\n  m_p: 0.8\nreference:\n  l: 2.5\n# a comment\n", &cfg, err,
-                       sizeof err);
+    int rc =
+        load_text("model:\n  m_p: 0.8\nreference:\n  l: 2.5\n# a comment\n", &cfg, err, sizeof err);
     if (rc != 0) {
         fprintf(stderr, "  %s\n", err);
     }
@@ -145,6 +180,49 @@ static void test_partial_file(void) {
 }
 
 // --set: same checks as the file, applied over it
+// the world, disturbance and scenario sections read into the run's definition
+static void test_world_and_scenario(void) {
+    Config cfg;
+    char err[512] = "";
+    int rc = load_text("world:\n  ground: -1.5\n  restitution: 0.3\ninitial:\n  z_q: 4\n"
+                       "disturbances:\n  gusts:\n    - {t: 2, duration: 1.5, x: 4}\n"
+                       "    - {t: 9, duration: 1, z: -1}\n  noise: {phi: 0.01}\n"
+                       "safety: {action: hold}\n"
+                       "scenario:\n  name: demo\n  steps:\n    - {wait: 1}\n"
+                       "    - {move: 4, x: 3, l: 2, until: touchdown}\n"
+                       "    - {release: true, set: {phi.kd: 0, x.kp: 0.3}}\n",
+                       &cfg, err, sizeof err);
+    if (rc != 0) {
+        fprintf(stderr, "  %s\n", err);
+    }
+    ENSURE(rc == 0);
+    const SimDef *d = &cfg.sim;
+    ENSURE(d->params.ground && d->params.slack);
+    ENSURE_NEAR(d->params.ground_z, -1.5, 0);
+    ENSURE_NEAR(d->params.restitution, 0.3, 0);
+    ENSURE(d->disturb.ngusts == 2);
+    ENSURE_NEAR(d->disturb.gusts[1].vz, -1.0, 0);
+    ENSURE_NEAR(d->disturb.gusts[0].duration, 1.5, 0);
+    ENSURE_NEAR(d->disturb.noise[ST_PHI], 0.01, 0);
+    ENSURE(d->safety.action == SAFETY_HOLD);
+    ENSURE_STR(cfg.scenario_name, "demo");
+    ENSURE(d->scenario.nsteps == 3);
+    const ScnStep *m = &d->scenario.steps[1];
+    ENSURE(m->has[0] && !m->has[1] && m->has[2] && m->until == SCN_UNTIL_TOUCHDOWN);
+    ENSURE_NEAR(m->duration, 4.0, 0);
+    ENSURE_NEAR(m->target[2], 2.0, 0);
+    const ScnStep *a = &d->scenario.steps[2];
+    ENSURE(a->release && a->nset == 2 && a->duration == 0.0);
+    ENSURE(a->set[0].loop == LOOP_PHI && a->set[0].gain == SCN_GAIN_KD && a->set[0].value == 0.0);
+    ENSURE(a->set[1].loop == LOOP_X && a->set[1].gain == SCN_GAIN_KP);
+
+    // the taut tether and no ground, by name
+    rc = load_text("world:\n  ground: none\n  tether: taut\n", &cfg, err, sizeof err);
+    ENSURE(rc == 0);
+    ENSURE(!cfg.sim.params.ground && !cfg.sim.params.slack);
+    cfg_fini(&cfg);
+}
+
 static void test_set(void) {
     Config cfg;
     char err[512] = "";
@@ -197,11 +275,12 @@ static void test_inputs_csv(void) {
     } bad[] = {
         {"time,T1,T2,T3,T4,u_l\n0,1,1,1,1,0\n", ":1: expected the header t,T1,T2,T3,T4,u_l"},
         {"t,T1,T2,T3,T4,u_l\n0,1,1,1,1,0\n0.1,1,1,", ":3: expected 6 values (t,T1,T2,T3,T4,u_l), "
-                                                   "found 4 (file truncated?)"},
+                                                     "found 4 (file truncated?)"},
         {"t,T1,T2,T3,T4,u_l\n0,1,1,x,1,0\n", ":2: T3: expected a finite number, got 'x'"},
         {"t,T1,T2,T3,T4,u_l\n0,1,1,1,1,0\n0.5,1,1,1,1,0\n0.2,1,1,1,1,0\n", ":4: t=0.2 s is before"},
         {"t,T1,T2,T3,T4,u_l\n0.5,1,1,1,1,0\n", ":2: the first row is at t=0.5 s"},
-        {"t,T1,T2,T3,T4,u_l\n0,1,1,1,1,0,7\n", ":2: expected 6 values (t,T1,T2,T3,T4,u_l), found more"},
+        {"t,T1,T2,T3,T4,u_l\n0,1,1,1,1,0,7\n",
+         ":2: expected 6 values (t,T1,T2,T3,T4,u_l), found more"},
         {"t,T1,T2,T3,T4,u_l\n", ":2: no command rows"},
         {"", ":1: empty file"},
     };
@@ -218,7 +297,8 @@ static void test_open_loop_config(void) {
     write_file("cmds.csv", "t,T1,T2,T3,T4,u_l\n0,4.905,4.905,4.905,4.905,0\n");
     Config cfg;
     char err[512] = "";
-    int rc = load_text("controller:\n  type: open_loop\n  inputs: cmds.csv\n", &cfg, err, sizeof err);
+    int rc =
+        load_text("controller:\n  type: open_loop\n  inputs: cmds.csv\n", &cfg, err, sizeof err);
     if (rc != 0) {
         fprintf(stderr, "  %s\n", err);
     }
@@ -253,7 +333,8 @@ static void test_save_gains(void) {
     char *x = strstr(expect, "    x:");
     char *kd = strstr(x, "kd: 0.35");
     ENSURE(kd != NULL);
-    memmove(kd + strlen("kd: 0.123456789"), kd + strlen("kd: 0.35"), strlen(kd + strlen("kd: 0.35")) + 1);
+    memmove(kd + strlen("kd: 0.123456789"), kd + strlen("kd: 0.35"),
+            strlen(kd + strlen("kd: 0.35")) + 1);
     memcpy(kd, "kd: 0.123456789", strlen("kd: 0.123456789"));
     char *phi = strstr(expect, "    phi:");
     char *kp = strstr(phi, "kp: 1.0");
@@ -321,6 +402,7 @@ static const TestCase cases[] = {
     {"shipped_config", test_shipped_config},
     {"bad_files", test_bad_files},
     {"partial_file", test_partial_file},
+    {"world_and_scenario", test_world_and_scenario},
     {"set", test_set},
     {"inputs_csv", test_inputs_csv},
     {"open_loop_config", test_open_loop_config},

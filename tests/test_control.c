@@ -134,7 +134,8 @@ static void count_reset(void *self) {
 
 // a controller plugged in through the interface runs every control_dt and is clamped
 static void test_swapped_controller_and_period(void) {
-    static const ControllerOps ops = {.name = "counter", .reset = count_reset, .update = count_update};
+    static const ControllerOps ops = {
+        .name = "counter", .reset = count_reset, .update = count_update};
     SimDef d = shipped_hover();
     d.control_dt = 0.01;
     Sim *sim = malloc(sizeof *sim);

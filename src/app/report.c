@@ -56,7 +56,6 @@ void report_events_csv(FILE *f, const Sim *sim) {
     }
 }
 
-
 // an angle state is shown in degrees
 static bool is_angle(int i) {
     return i == ST_TH || i == ST_THD || i == ST_PHI || i == ST_PHID;
@@ -258,7 +257,8 @@ void report_summary_json(FILE *f, const Sim *sim, const ReportInfo *info) {
     unsigned long first_seq = n > SIM_EVENT_CAP ? n - SIM_EVENT_CAP : 0;
     for (unsigned long seq = first_seq; seq < n; seq++) {
         const Event *e = sim_event(sim, seq);
-        fprintf(f, "%s{\"kind\":\"%s\",\"start\":", seq > first_seq ? "," : "", event_names[e->kind]);
+        fprintf(f, "%s{\"kind\":\"%s\",\"start\":", seq > first_seq ? "," : "",
+                event_names[e->kind]);
         json_num(f, e->t0);
         fputs(",\"end\":", f);
         json_num(f, e->t1);

@@ -64,7 +64,7 @@ static const char *const action_names[] = {"warn", "hold", "abort", NULL};
     { p, KT_U64, OFF(f), 0, 0, 0, NULL, 0 }
 #define SPECIAL(p, t, f)                                                                           \
     { p, t, OFF(f), 0, 0, 0, NULL, 0 }
-#define NOISE(name, idx) DBL("disturbances.noise." name, sim.disturb.noise[idx], R_GE, 0, 0)
+#define NOISE(name, idx)   DBL("disturbances.noise." name, sim.disturb.noise[idx], R_GE, 0, 0)
 #define INITIAL(name, idx) DBL("initial." name, sim.initial.s[idx], 0, 0, 0)
 #define PID(loop, idx)                                                                             \
     DBL("controller.pid." loop ".kp", sim.gains[idx].kp, R_GE, 0, 0),                              \
@@ -482,6 +482,7 @@ typedef struct {
     char *err;
     size_t errsz;
     unsigned char step_kw[SCN_STEPS_MAX]; // per scenario step: 1 move, 2 wait, 0 neither
+    yaml_mark_t key_mark;                 // the key of the list item's pair being read
 } Loader;
 
 static int at(Loader *L, yaml_mark_t m, const char *path, const char *fmt, ...) {
@@ -538,9 +539,8 @@ static int node_number(Loader *L, yaml_node_t *n, const char *path, double *v) {
 typedef int (*ItemFn)(Loader *L, void *item, const char *name, yaml_node_t *v, const char *path);
 
 static int parse_list(Loader *L, yaml_node_t *seq, const char *path, int max, void *items,
-                      size_t item_size, int *count, ItemFn fn, int (*done)(Loader *, void *,
-                                                                           yaml_node_t *,
-                                                                           const char *)) {
+                      size_t item_size, int *count, ItemFn fn,
+                      int (*done)(Loader *, void *, yaml_node_t *, const char *)) {
     *count = 0;
     for (yaml_node_item_t *it = seq->data.sequence.items.start; it < seq->data.sequence.items.top;
          it++) {
@@ -563,6 +563,7 @@ static int parse_list(Loader *L, yaml_node_t *seq, const char *path, int max, vo
             }
             char kpath[400];
             snprintf(kpath, sizeof kpath, "%s.%s", ipath, (const char *)kn->data.scalar.value);
+            L->key_mark = kn->start_mark;
             if (dup_check(L, n, pr, kpath) != 0 ||
                 fn(L, item, (const char *)kn->data.scalar.value,
                    yaml_document_get_node(L->doc, pr->value), kpath) != 0) {
@@ -577,10 +578,9 @@ static int parse_list(Loader *L, yaml_node_t *seq, const char *path, int max, vo
     return 0;
 }
 
-static int unknown_in(Loader *L, yaml_node_t *v, const char *path, const char *known) {
+static int unknown_in(Loader *L, const char *path, const char *known) {
     const char *dot = strrchr(path, '.');
-    yaml_mark_t m = v->start_mark;
-    return at(L, m, path, "unknown key '%s' (known: %s)", dot ? dot + 1 : path, known);
+    return at(L, L->key_mark, path, "unknown key '%s' (known: %s)", dot ? dot + 1 : path, known);
 }
 
 // disturbances.gusts: [{t, duration, x, z}, ...]
@@ -592,7 +592,7 @@ static int gust_item(Loader *L, void *item, const char *name, yaml_node_t *v, co
                   : strcmp(name, "z") == 0        ? &g->vz
                                                   : NULL;
     if (dst == NULL) {
-        return unknown_in(L, v, path, "t, duration, x, z");
+        return unknown_in(L, path, "t, duration, x, z");
     }
     return node_number(L, v, path, dst);
 }
@@ -630,7 +630,8 @@ static int step_set(Loader *L, ScnStep *st, yaml_node_t *v, const char *path) {
             }
         }
         if (loop < 0 || gain < 0) {
-            return at(L, kn->start_mark, kpath, "expected LOOP.GAIN with LOOP x, z, theta, phi or l "
+            return at(L, kn->start_mark, kpath,
+                      "expected LOOP.GAIN with LOOP x, z, theta, phi or l "
                       "and GAIN kp, ki or kd");
         }
         if (st->nset == SCN_SETS_MAX) {
@@ -674,7 +675,8 @@ static int step_item(Loader *L, void *item, const char *name, yaml_node_t *v, co
         return 0;
     }
     if (strcmp(name, "until") == 0) {
-        if (v->type != YAML_SCALAR_NODE || strcmp((const char *)v->data.scalar.value, "touchdown")) {
+        if (v->type != YAML_SCALAR_NODE ||
+            strcmp((const char *)v->data.scalar.value, "touchdown")) {
             return at(L, v->start_mark, path, "expected touchdown");
         }
         st->until = SCN_UNTIL_TOUCHDOWN;
@@ -691,7 +693,7 @@ static int step_item(Loader *L, void *item, const char *name, yaml_node_t *v, co
     if (strcmp(name, "set") == 0) {
         return step_set(L, st, v, path);
     }
-    return unknown_in(L, v, path, "wait, move, x, z, l, until, release, set");
+    return unknown_in(L, path, "wait, move, x, z, l, until, release, set");
 }
 
 static int step_done(Loader *L, void *item, yaml_node_t *n, const char *path) {
@@ -828,7 +830,11 @@ static int load_into(Config *cfg, const char *path, int file_index, char *err, s
     if (parse_file(path, &doc, err, errsz) != 0) {
         return -1;
     }
-    Loader L = {.cfg = cfg, .doc = &doc, .file = path, .file_index = file_index, .err = err,
+    Loader L = {.cfg = cfg,
+                .doc = &doc,
+                .file = path,
+                .file_index = file_index,
+                .err = err,
                 .errsz = errsz};
     yaml_node_t *root = yaml_document_get_root_node(&doc);
     int rc = 0;
@@ -1035,8 +1041,9 @@ int cfg_finish(Config *cfg, char *err, size_t errsz) {
     }
     if (d->disturb.sensor_delay / d->dt >= SIM_DELAY_MAX - 1 ||
         d->disturb.actuator_delay / d->dt >= SIM_DELAY_MAX - 1) {
-        int k = d->disturb.sensor_delay >= d->disturb.actuator_delay ? K("disturbances.sensor_delay")
-                                                                    : K("disturbances.actuator_delay");
+        int k = d->disturb.sensor_delay >= d->disturb.actuator_delay
+                    ? K("disturbances.sensor_delay")
+                    : K("disturbances.actuator_delay");
         return key_err(cfg, k, err, errsz, "at most %d steps of sim.dt", SIM_DELAY_MAX - 2);
     }
     for (int k = 0; k < d->scenario.nsteps; k++) {

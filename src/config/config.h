@@ -52,10 +52,10 @@ typedef struct {
     char scenario_path[CFG_PATH_MAX]; // the scenario file laid over it ("" for none)
     char scenario_name[64];           // scenario.name
     char scenario_text[256];          // scenario.description
-    char inputs[CFG_PATH_MAX];      // controller.inputs as written
-    char inputs_path[CFG_PATH_MAX]; // file actually read; set it before cfg_finish to override
-    InputRow *rows;                 // open-loop commands, owned
-    CfgOrigin origin[CFG_KEYS_MAX]; // per schema key
+    char inputs[CFG_PATH_MAX];        // controller.inputs as written
+    char inputs_path[CFG_PATH_MAX];   // file actually read; set it before cfg_finish to override
+    InputRow *rows;                   // open-loop commands, owned
+    CfgOrigin origin[CFG_KEYS_MAX];   // per schema key
 } Config;
 
 // the built-in defaults (equal to the shipped config.yaml's physics); owns nothing yet.

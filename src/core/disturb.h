@@ -30,15 +30,15 @@ typedef struct {
 
 // every disturbance of a run; all zero means none
 typedef struct {
-    double wind[2];           // mean wind [m/s]
-    Gust gusts[GUSTS_MAX];    // scripted gusts
+    double wind[2];        // mean wind [m/s]
+    Gust gusts[GUSTS_MAX]; // scripted gusts
     int ngusts;
-    double turb_sigma;        // turbulence standard deviation per axis [m/s]
-    double turb_tau;          // turbulence correlation time [s]
-    double noise[ST_COUNT];   // sensor noise standard deviation per state (SI, rad)
-    double noise_q;           // tension sensor noise [N]
-    double sensor_delay;      // measurement delay [s]
-    double actuator_delay;    // command delay [s]
+    double turb_sigma;      // turbulence standard deviation per axis [m/s]
+    double turb_tau;        // turbulence correlation time [s]
+    double noise[ST_COUNT]; // sensor noise standard deviation per state (SI, rad)
+    double noise_q;         // tension sensor noise [N]
+    double sensor_delay;    // measurement delay [s]
+    double actuator_delay;  // command delay [s]
 } Disturb;
 
 // the turbulence process (first-order Gauss-Markov per axis)

@@ -36,7 +36,7 @@ typedef struct {
     double q_frozen; // tension used in iterate mode [N]; ignored in exact mode
     double wind[2];  // wind velocity [m/s]
     Tether mode;
-    bool aero;       // drag or wind: set by dyn_ctx_finish
+    bool aero; // drag or wind: set by dyn_ctx_finish
 } DynCtx;
 
 // fill what ctx derives from its other fields; call after setting them.

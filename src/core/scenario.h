@@ -7,7 +7,7 @@
 #include "types.h"
 
 #define SCN_STEPS_MAX 64
-#define SCN_SETS_MAX 8
+#define SCN_SETS_MAX  8
 
 typedef enum { SCN_UNTIL_NONE, SCN_UNTIL_TOUCHDOWN } ScnUntil;
 typedef enum { SCN_GAIN_KP, SCN_GAIN_KI, SCN_GAIN_KD } ScnGain;
@@ -21,17 +21,17 @@ typedef struct {
 
 // one step: for duration seconds, move the references that have a target (the others hold)
 typedef struct {
-    double duration;     // [s]; a step without targets is a hold
-    bool has[3];         // x, z, l have a target
-    double target[3];    // x, z [m], l [m]
-    ScnUntil until;      // end early when this happens
-    bool release;        // release the package as the step starts
+    double duration;  // [s]; a step without targets is a hold
+    bool has[3];      // x, z, l have a target
+    double target[3]; // x, z [m], l [m]
+    ScnUntil until;   // end early when this happens
+    bool release;     // release the package as the step starts
     int nset;
     ScnSet set[SCN_SETS_MAX];
 } ScnStep;
 
 typedef struct {
-    int nsteps;           // 0: no scenario, the references stay where they are put
+    int nsteps; // 0: no scenario, the references stay where they are put
     ScnStep steps[SCN_STEPS_MAX];
     double touchdown_fraction; // touchdown: measured tension below this share of m_p g ...
     double touchdown_time;     // ... for this long [s]
@@ -40,10 +40,10 @@ typedef struct {
 
 // where a scenario is
 typedef struct {
-    int step;        // the step in progress; nsteps when finished
-    double t_start;  // its start [s]
-    Reference from;  // references at its start
-    bool started;    // the step's actions have been done
+    int step;       // the step in progress; nsteps when finished
+    double t_start; // its start [s]
+    Reference from; // references at its start
+    bool started;   // the step's actions have been done
 } ScnPlayer;
 
 // the minimum-jerk blend 10 s^3 - 15 s^4 + 6 s^5 of s in [0, 1]: zero speed and acceleration

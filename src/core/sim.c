@@ -354,7 +354,9 @@ static void scenario_update(Sim *sim, double t) {
     }
     for (int k = 0; k < st->nset; k++) {
         PidGains g = sim->def.gains[st->set[k].loop];
-        double *f = st->set[k].gain == SCN_GAIN_KP ? &g.kp : (st->set[k].gain == SCN_GAIN_KI ? &g.ki : &g.kd);
+        double *f = st->set[k].gain == SCN_GAIN_KP
+                        ? &g.kp
+                        : (st->set[k].gain == SCN_GAIN_KI ? &g.ki : &g.kd);
         *f = st->set[k].value;
         sim_set_gains(sim, st->set[k].loop, &g);
     }
@@ -432,7 +434,8 @@ static void safety_check(Sim *sim, double t) {
         sim->ref = (Reference){.x = s->s[ST_XQ], .z = s->s[ST_ZQ], .l = s->s[ST_L]};
         event_push(sim, EV_HOLD, t, 0.0, false);
     } else if (lim->action == SAFETY_ABORT) {
-        sim_stop(sim, SIM_ABORTED, EV_ABORT, 0.0, "safety limit violated (safety.action: abort)", s);
+        sim_stop(sim, SIM_ABORTED, EV_ABORT, 0.0, "safety limit violated (safety.action: abort)",
+                 s);
     }
 }
 
@@ -517,7 +520,10 @@ static SimStatus sim_prepare(Sim *sim) {
 
     // tension: closed form inside the derivative, or the seed's iteration frozen over the step
     memcpy(sim->x, s->s, sizeof s->s);
-    DynCtx ctx = {.p = p, .c = &sim->dc, .u = &sim->u, .wind = {sim->wind[0], sim->wind[1]},
+    DynCtx ctx = {.p = p,
+                  .c = &sim->dc,
+                  .u = &sim->u,
+                  .wind = {sim->wind[0], sim->wind[1]},
                   .mode = sim->tether};
     dyn_ctx_finish(&ctx);
     if (p->tension == TENSION_ITERATE && sim->tether == TETHER_TAUT) {
@@ -560,7 +566,8 @@ static SimStatus sim_prepare(Sim *sim) {
     double phi = s->s[ST_PHI];
     bool slack = !sim->released && (sim->tether == TETHER_FREE || rope_pushes);
     event_track(sim, EV_SLACK, slack, t, q);
-    double tmax = fmax(fmax(sim->u.u[IN_T1], sim->u.u[IN_T2]), fmax(sim->u.u[IN_T3], sim->u.u[IN_T4]));
+    double tmax =
+        fmax(fmax(sim->u.u[IN_T1], sim->u.u[IN_T2]), fmax(sim->u.u[IN_T3], sim->u.u[IN_T4]));
     event_track(sim, EV_SATURATION, sim->saturated, t, tmax);
     sim->sat_run = sim->saturated ? sim->sat_run + (sim->step > 0 ? sim->def.dt : 0.0) : 0.0;
     if (sim->step == 0 || sim->q < st->q_min) {
@@ -571,10 +578,8 @@ static SimStatus sim_prepare(Sim *sim) {
     }
     st->phi_absmax = fmax(st->phi_absmax, fabs(phi));
     double err[LOOP_COUNT] = {
-        [LOOP_X] = s->s[ST_XQ] - sim->ref.x,
-        [LOOP_Z] = s->s[ST_ZQ] - sim->ref.z,
-        [LOOP_THETA] = s->s[ST_TH],
-        [LOOP_PHI] = phi,
+        [LOOP_X] = s->s[ST_XQ] - sim->ref.x, [LOOP_Z] = s->s[ST_ZQ] - sim->ref.z,
+        [LOOP_THETA] = s->s[ST_TH],          [LOOP_PHI] = phi,
         [LOOP_L] = s->s[ST_L] - sim->ref.l,
     };
     for (int k = 0; k < LOOP_COUNT; k++) {
@@ -599,8 +604,9 @@ static bool quad_ground(Sim *sim, double t) {
     double speed = -s->s[ST_ZQD];
     if (speed > p->crash_speed) {
         char what[128];
-        snprintf(what, sizeof what, "the drone hit the ground at %.3g m/s (world.crash_speed %.3g m/s)",
-                 speed, p->crash_speed);
+        snprintf(what, sizeof what,
+                 "the drone hit the ground at %.3g m/s (world.crash_speed %.3g m/s)", speed,
+                 p->crash_speed);
         sim_stop(sim, SIM_CRASHED, EV_CRASH, speed, what, s);
         return false;
     }
@@ -659,8 +665,12 @@ SimStatus sim_step(Sim *sim) {
         return sim->status;
     }
     const Params *p = &sim->p;
-    DynCtx ctx = {.p = p, .c = &sim->dc, .u = &sim->u, .q_frozen = sim->q,
-                  .wind = {sim->wind[0], sim->wind[1]}, .mode = sim->tether};
+    DynCtx ctx = {.p = p,
+                  .c = &sim->dc,
+                  .u = &sim->u,
+                  .q_frozen = sim->q,
+                  .wind = {sim->wind[0], sim->wind[1]},
+                  .mode = sim->tether};
     dyn_ctx_finish(&ctx);
     State before = sim->s;
     double vx_before = sim->x[X_VXP];
@@ -794,7 +804,8 @@ int sim_init(Sim *sim, const SimDef *def) {
     sim->ctrl_every = (long)llround(ratio);
     if (!(def->dt > 0.0) || sim->ctrl_every < 1 || fabs(ratio - (double)sim->ctrl_every) > 1e-6) {
         snprintf(sim->reason, sizeof sim->reason,
-                 "control_dt (%g s) must be a whole multiple of dt (%g s)", def->control_dt, def->dt);
+                 "control_dt (%g s) must be a whole multiple of dt (%g s)", def->control_dt,
+                 def->dt);
         return -1;
     }
     if (!(def->initial.s[ST_L] > 0.0)) {

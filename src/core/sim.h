@@ -34,23 +34,23 @@ typedef struct {
 // everything that defines a run; start from simdef_defaults()
 typedef struct {
     Params params;
-    State initial;            // state at t = 0
-    Reference ref;            // references at t = 0
-    double dt;                // integration step [s]
-    double control_dt;        // controller period [s], a whole multiple of dt
-    double duration;          // run length [s]
-    uint64_t seed;            // random disturbances and noise
+    State initial;     // state at t = 0
+    Reference ref;     // references at t = 0
+    double dt;         // integration step [s]
+    double control_dt; // controller period [s], a whole multiple of dt
+    double duration;   // run length [s]
+    uint64_t seed;     // random disturbances and noise
     ControllerType controller;
     PidGains gains[LOOP_COUNT];
-    const InputRow *rows;     // open-loop commands (caller-owned), sorted by t
+    const InputRow *rows; // open-loop commands (caller-owned), sorted by t
     size_t nrows;
-    Disturb disturb;          // wind, noise, delays (all off by default)
+    Disturb disturb; // wind, noise, delays (all off by default)
     SafetyLimits safety;
-    Scenario scenario;        // a schedule of references (none by default)
-    double pad_x;             // take-off and landing pad [m]
-    double target_x;          // delivery target on the ground [m]
-    double hook_mass;         // what hangs on the rope once the package is released [kg]
-    bool tension_check;       // run the seed's iteration beside the exact tension, report it
+    Scenario scenario;  // a schedule of references (none by default)
+    double pad_x;       // take-off and landing pad [m]
+    double target_x;    // delivery target on the ground [m]
+    double hook_mass;   // what hangs on the rope once the package is released [kg]
+    bool tension_check; // run the seed's iteration beside the exact tension, report it
 } SimDef;
 
 // the default model, gains and step of PHYSICS.md and the shipped config.yaml
@@ -123,56 +123,56 @@ typedef struct {
 extern const double sim_settle_band[LOOP_COUNT];
 
 typedef struct {
-    double q_min, q_max;           // tension extremes [N]
-    double phi_absmax;             // largest |phi| [rad]
-    double sat_time;               // time with an actuator at a limit [s]
-    double settle[LOOP_COUNT];     // last time the loop's error was outside its band [s]
-    bool settled[LOOP_COUNT];      // inside the band at the latest state
-    unsigned long slack_count;     // slack events
-    double touchdown_speed;        // payload speed at its first touchdown [m/s] (-1: none)
-    double touchdown_x;            // where it touched down [m]
+    double q_min, q_max;       // tension extremes [N]
+    double phi_absmax;         // largest |phi| [rad]
+    double sat_time;           // time with an actuator at a limit [s]
+    double settle[LOOP_COUNT]; // last time the loop's error was outside its band [s]
+    bool settled[LOOP_COUNT];  // inside the band at the latest state
+    unsigned long slack_count; // slack events
+    double touchdown_speed;    // payload speed at its first touchdown [m/s] (-1: none)
+    double touchdown_x;        // where it touched down [m]
 } SimStats;
 
 // longest delay a run can have, in steps
 #define SIM_DELAY_MAX 1024
 
 typedef struct {
-    SimDef def;          // the definition, as given
-    Params p;            // parameters in force (the payload mass drops at a release)
-    DynConst dc;         // constants derived from p
-    State s;             // state at time t
-    Input u;             // input applied over [t, t + dt), after the limits and the delay
-    Input cmd;           // the controller's latest command, after the limits
-    double q;            // rope tension at (s, u) [N]; 0 while slack
-    double x[X_COUNT];   // the integrated vector: s, the payload in the plane, rotor thrusts
-    double k1[X_COUNT];  // its derivative at the start of the step
-    double r, rdot;      // distance quad-payload and its rate [m], [m/s] (= l, l' when taut)
-    Tether tether;       // how the payload hangs
-    bool landed;         // the quad rests on the ground
-    bool released;       // the package has been released
-    double package[2];   // where the released package lies [m]
-    double wind[2];      // wind over the current step [m/s]
-    State meas;          // what the controller saw at its last update
-    double meas_q;       // the tension it saw [N]
-    long step;           // t = step * dt
-    long ctrl_every;     // control_dt / dt
+    SimDef def;            // the definition, as given
+    Params p;              // parameters in force (the payload mass drops at a release)
+    DynConst dc;           // constants derived from p
+    State s;               // state at time t
+    Input u;               // input applied over [t, t + dt), after the limits and the delay
+    Input cmd;             // the controller's latest command, after the limits
+    double q;              // rope tension at (s, u) [N]; 0 while slack
+    double x[X_COUNT];     // the integrated vector: s, the payload in the plane, rotor thrusts
+    double k1[X_COUNT];    // its derivative at the start of the step
+    double r, rdot;        // distance quad-payload and its rate [m], [m/s] (= l, l' when taut)
+    Tether tether;         // how the payload hangs
+    bool landed;           // the quad rests on the ground
+    bool released;         // the package has been released
+    double package[2];     // where the released package lies [m]
+    double wind[2];        // wind over the current step [m/s]
+    State meas;            // what the controller saw at its last update
+    double meas_q;         // the tension it saw [N]
+    long step;             // t = step * dt
+    long ctrl_every;       // control_dt / dt
     long delay_s, delay_u; // sensor and actuator delays [steps]
-    bool noisy;          // some sensor noise is set
-    Reference ref;       // references in force
-    bool saturated;      // an actuator limit is active for u
-    bool manual;         // the references are a person's, not the scenario's
-    bool hold;           // safety hold engaged
-    bool touchdown_seen; // the tension drop has said the package is down
-    double low_q_time;   // how long the tension has been low [s]
-    double sat_run;      // how long the actuators have been at a limit without a break [s]
-    double q_check;      // the seed iteration's tension beside the exact one [N]
-    bool check_failed;   // the seed iteration has failed (reported once)
+    bool noisy;            // some sensor noise is set
+    Reference ref;         // references in force
+    bool saturated;        // an actuator limit is active for u
+    bool manual;           // the references are a person's, not the scenario's
+    bool hold;             // safety hold engaged
+    bool touchdown_seen;   // the tension drop has said the package is down
+    double low_q_time;     // how long the tension has been low [s]
+    double sat_run;        // how long the actuators have been at a limit without a break [s]
+    double q_check;        // the seed iteration's tension beside the exact one [N]
+    bool check_failed;     // the seed iteration has failed (reported once)
     SimStatus status;
-    char reason[1024];   // what stopped the run, with the time and the state
+    char reason[1024]; // what stopped the run, with the time and the state
     ScnPlayer player;
     Turbulence turb;
     Rng noise;
-    Cascade cascade;     // built-in controllers (ctrl points at one, or elsewhere)
+    Cascade cascade; // built-in controllers (ctrl points at one, or elsewhere)
     OpenLoop openloop;
     Controller ctrl;
     EventLog log;

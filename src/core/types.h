@@ -51,21 +51,21 @@ typedef struct {
     double thrust_max;      // per-rotor thrust limit [N]
 
     // the world: ground contact and a rope that can go slack (beyond the seed's model)
-    bool slack;             // slack rope and free payload; false: always taut (seed §2.1)
-    bool ground;            // a ground plane at ground_z
-    double ground_z;        // ground height [m]
-    double gear;            // quad centre of mass above the ground when landed [m]
-    double crash_speed;     // the quad touching the ground faster than this crashes [m/s]
-    double friction;        // payload-ground Coulomb friction coefficient [-]
-    double restitution;     // rope snapping taut: 0 inelastic .. 1 elastic [-]
+    bool slack;         // slack rope and free payload; false: always taut (seed §2.1)
+    bool ground;        // a ground plane at ground_z
+    double ground_z;    // ground height [m]
+    double gear;        // quad centre of mass above the ground when landed [m]
+    double crash_speed; // the quad touching the ground faster than this crashes [m/s]
+    double friction;    // payload-ground Coulomb friction coefficient [-]
+    double restitution; // rope snapping taut: 0 inelastic .. 1 elastic [-]
 
     // aerodynamics and actuators
-    double drag_q_lin;      // quad linear drag [N s/m]
-    double drag_q_quad;     // quad quadratic drag [N s^2/m^2]
-    double drag_p_lin;      // payload linear drag [N s/m]
-    double drag_p_quad;     // payload quadratic drag [N s^2/m^2]
-    double rope_damping;    // damping of the swing between the bodies [N s/m]
-    double rotor_tau;       // first-order rotor thrust lag [s], 0 = instant
+    double drag_q_lin;   // quad linear drag [N s/m]
+    double drag_q_quad;  // quad quadratic drag [N s^2/m^2]
+    double drag_p_lin;   // payload linear drag [N s/m]
+    double drag_p_quad;  // payload quadratic drag [N s^2/m^2]
+    double rope_damping; // damping of the swing between the bodies [N s/m]
+    double rotor_tau;    // first-order rotor thrust lag [s], 0 = instant
 } Params;
 
 // what the controller is asked to hold
