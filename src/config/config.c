@@ -878,7 +878,7 @@ int cfg_find_scenario(const Config *cfg, const char *name, const char *const *di
     const char *slash = strrchr(cfg->path, '/');
     snprintf(here, sizeof here, "%.*s", slash ? (int)(slash - cfg->path) : 1,
              slash ? cfg->path : ".");
-    char tried[1024] = "";
+    char tried[2048] = "";
     for (int k = -1; k < 0 || (dirs && dirs[k]); k++) {
         const char *dir = k < 0 ? here : dirs[k];
         int w = snprintf(out, outsz, "%s/scenarios/%s.yaml", dir, name);
@@ -886,7 +886,9 @@ int cfg_find_scenario(const Config *cfg, const char *name, const char *const *di
             return 0;
         }
         size_t tl = strlen(tried);
-        snprintf(tried + tl, sizeof tried - tl, "%s%s/scenarios", tl ? ", " : "", dir);
+        if (tl < sizeof tried - 420) {
+            snprintf(tried + tl, sizeof tried - tl, "%s%.400s/scenarios", tl ? ", " : "", dir);
+        }
     }
     return errf(err, errsz, "--scenario %s: no %s.yaml in %s", name, name, tried);
 }
