@@ -52,6 +52,8 @@ quadtether = executable('quadtether', app_src,
   install: true,
 )
 
+install_subdir('scenarios', install_dir: datadir)
+
 subdir('tests')
 
 summary({
