@@ -519,7 +519,6 @@ static SimStatus sim_prepare(Sim *sim) {
     wind_sample(&sim->def.disturb, &sim->turb, t, sim->def.dt, sim->wind);
 
     // tension: closed form inside the derivative, or the seed's iteration frozen over the step
-    memcpy(sim->x, s->s, sizeof s->s);
     DynCtx ctx = {.p = p,
                   .c = &sim->dc,
                   .u = &sim->u,
@@ -689,7 +688,6 @@ SimStatus sim_step(Sim *sim) {
         sim_stop(sim, SIM_DIVERGED, EV_DIVERGED, 0.0, what, &before);
         return sim->status;
     }
-    memcpy(sim->s.s, sim->x, sizeof sim->s.s);
     double *pay = sim->x + X_XP;
     if (sim->tether == TETHER_TAUT) {
         dyn_payload_to_x(&sim->s, pay);
@@ -764,13 +762,12 @@ void sim_set_gains(Sim *sim, Loop loop, const PidGains *g) {
 void sim_reset(Sim *sim) {
     sim->p = sim->def.params;
     sim->dc = dyn_const(&sim->p);
+    memset(sim->x, 0, sizeof sim->x);
     sim->s = sim->def.initial;
     sim->ref = sim->def.ref;
     sim->step = 0;
     sim->q = 0.0;
     sim->u = sim->cmd = (Input){0};
-    memset(sim->x, 0, sizeof sim->x);
-    memcpy(sim->x, sim->s.s, sizeof sim->s.s);
     dyn_payload_to_x(&sim->s, sim->x + X_XP);
     sim->tether = TETHER_TAUT;
     sim->r = sim->s.s[ST_L];

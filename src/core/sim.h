@@ -14,6 +14,8 @@
 #include "scenario.h"
 #include "types.h"
 
+_Static_assert(sizeof(State) == ST_COUNT * sizeof(double), "State is its array, unpadded");
+
 typedef enum { CTRL_PID, CTRL_OPEN_LOOP } ControllerType;
 
 typedef enum { SAFETY_WARN, SAFETY_HOLD, SAFETY_ABORT } SafetyAction;
@@ -137,14 +139,16 @@ typedef struct {
 #define SIM_DELAY_MAX 1024
 
 typedef struct {
-    SimDef def;            // the definition, as given
-    Params p;              // parameters in force (the payload mass drops at a release)
-    DynConst dc;           // constants derived from p
-    State s;               // state at time t
+    SimDef def;  // the definition, as given
+    Params p;    // parameters in force (the payload mass drops at a release)
+    DynConst dc; // constants derived from p
+    union {
+        State s;           // state at time t: the first ST_COUNT entries of x
+        double x[X_COUNT]; // the integrated vector: s, rotor thrusts, the payload in the plane
+    };
     Input u;               // input applied over [t, t + dt), after the limits and the delay
     Input cmd;             // the controller's latest command, after the limits
     double q;              // rope tension at (s, u) [N]; 0 while slack
-    double x[X_COUNT];     // the integrated vector: s, the payload in the plane, rotor thrusts
     double k1[X_COUNT];    // its derivative at the start of the step
     double r, rdot;        // distance quad-payload and its rate [m], [m/s] (= l, l' when taut)
     Tether tether;         // how the payload hangs
