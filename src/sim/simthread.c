@@ -1,0 +1,421 @@
+#include "simthread.h"
+
+#include <errno.h>
+#include <math.h>
+#include <signal.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#define RTF_WINDOW 30 // ticks the measured speed averages over (half a second)
+
+struct SimThread {
+    Sim sim; // owned by the thread once it runs
+    Channel *chan;
+    pthread_t thread;
+    bool started;
+
+    // what the UI asked for
+    bool paused;
+    double speed;
+    unsigned long cmd_seq; // last command applied
+    unsigned long epoch;   // resets so far
+    unsigned long pub_seq; // snapshots published
+
+    // pacing: steps_since_anchor steps were due speed * (now - anchor_ns) / dt from anchor_ns
+    int64_t anchor_ns;
+    long steps_since_anchor;
+    long steps_run; // every step ever taken, for the measured speed
+
+    // measured speed over the last RTF_WINDOW ticks
+    int64_t rtf_ns[RTF_WINDOW];
+    long rtf_steps[RTF_WINDOW];
+    int rtf_len, rtf_pos;
+    double rtf;
+
+    // frame hook: frame k is due at the first state with hook_steps * dt >= k / hook_fps
+    FrameHookFn hook;
+    void *hook_user;
+    double hook_fps;
+    long hook_steps;
+    long hook_next;
+    long hook_frames;
+
+    // plot history: a sample every hist_every steps
+    long hist_every;
+    unsigned long hist_count;
+    HistSample hist[SNAP_HISTORY];
+};
+
+static int64_t mono_ns(void) {
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (int64_t)ts.tv_sec * 1000000000 + ts.tv_nsec;
+}
+
+static struct timespec ns_to_ts(int64_t ns) {
+    return (struct timespec){.tv_sec = (time_t)(ns / 1000000000),
+                             .tv_nsec = (long)(ns % 1000000000)};
+}
+
+static double clamp_speed(double speed) {
+    if (speed == SPEED_MAX) {
+        return SPEED_MAX;
+    }
+    return fmin(fmax(speed, 0.1), 10.0);
+}
+
+// --- what a step leaves behind --------------------------------------------------------------
+
+static void hist_push(SimThread *st) {
+    const Sim *sim = &st->sim;
+    const Cascade *c = &sim->cascade;
+    st->hist[st->hist_count % SNAP_HISTORY] = (HistSample){
+        .t = sim_time(sim),
+        .x = (float)sim->s.s[ST_XQ],
+        .x_ref = (float)sim->ref.x,
+        .z = (float)sim->s.s[ST_ZQ],
+        .z_ref = (float)sim->ref.z,
+        .theta = (float)sim->s.s[ST_TH],
+        .theta_ref = (float)c->theta_ref,
+        .phi = (float)sim->s.s[ST_PHI],
+        .q = (float)sim->q,
+        .l = (float)sim->s.s[ST_L],
+        .l_ref = (float)sim->ref.l,
+    };
+    st->hist_count++;
+}
+
+// call the hook for every frame time the latest state reached
+static void hook_frames(SimThread *st) {
+    double t = (double)st->hook_steps * st->sim.def.dt * st->hook_fps;
+    while (st->hook != NULL && t >= (double)st->hook_next - 1e-9) {
+        st->hook(&st->sim, st->hook_user);
+        st->hook_next++;
+        st->hook_frames++;
+    }
+}
+
+static SimStatus step_once(SimThread *st) {
+    SimStatus status = sim_step(&st->sim);
+    if (status != SIM_OK) {
+        return status;
+    }
+    st->steps_run++;
+    if (st->sim.step % st->hist_every == 0) {
+        hist_push(st);
+    }
+    if (st->hook != NULL) {
+        st->hook_steps++;
+        hook_frames(st);
+    }
+    return status;
+}
+
+// --- pacing --------------------------------------------------------------------------------
+
+// start counting due steps afresh from now: after a pause, a speed change or a stall nothing
+// is owed, so the thread never bursts to catch up
+static void resync(SimThread *st, int64_t now) {
+    st->anchor_ns = now;
+    st->steps_since_anchor = 0;
+}
+
+static void rtf_clear(SimThread *st) {
+    st->rtf_len = st->rtf_pos = 0;
+    st->rtf = 0.0;
+}
+
+static void rtf_sample(SimThread *st, int64_t now) {
+    st->rtf_ns[st->rtf_pos] = now;
+    st->rtf_steps[st->rtf_pos] = st->steps_run;
+    st->rtf_pos = (st->rtf_pos + 1) % RTF_WINDOW;
+    if (st->rtf_len < RTF_WINDOW) {
+        st->rtf_len++;
+    }
+    if (st->rtf_len < 2) {
+        st->rtf = 0.0;
+        return;
+    }
+    int oldest = (st->rtf_pos - st->rtf_len + RTF_WINDOW) % RTF_WINDOW;
+    int64_t dns = now - st->rtf_ns[oldest];
+    long dsteps = st->steps_run - st->rtf_steps[oldest];
+    st->rtf = dns > 0 ? (double)dsteps * st->sim.def.dt / ((double)dns * 1e-9) : 0.0;
+}
+
+// the steps due at now, taken with a wall-time budget of most of one tick
+static void advance(SimThread *st, int64_t now, int64_t period) {
+    if (st->speed == SPEED_MAX) {
+        // as fast as possible, looking up from the work once per tick
+        int64_t end = now + period;
+        do {
+            for (int i = 0; i < 256; i++) {
+                if (step_once(st) != SIM_OK) {
+                    return;
+                }
+            }
+        } while (mono_ns() < end);
+        return;
+    }
+    double dt = st->sim.def.dt;
+    double owed = st->speed * (double)(now - st->anchor_ns) * 1e-9 / dt;
+    long due = (long)floor(owed + 1e-9) - st->steps_since_anchor;
+    long per_tick = (long)ceil(st->speed * (double)period * 1e-9 / dt);
+    bool drop = false;
+    if (due > 2 * per_tick + 1) {
+        // stalled (stopped process, slow machine): do one tick's worth, forget the rest
+        due = per_tick;
+        drop = true;
+    }
+    int64_t budget_end = now + period * 3 / 4;
+    for (long i = 0; i < due; i++) {
+        if (step_once(st) != SIM_OK) {
+            return;
+        }
+        st->steps_since_anchor++;
+        if ((i & 63) == 63 && mono_ns() > budget_end) {
+            drop = true; // the machine cannot keep this speed: run slower, not in bursts
+            break;
+        }
+    }
+    if (drop) {
+        resync(st, mono_ns());
+    }
+}
+
+// --- commands and snapshots ----------------------------------------------------------------
+
+static void apply(SimThread *st, const SimCmd *c) {
+    Sim *sim = &st->sim;
+    switch (c->kind) {
+    case CMD_REFERENCE:
+        sim_set_reference(sim, &c->ref);
+        break;
+    case CMD_GAINS:
+        if (c->gains.loop >= 0 && c->gains.loop < LOOP_COUNT) {
+            sim_set_gains(sim, c->gains.loop, &c->gains.g);
+        }
+        break;
+    case CMD_PAUSE:
+        st->paused = c->paused;
+        break;
+    case CMD_STEP:
+        if (st->paused) {
+            step_once(st);
+        }
+        break;
+    case CMD_RESET:
+        sim_reset(sim);
+        st->epoch++;
+        st->hist_count = 0;
+        hist_push(st);
+        break;
+    case CMD_SPEED:
+        st->speed = clamp_speed(c->speed);
+        resync(st, mono_ns());
+        rtf_clear(st);
+        break;
+    case CMD_HOOK_ON:
+        st->hook = c->hook.fn;
+        st->hook_user = c->hook.user;
+        st->hook_fps = c->hook.fps > 0.0 ? c->hook.fps : 30.0;
+        st->hook_steps = st->hook_next = st->hook_frames = 0;
+        hook_frames(st); // frame 0: the state at this moment
+        break;
+    case CMD_HOOK_OFF:
+        st->hook = NULL;
+        st->hook_user = NULL;
+        break;
+    case CMD_KIND_COUNT:
+        break;
+    }
+}
+
+static void apply_commands(SimThread *st) {
+    SimCmd cmds[CHAN_QUEUE];
+    size_t n = chan_drain(st->chan, cmds, CHAN_QUEUE);
+    for (size_t i = 0; i < n; i++) {
+        apply(st, &cmds[i]);
+    }
+    if (n > 0) {
+        st->cmd_seq = cmds[n - 1].seq;
+        chan_applied(st->chan, st->cmd_seq);
+    }
+}
+
+static void publish(SimThread *st) {
+    const Sim *sim = &st->sim;
+    Snapshot *sn = chan_back(st->chan);
+    sn->seq = ++st->pub_seq;
+    sn->epoch = st->epoch;
+    sn->cmd_seq = st->cmd_seq;
+    sn->t = sim_time(sim);
+    sn->step = sim->step;
+    sn->dt = sim->def.dt;
+    sn->s = sim->s;
+    sn->u = sim->u;
+    sn->q = sim->q;
+    sn->ref = sim->ref;
+    sn->ref0 = sim->def.ref;
+    sn->theta_ref = sim->cascade.theta_ref;
+    for (int k = 0; k < LOOP_COUNT; k++) {
+        sn->gains[k] = sim->def.gains[k];
+        sn->terms[k] = sim->cascade.loop[k].last;
+    }
+    sn->saturated = sim->saturated;
+    sn->mixer_limited = sim->cascade.mixer_limited;
+    sn->status = sim->status;
+    snprintf(sn->reason, sizeof sn->reason, "%s", sim->reason);
+    snprintf(sn->controller, sizeof sn->controller, "%s", sim->ctrl.ops->name);
+    sn->paused = st->paused;
+    sn->speed = st->speed;
+    sn->rtf = st->rtf;
+    sn->hook_on = st->hook != NULL;
+    sn->hook_frames = st->hook_frames;
+
+    // the latest events, oldest first
+    unsigned long count = sim->log.count;
+    int n = count < SNAP_EVENTS ? (int)count : SNAP_EVENTS;
+    sn->event_count = count;
+    sn->nevents = n;
+    for (int i = 0; i < n; i++) {
+        sn->events[i] = *sim_event(sim, count - (unsigned long)n + (unsigned long)i);
+    }
+
+    sn->hist_count = st->hist_count;
+    memcpy(sn->hist, st->hist, sizeof sn->hist);
+    chan_publish(st->chan);
+}
+
+static void sleep_until(int64_t ns) {
+    struct timespec ts = ns_to_ts(ns);
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, NULL) == EINTR) {
+    }
+}
+
+static void *sim_main(void *arg) {
+    SimThread *st = arg;
+    const int64_t period = (int64_t)(1e9 / SIMTHREAD_PUBLISH_HZ);
+    int64_t next = mono_ns();
+    bool was_running = false;
+    while (!chan_quitting(st->chan)) {
+        // commands are applied here, between steps, and nowhere else
+        apply_commands(st);
+        int64_t now = mono_ns();
+        bool running = !st->paused && st->sim.status == SIM_OK;
+        if (!running) {
+            // stopped: publish what changed, then sleep until the UI asks for something
+            rtf_clear(st);
+            publish(st);
+            was_running = false;
+            chan_wait(st->chan, NULL);
+            continue;
+        }
+        if (!was_running) {
+            resync(st, now);
+            rtf_clear(st);
+            next = now;
+            was_running = true;
+        }
+        advance(st, now, period);
+        rtf_sample(st, mono_ns());
+        publish(st);
+
+        // the next tick on the monotonic clock; a late tick starts the count afresh
+        next += period;
+        now = mono_ns();
+        if (next <= now) {
+            next = now + period;
+        }
+        sleep_until(next);
+    }
+    // nothing queued will be applied any more: release whoever waits for it
+    chan_applied(st->chan, CHAN_SEQ_ALL);
+    return NULL;
+}
+
+// --- lifecycle -----------------------------------------------------------------------------
+
+SimThread *simthread_create(const SimDef *def, double speed, bool paused, char *err, size_t errsz) {
+    SimThread *st = calloc(1, sizeof *st);
+    if (st == NULL) {
+        snprintf(err, errsz, "out of memory");
+        return NULL;
+    }
+    if (sim_init(&st->sim, def) != 0) {
+        snprintf(err, errsz, "%s", st->sim.reason);
+        free(st);
+        return NULL;
+    }
+    st->chan = chan_create();
+    if (st->chan == NULL) {
+        snprintf(err, errsz, "out of memory");
+        free(st);
+        return NULL;
+    }
+    st->paused = paused;
+    st->speed = clamp_speed(speed);
+    st->hist_every = (long)fmax(1.0, round(SIMTHREAD_HIST_DT / def->dt));
+    hist_push(st);
+    publish(st);
+    return st;
+}
+
+int simthread_start(SimThread *st, char *err, size_t errsz) {
+    // signals go to the UI thread, which turns them into a clean exit
+    sigset_t all, old;
+    sigfillset(&all);
+    pthread_sigmask(SIG_BLOCK, &all, &old);
+    int rc = pthread_create(&st->thread, NULL, sim_main, st);
+    pthread_sigmask(SIG_SETMASK, &old, NULL);
+    if (rc != 0) {
+        snprintf(err, errsz, "cannot start the simulation thread: %s", strerror(rc));
+        return -1;
+    }
+    st->started = true;
+    return 0;
+}
+
+void simthread_destroy(SimThread *st) {
+    if (st == NULL) {
+        return;
+    }
+    if (st->started) {
+        chan_quit(st->chan);
+        pthread_join(st->thread, NULL);
+        st->started = false;
+    }
+    chan_destroy(st->chan);
+    free(st);
+}
+
+Channel *simthread_channel(SimThread *st) {
+    return st->chan;
+}
+
+int simthread_hook_on(SimThread *st, FrameHookFn fn, void *user, double fps) {
+    SimCmd c = {.kind = CMD_HOOK_ON, .hook = {.fn = fn, .user = user, .fps = fps}};
+    return chan_send(st->chan, &c);
+}
+
+void simthread_hook_off(SimThread *st) {
+    if (!st->started) {
+        st->hook = NULL;
+        st->hook_user = NULL;
+        return;
+    }
+    SimCmd c = {.kind = CMD_HOOK_OFF};
+    while (chan_send(st->chan, &c) != 0) {
+        if (chan_quitting(st->chan)) {
+            // ending anyway: it marks everything applied once it stops calling anything
+            chan_wait_applied(st->chan, CHAN_SEQ_ALL);
+            return;
+        }
+        // the queue is full: the sim drains it within a tick
+        struct timespec ms = {.tv_sec = 0, .tv_nsec = 1000000};
+        nanosleep(&ms, NULL);
+    }
+    chan_wait_applied(st->chan, c.seq);
+}

@@ -1,0 +1,40 @@
+// The real-time simulation thread: owns a Sim, steps it paced against CLOCK_MONOTONIC at a
+// requested speed (0.1x..10x or as fast as possible), applies the UI's commands between steps,
+// publishes a Snapshot about 60 times a second and calls an optional frame hook at fixed
+// intervals of simulation time (live recording).
+#pragma once
+
+#include <stdbool.h>
+#include <stddef.h>
+
+#include "channel.h"
+#include "core/sim.h"
+
+#define SIMTHREAD_PUBLISH_HZ 60.0 // snapshots per wall second while running
+#define SIMTHREAD_HIST_DT    0.02 // plot sample interval [s of sim time]
+
+typedef struct SimThread SimThread;
+
+// set up a simulation of def at real-time factor speed (0.1..10 or SPEED_MAX), paused or not,
+// and publish its first snapshot. Returns NULL with a message in err when def cannot be run
+// or memory is short. The thread does not run until simthread_start.
+SimThread *simthread_create(const SimDef *def, double speed, bool paused, char *err, size_t errsz);
+
+// start the thread (signals are blocked in it, so they reach the caller's thread). Returns 0,
+// or -1 with a message in err.
+int simthread_start(SimThread *st, char *err, size_t errsz);
+
+// stop the thread if it runs, wait for it and free everything. Call from the creating thread.
+void simthread_destroy(SimThread *st);
+
+// the channel to the UI (owned by st).
+Channel *simthread_channel(SimThread *st);
+
+// any thread but the sim's: start calling fn(sim, user) on the sim thread at every 1/fps of
+// simulation time from now (the first call is for the state at the moment the command is
+// applied). Returns 0, or -1 when the command queue is full.
+int simthread_hook_on(SimThread *st, FrameHookFn fn, void *user, double fps);
+
+// any thread but the sim's: stop calling the hook; when this returns, the hook is not running
+// and will not be called again.
+void simthread_hook_off(SimThread *st);
