@@ -1,0 +1,33 @@
+// The live terminal dashboard: the UI thread's loop. It owns every curses call (through
+// term.c), reads the simulation's snapshots and sends it commands through the channel.
+#pragma once
+
+#include <signal.h>
+#include <stddef.h>
+
+#include "config/config.h"
+#include "sim/channel.h"
+
+// how the dashboard starts and stops a live PNG recording; the app wires it to the renderer.
+// All three are called on the UI thread.
+typedef struct {
+    // start recording; returns 0, or -1 with a message in err
+    int (*start)(void *user, char *err, size_t errsz);
+    // stop recording (the frames written so far stay)
+    void (*stop)(void *user);
+    // frames written and dropped since start
+    void (*stats)(void *user, long *frames, long *dropped);
+    void *user;
+} DashRecorder;
+
+typedef struct {
+    const Config *cfg;           // the loaded config (gains are saved into cfg->path)
+    Channel *chan;               // to the running simulation thread
+    const DashRecorder *rec;     // NULL: the renderer is not built
+    volatile sig_atomic_t *quit; // set by the app's signal handlers: the loop ends when != 0
+} DashArgs;
+
+// run the dashboard until the user quits or *a->quit becomes nonzero; the terminal is restored
+// on every way out. Returns 0, or -1 with a message in err (printed by the caller, after the
+// terminal is back to normal).
+int dash_run(const DashArgs *a, char *err, size_t errsz);
