@@ -34,6 +34,7 @@ add_project_arguments(cc.get_supported_arguments([
 m_dep = cc.find_library('m', required: false)
 yaml_dep = dependency('yaml-0.1')
 thread_dep = dependency('threads')
+ncurses_dep = dependency('ncursesw', required: get_option('dashboard'))
 
 inc = include_directories('src')
 
@@ -42,7 +43,15 @@ datadir = get_option('prefix') / get_option('datadir') / meson.project_name()
 
 subdir('src/core')
 subdir('src/config')
+subdir('src/sim')
+if ncurses_dep.found()
+  subdir('src/dash')
+endif
 subdir('src/app')
+if ncurses_dep.found()
+  app_deps += dash_dep
+  app_args += '-DQT_HAVE_DASH=1'
+endif
 
 # the program sits at the top of the build folder: ./build/quadtether
 quadtether = executable('quadtether', app_src,
@@ -55,6 +64,6 @@ quadtether = executable('quadtether', app_src,
 subdir('tests')
 
 summary({
-  'dashboard': false,
+  'dashboard': ncurses_dep.found(),
   'render': false,
 }, section: 'features')

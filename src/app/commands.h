@@ -2,5 +2,10 @@
 // process exit status (0 success, 1 runtime failure, 2 usage or config error).
 #pragma once
 
+#include <signal.h>
+
 int cmd_run(int argc, char **argv);
 int cmd_bench(int argc, char **argv);
+
+// the live dashboard; stop is the signal flag of main.c: the dashboard ends when it is set
+int cmd_live(int argc, char **argv, volatile sig_atomic_t *stop);

@@ -1,4 +1,5 @@
 // quadtether: a quadcopter lowering a package on a winched tether, simulated.
+#include <signal.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -14,6 +15,8 @@ static const char usage[] =
     "Simulate a quadcopter lowering a package on a winched tether.\n"
     "\n"
     "commands:\n"
+    "  live     fly the scenario in a terminal dashboard and tune the gains (the default\n"
+    "           when no command is given)\n"
     "  run      run the scenario headless, write telemetry CSV and a summary\n"
     "  bench    time model + controller steps\n"
     "\n"
@@ -22,10 +25,37 @@ static const char usage[] =
     "  --help       this text\n"
     "  --version    the version\n";
 
+// the one mutable global: the signal that asked the program to stop (0 = none). Only the
+// handler writes it; the dashboard polls it and restores the terminal on its way out.
+static volatile sig_atomic_t stop_signal;
+
+static void on_stop_signal(int sig) {
+    stop_signal = sig;
+}
+
+// SIGINT, SIGTERM, SIGHUP and SIGQUIT end the dashboard cleanly. No SA_RESTART, so a wait for
+// a key returns at once.
+static void catch_stop_signals(void) {
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_stop_signal;
+    sigemptyset(&sa.sa_mask);
+    static const int sigs[] = {SIGINT, SIGTERM, SIGHUP, SIGQUIT};
+    for (size_t i = 0; i < sizeof sigs / sizeof sigs[0]; i++) {
+        sigaction(sigs[i], &sa, NULL);
+    }
+}
+
+static int live(int argc, char **argv) {
+    catch_stop_signals();
+    return cmd_live(argc, argv, &stop_signal);
+}
+
 int main(int argc, char **argv) {
-    if (argc < 2) {
-        fputs(usage, stderr);
-        return 2;
+    // no command, or options only: the dashboard
+    if (argc < 2 || (strncmp(argv[1], "--", 2) == 0 && strcmp(argv[1], "--help") != 0 &&
+                     strcmp(argv[1], "--version") != 0)) {
+        return live(argc - 1, argv + 1);
     }
     const char *cmd = argv[1];
     if (strcmp(cmd, "--help") == 0 || strcmp(cmd, "-h") == 0 || strcmp(cmd, "help") == 0) {
@@ -35,6 +65,9 @@ int main(int argc, char **argv) {
     if (strcmp(cmd, "--version") == 0) {
         printf(PROG " %s\n", QT_VERSION);
         return 0;
+    }
+    if (strcmp(cmd, "live") == 0) {
+        return live(argc - 2, argv + 2);
     }
     if (strcmp(cmd, "run") == 0) {
         return cmd_run(argc - 2, argv + 2);

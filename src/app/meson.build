@@ -1,4 +1,4 @@
 # the command-line front end; the executable itself is declared at the top level
-app_src = files('main.c', 'cli.c', 'run.c', 'report.c', 'bench.c')
+app_src = files('main.c', 'cli.c', 'run.c', 'report.c', 'bench.c', 'live.c')
 app_args = ['-DQT_VERSION="' + meson.project_version() + '"']
 app_deps = [config_dep]
