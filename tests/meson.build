@@ -1,1 +1,3 @@
-
+if ncurses_dep.found()
+  subdir('dash')
+endif

@@ -1,0 +1,26 @@
+# the live dashboard: the channel and the simulation thread with real threads (suite
+# 'threads', run under ThreadSanitizer in CI), the text and screens without a terminal, and
+# the real binary driven through tmux
+
+test_channel = executable('test_channel', 'test_channel.c',
+  include_directories: inc,
+  dependencies: [sim_dep],
+)
+# timing checks (real-time pacing) want the machine to themselves
+test('channel', test_channel, suite: 'threads', timeout: 120, is_parallel: false)
+
+test_text = executable('test_dash_text', 'test_text.c',
+  include_directories: inc,
+  dependencies: [dash_dep],
+)
+test('dash_text', test_text, suite: 'dash',
+  env: ['QT_CONFIG_YAML=' + (meson.project_source_root() / 'config.yaml')],
+)
+
+sh = find_program('sh')
+test('dash_tmux', sh,
+  args: [files('tmux_e2e.sh'), quadtether, meson.project_source_root() / 'config.yaml'],
+  suite: 'dash',
+  timeout: 60,
+  is_parallel: false,
+)

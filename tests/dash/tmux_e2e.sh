@@ -1,0 +1,140 @@
+#!/bin/sh
+# End to end: the real quadtether binary in a detached tmux session of a fixed size, its screen
+# read with capture-pane. Checks the hover tension, the arrow keys, saving a gain into a copy of
+# the config (diff of the file), resizing, the "terminal too small" screen, q and SIGTERM
+# giving the shell back. Polls with timeouts, no fixed sleeps.
+#   usage: tmux_e2e.sh QUADTETHER CONFIG_YAML
+set -u
+BIN=$1
+SRC=$2
+# the pane's shell starts in a temporary folder: absolute paths
+case $BIN in /*) ;; *) BIN=$(pwd)/$BIN ;; esac
+case $SRC in /*) ;; *) SRC=$(pwd)/$SRC ;; esac
+
+if ! command -v tmux >/dev/null 2>&1; then
+    echo "skip: tmux is not installed"
+    exit 77
+fi
+
+DIR=$(mktemp -d "${TMPDIR:-/tmp}/qt-dash-XXXXXX") || exit 1
+SOCK="$DIR/tmux.sock"
+# a private tmux server: nothing of the user's tmux is touched
+t() { tmux -S "$SOCK" -f /dev/null "$@"; }
+cleanup() {
+    t kill-server >/dev/null 2>&1
+    rm -rf "$DIR"
+}
+trap cleanup EXIT
+trap 'exit 1' INT TERM HUP
+
+screen() { t capture-pane -p -t qt; }
+fail() {
+    echo "FAIL: $*"
+    echo "--- screen ---"
+    screen
+    echo "--------------"
+    exit 1
+}
+ok() { echo "ok   $*"; }
+
+# true once the command "$@" succeeds, polling every 50 ms for at most $LIMIT seconds
+LIMIT=5
+poll() {
+    end=$(($(date +%s) + LIMIT + 1))
+    while :; do
+        if "$@"; then
+            return 0
+        fi
+        if [ "$(date +%s)" -ge "$end" ]; then
+            return 1
+        fi
+        sleep 0.05
+    done
+}
+shows() { screen | grep -Eq -- "$1"; }
+lacks() { ! screen | grep -Eq -- "$1"; }
+
+# the shipped config set to hover: the reference equal to the initial state (x 0, z 5, l 1).
+# The gains are spelled the way cfg_save_gains writes numbers ("25", not "25.0"): it rewrites
+# all fifteen kp/ki/kd scalars, so any other spelling would show up in the diff below.
+sed -e '/^reference:/,/^$/ s/^\(  x:\) *[-0-9.]*/\1 0.0/' \
+    -e '/^reference:/,/^$/ s/^\(  z:\) *[-0-9.]*/\1 5.0/' \
+    -e '/^reference:/,/^$/ s/^\(  l:\) *[-0-9.]*/\1 1.0/' \
+    -e '/^  pid:/,/^$/ s/\(k[pid]: [0-9]*\)\.0$/\1/' \
+    "$SRC" >"$DIR/config.yaml" || exit 1
+cp "$DIR/config.yaml" "$DIR/orig.yaml"
+"$BIN" run --config "$DIR/config.yaml" --quiet || fail "the hover config does not run"
+
+# not a terminal: exit 2 with a pointer to run and render
+out=$("$BIN" --config "$DIR/config.yaml" </dev/null 2>&1)
+rc=$?
+[ "$rc" -eq 2 ] || fail "without a terminal the status is $rc, not 2"
+case "$out" in *"quadtether run"*"quadtether render"*) ;; *) fail "no pointer to run/render: $out" ;; esac
+ok "no terminal: status 2, pointing at run and render"
+
+t new-session -d -s qt -x 100 -y 30 -c "$DIR" sh || exit 1
+t send-keys -t qt -l "'$BIN' --config config.yaml; echo EXIT=\$?"
+t send-keys -t qt Enter
+
+# the dashboard is up and the hover tension is m_p g = 4.905 N
+LIMIT=10
+poll shows 'RUNNING' || fail "the dashboard did not start"
+LIMIT=5
+poll shows 'TENSION Q +4\.9[0-9] N' || fail "hover tension is not about 4.9 N"
+ok "hover tension about 4.9 N"
+
+# three presses of the right arrow: x_ref 1.5, and x_q on its way there
+t send-keys -t qt Right Right Right
+poll shows '^x_q +[-+][0-9.]+ m +\+1\.500 ' || fail "x_ref did not become 1.500"
+x_moving() { screen | awk '$1 == "x_q" { exit !($2 > 0.2) }'; }
+poll x_moving || fail "x_q does not move toward x_ref"
+ok "three Right presses: x_ref 1.5, x_q moving"
+
+# a gain change and s: exactly that value changes in the file
+t send-keys -t qt +
+t send-keys -t qt s
+poll shows 'gains saved' || fail "no confirmation of the save"
+changes=$(diff "$DIR/orig.yaml" "$DIR/config.yaml")
+kp_line=$(awk '/^    x:/ { f = 1 } f && /kp:/ { print NR; exit }' "$DIR/orig.yaml")
+expect="${kp_line}c${kp_line}
+<       kp: 0.2
+---
+>       kp: 0.24"
+[ "$changes" = "$expect" ] || fail "the saved file differs in more than x.kp:
+$changes"
+ok "+ then s changes exactly controller.pid.x.kp in the file"
+
+# a resize re-lays the screen: header across the new width, footer on the new last line
+width() { screen | head -n 1 | awk '{ print length }'; }
+[ "$(width)" -le 100 ] || fail "header wider than the pane"
+t resize-window -t qt -x 132 -y 40
+relaid() {
+    [ "$(width)" -ge 125 ] && [ "$(screen | wc -l)" -eq 40 ] &&
+        screen | sed -n 40p | grep -q 'q quit'
+}
+poll relaid || fail "the screen was not re-laid at 132 x 40"
+ok "resize re-lays the screen"
+
+# smaller than 80 x 24: a clear message, and the dashboard again when it grows
+t resize-window -t qt -x 70 -y 20
+poll shows 'terminal too small' || fail "no 'terminal too small' at 70 x 20"
+t resize-window -t qt -x 100 -y 30
+poll shows 'RUNNING' || fail "the dashboard did not come back at 100 x 30"
+lacks 'too small' || fail "'terminal too small' stayed"
+ok "terminal too small, and back"
+
+# q gives the shell back with a clean exit
+t send-keys -t qt q
+poll shows '^EXIT=0' || fail "q did not quit with status 0"
+lacks 'TENSION' || fail "the dashboard is still on the screen after q"
+ok "q restores the shell"
+
+# SIGTERM restores the terminal too (the shell reports 128 + 15)
+t send-keys -t qt -l "clear; sh -c 'echo \$\$ >pid; exec \"\$0\" --config config.yaml' '$BIN'; echo EXIT=\$?"
+t send-keys -t qt Enter
+poll shows 'RUNNING' || fail "the dashboard did not start again"
+kill -TERM "$(cat "$DIR/pid")"
+poll shows '^EXIT=143' || fail "SIGTERM did not end the dashboard cleanly"
+lacks 'TENSION' || fail "the dashboard is still on the screen after SIGTERM"
+ok "SIGTERM restores the shell"
+exit 0
