@@ -70,8 +70,9 @@ void canvas_line(Canvas *c, int x0, int y0, int x1, int y1, int layer, int dash)
     int dx = abs(x1 - x0), sx = x0 < x1 ? 1 : -1;
     int dy = -abs(y1 - y0), sy = y0 < y1 ? 1 : -1;
     int err = dx + dy;
-    for (int i = 0;; i++) {
-        if (dash <= 0 || (i / dash) % 2 == 0) {
+    for (;;) {
+        // dashes follow the position, so a line drawn in many pieces stays evenly dashed
+        if (dash <= 0 || ((x0 + y0) / dash) % 2 == 0) {
             canvas_dot(c, x0, y0, layer);
         }
         if (x0 == x1 && y0 == y1) {

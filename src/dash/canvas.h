@@ -46,8 +46,8 @@ double canvas_aspect(const Canvas *c);
 // set dot (x, y) (y down) to layer unless a higher layer is there; outside is ignored
 void canvas_dot(Canvas *c, int x, int y, int layer);
 
-// a line of dots from (x0, y0) to (x1, y1), both ends included; dash > 0 draws dash dots on
-// and dash off
+// a line of dots from (x0, y0) to (x1, y1), both ends included; dash > 0 draws it dashed:
+// the dots where (x + y) / dash is even
 void canvas_line(Canvas *c, int x0, int y0, int x1, int y1, int layer, int dash);
 
 // the same in fractional dot coordinates, clipped to the canvas first: safe for any value,

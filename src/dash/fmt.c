@@ -29,6 +29,10 @@ void fmt_fixed(char *buf, size_t n, double v, int width, int decimals, bool plus
     }
     for (int d = decimals; d >= 0; d--) {
         snprintf(tmp, sizeof tmp, plus ? "%+.*f" : "%.*f", d, v);
+        if (strspn(tmp, "+-0.") == strlen(tmp)) {
+            // rounds to zero: no "-0.000"
+            snprintf(tmp, sizeof tmp, plus ? "%+.*f" : "%.*f", d, 0.0);
+        }
         if ((int)strlen(tmp) <= width) {
             right_align(buf, n, tmp, width);
             return;

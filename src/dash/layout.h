@@ -9,7 +9,7 @@
 
 #define LAYOUT_MIN_COLS 80
 #define LAYOUT_MIN_ROWS 24
-#define LAYOUT_STATE_W  48 // the state table's width
+#define LAYOUT_STATE_W  49 // the state table's width
 #define LAYOUT_PLOTS    6  // plot slots: x, z, l on the left; phi, Q, theta on the right
 
 typedef struct {

@@ -35,10 +35,10 @@ static const KeyBind binds[] = {
 
 const ActionHelp ui_action_help[ACT_COUNT] = {
     [ACT_NONE] = {"", "", ""},
-    [ACT_X_LEFT] = {"← h", "Left h", "x reference left by {ref}"},
-    [ACT_X_RIGHT] = {"→ l", "Right l", "x reference right by {ref}"},
-    [ACT_Z_UP] = {"↑ k", "Up k", "z reference up by {ref}"},
-    [ACT_Z_DOWN] = {"↓ j", "Down j", "z reference down by {ref}"},
+    [ACT_X_LEFT] = {"← h", "Left h", "x reference left {ref}"},
+    [ACT_X_RIGHT] = {"→ l", "Right l", "x reference right {ref}"},
+    [ACT_Z_UP] = {"↑ k", "Up k", "z reference up {ref}"},
+    [ACT_Z_DOWN] = {"↓ j", "Down j", "z reference down {ref}"},
     [ACT_ROPE_DOWN] = {"[ PgDn", "[ PgDn", "rope shorter by {rope}"},
     [ACT_ROPE_UP] = {"] PgUp", "] PgUp", "rope longer by {rope}"},
     [ACT_GAIN_NEXT] = {"Tab", "Tab", "select the next gain"},
@@ -47,11 +47,11 @@ const ActionHelp ui_action_help[ACT_COUNT] = {
     [ACT_GAIN_DIV] = {"-", "-", "gain / 1.2"},
     [ACT_GAIN_FINE_UP] = {"*", "*", "gain + 5% (x 1.05)"},
     [ACT_GAIN_FINE_DOWN] = {"/", "/", "gain - 5% (/ 1.05)"},
-    [ACT_GAIN_EDIT] = {"Enter", "Enter", "type the gain (Esc cancels)"},
+    [ACT_GAIN_EDIT] = {"Enter", "Enter", "type a value (Esc cancels)"},
     [ACT_GAIN_ZERO] = {"0", "0", "set the gain to zero"},
     [ACT_PAUSE] = {"Space", "Space", "pause / resume"},
     [ACT_STEP] = {".", ".", "one step while paused"},
-    [ACT_RESET] = {"r", "r", "reset to t = 0 (gains stay)"},
+    [ACT_RESET] = {"r", "r", "reset to t = 0, gains kept"},
     [ACT_SLOWER] = {"<", "<", "slower (0.1x .. 10x, max)"},
     [ACT_FASTER] = {">", ">", "faster"},
     [ACT_SAVE] = {"s", "s", "save gains in the config"},
@@ -61,10 +61,10 @@ const ActionHelp ui_action_help[ACT_COUNT] = {
 };
 
 const FooterItem ui_footer[] = {
-    {"←→↑↓", "arrows", "ref"},   {"[ ]", "[ ]", "rope"},     {"Tab", "Tab", "gain"},
-    {"+ -", "+ -", "x1.2"},      {"Enter", "Enter", "type"}, {"s", "s", "save"},
-    {"Space", "Space", "pause"}, {"r", "r", "reset"},        {"< >", "< >", "speed"},
-    {"f", "f", "rec"},           {"?", "?", "help"},         {"q", "q", "quit"},
+    {"←→↑↓", "arrows", "ref", 1}, {"[]", "[]", "rope", 2},       {"Tab", "Tab", "gain", 2},
+    {"+-", "+-", "x1.2", 2},      {"Enter", "Enter", "type", 6}, {"Space", "Space", "pause", 3},
+    {"r", "r", "reset", 5},       {"<>", "<>", "speed", 7},      {"s", "s", "save", 3},
+    {"f", "f", "rec", 8},         {"?", "?", "help", 1},         {"q", "q", "quit", 1},
 };
 const int ui_footer_count = (int)(sizeof ui_footer / sizeof ui_footer[0]);
 

@@ -64,9 +64,10 @@ typedef struct {
 
 extern const ActionHelp ui_action_help[ACT_COUNT];
 
-// one entry of the footer: keys and a word
+// one entry of the footer: keys, a word, and how much it matters when space is short
 typedef struct {
     const char *keys, *keys_ascii, *what;
+    int prio; // 1 first
 } FooterItem;
 
 extern const FooterItem ui_footer[];

@@ -249,7 +249,8 @@ static void draw_tension(View *v, const Ui *ui, Grid *g) {
 
     // the gauge: slack left of 0, the nominal m_p g and the overload limit marked
     int w = r.w;
-    double lo = -0.15 * qmax, hi = 1.15 * qmax;
+    double top = fmax(qmax, nominal);
+    double lo = -0.15 * top, hi = 1.15 * top;
     double per = (hi - lo) / w;
     int c0 = (int)floor((0.0 - lo) / per);
     int cn = (int)floor((nominal - lo) / per);
@@ -292,7 +293,7 @@ static void draw_tension(View *v, const Ui *ui, Grid *g) {
         double t = s->u.u[i];
         bool sat = t >= p->thrust_max * (1.0 - 1e-9) || t <= 0.0;
         grid_text(g, x, yy, input_names[i], STY_NORMAL, 2);
-        int bw = hw - 3 - 6;
+        int bw = hw - 3 - 7; // "T1 ", the bar, "8.00", a mark, a space
         draw_bar(gl, g, x + 3, yy, bw, t / p->thrust_max, sat ? STY_WARN : STY_GOOD);
         fmt_fixed(b, sizeof b, t, 5, 2, false);
         grid_text(g, x + 3 + bw, yy, b, sat ? STY_WARN : STY_BOLD, 5);
@@ -322,7 +323,7 @@ static void draw_tension(View *v, const Ui *ui, Grid *g) {
 static const char *const loop_out_unit[LOOP_COUNT] = {"rad", "N", "N m", "rad", "m/s"};
 static const char *const loop_what[LOOP_COUNT] = {
     "x error [m] -> tilt toward +x [rad]", "z error [m] -> thrust above hover [N]",
-    "pitch error [rad] -> torque [N m]",   "swing [rad] -> tilt toward the payload [rad]",
+    "pitch error [rad] -> torque [N m]",   "swing [rad] -> tilt toward it [rad]",
     "rope error [m] -> winch [m/s]",
 };
 
@@ -349,7 +350,7 @@ static void draw_gains(View *v, const Ui *ui, Grid *g) {
         for (int j = 0; j < 3; j++) {
             double val = ui_gain_value(&ui->gains[k], j);
             fmt_compact(b, sizeof b, val, 7);
-            char cell[16];
+            char cell[40];
             snprintf(cell, sizeof cell, "%7s", b);
             bool sel = ui->sel == k * 3 + j;
             grid_text(g, x + 7 + 8 * j, y, cell, sel ? STY_SEL : STY_NORMAL, 7);
@@ -593,7 +594,6 @@ static void draw_side(View *v, const Ui *ui, Grid *g) {
     canvas_line_f(c, rx - 2, ry, rx + 2, ry, 3, 0);
     canvas_line_f(c, rx, ry - 2, rx, ry + 2, 3, 0);
     canvas_line_f(c, rx - 2, ly, rx + 2, ly, 3, 0);
-    canvas_line_f(c, rx, ry, rx, ly, 3, 3);
 
     // the rope, dashed when slack
     canvas_line_f(c, DX(xq), DY(zq), DX(pos[0]), DY(pos[1]), 2, s->q > 0.0 ? 0 : 1);
@@ -703,21 +703,26 @@ static void draw_footer(View *v, const Ui *ui, Grid *g) {
         grid_text(g, r.x, r.y, b, STY_WARN, r.w);
         return;
     }
-    // as many keys as fit, always ending with help and quit
-    int tail = 0;
-    for (int i = ui_footer_count - 2; i < ui_footer_count; i++) {
-        const FooterItem *f = &ui_footer[i];
-        tail += utf8_width(v->unicode ? f->keys : f->keys_ascii) + 1 + utf8_width(f->what) + 2;
+    // the keys that matter most, as many as fit, shown in their usual order
+    bool pick[32] = {false};
+    int used = 1;
+    for (int prio = 1; prio <= 9; prio++) {
+        for (int i = 0; i < ui_footer_count && i < 32; i++) {
+            const FooterItem *f = &ui_footer[i];
+            int w = utf8_width(v->unicode ? f->keys : f->keys_ascii) + 1 + utf8_width(f->what) + 2;
+            if (f->prio == prio && used + w <= r.w) {
+                pick[i] = true;
+                used += w;
+            }
+        }
     }
     pen_put(&p, " ", STY_NORMAL);
-    for (int i = 0; i < ui_footer_count; i++) {
+    for (int i = 0; i < ui_footer_count && i < 32; i++) {
         const FooterItem *f = &ui_footer[i];
-        const char *k = v->unicode ? f->keys : f->keys_ascii;
-        int w = utf8_width(k) + 1 + utf8_width(f->what) + 2;
-        if (i < ui_footer_count - 2 && p.x + w + tail > p.end) {
+        if (!pick[i]) {
             continue;
         }
-        pen_put(&p, k, STY_KEY);
+        pen_put(&p, v->unicode ? f->keys : f->keys_ascii, STY_KEY);
         snprintf(b, sizeof b, " %s  ", f->what);
         pen_put(&p, b, STY_DIM);
     }
@@ -769,9 +774,9 @@ static void draw_help(View *v, const Ui *ui, Grid *g) {
         int x = r.x + 2 + (i / per_col) * colw, y = r.y + 1 + i % per_col;
         const char *k = v->unicode ? ui_action_help[a].keys : ui_action_help[a].keys_ascii;
         char b[96];
-        grid_text(g, x, y, k, STY_KEY, 10);
+        grid_text(g, x, y, k, STY_KEY, 9);
         help_text(ui, (Action)a, b, sizeof b);
-        grid_text(g, x + 11, y, b, STY_NORMAL, colw - 12);
+        grid_text(g, x + 10, y, b, STY_NORMAL, colw - 11);
     }
     static const char *const notes[] = {
         "Plots: the last 10 s; dashed = reference. Angles in degrees.",

@@ -35,6 +35,10 @@ static void test_fixed(void) {
     ENSURE(strlen(b) == 8);
     fmt_fixed(b, sizeof b, -1.5e300, 6, 3, true);
     ENSURE(strlen(b) == 6);
+    fmt_fixed(b, sizeof b, -0.0004, 8, 3, true);
+    ENSURE_STR(b, "  +0.000"); // no negative zero
+    fmt_fixed(b, sizeof b, -0.0004, 6, 2, false);
+    ENSURE_STR(b, "  0.00");
     fmt_fixed(b, sizeof b, NAN, 6, 2, true);
     ENSURE_STR(b, "   nan");
     fmt_fixed(b, sizeof b, -INFINITY, 6, 2, true);
@@ -498,7 +502,7 @@ static void test_screen_help(void) {
     grid_init(&g, 80, 24);
     view_layout(&v, 80, 24);
     view_draw(&v, ui, &g);
-    ENSURE(screen_has(&g, "x reference left by 0.5 m"));
+    ENSURE(screen_has(&g, "x reference left 0.5 m"));
     ENSURE(screen_has(&g, "rope longer by 0.1 m"));
     ENSURE(screen_has(&g, "Shift-Tab"));
     ENSURE(screen_has(&g, "save gains in the config"));
@@ -725,6 +729,71 @@ static void test_events_listed(void) {
     chan_destroy(ch);
 }
 
+// a recorder that only counts, standing in for the renderer
+typedef struct {
+    int starts, stops;
+    bool fail;
+} FakeRec;
+
+static int fake_start(void *user, char *err, size_t errsz) {
+    FakeRec *f = user;
+    if (f->fail) {
+        snprintf(err, errsz, "frames: cannot create the folder");
+        return -1;
+    }
+    f->starts++;
+    return 0;
+}
+
+static void fake_stop(void *user) {
+    ((FakeRec *)user)->stops++;
+}
+
+static void fake_stats(void *user, long *frames, long *dropped) {
+    (void)user;
+    *frames = 12;
+    *dropped = 1;
+}
+
+static void test_recording(void) {
+    static Config cfg;
+    hover_config(&cfg);
+    Channel *ch = chan_create();
+    publish_sim(ch, &cfg, NULL);
+    FakeRec f = {0};
+    DashRecorder rec = {fake_start, fake_stop, fake_stats, &f};
+    Ui *ui = &the_ui;
+    ui_init(ui, &cfg, ch, &rec, true);
+    ui_key(ui, 'f');
+    ENSURE(ui->recording && f.starts == 1);
+    ui_sync(ui);
+    View v;
+    view_init(&v, true);
+    Grid g;
+    grid_init(&g, 100, 30);
+    view_layout(&v, 100, 30);
+    view_draw(&v, ui, &g);
+    ENSURE(screen_has(&g, "REC 12 fr 1 drop"));
+    ui_key(ui, 'f');
+    ENSURE(!ui->recording && f.stops == 1);
+    ENSURE_CONTAINS(ui_log_get(ui, 0)->text, "recording stopped: 12 frames, 1 dropped");
+    view_draw(&v, ui, &g);
+    ENSURE(!screen_has(&g, "REC"));
+    // a failed start is reported, nothing is recording
+    f.fail = true;
+    ui_key(ui, 'f');
+    ENSURE(!ui->recording);
+    ENSURE_CONTAINS(ui_log_get(ui, 0)->text, "cannot create the folder");
+    // quitting while recording stops it
+    f.fail = false;
+    ui_key(ui, 'f');
+    ui_stop_recording(ui);
+    ENSURE(f.stops == 2);
+    grid_fini(&g);
+    view_fini(&v);
+    chan_destroy(ch);
+}
+
 static const TestCase cases[] = {
     {"fixed", test_fixed},
     {"compact", test_compact},
@@ -750,6 +819,7 @@ static const TestCase cases[] = {
     {"keys_send_commands", test_keys_send_commands},
     {"save_waits_for_the_sim", test_save_waits_for_the_sim},
     {"events_listed", test_events_listed},
+    {"recording", test_recording},
     {0},
 };
 
