@@ -82,7 +82,14 @@ int cmd_live(int argc, char **argv, volatile sig_atomic_t *stop) {
 
     // the terminal is back to normal: messages may go out now
     rc = 0;
-    if (r != 0) {
+    if (r == DASH_ERR_TERMINAL) {
+        fprintf(stderr,
+                PROG ": %s\n"
+                     "  for a headless run with telemetry: " PROG " run [--csv FILE]\n"
+                     "  for PNG frames of the scenario:    " PROG " render\n",
+                err);
+        rc = 2;
+    } else if (r != 0) {
         fprintf(stderr, PROG ": %s\n", err);
         rc = 1;
     } else if (*stop != 0 && *stop != SIGINT) {

@@ -30,13 +30,13 @@ int dash_run(const DashArgs *a, char *err, size_t errsz) {
     Ui *ui = malloc(sizeof *ui);
     if (ui == NULL) {
         snprintf(err, errsz, "out of memory");
-        return -1;
+        return DASH_ERR_RUNTIME;
     }
     bool unicode = false;
     Term *t = term_open(&unicode, err, errsz);
     if (t == NULL) {
         free(ui);
-        return -1;
+        return DASH_ERR_TERMINAL;
     }
     ui_init(ui, a->cfg, a->chan, a->rec, unicode);
     View view;
@@ -45,7 +45,7 @@ int dash_run(const DashArgs *a, char *err, size_t errsz) {
     int rc = 0;
     if (relayout(t, &view, &grid) != 0) {
         snprintf(err, errsz, "out of memory");
-        rc = -1;
+        rc = DASH_ERR_RUNTIME;
     }
 
     // the screen is drawn every period, and at once after keys
@@ -74,7 +74,7 @@ int dash_run(const DashArgs *a, char *err, size_t errsz) {
         if (resized) {
             if (relayout(t, &view, &grid) != 0) {
                 snprintf(err, errsz, "out of memory");
-                rc = -1;
+                rc = DASH_ERR_RUNTIME;
                 break;
             }
             full = true;

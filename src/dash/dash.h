@@ -20,6 +20,8 @@ typedef struct {
     void *user;
 } DashRecorder;
 
+enum { DASH_ERR_RUNTIME = -1, DASH_ERR_TERMINAL = -2 };
+
 typedef struct {
     const Config *cfg;           // the loaded config (gains are saved into cfg->path)
     Channel *chan;               // to the running simulation thread
@@ -28,6 +30,7 @@ typedef struct {
 } DashArgs;
 
 // run the dashboard until the user quits or *a->quit becomes nonzero; the terminal is restored
-// on every way out. Returns 0, or -1 with a message in err (printed by the caller, after the
-// terminal is back to normal).
+// on every way out. Returns 0; DASH_ERR_TERMINAL when the terminal cannot be used; or
+// DASH_ERR_RUNTIME. Both errors come with a message in err, for the caller to print once the
+// terminal is back to normal.
 int dash_run(const DashArgs *a, char *err, size_t errsz);

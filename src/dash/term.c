@@ -30,7 +30,6 @@ enum {
     PAIR_PLOTREF,
     PAIR_QUAD,
     PAIR_LOAD,
-    PAIR_TITLE
 };
 
 static void set_styles(Term *t) {
@@ -67,8 +66,6 @@ static void set_styles(Term *t) {
     init_pair(PAIR_PLOTREF, COLOR_YELLOW, bg);
     init_pair(PAIR_QUAD, COLOR_CYAN, bg);
     init_pair(PAIR_LOAD, COLOR_YELLOW, bg);
-    init_pair(PAIR_TITLE, COLOR_BLUE, bg);
-    a[STY_TITLE] = A_BOLD | COLOR_PAIR(PAIR_TITLE);
     a[STY_GOOD] = COLOR_PAIR(PAIR_GOOD);
     a[STY_WARN] = A_BOLD | COLOR_PAIR(PAIR_WARN);
     a[STY_BAD] = A_BOLD | COLOR_PAIR(PAIR_BAD);
@@ -101,6 +98,16 @@ Term *term_open(bool *unicode, char *err, size_t errsz) {
         return NULL;
     }
     set_term(t->scr);
+    // a terminal that cannot move the cursor (TERM=dumb, say) would only scroll garbage
+    const char *cup = tigetstr("cup");
+    if (cup == NULL || cup == (const char *)-1) {
+        const char *term = getenv("TERM");
+        endwin();
+        delscreen(t->scr);
+        free(t);
+        snprintf(err, errsz, "the terminal (TERM=%s) cannot move the cursor", term ? term : "");
+        return NULL;
+    }
     cbreak();
     noecho();
     nonl();

@@ -12,7 +12,8 @@ typedef struct Term Term;
 
 // take over the terminal on stdin/stdout: locale, curses, keys, colours (none when NO_COLOR is
 // set or the terminal has none). *unicode says whether braille and box drawing may be used.
-// Returns NULL with a message in err (the terminal is left as it was).
+// Returns NULL with a message in err when the terminal cannot be used (no TERM, unknown, or
+// without cursor addressing); the terminal is left as it was.
 Term *term_open(bool *unicode, char *err, size_t errsz);
 
 // give the terminal back as it was; safe to call with NULL.

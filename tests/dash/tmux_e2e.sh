@@ -129,6 +129,13 @@ poll shows '^EXIT=0' || fail "q did not quit with status 0"
 lacks 'TENSION' || fail "the dashboard is still on the screen after q"
 ok "q restores the shell"
 
+# a terminal that cannot move the cursor is refused, like no terminal
+t send-keys -t qt -l "clear; TERM=dumb '$BIN' --config config.yaml; echo EXIT=\$?"
+t send-keys -t qt Enter
+poll shows '^EXIT=2' || fail "TERM=dumb did not exit with status 2"
+shows 'cannot move the cursor' || fail "no message for TERM=dumb"
+ok "TERM=dumb refused with status 2"
+
 # SIGTERM restores the terminal too (the shell reports 128 + 15)
 t send-keys -t qt -l "clear; sh -c 'echo \$\$ >pid; exec \"\$0\" --config config.yaml' '$BIN'; echo EXIT=\$?"
 t send-keys -t qt Enter
