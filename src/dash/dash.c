@@ -38,7 +38,7 @@ int dash_run(const DashArgs *a, char *err, size_t errsz) {
         free(ui);
         return DASH_ERR_TERMINAL;
     }
-    ui_init(ui, a->cfg, a->chan, a->rec, unicode);
+    ui_init(ui, a->cfg, a->chan, a->rec);
     View view;
     view_init(&view, unicode);
     Grid grid = {0};

@@ -105,15 +105,6 @@ void grid_fill(Grid *g, Rect r, const char *glyph, Style st) {
     }
 }
 
-void grid_restyle(Grid *g, int x, int y, int w, Style st) {
-    if (y < 0 || y >= g->h) {
-        return;
-    }
-    for (int i = x < 0 ? 0 : x; i < x + w && i < g->w; i++) {
-        g->cells[(size_t)y * (size_t)g->w + (size_t)i].style = (unsigned char)st;
-    }
-}
-
 const Cell *grid_at(const Grid *g, int x, int y) {
     if (x < 0 || y < 0 || x >= g->w || y >= g->h) {
         return NULL;

@@ -63,9 +63,6 @@ int grid_text_right(Grid *g, int xend, int y, const char *s, Style st);
 // fill r with the one-column character glyph in style st
 void grid_fill(Grid *g, Rect r, const char *glyph, Style st);
 
-// change the style of w cells from (x, y)
-void grid_restyle(Grid *g, int x, int y, int w, Style st);
-
 // the cell at (x, y), or NULL outside
 const Cell *grid_at(const Grid *g, int x, int y);
 

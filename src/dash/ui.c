@@ -111,7 +111,7 @@ double ui_ref_move(double v, double step, double lo, double hi) {
     return n;
 }
 
-double *ui_gain_field(PidGains *g, int which) {
+static double *gain_field(PidGains *g, int which) {
     return which == 0 ? &g->kp : which == 1 ? &g->ki : &g->kd;
 }
 
@@ -138,7 +138,9 @@ void ui_note(Ui *ui, NoteLevel level, const char *fmt, ...) {
     va_end(ap);
 }
 
-void ui_flash(Ui *ui, const char *fmt, ...) {
+// a short message in the footer, for UI_FLASH_SEC
+static void ui_flash(Ui *ui, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static void ui_flash(Ui *ui, const char *fmt, ...) {
     va_list ap;
     va_start(ap, fmt);
     vsnprintf(ui->flash, sizeof ui->flash, fmt, ap);
@@ -163,12 +165,11 @@ static void adopt(Ui *ui) {
     ui->speed = s->speed;
 }
 
-void ui_init(Ui *ui, const Config *cfg, Channel *chan, const DashRecorder *rec, bool unicode) {
+void ui_init(Ui *ui, const Config *cfg, Channel *chan, const DashRecorder *rec) {
     memset(ui, 0, sizeof *ui);
     ui->cfg = cfg;
     ui->chan = chan;
     ui->rec = rec;
-    ui->unicode = unicode;
     chan_latest(chan, &ui->snap);
     adopt(ui);
     ui->sent = ui->snap.cmd_seq;
@@ -187,6 +188,20 @@ static void save_gains(Ui *ui) {
     memcpy(ui->saved, s->gains, sizeof ui->saved);
     ui_note(ui, NOTE_GOOD, "gains saved to %s", ui->cfg->path);
     ui_flash(ui, "gains saved to %s", ui->cfg->path);
+}
+
+// how an event of the core's log is shown: the rope and the run in trouble are bad, limits
+// are warnings
+static NoteLevel event_level(EventKind k) {
+    switch (k) {
+    case EV_SLACK:
+    case EV_ROPE_PUSH:
+    case EV_DIVERGED:
+    case EV_ITER_FAILED:
+        return NOTE_BAD;
+    default:
+        return NOTE_WARN;
+    }
 }
 
 // the core's new events into the list; the open ones are kept up to date
@@ -209,9 +224,7 @@ static void take_events(Ui *ui) {
         e->seq = seq;
         e->ev = s->events[seq - first];
         e->t = e->ev.t0;
-        e->level = e->ev.kind == EV_DIVERGED || e->ev.kind == EV_ITER_FAILED ? NOTE_BAD
-                   : e->ev.kind == EV_SLACK || e->ev.kind == EV_ROPE_PUSH    ? NOTE_BAD
-                                                                             : NOTE_WARN;
+        e->level = event_level(e->ev.kind);
     }
     ui->ev_next = s->event_count;
     unsigned long n = ui->log_count < UI_LOG ? ui->log_count : UI_LOG;
@@ -262,7 +275,7 @@ static const char *const gain_names[3] = {"kp", "ki", "kd"};
 static void set_gain(Ui *ui, double v) {
     int loop = ui->sel / 3, which = ui->sel % 3;
     PidGains g = ui->gains[loop];
-    *ui_gain_field(&g, which) = v;
+    *gain_field(&g, which) = v;
     SimCmd c = {.kind = CMD_GAINS, .gains = {.loop = (Loop)loop, .g = g}};
     if (send(ui, &c)) {
         ui->gains[loop] = g;

@@ -109,8 +109,7 @@ typedef struct {
     const Config *cfg;
     Channel *chan;
     const DashRecorder *rec;
-    bool unicode; // braille and box drawing allowed
-    double now;   // wall clock [s], set by the loop before ui_key and ui_sync
+    double now; // wall clock [s], set by the loop before ui_key and ui_sync
 
     Snapshot snap; // the latest
 
@@ -145,7 +144,7 @@ typedef struct {
 } Ui;
 
 // set up from cfg and the channel's first snapshot. rec may be NULL.
-void ui_init(Ui *ui, const Config *cfg, Channel *chan, const DashRecorder *rec, bool unicode);
+void ui_init(Ui *ui, const Config *cfg, Channel *chan, const DashRecorder *rec);
 
 // read the latest snapshot: adopt its values when no command is in flight, take new events,
 // finish a pending save, read the recorder's counts.
@@ -157,14 +156,10 @@ unsigned ui_key(Ui *ui, int key);
 // add a note to the event list
 void ui_note(Ui *ui, NoteLevel level, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
 
-// show a short message in the footer
-void ui_flash(Ui *ui, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-
 // the i-th newest entry of the event list (0 = newest), or NULL
 const LogEntry *ui_log_get(const Ui *ui, unsigned long i);
 
 // the value of gain which (0 kp, 1 ki, 2 kd) of g
-double *ui_gain_field(PidGains *g, int which);
 double ui_gain_value(const PidGains *g, int which);
 
 // stop a recording that is still going (before the app tears the renderer down)

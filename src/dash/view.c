@@ -537,6 +537,21 @@ static double nice_up(double v) {
     return (m <= 1.0 ? 1.0 : m <= 2.0 ? 2.0 : m <= 5.0 ? 5.0 : 10.0) * e;
 }
 
+// world [m] to side-view dots: centre (cx, cz), m metres per dot across, asp a dot's
+// height over its width, W x H dots
+typedef struct {
+    double cx, cz, m, asp;
+    int W, H;
+} SideMap;
+
+static double side_x(const SideMap *s, double wx) {
+    return (wx - s->cx) / s->m + 0.5 * s->W;
+}
+
+static double side_y(const SideMap *s, double wz) {
+    return 0.5 * s->H - (wz - s->cz) / (s->m * s->asp); // screen y points down
+}
+
 static void draw_side(View *v, const Ui *ui, Grid *g) {
     Rect r = v->lay.side;
     const Snapshot *s = &ui->snap;
@@ -574,32 +589,33 @@ static void draw_side(View *v, const Ui *ui, Grid *g) {
         v->side_m = 1.2 * need;
     }
     double m = v->side_m;
-    double cx = 0.5 * (x0 + x1), cz = 0.5 * (z0 + z1);
-    // world to dots
-#define DX(wx) ((wx - cx) / m + 0.5 * W)
-#define DY(wz) (0.5 * H - (wz - cz) / (m * asp))
+    const SideMap sm = {0.5 * (x0 + x1), 0.5 * (z0 + z1), m, asp, W, H};
 
-    // the ground and a tick every metre (world-fixed, so motion shows)
-    if (DY(0.0) >= 0 && DY(0.0) < H) {
-        canvas_line_f(c, 0, DY(0.0), W - 1, DY(0.0), 1, 0);
+    // the ground and a tick every metre or more (world-fixed, so motion shows)
+    double gy = side_y(&sm, 0.0);
+    if (gy >= 0 && gy < H) {
+        canvas_line_f(c, 0, gy, W - 1, gy, 1, 0);
     }
     double tick = nice_up(fmax(1.0, 6.0 * m));
-    double bottom = fmin(DY(0.0), H - 1);
-    for (double tx = ceil((cx - 0.5 * W * m) / tick) * tick; DX(tx) < W; tx += tick) {
-        canvas_line_f(c, DX(tx), bottom, DX(tx), bottom - 1, 1, 0);
+    double bottom = fmin(gy, H - 1);
+    // (a bounded count: far from the origin tx + tick may round back to tx)
+    double tx = ceil((sm.cx - 0.5 * W * m) / tick) * tick;
+    for (int k = 0; k < W && side_x(&sm, tx) < W; k++, tx += tick) {
+        canvas_line_f(c, side_x(&sm, tx), bottom, side_x(&sm, tx), bottom - 1, 1, 0);
     }
 
     // the reference: a cross where the quad should be, a bar where the payload should hang
-    double rx = DX(xr), ry = DY(zr), ly = DY(zr - lr);
+    double rx = side_x(&sm, xr), ry = side_y(&sm, zr), ly = side_y(&sm, zr - lr);
     canvas_line_f(c, rx - 2, ry, rx + 2, ry, 3, 0);
     canvas_line_f(c, rx, ry - 2, rx, ry + 2, 3, 0);
     canvas_line_f(c, rx - 2, ly, rx + 2, ly, 3, 0);
 
     // the rope, dashed when slack
-    canvas_line_f(c, DX(xq), DY(zq), DX(pos[0]), DY(pos[1]), 2, s->q > 0.0 ? 0 : 1);
+    double ax = side_x(&sm, xq), az = side_y(&sm, zq);
+    double px = side_x(&sm, pos[0]), py = side_y(&sm, pos[1]);
+    canvas_line_f(c, ax, az, px, py, 2, s->q > 0.0 ? 0 : 1);
 
     // the payload, a small block
-    double px = DX(pos[0]), py = DY(pos[1]);
     for (int dy = -1; dy <= 1; dy++) {
         canvas_line_f(c, px - 1, py + dy, px + 1, py + dy, 4, 0);
     }
@@ -607,14 +623,11 @@ static void draw_side(View *v, const Ui *ui, Grid *g) {
     // the drone: the arm along b_x (at least a few dots long) and the rotor posts along b_z
     double arm = fmax(p->d / m, 3.0);
     double bx = cos(th), bz = sin(th);
-    double ax = DX(xq), az = DY(zq);
-    double ex = arm * bx, ez = -arm * bz / asp; // screen y points down
-    canvas_line_f(c, ax - ex, az - ez, ax + ex, az + ez, 5, 0);
+    double ex = arm * bx, ez = -arm * bz / asp;
     double ux = -bz * 1.5, uz = -bx * 1.5 / asp; // b_z = [-sin th, cos th], up on screen
+    canvas_line_f(c, ax - ex, az - ez, ax + ex, az + ez, 5, 0);
     canvas_line_f(c, ax - ex, az - ez, ax - ex + ux, az - ez + uz, 5, 0);
     canvas_line_f(c, ax + ex, az + ez, ax + ex + ux, az + ez + uz, 5, 0);
-#undef DX
-#undef DY
 
     CanvasInk ink = {
         .style = {STY_NORMAL, STY_DIM, s->q > 0.0 ? STY_NORMAL : STY_BAD, STY_REF, STY_LOAD,

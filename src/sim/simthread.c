@@ -1,6 +1,7 @@
 #include "simthread.h"
 
 #include <errno.h>
+#include <float.h>
 #include <math.h>
 #include <signal.h>
 #include <stdint.h>
@@ -69,21 +70,32 @@ static double clamp_speed(double speed) {
 
 // --- what a step leaves behind --------------------------------------------------------------
 
+// v as a float; beyond float's range it becomes an infinity (a plain cast would be undefined)
+static float to_float(double v) {
+    if (v > FLT_MAX) {
+        return INFINITY;
+    }
+    if (v < -FLT_MAX) {
+        return -INFINITY;
+    }
+    return (float)v;
+}
+
 static void hist_push(SimThread *st) {
     const Sim *sim = &st->sim;
     const Cascade *c = &sim->cascade;
     st->hist[st->hist_count % SNAP_HISTORY] = (HistSample){
         .t = sim_time(sim),
-        .x = (float)sim->s.s[ST_XQ],
-        .x_ref = (float)sim->ref.x,
-        .z = (float)sim->s.s[ST_ZQ],
-        .z_ref = (float)sim->ref.z,
-        .theta = (float)sim->s.s[ST_TH],
-        .theta_ref = (float)c->theta_ref,
-        .phi = (float)sim->s.s[ST_PHI],
-        .q = (float)sim->q,
-        .l = (float)sim->s.s[ST_L],
-        .l_ref = (float)sim->ref.l,
+        .x = to_float(sim->s.s[ST_XQ]),
+        .x_ref = to_float(sim->ref.x),
+        .z = to_float(sim->s.s[ST_ZQ]),
+        .z_ref = to_float(sim->ref.z),
+        .theta = to_float(sim->s.s[ST_TH]),
+        .theta_ref = to_float(c->theta_ref),
+        .phi = to_float(sim->s.s[ST_PHI]),
+        .q = to_float(sim->q),
+        .l = to_float(sim->s.s[ST_L]),
+        .l_ref = to_float(sim->ref.l),
     };
     st->hist_count++;
 }

@@ -405,7 +405,7 @@ static void draw_screen(bool unicode, int cols, int rows, void (*tweak)(Snapshot
     hover_config(&cfg);
     Channel *ch = chan_create();
     publish_sim(ch, &cfg, tweak);
-    ui_init(ui, &cfg, ch, NULL, unicode);
+    ui_init(ui, &cfg, ch, NULL);
     View v;
     view_init(&v, unicode);
     grid_init(g, cols, rows);
@@ -474,6 +474,38 @@ static void test_screen_diverged(void) {
     grid_fini(&g);
 }
 
+// a run far gone: huge and non-finite numbers everywhere must neither hang nor crash
+static void absurd(Snapshot *s) {
+    s->s.s[ST_XQ] = 1e17;
+    s->s.s[ST_ZQ] = -3e300;
+    s->s.s[ST_PHI] = NAN;
+    s->s.s[ST_L] = INFINITY;
+    s->q = -1e308;
+    s->u.u[IN_T1] = NAN;
+    s->terms[LOOP_Z].p = 1e200;
+    s->hist[3].x = NAN;
+    s->hist[4].x = INFINITY;
+    s->hist[5].q = 1e30f;
+    s->hist[6].z = -1e30f;
+    s->status = SIM_DIVERGED;
+    s->reason[0] = '\0';
+}
+
+static void test_screen_absurd_values(void) {
+    Grid g;
+    draw_screen(true, 80, 24, absurd, &g, &the_ui);
+    ENSURE(screen_has(&g, "DIVERGED"));
+    char row[4096];
+    for (int y = 0; y < g.h; y++) {
+        grid_row_text(&g, y, row, sizeof row);
+        ENSURE(utf8_width(row) == 80);
+    }
+    grid_fini(&g);
+    draw_screen(false, 200, 60, absurd, &g, &the_ui);
+    ENSURE(screen_has(&g, "DIVERGED"));
+    grid_fini(&g);
+}
+
 static void slack(Snapshot *s) {
     s->q = -0.5;
     s->paused = true;
@@ -493,7 +525,7 @@ static void test_screen_help(void) {
     Channel *ch = chan_create();
     publish_sim(ch, &cfg, NULL);
     Ui *ui = &the_ui;
-    ui_init(ui, &cfg, ch, NULL, true);
+    ui_init(ui, &cfg, ch, NULL);
     ENSURE(ui_key(ui, '?') & UI_REDRAW);
     ENSURE(ui->help);
     View v;
@@ -523,7 +555,7 @@ static void test_keys_send_commands(void) {
     Channel *ch = chan_create();
     publish_sim(ch, &cfg, NULL);
     Ui *ui = &the_ui;
-    ui_init(ui, &cfg, ch, NULL, true);
+    ui_init(ui, &cfg, ch, NULL);
     SimCmd c[CHAN_QUEUE];
 
     // three presses of the right arrow: 0.5, 1.0, 1.5, shown at once
@@ -655,7 +687,7 @@ static void test_save_waits_for_the_sim(void) {
     Channel *ch = chan_create();
     publish_sim(ch, &cfg, NULL);
     Ui *ui = &the_ui;
-    ui_init(ui, &cfg, ch, NULL, true);
+    ui_init(ui, &cfg, ch, NULL);
     ui_key(ui, '+'); // x.kp 0.2 -> 0.24, not yet applied
     ui_key(ui, 's');
     ui_sync(ui);
@@ -688,7 +720,7 @@ static void test_events_listed(void) {
     Channel *ch = chan_create();
     publish_sim(ch, &cfg, NULL);
     Ui *ui = &the_ui;
-    ui_init(ui, &cfg, ch, NULL, true);
+    ui_init(ui, &cfg, ch, NULL);
 
     // two events, the second still open
     Snapshot *s = chan_back(ch);
@@ -763,7 +795,7 @@ static void test_recording(void) {
     FakeRec f = {0};
     DashRecorder rec = {fake_start, fake_stop, fake_stats, &f};
     Ui *ui = &the_ui;
-    ui_init(ui, &cfg, ch, &rec, true);
+    ui_init(ui, &cfg, ch, &rec);
     ui_key(ui, 'f');
     ENSURE(ui->recording && f.starts == 1);
     ui_sync(ui);
@@ -815,6 +847,7 @@ static const TestCase cases[] = {
     {"screen_too_small", test_screen_too_small},
     {"screen_diverged", test_screen_diverged},
     {"screen_slack", test_screen_slack},
+    {"screen_absurd_values", test_screen_absurd_values},
     {"screen_help", test_screen_help},
     {"keys_send_commands", test_keys_send_commands},
     {"save_waits_for_the_sim", test_save_waits_for_the_sim},
