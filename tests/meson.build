@@ -24,3 +24,7 @@ test('cli', find_program('test_cli.sh'),
   suite: 'core',
   timeout: 120,
 )
+
+if ncurses_dep.found()
+  subdir('dash')
+endif
