@@ -181,6 +181,54 @@ void fmt_event(char *buf, size_t n, const Event *e) {
     case EV_LENGTH_LIMIT:
         snprintf(buf, n, "rope held at its length limit %.2f m%s", e->peak, dur);
         break;
+    case EV_SNAP:
+        snprintf(buf, n, "rope snapped taut: impulse %.3g N s", e->peak);
+        break;
+    case EV_TOUCHDOWN:
+        snprintf(buf, n, "package touched down at %.2f m/s", e->peak);
+        break;
+    case EV_TOUCHDOWN_SEEN:
+        snprintf(buf, n, "touchdown seen in the tension drop (Q %.2f N)", e->peak);
+        break;
+    case EV_RELEASE:
+        snprintf(buf, n, "package released %.2f m from the target", e->peak);
+        break;
+    case EV_LANDED:
+        snprintf(buf, n, "drone landed at %.2f m/s", e->peak);
+        break;
+    case EV_ITER_CHECK:
+        snprintf(buf, n, "seed iteration would diverge here (m_p/m_q = %.2f)", e->peak);
+        break;
+    case EV_HOLD:
+        snprintf(buf, n, "SAFETY HOLD: references frozen, hovering");
+        break;
+    case EV_SAFE_SWING:
+        snprintf(buf, n, "LIMIT swing: |phi| up to %.1f deg%s", e->peak * 180.0 / QT_PI, dur);
+        break;
+    case EV_SAFE_SLACK:
+        snprintf(buf, n, "LIMIT tension low: Q down to %.2f N%s", e->peak, dur);
+        break;
+    case EV_SAFE_OVERLOAD:
+        snprintf(buf, n, "LIMIT overload: Q up to %.2f N%s", e->peak, dur);
+        break;
+    case EV_SAFE_TILT:
+        snprintf(buf, n, "LIMIT tilt: |theta| up to %.1f deg%s", e->peak * 180.0 / QT_PI, dur);
+        break;
+    case EV_SAFE_ALTITUDE:
+        snprintf(buf, n, "LIMIT altitude: down to %.2f m%s", e->peak, dur);
+        break;
+    case EV_SAFE_TOUCHDOWN:
+        snprintf(buf, n, "LIMIT touchdown speed %.2f m/s", e->peak);
+        break;
+    case EV_SAFE_SATURATION:
+        snprintf(buf, n, "LIMIT saturated for %.2f s%s", e->peak, dur);
+        break;
+    case EV_CRASH:
+        snprintf(buf, n, "CRASH at %.2f m/s: the simulation stopped (r resets)", e->peak);
+        break;
+    case EV_ABORT:
+        snprintf(buf, n, "SAFETY ABORT: the simulation stopped (r resets)");
+        break;
     case EV_DIVERGED:
         snprintf(buf, n, "DIVERGED: the simulation stopped (r resets)");
         break;

@@ -28,9 +28,10 @@ static const KeyBind binds[] = {
     {'\t', ACT_GAIN_NEXT},     {DK_BTAB, ACT_GAIN_PREV}, {'+', ACT_GAIN_MUL},
     {'-', ACT_GAIN_DIV},       {'*', ACT_GAIN_FINE_UP},  {'/', ACT_GAIN_FINE_DOWN},
     {DK_ENTER, ACT_GAIN_EDIT}, {'0', ACT_GAIN_ZERO},     {' ', ACT_PAUSE},
-    {'.', ACT_STEP},           {'r', ACT_RESET},         {'<', ACT_SLOWER},
-    {'>', ACT_FASTER},         {'s', ACT_SAVE},          {'f', ACT_RECORD},
-    {'?', ACT_HELP},           {'q', ACT_QUIT},          {DK_CTRL_C, ACT_QUIT},
+    {'.', ACT_STEP},           {'r', ACT_RESET},         {'a', ACT_AUTO},
+    {'<', ACT_SLOWER},         {'>', ACT_FASTER},        {'s', ACT_SAVE},
+    {'f', ACT_RECORD},         {'?', ACT_HELP},          {'q', ACT_QUIT},
+    {DK_CTRL_C, ACT_QUIT},
 };
 
 const ActionHelp ui_action_help[ACT_COUNT] = {
@@ -52,6 +53,7 @@ const ActionHelp ui_action_help[ACT_COUNT] = {
     [ACT_PAUSE] = {"Space", "Space", "pause / resume"},
     [ACT_STEP] = {".", ".", "one step while paused"},
     [ACT_RESET] = {"r", "r", "reset to t = 0, gains kept"},
+    [ACT_AUTO] = {"a", "a", "references back to the scenario"},
     [ACT_SLOWER] = {"<", "<", "slower (0.1x .. 10x, max)"},
     [ACT_FASTER] = {">", ">", "faster"},
     [ACT_SAVE] = {"s", "s", "save gains in the config"},
@@ -440,6 +442,18 @@ unsigned ui_key(Ui *ui, int key) {
         }
         break;
     }
+    case ACT_AUTO:
+        if (ui->snap.scn_steps == 0) {
+            ui_flash(ui, "no scenario: the references are yours (--scenario NAME plays one)");
+        } else if (!ui->snap.manual) {
+            ui_flash(ui, "the scenario already has the references");
+        } else {
+            SimCmd c = {.kind = CMD_RESUME};
+            if (send(ui, &c)) {
+                ui_flash(ui, "references back to the scenario");
+            }
+        }
+        break;
     case ACT_SLOWER:
     case ACT_FASTER: {
         double v = ui_speed_next(ui->speed, ui_action_of(key) == ACT_FASTER ? 1 : -1);

@@ -46,6 +46,7 @@ typedef enum {
     ACT_PAUSE,
     ACT_STEP,
     ACT_RESET,
+    ACT_AUTO,
     ACT_SLOWER,
     ACT_FASTER,
     ACT_SAVE,

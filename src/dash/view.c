@@ -112,7 +112,9 @@ static void draw_header(View *v, const Ui *ui, Grid *g) {
     snprintf(b, sizeof b, "speed %s  rtf %s  ", sp, rtf);
     pen_put(&p, b, STY_BAR);
     if (s->status != SIM_OK) {
-        pen_put(&p, s->status == SIM_DIVERGED ? " DIVERGED " : " ITERATION FAILED ", STY_ALERT);
+        static const char *const stopped[] = {"", " DIVERGED ", " ITERATION FAILED ", " CRASHED ",
+                                              " ABORTED "};
+        pen_put(&p, stopped[s->status], STY_ALERT);
     } else if (ui->paused) {
         pen_put(&p, " PAUSED ", STY_WARN);
     } else {
@@ -120,6 +122,22 @@ static void draw_header(View *v, const Ui *ui, Grid *g) {
     }
     snprintf(b, sizeof b, "  %s  ", s->controller);
     pen_put(&p, b, STY_BAR);
+    // who has the references: the scenario, a person, or the safety hold
+    if (s->hold) {
+        pen_put(&p, " HOLD ", STY_ALERT);
+        pen_put(&p, "  ", STY_BAR);
+    } else if (s->scn_steps > 0) {
+        const char *name = ui->cfg->scenario_name[0] ? ui->cfg->scenario_name : "scenario";
+        if (s->manual) {
+            pen_put(&p, " MANUAL ", STY_WARN); // 'a' gives the references back
+        } else {
+            int step = s->scn_step < s->scn_steps ? s->scn_step + 1 : s->scn_steps;
+            snprintf(b, sizeof b, "%s %d/%d%s", name, step, s->scn_steps,
+                     s->scn_step >= s->scn_steps ? " done" : "");
+            pen_put(&p, b, STY_BAR);
+        }
+        pen_put(&p, "  ", STY_BAR);
+    }
     if (ui->recording) {
         snprintf(b, sizeof b, " REC %ld fr %ld drop ", ui->rec_frames, ui->rec_dropped);
         pen_put(&p, b, STY_ALERT);
@@ -223,7 +241,7 @@ static void draw_tension(View *v, const Ui *ui, Grid *g) {
     Rect r = v->lay.tension;
     const Snapshot *s = &ui->snap;
     const Params *p = &ui->cfg->sim.params;
-    double qmax = ui->cfg->safety.tension_max;
+    double qmax = ui->cfg->sim.safety.tension_max;
     double nominal = p->m_p * p->g;
     char b[64];
 
@@ -559,15 +577,17 @@ static void draw_side(View *v, const Ui *ui, Grid *g) {
     Canvas *c = &v->side;
     canvas_clear(c);
     const double *st = s->s.s;
-    double pos[2], vel[2];
-    dyn_payload(&s->s, pos, vel);
+    const double pos[2] = {s->pay[0], s->pay[1]};
     double xq = st[ST_XQ], zq = st[ST_ZQ], th = st[ST_TH];
     double xr = ui->ref.x, zr = ui->ref.z, lr = ui->ref.l;
 
-    // fit quad, payload and the reference (with the payload's place under it)
-    double xs[4] = {xq, pos[0], xr, xr}, zs[4] = {zq, pos[1], zr, zr - lr};
+    // fit quad, payload and the reference (with the payload's place under it), the ground
+    // below them and a released package
+    double xs[6] = {xq, pos[0], xr, xr, xq, s->package[0]};
+    double zs[6] = {
+        zq, pos[1], zr, zr - lr, p->ground ? p->ground_z : NAN, s->released ? s->package[1] : NAN};
     double x0 = INFINITY, x1 = -INFINITY, z0 = INFINITY, z1 = -INFINITY;
-    for (int i = 0; i < 4; i++) {
+    for (int i = 0; i < 6; i++) {
         if (isfinite(xs[i]) && isfinite(zs[i])) {
             x0 = fmin(x0, xs[i]);
             x1 = fmax(x1, xs[i]);
@@ -591,8 +611,9 @@ static void draw_side(View *v, const Ui *ui, Grid *g) {
     double m = v->side_m;
     const SideMap sm = {0.5 * (x0 + x1), 0.5 * (z0 + z1), m, asp, W, H};
 
-    // the ground and a tick every metre or more (world-fixed, so motion shows)
-    double gy = side_y(&sm, 0.0);
+    // the ground (when there is one) and a tick every metre or more (world-fixed, so
+    // motion shows)
+    double gy = p->ground ? side_y(&sm, p->ground_z) : INFINITY;
     if (gy >= 0 && gy < H) {
         canvas_line_f(c, 0, gy, W - 1, gy, 1, 0);
     }
@@ -613,7 +634,15 @@ static void draw_side(View *v, const Ui *ui, Grid *g) {
     // the rope, dashed when slack
     double ax = side_x(&sm, xq), az = side_y(&sm, zq);
     double px = side_x(&sm, pos[0]), py = side_y(&sm, pos[1]);
-    canvas_line_f(c, ax, az, px, py, 2, s->q > 0.0 ? 0 : 1);
+    bool taut = s->tether == TETHER_TAUT && s->q > 0.0;
+    canvas_line_f(c, ax, az, px, py, 2, taut ? 0 : 1);
+    // a released package where it was set down
+    if (s->released) {
+        double kx = side_x(&sm, s->package[0]), ky = side_y(&sm, s->package[1]);
+        for (int dy = -1; dy <= 1; dy++) {
+            canvas_line_f(c, kx - 1, ky + dy, kx + 1, ky + dy, 4, 0);
+        }
+    }
 
     // the payload, a small block
     for (int dy = -1; dy <= 1; dy++) {
@@ -630,8 +659,7 @@ static void draw_side(View *v, const Ui *ui, Grid *g) {
     canvas_line_f(c, ax + ex, az + ez, ax + ex + ux, az + ez + uz, 5, 0);
 
     CanvasInk ink = {
-        .style = {STY_NORMAL, STY_DIM, s->q > 0.0 ? STY_NORMAL : STY_BAD, STY_REF, STY_LOAD,
-                  STY_QUAD},
+        .style = {STY_NORMAL, STY_DIM, taut ? STY_NORMAL : STY_BAD, STY_REF, STY_LOAD, STY_QUAD},
         .ascii = {0, 0, 0, '+', 'O', '='},
     };
     canvas_blit(c, g, r.x, r.y, &ink);

@@ -55,6 +55,14 @@ typedef struct {
     bool paused;
     double speed;              // requested real-time factor, or SPEED_MAX
     double rtf;                // measured real-time factor (sim s per wall s; 0 while stopped)
+    double pay[4];             // payload x, z, vx, vz [m], [m/s] (any tether mode)
+    Tether tether;             // taut, slack in the air, or resting on the ground
+    bool landed;               // the drone sits on the ground
+    bool released;             // the package has been released ...
+    double package[2];         // ... and lies here [m]
+    int scn_step, scn_steps;   // scenario step in progress and how many (0: no scenario)
+    bool manual;               // a person has the references, not the scenario
+    bool hold;                 // safety hold engaged
     bool hook_on;              // the frame hook is enabled
     long hook_frames;          // frames handed to the hook since it was enabled
     unsigned long event_count; // events since the last reset
@@ -76,6 +84,7 @@ typedef enum {
     CMD_SPEED,     // requested real-time factor
     CMD_HOOK_ON,   // start calling a frame hook
     CMD_HOOK_OFF,  // stop calling it
+    CMD_RESUME,    // give the references back to the scenario (sim_resume_scenario)
     CMD_KIND_COUNT
 } SimCmdKind;
 

@@ -240,6 +240,9 @@ static void apply(SimThread *st, const SimCmd *c) {
         st->hook = NULL;
         st->hook_user = NULL;
         break;
+    case CMD_RESUME:
+        sim_resume_scenario(sim);
+        break;
     case CMD_KIND_COUNT:
         break;
     }
@@ -284,6 +287,19 @@ static void publish(SimThread *st) {
     sn->paused = st->paused;
     sn->speed = st->speed;
     sn->rtf = st->rtf;
+    double vel[2];
+    sim_payload(sim, sn->pay, vel);
+    sn->pay[2] = vel[0];
+    sn->pay[3] = vel[1];
+    sn->tether = sim->tether;
+    sn->landed = sim->landed;
+    sn->released = sim->released;
+    sn->package[0] = sim->package[0];
+    sn->package[1] = sim->package[1];
+    sn->scn_step = sim->player.step;
+    sn->scn_steps = sim->def.scenario.nsteps;
+    sn->manual = sim->manual;
+    sn->hold = sim->hold;
     sn->hook_on = st->hook != NULL;
     sn->hook_frames = st->hook_frames;
 

@@ -2,7 +2,8 @@
 # End to end: the real quadtether binary in a detached tmux session of a fixed size, its screen
 # read with capture-pane. Checks the hover tension, the arrow keys, saving a gain into a copy of
 # the config (diff of the file), resizing, the "terminal too small" screen, q and SIGTERM
-# giving the shell back. Polls with timeouts, no fixed sleeps.
+# giving the shell back, and a scenario handing the references to a person and back. Polls
+# with timeouts, no fixed sleeps.
 #   usage: tmux_e2e.sh QUADTETHER CONFIG_YAML
 set -u
 BIN=$1
@@ -54,13 +55,10 @@ poll() {
 shows() { screen | grep -Eq -- "$1"; }
 lacks() { ! screen | grep -Eq -- "$1"; }
 
-# the shipped config set to hover: the reference equal to the initial state (x 0, z 5, l 1).
-# The gains are spelled the way cfg_save_gains writes numbers ("25", not "25.0"): it rewrites
-# all fifteen kp/ki/kd scalars, so any other spelling would show up in the diff below.
+# the shipped config set to hover: the reference equal to the initial state (x 0, z 5, l 1)
 sed -e '/^reference:/,/^$/ s/^\(  x:\) *[-0-9.]*/\1 0.0/' \
     -e '/^reference:/,/^$/ s/^\(  z:\) *[-0-9.]*/\1 5.0/' \
     -e '/^reference:/,/^$/ s/^\(  l:\) *[-0-9.]*/\1 1.0/' \
-    -e '/^  pid:/,/^$/ s/\(k[pid]: [0-9]*\)\.0$/\1/' \
     "$SRC" >"$DIR/config.yaml" || exit 1
 cp "$DIR/config.yaml" "$DIR/orig.yaml"
 "$BIN" run --config "$DIR/config.yaml" --quiet || fail "the hover config does not run"
@@ -144,4 +142,16 @@ kill -TERM "$(cat "$DIR/pid")"
 poll shows '^EXIT=143' || fail "SIGTERM did not end the dashboard cleanly"
 lacks 'TENSION' || fail "the dashboard is still on the screen after SIGTERM"
 ok "SIGTERM restores the shell"
+
+# a scenario plays by itself; a reference key takes manual control, a gives it back
+t send-keys -t qt -l "clear; '$BIN' --config config.yaml --scenario delivery; echo EXIT=\$?"
+t send-keys -t qt Enter
+poll shows 'delivery [0-9]+/12' || fail "the delivery scenario is not shown playing"
+t send-keys -t qt Right
+poll shows ' MANUAL ' || fail "a reference key did not take manual control"
+t send-keys -t qt a
+poll shows 'delivery [0-9]+/12' || fail "a did not give the references back"
+t send-keys -t qt q
+poll shows '^EXIT=0' || fail "q did not quit the scenario run"
+ok "a scenario plays, a key takes manual control, a gives it back"
 exit 0
