@@ -102,8 +102,8 @@ static void test_delivery(void) {
     ENSURE(td != NULL);
     ENSURE_NEAR(sim->stats.touchdown_x, sim->def.target_x, 0.3);
     ENSURE_LT(sim->stats.touchdown_speed, 0.5);
-    ENSURE(first_event(sim, EV_TOUCHDOWN_SEEN) != NULL); // the tension drop said so
-    ENSURE(first_event(sim, EV_TOUCHDOWN_SEEN)->t0 > td->t0);
+    const Event *seen = first_event(sim, EV_TOUCHDOWN_SEEN); // the tension drop said so
+    ENSURE(seen != NULL && seen->t0 > td->t0);
     ENSURE(!(o.t_first_slack < td->t0)); // no slack before touchdown
     ENSURE(sim->released);
     ENSURE_LT(sim->stats.q_max, sim->def.safety.tension_max);
@@ -112,8 +112,8 @@ static void test_delivery(void) {
     ENSURE(sim->landed);
     ENSURE_NEAR(sim->s.s[ST_XQ], sim->def.pad_x, 0.3);
     ENSURE_NEAR(sim->s.s[ST_ZQ], sim->p.ground_z + sim->p.gear, 1e-9);
-    ENSURE(first_event(sim, EV_LANDED) != NULL);
-    ENSURE_LT(first_event(sim, EV_LANDED)->peak, sim->p.crash_speed);
+    const Event *landed = first_event(sim, EV_LANDED);
+    ENSURE(landed != NULL && landed->peak < sim->p.crash_speed);
     free(sim);
 }
 
@@ -127,7 +127,7 @@ static void test_swing(void) {
     ENSURE_LT(o.phi_tail[1], 1.0 * DEG);           // settled after the damped one
     ENSURE(sim->log.per_kind[EV_SAFE_SWING] >= 1); // the undamped swing breaks the limit
     const Event *e = first_event(sim, EV_SAFE_SWING);
-    ENSURE(e->t0 < 11.0);
+    ENSURE(e != NULL && e->t0 < 11.0);
     free(sim);
 }
 
