@@ -1,0 +1,309 @@
+#include "recorder.h"
+
+#include <math.h>
+#include <pthread.h>
+#include <signal.h>
+#include <stdbool.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "datadir.h"
+#include "encoder.h"
+#include "frames.h"
+#include "renderer.h"
+#include "scene.h"
+
+// snapshots waiting for the render thread
+#define QUEUE_LEN 8
+
+struct Recorder {
+    Config cfg; // copy; rows are not used (cfg.rows NULL)
+    SceneDesc desc;
+    RecorderDrawer drawer;
+    void *drawer_arg; // for drawer.open only
+    long first_frame;
+    Encoder *enc;
+    pthread_t thread;
+    bool thread_started;
+
+    // simulation thread only
+    History hist;
+    double next_t; // time of the next frame [s]
+    double last_t; // time of the last offer [s]
+    bool started;  // a frame has been taken
+
+    // guarded by lock
+    pthread_mutex_t lock;
+    pthread_cond_t cond; // queue changed, init finished, or quit
+    SceneFrame queue[QUEUE_LEN];
+    int head, count; // the render thread owns queue[head] while count > 0 and it works on it
+    long next_index; // file number of the next queued frame
+    long dropped;
+    bool quit, failed, ready;
+    char err[2048];
+};
+
+// --- the GL drawer ---------------------------------------------------------------------------
+
+typedef struct {
+    const char *data_dir;
+} GlArg;
+
+static void *gl_open(void *arg, const Config *cfg, char *err, size_t errsz) {
+    const GlArg *a = arg;
+    SceneDesc desc = scene_desc(cfg);
+    return renderer_create(&desc, cfg->render.msaa, a->data_dir, err, errsz);
+}
+
+static int gl_draw(void *self, const void *frame, unsigned char *rgba, char *err, size_t errsz) {
+    return renderer_draw(self, frame, rgba, err, errsz);
+}
+
+static void gl_close(void *self) {
+    renderer_destroy(self);
+}
+
+static const RecorderDrawer gl_drawer = {gl_open, gl_draw, gl_close};
+
+// --- the render thread -------------------------------------------------------------------------
+
+static void fail_locked(Recorder *r, const char *msg) {
+    if (!r->failed) {
+        r->failed = true;
+        snprintf(r->err, sizeof r->err, "%s", msg);
+    }
+}
+
+static void *render_main(void *arg) {
+    Recorder *r = arg;
+    sigset_t all;
+    sigfillset(&all);
+    pthread_sigmask(SIG_BLOCK, &all, NULL);
+
+    // the context is made here and lives on this thread
+    char err[2048] = "";
+    void *self = r->drawer.open(r->drawer_arg, &r->cfg, err, sizeof err);
+    pthread_mutex_lock(&r->lock);
+    if (self == NULL) {
+        fail_locked(r, err);
+    }
+    r->ready = true;
+    pthread_cond_broadcast(&r->cond);
+    if (self == NULL) {
+        pthread_mutex_unlock(&r->lock);
+        return NULL;
+    }
+
+    for (;;) {
+        while (r->count == 0 && !r->quit) {
+            pthread_cond_wait(&r->cond, &r->lock);
+        }
+        if (r->count == 0) {
+            break; // quit, and everything queued is drawn
+        }
+        SceneFrame *f = &r->queue[r->head];
+        long index = r->next_index - r->count;
+        bool failed = r->failed;
+        pthread_mutex_unlock(&r->lock);
+
+        // draw outside the lock; queue[head] is ours until count drops
+        bool ok = !failed;
+        if (ok) {
+            int slot;
+            uint8_t *px = enc_acquire(r->enc, &slot);
+            if (px == NULL) {
+                enc_error(r->enc, err, sizeof err);
+                ok = false;
+            } else if (r->drawer.draw(self, f, px, err, sizeof err) != 0) {
+                enc_cancel(r->enc, slot);
+                ok = false;
+            } else {
+                enc_submit(r->enc, slot, index);
+            }
+        }
+
+        pthread_mutex_lock(&r->lock);
+        if (!ok) {
+            fail_locked(r, err);
+            r->dropped++; // this frame will never be written
+        }
+        r->head = (r->head + 1) % QUEUE_LEN;
+        r->count--;
+        pthread_cond_broadcast(&r->cond);
+    }
+    pthread_mutex_unlock(&r->lock);
+    r->drawer.close(self);
+    return NULL;
+}
+
+// --- the public side ----------------------------------------------------------------------------
+
+static void recorder_free(Recorder *r) {
+    if (r->thread_started) {
+        pthread_mutex_lock(&r->lock);
+        r->quit = true;
+        pthread_cond_broadcast(&r->cond);
+        pthread_mutex_unlock(&r->lock);
+        pthread_join(r->thread, NULL);
+    }
+    if (r->enc) {
+        char err[1024];
+        if (enc_finish(r->enc, err, sizeof err) != 0) {
+            pthread_mutex_lock(&r->lock);
+            fail_locked(r, err);
+            pthread_mutex_unlock(&r->lock);
+        }
+        enc_destroy(r->enc);
+    }
+    pthread_mutex_destroy(&r->lock);
+    pthread_cond_destroy(&r->cond);
+    free(r);
+}
+
+Recorder *recorder_create_with(const Config *cfg, const RecorderDrawer *drawer, void *arg,
+                               char *err, size_t errsz) {
+    if (frames_prepare_dir(cfg->render.out_dir, err, errsz) != 0) {
+        return NULL;
+    }
+    Recorder *r = calloc(1, sizeof *r);
+    if (r == NULL) {
+        snprintf(err, errsz, "out of memory");
+        return NULL;
+    }
+    r->cfg = *cfg;
+    r->cfg.rows = NULL;
+    r->cfg.sim.rows = NULL;
+    r->cfg.sim.nrows = 0;
+    r->desc = scene_desc(&r->cfg);
+    r->drawer = *drawer;
+    r->drawer_arg = arg;
+    history_init(&r->hist, &r->desc);
+    r->first_frame = frames_next_free(cfg->render.out_dir);
+    r->next_index = r->first_frame;
+    pthread_mutex_init(&r->lock, NULL);
+    pthread_cond_init(&r->cond, NULL);
+
+    EncDesc ed = {.mode = ENC_PNG,
+                  .width = cfg->render.width,
+                  .height = cfg->render.height,
+                  .png_level = cfg->render.png_level,
+                  .dir = cfg->render.out_dir};
+    r->enc = enc_create(&ed, err, errsz);
+    if (r->enc == NULL) {
+        recorder_free(r);
+        return NULL;
+    }
+    int rc = pthread_create(&r->thread, NULL, render_main, r);
+    if (rc != 0) {
+        snprintf(err, errsz, "cannot start the render thread: %s", strerror(rc));
+        recorder_free(r);
+        return NULL;
+    }
+    r->thread_started = true;
+
+    // wait for the render thread's context, shaders and font
+    pthread_mutex_lock(&r->lock);
+    while (!r->ready) {
+        pthread_cond_wait(&r->cond, &r->lock);
+    }
+    bool failed = r->failed;
+    if (failed) {
+        snprintf(err, errsz, "%s", r->err);
+    }
+    pthread_mutex_unlock(&r->lock);
+    if (failed) {
+        recorder_free(r);
+        return NULL;
+    }
+    return r;
+}
+
+Recorder *recorder_create(const Config *cfg, const char *data_dir, char *err, size_t errsz) {
+    char dir[4096];
+    if (datadir_find(data_dir, dir, sizeof dir, err, errsz) != 0) {
+        return NULL;
+    }
+    // gl_open reads arg on the render thread before recorder_create_with returns
+    GlArg arg = {.data_dir = dir};
+    return recorder_create_with(cfg, &gl_drawer, &arg, err, errsz);
+}
+
+RecPush recorder_push(Recorder *r, const Sim *sim) {
+    if (sim->status != SIM_OK) {
+        return REC_NOT_DUE;
+    }
+    double t = sim_time(sim);
+    double fps = r->desc.fps;
+    // back in time (a reset): the frame grid starts again from here
+    if (r->started && t < r->last_t) {
+        r->started = false;
+    }
+    r->last_t = t;
+    if (r->started && t + FRAMES_EPS < r->next_t) {
+        return REC_NOT_DUE;
+    }
+    r->started = true;
+    r->next_t = (floor(t * fps + FRAMES_EPS) + 1.0) / fps;
+    history_add(&r->hist, sim);
+
+    // reserve the slot at the tail, fill it outside the lock, then publish it
+    pthread_mutex_lock(&r->lock);
+    if (r->failed) {
+        r->dropped++;
+        pthread_mutex_unlock(&r->lock);
+        return REC_FAILED;
+    }
+    if (r->count == QUEUE_LEN) {
+        r->dropped++;
+        pthread_mutex_unlock(&r->lock);
+        return REC_DROPPED;
+    }
+    int tail = (r->head + r->count) % QUEUE_LEN;
+    pthread_mutex_unlock(&r->lock);
+
+    // the render thread never touches a slot past head + count
+    scene_capture(&r->queue[tail], sim, &r->hist);
+
+    pthread_mutex_lock(&r->lock);
+    r->count++;
+    r->next_index++;
+    pthread_cond_broadcast(&r->cond);
+    pthread_mutex_unlock(&r->lock);
+    return REC_QUEUED;
+}
+
+void recorder_stats(Recorder *r, long *written, long *dropped) {
+    *written = enc_written(r->enc);
+    pthread_mutex_lock(&r->lock);
+    *dropped = r->dropped;
+    pthread_mutex_unlock(&r->lock);
+}
+
+int recorder_error(Recorder *r, char *err, size_t errsz) {
+    char enc_err[1024];
+    if (enc_error(r->enc, enc_err, sizeof enc_err) != 0) {
+        pthread_mutex_lock(&r->lock);
+        fail_locked(r, enc_err);
+        pthread_mutex_unlock(&r->lock);
+    }
+    pthread_mutex_lock(&r->lock);
+    int rc = 0;
+    if (r->failed) {
+        snprintf(err, errsz, "%s", r->err);
+        rc = -1;
+    }
+    pthread_mutex_unlock(&r->lock);
+    return rc;
+}
+
+long recorder_first_frame(const Recorder *r) {
+    return r->first_frame;
+}
+
+void recorder_destroy(Recorder *r) {
+    if (r == NULL) {
+        return;
+    }
+    recorder_free(r);
+}

@@ -1,0 +1,903 @@
+#include "scene.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "core/dynamics.h"
+
+// --- description and capture -------------------------------------------------------------
+
+SceneDesc scene_desc(const Config *cfg) {
+    return (SceneDesc){
+        .width = cfg->render.width,
+        .height = cfg->render.height,
+        .fps = cfg->render.fps,
+        .camera = cfg->render.camera,
+        .hud = cfg->render.hud,
+        .plot = cfg->render.plot,
+        .trail = cfg->render.trail,
+        .tension_max = cfg->safety.tension_max,
+        .params = cfg->sim.params,
+        .initial = cfg->sim.initial,
+        .ref = cfg->sim.ref,
+    };
+}
+
+// the ring holds one sample fewer than a frame carries: the current one is added on copy
+#define RING_CAP (SCENE_HIST_MAX - 1)
+
+void history_init(History *h, const SceneDesc *desc) {
+    memset(h, 0, sizeof *h);
+    h->window = fmax(desc->trail, desc->plot ? SCENE_PLOT_WINDOW : 0.0);
+    double per_frame = h->window * desc->fps;
+    h->stride = per_frame > RING_CAP - 2 ? (long)ceil(per_frame / (RING_CAP - 2)) : 1;
+}
+
+static HistSample sample_of(const Sim *sim) {
+    double p[2], v[2];
+    dyn_payload(&sim->s, p, v);
+    return (HistSample){.t = sim_time(sim),
+                        .xp = (float)p[0],
+                        .zp = (float)p[1],
+                        .q = (float)sim->q,
+                        .phi = (float)sim->s.s[ST_PHI]};
+}
+
+void history_add(History *h, const Sim *sim) {
+    double t = sim_time(sim);
+    if (h->frames > 0 && t < h->last_t) {
+        h->n = h->head = 0;
+        h->frames = 0;
+    }
+    if (h->frames % h->stride == 0) {
+        HistSample now = sample_of(sim);
+        if (h->n < RING_CAP) {
+            h->ring[(h->head + h->n) % RING_CAP] = now;
+            h->n++;
+        } else {
+            h->ring[h->head] = now;
+            h->head = (h->head + 1) % RING_CAP;
+        }
+    }
+    h->frames++;
+    h->last_t = t;
+}
+
+void scene_capture(SceneFrame *f, const Sim *sim, const History *h) {
+    double t = sim_time(sim);
+    f->t = t;
+    f->s = sim->s;
+    f->u = sim->u;
+    f->q = sim->q;
+    f->ref = sim->ref;
+
+    // the latest events, newest first
+    f->nevents = sim->log.count;
+    f->nev = 0;
+    for (unsigned long k = 0; k < SCENE_EVENTS && k < sim->log.count; k++) {
+        const Event *e = sim_event(sim, sim->log.count - 1 - k);
+        if (e == NULL) {
+            break;
+        }
+        f->ev[f->nev++] = *e;
+    }
+
+    // the samples inside the window (and one older, so the trail reaches its far end)
+    double from = t - h->window;
+    int first = h->n;
+    for (int i = 0; i < h->n; i++) {
+        if (h->ring[(h->head + i) % RING_CAP].t >= from) {
+            first = i;
+            break;
+        }
+    }
+    if (first > 0) {
+        first--;
+    }
+    f->nhist = 0;
+    for (int i = first; i < h->n; i++) {
+        const HistSample *hs = &h->ring[(h->head + i) % RING_CAP];
+        if (hs->t <= t) {
+            f->hist[f->nhist++] = *hs;
+        }
+    }
+    // and the present, when it was not sampled
+    if (f->nhist == 0 || f->hist[f->nhist - 1].t != t) {
+        f->hist[f->nhist++] = sample_of(sim);
+    }
+}
+
+// --- camera -------------------------------------------------------------------------------
+
+// frame margins as fractions of the frame: sides, top, bottom (room for the ground)
+#define FIT_SIDE   0.07
+#define FIT_TOP    0.10
+#define FIT_BOTTOM 0.16
+
+// the drone's extent around its centre [m]: sideways, above (thrust arrows), below
+static void drone_extent(const Params *p, double *side, double *up, double *down) {
+    *side = 1.6 * p->d;
+    *up = 2.2 * p->d;
+    *down = 0.6 * p->d;
+}
+
+Camera scene_camera(const SceneDesc *desc, const SceneFrame *f) {
+    Camera cam = {.w = desc->width, .h = desc->height};
+    double side, up, down;
+    drone_extent(&desc->params, &side, &up, &down);
+    double W = desc->width, H = desc->height;
+    double avail_w = W * (1.0 - 2.0 * FIT_SIDE), avail_h = H * (1.0 - FIT_TOP - FIT_BOTTOM);
+    const double payload_pad = 0.15;
+
+    if (desc->camera == CAM_FOLLOW) {
+        // a fixed scale for the run, centred between the drone and its payload
+        double lmax = fmax(desc->initial.s[ST_L], desc->ref.l);
+        double view = fmax(3.0, 2.0 * (lmax + up + 0.5));
+        cam.s = H * 0.8 / view;
+        double p[2], v[2];
+        dyn_payload(&f->s, p, v);
+        cam.cx = f->s.s[ST_XQ];
+        cam.cz = 0.5 * (f->s.s[ST_ZQ] + up + p[1] - payload_pad);
+        return cam;
+    }
+
+    // fixed: the initial state, the references and the target, with the ground when near
+    const State *s0 = &desc->initial;
+    const Reference *r = &desc->ref;
+    double p0[2], v0[2];
+    dyn_payload(s0, p0, v0);
+    double xmin = fmin(s0->s[ST_XQ], r->x) - side, xmax = fmax(s0->s[ST_XQ], r->x) + side;
+    double zmax = fmax(s0->s[ST_ZQ], r->z) + up;
+    double zmin = fmin(fmin(s0->s[ST_ZQ], r->z) - down, fmin(p0[1], r->z - r->l) - payload_pad);
+    xmin = fmin(xmin, p0[0] - payload_pad);
+    xmax = fmax(xmax, p0[0] + payload_pad);
+    double height = zmax - zmin;
+    if (zmin > 0.0 && zmin < 4.0 * height + 10.0) {
+        zmin = 0.0; // the ground and the target belong in the picture
+    }
+    double dx = fmax(xmax - xmin, 1.0), dz = fmax(zmax - zmin, 3.0);
+    cam.s = fmin(avail_w / dx, avail_h / dz);
+    cam.cx = 0.5 * (xmin + xmax);
+    // the lowest point sits at the bottom margin
+    cam.cz = zmin + (H * (1.0 - FIT_BOTTOM) - 0.5 * H) / cam.s;
+    return cam;
+}
+
+void camera_project(const Camera *cam, double x, double z, float *px, float *py) {
+    *px = (float)((x - cam->cx) * cam->s + 0.5 * cam->w);
+    *py = (float)(0.5 * cam->h - (z - cam->cz) * cam->s);
+}
+
+// --- drawing helpers -----------------------------------------------------------------------
+
+// palette
+static const Rgba SKY_TOP = {0.30f, 0.52f, 0.78f, 1.0f};
+static const Rgba SKY_LOW = {0.80f, 0.88f, 0.95f, 1.0f};
+static const Rgba GROUND_TOP = {0.44f, 0.58f, 0.32f, 1.0f};
+static const Rgba GROUND_LOW = {0.29f, 0.40f, 0.22f, 1.0f};
+static const Rgba GROUND_EDGE = {0.24f, 0.33f, 0.18f, 1.0f};
+static const Rgba WHITE = {1.0f, 1.0f, 1.0f, 1.0f};
+static const Rgba INK = {0.06f, 0.08f, 0.12f, 1.0f};
+static const Rgba LABEL = {0.70f, 0.77f, 0.87f, 1.0f};
+static const Rgba ROPE_SLACK = {0.62f, 0.72f, 0.88f, 1.0f};
+static const Rgba ROPE_LOW = {0.16f, 0.70f, 0.32f, 1.0f};
+static const Rgba ROPE_HIGH = {0.97f, 0.78f, 0.16f, 1.0f};
+static const Rgba ROPE_OVER = {0.90f, 0.14f, 0.10f, 1.0f};
+static const Rgba THRUST = {1.0f, 0.56f, 0.10f, 0.92f};
+static const Rgba BODY = {0.14f, 0.16f, 0.20f, 1.0f};
+static const Rgba ARM = {0.30f, 0.33f, 0.38f, 1.0f};
+static const Rgba ACCENT = {0.96f, 0.45f, 0.12f, 1.0f};
+static const Rgba ROTOR = {0.86f, 0.89f, 0.93f, 0.85f};
+static const Rgba BOX = {0.78f, 0.60f, 0.38f, 1.0f};
+static const Rgba BOX_EDGE = {0.45f, 0.32f, 0.18f, 1.0f};
+static const Rgba TAPE = {0.93f, 0.85f, 0.66f, 1.0f};
+static const Rgba TARGET = {0.99f, 0.80f, 0.10f, 1.0f};
+static const Rgba PLOT_Q = {0.99f, 0.74f, 0.26f, 1.0f};
+static const Rgba PLOT_PHI = {0.40f, 0.82f, 1.0f, 1.0f};
+
+// the rope's colour for tension q [N] against the overload limit qmax [N]
+static Rgba rope_color(double q, double qmax) {
+    if (!(q > 0.0)) {
+        return ROPE_SLACK;
+    }
+    if (q >= qmax) {
+        return ROPE_OVER;
+    }
+    double f = (q / qmax - 0.4) / 0.6;
+    return rgba_mix(ROPE_LOW, ROPE_HIGH, (float)fmin(fmax(f, 0.0), 1.0));
+}
+
+// v with decimals digits, never "-0.0"
+static void fmt_num(char *buf, size_t n, double v, int decimals) {
+    snprintf(buf, n, "%.*f", decimals, v);
+    bool zero = true;
+    for (const char *c = buf; *c; c++) {
+        if (*c >= '1' && *c <= '9') {
+            zero = false;
+        }
+    }
+    if (zero && buf[0] == '-') {
+        memmove(buf, buf + 1, strlen(buf));
+    }
+}
+
+// a grid step of 1, 2 or 5 times a power of ten with at least min_px pixels between lines
+static double grid_step(double s, double min_px) {
+    for (int e = -3; e <= 6; e++) {
+        static const double m[3] = {1.0, 2.0, 5.0};
+        for (int k = 0; k < 3; k++) {
+            double step = m[k] * pow(10.0, e);
+            if (step * s >= min_px) {
+                return step;
+            }
+        }
+    }
+    return 1e6;
+}
+
+// tick label text of a grid value (no "-0", no trailing zeros)
+static void fmt_tick(char *buf, size_t n, double v, double step) {
+    int decimals = step >= 1.0 ? 0 : (int)ceil(-log10(step) - 1e-9);
+    fmt_num(buf, n, v, decimals);
+}
+
+typedef struct {
+    const SceneDesc *desc;
+    const Font *font;
+    const SceneFrame *f;
+    Batch *b;
+    Camera cam;
+    float ui;               // pixels per design pixel (720 rows)
+    float hud_x1, hud_y1;   // the HUD panel's bottom-right corner, 0 when none
+    float plot_x0, plot_y1; // the plot panel's left and bottom edges
+} Ctx;
+
+static float halo_w(const Ctx *c) {
+    return 1.8f * c->ui;
+}
+
+static const Rgba HALO = {0.05f, 0.07f, 0.10f, 0.55f};
+
+// --- background: sky, ground, grid, ticks ---------------------------------------------------
+
+static void draw_background(Ctx *c) {
+    Batch *b = c->b;
+    const Camera *cam = &c->cam;
+    float W = (float)cam->w, H = (float)cam->h, ui = c->ui;
+    float gx, gy;
+    camera_project(cam, 0.0, 0.0, &gx, &gy);
+    float horizon = fminf(fmaxf(gy, 0.0f), H);
+    batch_rect(b, 0, 0, W, horizon, SKY_TOP, rgba_mix(SKY_TOP, SKY_LOW, horizon / H));
+    if (horizon < H) {
+        batch_rect(b, 0, horizon, W, H, GROUND_TOP, GROUND_LOW);
+    }
+
+    // the metric grid over the sky: minor lines, then major ones
+    double step = grid_step(cam->s, 80.0 * ui);
+    double minor = step / (fabs(step / pow(10.0, floor(log10(step))) - 2.0) < 1e-9 ? 4.0 : 5.0);
+    double x0 = cam->cx - 0.5 * W / cam->s, x1 = cam->cx + 0.5 * W / cam->s;
+    double z0 = cam->cz - 0.5 * H / cam->s, z1 = cam->cz + 0.5 * H / cam->s;
+    // lines one device pixel wide (or more for larger frames), snapped to whole pixels so
+    // that they need no edge smoothing and draw with the cheap flat program
+    float lw = fmaxf(1.0f, roundf(ui));
+    for (int pass = 0; pass < 2; pass++) {
+        double st = pass == 0 ? minor : step;
+        if (st * cam->s < 12.0 * ui) {
+            continue;
+        }
+        Rgba col = pass == 0 ? rgba(1, 1, 1, 0.10f) : rgba(1, 1, 1, 0.30f);
+        for (double x = ceil(x0 / st) * st; x <= x1; x += st) {
+            float px, py;
+            camera_project(cam, x, 0.0, &px, &py);
+            px = floorf(px - 0.5f * lw + 0.5f);
+            batch_rect(b, px, 0.0f, px + lw, horizon, col, col);
+        }
+        for (double z = fmax(ceil(z0 / st), 1.0) * st; z <= z1; z += st) {
+            float px, py;
+            camera_project(cam, 0.0, z, &px, &py);
+            py = floorf(py - 0.5f * lw + 0.5f);
+            if (py + lw < horizon) {
+                batch_rect(b, 0.0f, py, W, py + lw, col, col);
+            }
+        }
+    }
+
+    // the ground surface and its ruler
+    float label_px = 15.0f * ui;
+    char txt[32];
+    if (gy >= 0.0f && gy < H) {
+        batch_rect(b, 0, gy, W, gy + 3.0f * ui, rgba(0.55f, 0.70f, 0.38f, 1), GROUND_TOP);
+        batch_capsule(b, -4.0f, gy, W + 4.0f, gy, 1.0f * ui, GROUND_EDGE);
+        for (double x = ceil(x0 / step) * step; x <= x1; x += step) {
+            float px, py;
+            camera_project(cam, x, 0.0, &px, &py);
+            batch_capsule(b, px, gy, px, gy + 7.0f * ui, 0.9f * ui, GROUND_EDGE);
+            fmt_tick(txt, sizeof txt, x, step);
+            float tw = 0.5f * font_text_width(c->font, txt, label_px);
+            if (px - tw > 2.0f * ui && px + tw < W - 2.0f * ui) {
+                batch_text(b, c->font, px, gy + 24.0f * ui, label_px, txt, ALIGN_CENTER, WHITE,
+                           halo_w(c), HALO);
+            }
+        }
+        batch_text(b, c->font, W - 12.0f * ui, gy + 44.0f * ui, label_px, "x [m]", ALIGN_RIGHT,
+                   WHITE, halo_w(c), HALO);
+    } else {
+        for (double x = ceil(x0 / step) * step; x <= x1; x += step) {
+            float px, py;
+            camera_project(cam, x, 0.0, &px, &py);
+            fmt_tick(txt, sizeof txt, x, step);
+            float tw = 0.5f * font_text_width(c->font, txt, label_px);
+            if (px - tw > 2.0f * ui && px + tw < W - 2.0f * ui) {
+                batch_text(b, c->font, px, H - 10.0f * ui, label_px, txt, ALIGN_CENTER, WHITE,
+                           halo_w(c), HALO);
+            }
+        }
+    }
+
+    // height labels down the left edge, or just right of the HUD where it covers the edge
+    float zy = c->hud_y1 > 0.0f ? c->hud_y1 + 24.0f * ui : 24.0f * ui;
+    batch_text(b, c->font, 10.0f * ui, zy, label_px, "z [m]", ALIGN_LEFT, WHITE, halo_w(c), HALO);
+    for (double z = ceil(z0 / step) * step; z <= z1; z += step) {
+        float px, py;
+        camera_project(cam, 0.0, z, &px, &py);
+        float ty = py + 5.0f * ui;
+        if (py > horizon - 4.0f * ui || py < 12.0f * ui ||
+            (ty > zy - 20.0f * ui && ty < zy + 22.0f * ui)) {
+            continue;
+        }
+        float lx =
+            c->hud_y1 > 0.0f && ty < c->hud_y1 + 16.0f * ui ? c->hud_x1 + 10.0f * ui : 10.0f * ui;
+        fmt_tick(txt, sizeof txt, z, step);
+        batch_text(b, c->font, lx, ty, label_px, txt, ALIGN_LEFT, WHITE, halo_w(c), HALO);
+    }
+}
+
+// --- markers: target, reference ------------------------------------------------------------
+
+static void draw_markers(Ctx *c) {
+    Batch *b = c->b;
+    const SceneFrame *f = c->f;
+    float ui = c->ui;
+    float tx, ty;
+    camera_project(&c->cam, f->ref.x, 0.0, &tx, &ty);
+
+    // the delivery target: a pad on the ground under the x reference
+    float hw = fmaxf(0.25f * (float)c->cam.s, 16.0f * ui);
+    batch_box(b, tx, ty - 2.0f * ui, hw + 1.5f * ui, 4.5f * ui, 1, 0, 2.5f * ui, INK);
+    batch_box(b, tx, ty - 2.0f * ui, hw, 3.0f * ui, 1, 0, 2.0f * ui, TARGET);
+    for (float k = -hw + 6.0f * ui; k < hw - 3.0f * ui; k += 12.0f * ui) {
+        batch_capsule(b, tx + k, ty - 0.5f * ui, tx + k + 4.0f * ui, ty - 3.5f * ui, 1.2f * ui,
+                      rgba(0.15f, 0.13f, 0.05f, 0.85f));
+    }
+    batch_triangle(b, tx, ty - 10.0f * ui, 0, 1, 12.0f * ui, 7.0f * ui,
+                   rgba(0.15f, 0.13f, 0.05f, 0.9f));
+    batch_triangle(b, tx, ty - 12.0f * ui, 0, 1, 9.0f * ui, 5.0f * ui, TARGET);
+    batch_text(b, c->font, tx + hw + 6.0f * ui, ty - 6.0f * ui, 14.0f * ui, "target", ALIGN_LEFT,
+               WHITE, halo_w(c), HALO);
+
+    // the position reference: a ring with a cross, a faint guide down to the target
+    float rx, ry;
+    camera_project(&c->cam, f->ref.x, f->ref.z, &rx, &ry);
+    float rr = 13.0f * ui;
+    batch_dashed(b, rx, ry + rr, rx, ty - 24.0f * ui, 0.8f * ui, 6.0f * ui, 6.0f * ui,
+                 rgba(1, 1, 1, 0.35f));
+    batch_ring(b, rx, ry, rr, 2.4f * ui, rgba(0.05f, 0.07f, 0.10f, 0.30f));
+    batch_ring(b, rx, ry, rr, 1.1f * ui, rgba(1, 1, 1, 0.9f));
+    for (int k = 0; k < 4; k++) {
+        float dx = k == 0   ? 1.0f
+                   : k == 1 ? -1.0f
+                            : 0.0f,
+              dy = k == 2   ? 1.0f
+                   : k == 3 ? -1.0f
+                            : 0.0f;
+        batch_capsule(b, rx + dx * (rr - 5.0f * ui), ry + dy * (rr - 5.0f * ui),
+                      rx + dx * (rr + 6.0f * ui), ry + dy * (rr + 6.0f * ui), 1.0f * ui,
+                      rgba(1, 1, 1, 0.9f));
+    }
+    batch_text(b, c->font, rx + rr + 9.0f * ui, ry - rr, 14.0f * ui, "ref", ALIGN_LEFT, WHITE,
+               halo_w(c), HALO);
+}
+
+// --- the payload trail, rope, payload --------------------------------------------------------
+
+static void draw_trail(Ctx *c) {
+    const SceneFrame *f = c->f;
+    double span = c->desc->trail;
+    if (span <= 0.0 || f->nhist < 2) {
+        return;
+    }
+    float xy[2 * SCENE_HIST_MAX];
+    Rgba col[SCENE_HIST_MAX];
+    int n = 0;
+    for (int i = 0; i < f->nhist; i++) {
+        const HistSample *h = &f->hist[i];
+        double age = f->t - h->t;
+        if (age > span && !(i + 1 < f->nhist && f->t - f->hist[i + 1].t < span)) {
+            continue;
+        }
+        double fade = 1.0 - fmin(age / span, 1.0);
+        camera_project(&c->cam, h->xp, h->zp, &xy[2 * n], &xy[2 * n + 1]);
+        col[n] = rgba(1.0f, 1.0f, 1.0f, (float)(0.85 * fade * fade));
+        n++;
+    }
+    batch_polyline(c->b, xy, col, n, 1.5f * c->ui);
+}
+
+// the drone's draw scale [px/m]: true scale, but never narrower than 84 design pixels
+// (rotor tip to rotor tip), so that it reads in a wide view
+static float drone_scale(const Ctx *c) {
+    double span = 3.1 * c->desc->params.d;
+    return (float)fmax(c->cam.s, 84.0 * c->ui / span);
+}
+
+static void draw_rope_payload(Ctx *c) {
+    Batch *b = c->b;
+    const SceneFrame *f = c->f;
+    float ui = c->ui;
+    double p[2], v[2];
+    dyn_payload(&f->s, p, v);
+    float qx, qy, px, py;
+    camera_project(&c->cam, f->s.s[ST_XQ], f->s.s[ST_ZQ], &qx, &qy);
+    camera_project(&c->cam, p[0], p[1], &px, &py);
+    double phi = f->s.s[ST_PHI];
+    // rope direction on screen (quad to payload) and across it
+    float ux = (float)sin(phi), uy = (float)cos(phi);
+
+    Rgba rc = rope_color(f->q, c->desc->tension_max);
+    if (f->q > 0.0) {
+        batch_capsule(b, qx, qy, px, py, 3.3f * ui, rgba(0.05f, 0.07f, 0.10f, 0.35f));
+        batch_capsule(b, qx, qy, px, py, 2.2f * ui, rc);
+    } else {
+        batch_dashed(b, qx, qy, px, py, 1.6f * ui, 7.0f * ui, 5.0f * ui, rc);
+    }
+
+    // the rope-length reference: a bar across the rope at l_ref from the drone
+    float lx = qx + ux * (float)(f->ref.l * c->cam.s), ly = qy + uy * (float)(f->ref.l * c->cam.s);
+    float bw = 10.0f * ui;
+    batch_capsule(b, lx - uy * bw, ly + ux * bw, lx + uy * bw, ly - ux * bw, 2.4f * ui,
+                  rgba(0.05f, 0.07f, 0.10f, 0.45f));
+    batch_capsule(b, lx - uy * bw, ly + ux * bw, lx + uy * bw, ly - ux * bw, 1.2f * ui, WHITE);
+    batch_text(b, c->font, lx + uy * (bw + 6.0f * ui) + 2.0f * ui, ly + 5.0f * ui, 13.0f * ui,
+               "l ref", ALIGN_LEFT, WHITE, halo_w(c), HALO);
+
+    // the package: a box hanging along the rope, with tape and a hook
+    float hs = fmaxf(0.075f * (float)c->cam.s, 10.0f * ui);
+    batch_ring(b, px - ux * (hs + 2.5f * ui), py - uy * (hs + 2.5f * ui), 3.0f * ui, 1.1f * ui,
+               rgba(0.2f, 0.2f, 0.22f, 1));
+    batch_box(b, px, py, hs + 1.5f * ui, hs + 1.5f * ui, ux, uy, 3.0f * ui, BOX_EDGE);
+    batch_box(b, px, py, hs, hs, ux, uy, 2.0f * ui, BOX);
+    batch_box(b, px, py, hs, 0.22f * hs, ux, uy, 0.0f, TAPE);
+    batch_box(b, px + ux * 0.55f * hs - uy * 0.5f * hs, py + uy * 0.55f * hs + ux * 0.5f * hs,
+              0.18f * hs, 0.12f * hs, ux, uy, 0.5f * ui, rgba(0.45f, 0.32f, 0.18f, 0.6f));
+}
+
+// --- the drone -------------------------------------------------------------------------------
+
+typedef struct {
+    float ox, oy; // centre [px]
+    float bx[2];  // body x axis on screen, scaled [px/m]
+    float bz[2];  // thrust axis on screen, scaled [px/m]
+    float k;      // scale [px/m]
+} Body;
+
+// the screen point at a b_x + c b_z [m] from the drone's centre
+static void body_pt(const Body *d, double a, double c, float *x, float *y) {
+    *x = d->ox + (float)a * d->bx[0] + (float)c * d->bz[0];
+    *y = d->oy + (float)a * d->bx[1] + (float)c * d->bz[1];
+}
+
+static void draw_drone(Ctx *c) {
+    Batch *b = c->b;
+    const SceneFrame *f = c->f;
+    const Params *pm = &c->desc->params;
+    float ui = c->ui;
+    double th = f->s.s[ST_TH], d = pm->d;
+    Body bd = {.k = drone_scale(c)};
+    camera_project(&c->cam, f->s.s[ST_XQ], f->s.s[ST_ZQ], &bd.ox, &bd.oy);
+    // b_x = [cos th, sin th], b_z = [-sin th, cos th] (PHYSICS.md), screen y points down
+    float ax = (float)cos(th), ay = (float)-sin(th);
+    bd.bx[0] = ax * bd.k;
+    bd.bx[1] = ay * bd.k;
+    bd.bz[0] = (float)-sin(th) * bd.k;
+    bd.bz[1] = (float)-cos(th) * bd.k;
+    float zx = bd.bz[0] / bd.k, zy = bd.bz[1] / bd.k; // unit thrust axis on screen
+    float k = bd.k, dk = (float)d * k;                // d in pixels
+    float x0, y0, x1, y1;
+    double hover_side = 0.5 * (pm->m_q + pm->m_p) * pm->g;
+    double side_thrust[2] = {f->u.u[IN_T1] + f->u.u[IN_T2], f->u.u[IN_T3] + f->u.u[IN_T4]};
+    double rr = 0.55 * d; // rotor radius [m]
+    float thin = 1.0f * ui;
+
+    // the far rotor of each pair (2 and 4), a little higher and paler
+    for (int side = 0; side < 2; side++) {
+        double a = side == 0 ? -d : d;
+        body_pt(&bd, a - rr, 0.31 * d, &x0, &y0);
+        body_pt(&bd, a + rr, 0.31 * d, &x1, &y1);
+        batch_capsule(b, x0, y0, x1, y1, fmaxf(0.03f * dk, thin), rgba_alpha(ROTOR, 0.45f));
+    }
+
+    // landing legs with feet
+    for (int sgn = -1; sgn <= 1; sgn += 2) {
+        body_pt(&bd, sgn * 0.26 * d, -0.14 * d, &x0, &y0);
+        body_pt(&bd, sgn * 0.42 * d, -0.46 * d, &x1, &y1);
+        batch_capsule(b, x0, y0, x1, y1, fmaxf(0.028f * dk, 0.8f * ui), ARM);
+        body_pt(&bd, sgn * 0.30 * d, -0.46 * d, &x0, &y0);
+        body_pt(&bd, sgn * 0.56 * d, -0.46 * d, &x1, &y1);
+        batch_capsule(b, x0, y0, x1, y1, fmaxf(0.034f * dk, 0.8f * ui), BODY);
+    }
+
+    // the arm through the body, and the motors at its ends: 1, 2 at -d b_x, 3, 4 at +d b_x
+    body_pt(&bd, -d, 0.02 * d, &x0, &y0);
+    body_pt(&bd, d, 0.02 * d, &x1, &y1);
+    batch_capsule(b, x0, y0, x1, y1, fmaxf(0.055f * dk, thin), ARM);
+    for (int side = 0; side < 2; side++) {
+        double a = side == 0 ? -d : d;
+        body_pt(&bd, a, 0.11 * d, &x0, &y0);
+        batch_box(b, x0, y0, 0.085f * dk, 0.13f * dk, ax, ay, 0.035f * dk, BODY);
+    }
+
+    // the body: a light rim for contrast, the hull, a canopy and an accent stripe
+    body_pt(&bd, 0.0, 0.02 * d, &x0, &y0);
+    batch_box(b, x0, y0, 0.40f * dk + 1.2f * ui, 0.19f * dk + 1.2f * ui, ax, ay,
+              0.13f * dk + 1.2f * ui, rgba(0.92f, 0.94f, 0.97f, 0.45f));
+    batch_box(b, x0, y0, 0.40f * dk, 0.19f * dk, ax, ay, 0.13f * dk, BODY);
+    body_pt(&bd, 0.0, 0.15 * d, &x0, &y0);
+    batch_box(b, x0, y0, 0.25f * dk, 0.09f * dk, ax, ay, 0.09f * dk,
+              rgba(0.34f, 0.39f, 0.46f, 1.0f));
+    body_pt(&bd, 0.0, -0.05 * d, &x0, &y0);
+    batch_box(b, x0, y0, 0.30f * dk, 0.028f * dk, ax, ay, 0.028f * dk, ACCENT);
+
+    // the near rotors (1 and 3) with their hubs
+    for (int side = 0; side < 2; side++) {
+        double a = side == 0 ? -d : d;
+        body_pt(&bd, a - rr, 0.26 * d, &x0, &y0);
+        body_pt(&bd, a + rr, 0.26 * d, &x1, &y1);
+        batch_capsule(b, x0, y0, x1, y1, fmaxf(0.035f * dk, thin), ROTOR);
+        body_pt(&bd, a, 0.26 * d, &x0, &y0);
+        batch_circle(b, x0, y0, fmaxf(0.055f * dk, 1.5f * ui), BODY);
+    }
+
+    // thrust of each pair: an arrow along b_z, 1.4 d long at hover
+    for (int side = 0; side < 2; side++) {
+        double a = side == 0 ? -d : d;
+        double len = 1.4 * d * side_thrust[side] / hover_side;
+        if (!(len > 1e-3 * d)) {
+            continue;
+        }
+        float lpx = (float)len * k;
+        float head = fminf(0.32f * dk, lpx);
+        body_pt(&bd, a, 0.34 * d, &x0, &y0);
+        float tipx = x0 + zx * lpx, tipy = y0 + zy * lpx;
+        float r = fmaxf(0.05f * dk, 1.2f * ui);
+        if (lpx > head) {
+            batch_capsule(b, x0, y0, tipx - zx * head * 0.8f, tipy - zy * head * 0.8f, r, THRUST);
+        }
+        batch_triangle(b, tipx, tipy, zx, zy, head, 0.17f * dk + r, THRUST);
+    }
+}
+
+// a soft shadow on the ground under the drone and under the package
+static void draw_shadows(Ctx *c) {
+    const SceneFrame *f = c->f;
+    float gx, gy;
+    camera_project(&c->cam, 0.0, 0.0, &gx, &gy);
+    if (gy < 0.0f || gy > (float)c->cam.h) {
+        return;
+    }
+    double p[2], v[2];
+    dyn_payload(&f->s, p, v);
+    const double xs[2] = {f->s.s[ST_XQ], p[0]}, zs[2] = {f->s.s[ST_ZQ], p[1]};
+    const float size[2] = {0.5f * 3.1f * (float)c->desc->params.d * drone_scale(c),
+                           fmaxf(0.075f * (float)c->cam.s, 10.0f * c->ui)};
+    for (int i = 0; i < 2; i++) {
+        if (zs[i] < 0.0) {
+            continue;
+        }
+        float sx, sy;
+        camera_project(&c->cam, xs[i], 0.0, &sx, &sy);
+        float a = 0.30f / (1.0f + (float)zs[i] / 3.0f);
+        float hw = size[i] * (1.0f + (float)zs[i] / 12.0f);
+        float hh = 2.5f * c->ui;
+        batch_box(c->b, sx, gy + 1.5f * c->ui, hw, hh, 1, 0, hh, rgba(0.1f, 0.14f, 0.06f, a));
+    }
+}
+
+// --- HUD ---------------------------------------------------------------------------------------
+
+static void event_text(const Event *e, char *buf, size_t n) {
+    char t0[32], pk[32];
+    fmt_num(t0, sizeof t0, e->t0, 2);
+    switch (e->kind) {
+    case EV_SLACK:
+        fmt_num(pk, sizeof pk, e->peak, 2);
+        snprintf(buf, n, "%s s  slack rope, min %s N", t0, pk);
+        break;
+    case EV_ROPE_PUSH:
+        fmt_num(pk, sizeof pk, e->peak, 3);
+        snprintf(buf, n, "%s s  rope push, J %s N s", t0, pk);
+        break;
+    case EV_SATURATION:
+        fmt_num(pk, sizeof pk, e->peak, 2);
+        snprintf(buf, n, "%s s  saturation, max %s N", t0, pk);
+        break;
+    case EV_LENGTH_LIMIT:
+        fmt_num(pk, sizeof pk, e->peak, 2);
+        snprintf(buf, n, "%s s  rope at limit, %s m", t0, pk);
+        break;
+    default:
+        snprintf(buf, n, "%s s  %s", t0, event_names[e->kind]);
+        break;
+    }
+    if (e->open) {
+        size_t len = strlen(buf);
+        snprintf(buf + len, n - len, " ...");
+    }
+}
+
+// HUD geometry [design px]: position, width, line spacing
+#define HUD_X    16.0f
+#define HUD_Y    16.0f
+#define HUD_W    318.0f
+#define HUD_LINE 25.0f
+#define HUD_EV   20.0f
+
+// the HUD panel's extent, known before anything is drawn
+static void hud_layout(Ctx *c) {
+    float ui = c->ui;
+    int nev = c->f->nev > 0 ? c->f->nev : 1;
+    float h = (14.0f + 5.0f * HUD_LINE + 10.0f + 22.0f + (float)nev * HUD_EV + 8.0f) * ui;
+    c->hud_x1 = (HUD_X + HUD_W) * ui;
+    c->hud_y1 = HUD_Y * ui + h;
+}
+
+static void draw_hud(Ctx *c) {
+    Batch *b = c->b;
+    const SceneFrame *f = c->f;
+    const Font *font = c->font;
+    float ui = c->ui;
+    float x = HUD_X * ui, y = HUD_Y * ui, w = HUD_W * ui, h = c->hud_y1 - y;
+    float line = HUD_LINE * ui, px = 18.0f * ui, small = 14.5f * ui;
+    batch_panel(b, x, y, x + w, y + h, 10.0f * ui, rgba(0.05f, 0.07f, 0.11f, 0.72f));
+
+    float lx = x + 14.0f * ui, vx = x + 190.0f * ui, ux = vx + 6.0f * ui;
+    float by = y + 14.0f * ui + 18.0f * ui;
+    char v[64];
+    // time, tension, swing, rope, thrust: label, value right-aligned, unit
+    fmt_num(v, sizeof v, f->t, 2);
+    batch_text(b, font, lx, by, px, "time", ALIGN_LEFT, LABEL, 0, HALO);
+    batch_text(b, font, vx, by, px, v, ALIGN_RIGHT, WHITE, 0, HALO);
+    batch_text(b, font, ux, by, px, "s", ALIGN_LEFT, LABEL, 0, HALO);
+    by += line;
+
+    Rgba rc = rope_color(f->q, c->desc->tension_max);
+    fmt_num(v, sizeof v, f->q, 2);
+    batch_text(b, font, lx, by, px, "tension", ALIGN_LEFT, LABEL, 0, HALO);
+    batch_text(b, font, vx, by, px, v, ALIGN_RIGHT, WHITE, 0, HALO);
+    batch_text(b, font, ux, by, px, "N", ALIGN_LEFT, LABEL, 0, HALO);
+    const char *state = f->q <= 0.0 ? "slack" : f->q >= c->desc->tension_max ? "overload" : "";
+    batch_circle(b, ux + 24.0f * ui, by - 6.0f * ui, 5.5f * ui, rc);
+    if (state[0]) {
+        batch_text(b, font, ux + 36.0f * ui, by, small, state, ALIGN_LEFT, rc, 0, HALO);
+    }
+    by += line;
+
+    fmt_num(v, sizeof v, f->s.s[ST_PHI] * 180.0 / QT_PI, 1);
+    batch_text(b, font, lx, by, px, "swing", ALIGN_LEFT, LABEL, 0, HALO);
+    batch_text(b, font, vx, by, px, v, ALIGN_RIGHT, WHITE, 0, HALO);
+    batch_text(b, font, ux, by, px, "\xC2\xB0", ALIGN_LEFT, LABEL, 0, HALO);
+    by += line;
+
+    fmt_num(v, sizeof v, f->s.s[ST_L], 2);
+    batch_text(b, font, lx, by, px, "rope", ALIGN_LEFT, LABEL, 0, HALO);
+    batch_text(b, font, vx, by, px, v, ALIGN_RIGHT, WHITE, 0, HALO);
+    batch_text(b, font, ux, by, px, "m", ALIGN_LEFT, LABEL, 0, HALO);
+    fmt_num(v, sizeof v, f->ref.l, 2);
+    char refl[64];
+    snprintf(refl, sizeof refl, "ref %s", v);
+    batch_text(b, font, ux + 22.0f * ui, by, small, refl, ALIGN_LEFT, LABEL, 0, HALO);
+    by += line;
+
+    char t12[32], t34[32];
+    fmt_num(t12, sizeof t12, f->u.u[IN_T1] + f->u.u[IN_T2], 1);
+    fmt_num(t34, sizeof t34, f->u.u[IN_T3] + f->u.u[IN_T4], 1);
+    snprintf(v, sizeof v, "%s | %s", t12, t34);
+    batch_text(b, font, lx, by, px, "thrust", ALIGN_LEFT, LABEL, 0, HALO);
+    batch_text(b, font, vx, by, px, v, ALIGN_RIGHT, THRUST, 0, HALO);
+    batch_text(b, font, ux, by, px, "N", ALIGN_LEFT, LABEL, 0, HALO);
+    batch_text(b, font, ux + 22.0f * ui, by, small, "(1+2 | 3+4)", ALIGN_LEFT, LABEL, 0, HALO);
+    by += 10.0f * ui;
+
+    // the latest events
+    batch_capsule(b, lx, by, x + w - 14.0f * ui, by, 0.5f * ui, rgba(1, 1, 1, 0.25f));
+    by += 20.0f * ui;
+    char head[48];
+    snprintf(head, sizeof head, "events (%lu)", f->nevents);
+    batch_text(b, font, lx, by, small, head, ALIGN_LEFT, LABEL, 0, HALO);
+    by += 20.0f * ui;
+    if (f->nev == 0) {
+        batch_text(b, font, lx, by, small, "none", ALIGN_LEFT, rgba(1, 1, 1, 0.6f), 0, HALO);
+    }
+    for (int i = 0; i < f->nev; i++) {
+        char line_txt[128];
+        event_text(&f->ev[i], line_txt, sizeof line_txt);
+        Rgba col = f->ev[i].open ? rgba(1.0f, 0.80f, 0.45f, 1) : rgba(1, 1, 1, 0.85f);
+        batch_text(b, font, lx, by, small, line_txt, ALIGN_LEFT, col, 0, HALO);
+        by += 20.0f * ui;
+    }
+}
+
+// --- strip plot
+// -----------------------------------------------------------------------------------
+
+// a round number at or above v from 1, 2, 2.5, 5 times a power of ten
+static double nice_ceil(double v) {
+    if (!(v > 0.0)) {
+        return 1.0;
+    }
+    double e = pow(10.0, floor(log10(v)));
+    static const double m[] = {1.0, 2.0, 2.5, 5.0, 10.0};
+    for (int k = 0; k < 5; k++) {
+        if (m[k] * e >= v * (1.0 - 1e-9)) {
+            return m[k] * e;
+        }
+    }
+    return 10.0 * e;
+}
+
+typedef struct {
+    float x0, y0, x1, y1; // strip rectangle [px]
+    double lo, hi;        // value range
+} Strip;
+
+static float strip_y(const Strip *s, double v) {
+    double f = (v - s->lo) / (s->hi - s->lo);
+    f = fmin(fmax(f, 0.0), 1.0);
+    return s->y1 - (float)f * (s->y1 - s->y0);
+}
+
+static void draw_strip(Ctx *c, const Strip *s, int which, const char *title, Rgba col) {
+    Batch *b = c->b;
+    const SceneFrame *f = c->f;
+    float ui = c->ui;
+    float small = 13.0f * ui;
+    batch_panel(b, s->x0, s->y0, s->x1, s->y1, 3.0f * ui, rgba(1, 1, 1, 0.06f));
+    char txt[32];
+    fmt_tick(txt, sizeof txt, s->hi, s->hi - s->lo >= 5.0 ? 1.0 : 0.1);
+    batch_text(b, c->font, s->x0 - 6.0f * ui, s->y0 + 9.0f * ui, small, txt, ALIGN_RIGHT, LABEL, 0,
+               HALO);
+    fmt_tick(txt, sizeof txt, s->lo, s->hi - s->lo >= 5.0 ? 1.0 : 0.1);
+    batch_text(b, c->font, s->x0 - 6.0f * ui, s->y1, small, txt, ALIGN_RIGHT, LABEL, 0, HALO);
+    batch_text(b, c->font, s->x0 + 6.0f * ui, s->y0 + 15.0f * ui, small, title, ALIGN_LEFT,
+               rgba(1, 1, 1, 0.75f), 0, HALO);
+
+    // zero line, and the overload limit on the tension strip
+    if (s->lo < 0.0 && s->hi > 0.0) {
+        float zy = strip_y(s, 0.0);
+        batch_capsule(b, s->x0, zy, s->x1, zy, 0.5f * ui, rgba(1, 1, 1, 0.3f));
+    }
+    if (which == 0) {
+        float my = strip_y(s, c->desc->tension_max);
+        batch_dashed(b, s->x0, my, s->x1, my, 0.8f * ui, 5.0f * ui, 4.0f * ui,
+                     rgba_alpha(ROPE_OVER, 0.9f));
+        batch_text(b, c->font, s->x1 - 4.0f * ui, my - 4.0f * ui, 12.0f * ui, "overload",
+                   ALIGN_RIGHT, rgba(1.0f, 0.55f, 0.5f, 1), 0, HALO);
+    }
+
+    // the curve over the window, newest at the right edge
+    float xy[2 * SCENE_HIST_MAX];
+    Rgba cols[SCENE_HIST_MAX];
+    int n = 0;
+    double t0 = f->t - SCENE_PLOT_WINDOW;
+    for (int i = 0; i < f->nhist; i++) {
+        const HistSample *h = &f->hist[i];
+        if (h->t < t0) {
+            continue;
+        }
+        double v = which == 0 ? h->q : h->phi * 180.0 / QT_PI;
+        xy[2 * n] = s->x0 + (float)((h->t - t0) / SCENE_PLOT_WINDOW) * (s->x1 - s->x0);
+        xy[2 * n + 1] = strip_y(s, v);
+        cols[n] = col;
+        n++;
+    }
+    batch_polyline(b, xy, cols, n, 1.1f * ui);
+    double now = which == 0 ? f->q : f->s.s[ST_PHI] * 180.0 / QT_PI;
+    batch_circle(b, s->x1, strip_y(s, now), 2.8f * ui, col);
+}
+
+static void draw_plot(Ctx *c) {
+    const SceneFrame *f = c->f;
+    float ui = c->ui;
+    float w = 404.0f * ui, h = 226.0f * ui;
+    float x = (float)c->cam.w - 16.0f * ui - w, y = 16.0f * ui;
+    c->plot_x0 = x;
+    c->plot_y1 = y + h;
+    batch_panel(c->b, x, y, x + w, y + h, 10.0f * ui, rgba(0.05f, 0.07f, 0.11f, 0.72f));
+
+    // value ranges from the window: tension up to past the overload line, swing symmetric
+    double qmin = 0.0, qmax = c->desc->tension_max * 1.15, amax = 0.0;
+    double t0 = f->t - SCENE_PLOT_WINDOW;
+    for (int i = 0; i < f->nhist; i++) {
+        if (f->hist[i].t < t0) {
+            continue;
+        }
+        qmin = fmin(qmin, f->hist[i].q);
+        qmax = fmax(qmax, f->hist[i].q);
+        amax = fmax(amax, fabs(f->hist[i].phi) * 180.0 / QT_PI);
+    }
+    double a = nice_ceil(fmax(amax * 1.1, 5.0));
+    Strip sq = {x + 48.0f * ui,
+                y + 14.0f * ui,
+                x + w - 14.0f * ui,
+                y + 94.0f * ui,
+                qmin < 0.0 ? -nice_ceil(-qmin) : 0.0,
+                nice_ceil(qmax)};
+    Strip sp = {sq.x0, y + 112.0f * ui, sq.x1, y + 192.0f * ui, -a, a};
+    draw_strip(c, &sq, 0, "tension [N]", PLOT_Q);
+    draw_strip(c, &sp, 1, "swing [\xC2\xB0]", PLOT_PHI);
+    float small = 12.5f * ui;
+    char lbl[32];
+    snprintf(lbl, sizeof lbl, "-%g s", SCENE_PLOT_WINDOW);
+    batch_text(c->b, c->font, sq.x0, y + h - 12.0f * ui, small, lbl, ALIGN_LEFT, LABEL, 0, HALO);
+    batch_text(c->b, c->font, sq.x1, y + h - 12.0f * ui, small, "now", ALIGN_RIGHT, LABEL, 0, HALO);
+}
+
+// --- the frame ----------------------------------------------------------------------------------
+
+static bool frame_finite(const SceneFrame *f) {
+    double sum = f->t + f->q + f->ref.x + f->ref.z + f->ref.l;
+    for (int i = 0; i < ST_COUNT; i++) {
+        sum += f->s.s[i];
+    }
+    for (int i = 0; i < IN_COUNT; i++) {
+        sum += f->u.u[i];
+    }
+    for (int i = 0; i < f->nhist; i++) {
+        sum += f->hist[i].t + f->hist[i].xp + f->hist[i].zp + f->hist[i].q + f->hist[i].phi;
+    }
+    return isfinite(sum);
+}
+
+int scene_build(const SceneDesc *desc, const Font *font, const SceneFrame *f, Batch *bg, Batch *out,
+                char *err, size_t errsz) {
+    batch_clear(bg);
+    batch_clear(out);
+    if (!frame_finite(f)) {
+        char st[400];
+        sim_format_state(&f->s, st, sizeof st);
+        snprintf(err, errsz, "frame at t=%.6g s holds a value that is not finite; state: %s", f->t,
+                 st);
+        return -1;
+    }
+    Ctx c = {.desc = desc, .font = font, .f = f, .b = bg, .ui = (float)desc->height / 720.0f};
+    c.cam = scene_camera(desc, f);
+    // the HUD is laid out first so the tick labels can keep clear of it
+    if (desc->hud) {
+        hud_layout(&c);
+    }
+    // layer by layer, each one's text above its shapes: first what changes only with the
+    // camera and the references, then what moves
+    draw_background(&c);
+    batch_layer(bg);
+    draw_markers(&c);
+    batch_layer(bg);
+    c.b = out;
+    draw_shadows(&c);
+    draw_trail(&c);
+    draw_rope_payload(&c);
+    batch_layer(out);
+    draw_drone(&c);
+    if (desc->hud) {
+        draw_hud(&c);
+        batch_layer(out);
+    }
+    if (desc->plot) {
+        draw_plot(&c);
+        batch_layer(out);
+    }
+    if (out->oom || bg->oom) {
+        snprintf(err, errsz, "out of memory building the frame");
+        return -1;
+    }
+    return 0;
+}

@@ -1,0 +1,95 @@
+// What a frame shows and how: the data copied from the Sim for one frame (SceneFrame), the
+// history behind the trail and the strip plot, the camera, and the scene drawn as a Batch
+// of shapes (side view, metres; PHYSICS.md conventions). CPU only, no GL.
+#pragma once
+
+#include <stdbool.h>
+
+#include "batch.h"
+#include "config/config.h"
+#include "core/sim.h"
+#include "font.h"
+
+#define SCENE_HIST_MAX    1024 // history samples a frame carries
+#define SCENE_EVENTS      3    // latest events the HUD lists
+#define SCENE_PLOT_WINDOW 10.0 // time span of the strip plot [s]
+
+// the run's constants the scene needs; from scene_desc()
+typedef struct {
+    int width, height;  // frame size [px]
+    double fps;         // frames per second of simulation time
+    CameraMode camera;  // fixed window or following the drone
+    bool hud, plot;     // overlays
+    double trail;       // payload trail length [s]
+    double tension_max; // overload limit [N]
+    Params params;      // model (arm, masses for the hover thrust)
+    State initial;      // for fitting the fixed camera
+    Reference ref;      // references at t = 0
+} SceneDesc;
+
+// the scene settings of a config: render section, model, initial state, references, safety
+SceneDesc scene_desc(const Config *cfg);
+
+// one sample of the history [s, m, m, N, rad]
+typedef struct {
+    double t;
+    float xp, zp; // payload position
+    float q;      // tension
+    float phi;    // swing angle
+} HistSample;
+
+// everything one frame shows, copied out of the Sim (no pointers into it)
+typedef struct {
+    double t;                        // simulation time [s]
+    State s;                         // state at t
+    Input u;                         // input applied from t
+    double q;                        // tension [N]
+    Reference ref;                   // references in force
+    unsigned long nevents;           // events so far
+    int nev;                         // entries in ev
+    Event ev[SCENE_EVENTS];          // the latest events, newest first
+    int nhist;                       // entries in hist
+    HistSample hist[SCENE_HIST_MAX]; // oldest first, ending with the sample at t
+} SceneFrame;
+
+// the recent past of a run, sampled once a frame (every stride frames when the trail or
+// the plot spans more than SCENE_HIST_MAX frames); owned by whoever captures frames
+typedef struct {
+    double window; // time span kept [s]
+    long stride;   // frames between samples
+    long frames;   // frames captured since the last reset
+    double last_t; // time of the last capture [s]
+    int n, head;   // samples held, index of the oldest
+    HistSample ring[SCENE_HIST_MAX];
+} History;
+
+// an empty history for the trail and plot spans of desc
+void history_init(History *h, const SceneDesc *desc);
+
+// add the Sim's current time to h (a sample every stride calls). The history restarts when
+// time goes backwards (the Sim was reset). Call once per frame, on the thread owning sim.
+void history_add(History *h, const Sim *sim);
+
+// copy the frame at the Sim's current time into f, with the samples of h inside the trail
+// and plot window and the current one last. On the thread owning sim.
+void scene_capture(SceneFrame *f, const Sim *sim, const History *h);
+
+// a view: pixel = ((x - cx) s + w/2, h/2 - (z - cz) s)
+typedef struct {
+    double cx, cz; // world point at the frame centre [m]
+    double s;      // scale [px/m]
+    int w, h;      // frame size [px]
+} Camera;
+
+// the camera of a frame: fixed (fitted to the scenario) or following the drone
+Camera scene_camera(const SceneDesc *desc, const SceneFrame *f);
+
+// world (x, z) [m] to pixel coordinates (y down)
+void camera_project(const Camera *cam, double x, double z, float *px, float *py);
+
+// the whole frame as shapes: the background (sky, ground, grid, labels, target and
+// reference markers: it changes only with the camera and the references) into bg, the rest
+// (drawn over it) into fg; both are cleared first. Returns 0, or -1 with a reason when the
+// frame holds a non-finite value (nothing is drawn then) or memory ran out.
+int scene_build(const SceneDesc *desc, const Font *font, const SceneFrame *f, Batch *bg, Batch *fg,
+                char *err, size_t errsz);
