@@ -44,6 +44,17 @@ subdir('src/core')
 subdir('src/config')
 subdir('src/app')
 
+# the headless renderer (issue 4): OSMesa for GL on the CPU, libpng for the frames
+osmesa_dep = dependency('osmesa', required: get_option('render'))
+png_dep = dependency('libpng', required: get_option('render'))
+have_render = osmesa_dep.found() and png_dep.found()
+if have_render
+  subdir('src/render')
+  app_src += files('src/app/render_cmd.c')
+  app_deps += render_dep
+  app_args += '-DQT_HAVE_RENDER=1'
+endif
+
 # the program sits at the top of the build folder: ./build/quadtether
 quadtether = executable('quadtether', app_src,
   include_directories: inc,
@@ -56,5 +67,5 @@ subdir('tests')
 
 summary({
   'dashboard': false,
-  'render': false,
+  'render': have_render,
 }, section: 'features')

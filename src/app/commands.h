@@ -4,3 +4,6 @@
 
 int cmd_run(int argc, char **argv);
 int cmd_bench(int argc, char **argv);
+
+// draw the scenario into PNG frames or a video (built when the render feature is on)
+int cmd_render(int argc, char **argv);

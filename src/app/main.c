@@ -16,6 +16,11 @@ static const char usage[] =
     "commands:\n"
     "  run      run the scenario headless, write telemetry CSV and a summary\n"
     "  bench    time model + controller steps\n"
+#if defined(QT_HAVE_RENDER)
+    "  render   draw the scenario headless into PNG frames or an MP4 video\n"
+#else
+    "  render   (not built: needs osmesa and libpng)\n"
+#endif
     "\n"
     "Every command reads ./config.yaml unless --config FILE is given, and takes\n"
     "--set KEY=VALUE overrides. '" PROG " COMMAND --help' lists a command's options.\n"
@@ -41,6 +46,15 @@ int main(int argc, char **argv) {
     }
     if (strcmp(cmd, "bench") == 0) {
         return cmd_bench(argc - 2, argv + 2);
+    }
+    if (strcmp(cmd, "render") == 0) {
+#if defined(QT_HAVE_RENDER)
+        return cmd_render(argc - 2, argv + 2);
+#else
+        fprintf(stderr, PROG ": render was not built (it needs osmesa and libpng; reconfigure "
+                             "with -Drender=enabled)\n");
+        return 2;
+#endif
     }
     fprintf(stderr, PROG ": unknown command '%s' (see " PROG " --help)\n", cmd);
     return 2;

@@ -1,0 +1,419 @@
+// quadtether render: the scenario headless, drawn with OpenGL (OSMesa) into numbered PNG
+// frames on simulation time, or piped into ffmpeg for a video.
+#include "commands.h"
+
+#include <math.h>
+#include <stdbool.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "cli.h"
+#include "render/datadir.h"
+#include "render/encoder.h"
+#include "render/frames.h"
+#include "render/renderer.h"
+#include "render/scene.h"
+#include "render/video.h"
+
+static const char render_usage[] =
+    "usage: " PROG " render [options]\n"
+    "Run the scenario headless and draw it: frame k shows the simulation at t = k/fps, from\n"
+    "t = 0 to the last frame time <= the duration, written as DIR/frame_000000.png, ...\n"
+    "\n"
+    "  --config FILE      config file (default ./config.yaml)\n"
+    "  --duration S       simulated time [s] (default sim.duration)\n"
+    "  --fps N            frames per second of simulated time (default render.fps)\n"
+    "  --size WxH         frame size in pixels, both even (default render.width x height)\n"
+    "  --out DIR          folder for the frames (default render.out_dir), made if missing\n"
+    "  --video FILE.mp4   pipe the frames into ffmpeg (libx264, yuv420p) instead of PNGs\n"
+    "  --set KEY=VALUE    override a config key, e.g. --set render.camera=follow (repeatable)\n"
+    "  --data-dir DIR     folder with shaders/ and assets/ (default: $QUADTETHER_DATA, the\n"
+    "                     source tree when run from the build tree, else the installed one)\n"
+    "  --quiet            no progress line and no summary\n"
+    "  --help             this text\n"
+    "\n"
+    "Exit status: 0 success, 1 runtime failure (no GL context, shader error, unwritable\n"
+    "folder, full disk, divergence, ffmpeg), 2 usage or config error.\n";
+
+static double now_s(void) {
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+// --size WxH: two whole numbers, both even
+static int parse_size(const char *text, int *w, int *h) {
+    char *end;
+    long a = strtol(text, &end, 10);
+    if (end == text || (*end != 'x' && *end != 'X')) {
+        fprintf(stderr, PROG ": --size: expected WIDTHxHEIGHT such as 1280x720, got '%s'\n", text);
+        return -1;
+    }
+    const char *hs = end + 1;
+    long b = strtol(hs, &end, 10);
+    if (end == hs || *end != '\0') {
+        fprintf(stderr, PROG ": --size: expected WIDTHxHEIGHT such as 1280x720, got '%s'\n", text);
+        return -1;
+    }
+    if (a < 16 || b < 16 || a > 8192 || b > 8192) {
+        fprintf(stderr, PROG ": --size %s: width and height must be 16..8192 pixels\n", text);
+        return -1;
+    }
+    if (a % 2 || b % 2) {
+        fprintf(stderr,
+                PROG ": --size %s: width and height must be even (video encoders need even "
+                     "sizes)\n",
+                text);
+        return -1;
+    }
+    *w = (int)a;
+    *h = (int)b;
+    return 0;
+}
+
+// text as one shell word: unchanged when it is plain, else in single quotes
+static void shell_word(char *buf, size_t n, const char *text) {
+    bool plain = text[0] != '\0';
+    for (const char *c = text; *c; c++) {
+        if (!strchr("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_./%:+=-", *c)) {
+            plain = false;
+        }
+    }
+    if (plain) {
+        snprintf(buf, n, "%s", text);
+        return;
+    }
+    size_t o = 0;
+    if (o + 1 < n) {
+        buf[o++] = '\'';
+    }
+    for (const char *c = text; *c && o + 5 < n; c++) {
+        if (*c == '\'') {
+            memcpy(buf + o, "'\\''", 4);
+            o += 4;
+        } else {
+            buf[o++] = *c;
+        }
+    }
+    if (o + 1 < n) {
+        buf[o++] = '\'';
+    }
+    buf[o < n ? o : n - 1] = '\0';
+}
+
+// the progress line: frames done of total, rate, time left
+static void progress(long done, long total, double elapsed) {
+    double rate = elapsed > 0.0 ? (double)done / elapsed : 0.0;
+    double eta = rate > 0.0 ? (double)(total - done) / rate : 0.0;
+    fprintf(stderr, "\r  frame %ld/%ld  %.1f frames/s  ETA %.1f s   ", done, total, rate, eta);
+    fflush(stderr);
+}
+
+typedef struct {
+    const char *video;    // --video FILE or NULL
+    const char *data_dir; // --data-dir or NULL
+    bool quiet;
+} RenderOpts;
+
+// the frame loop: simulate to each frame time, draw, hand the pixels to the encoder
+static int render_frames(Config *cfg, const RenderOpts *o, const char *data_dir,
+                         const char *ffmpeg) {
+    char err[8192];
+    const RenderSettings *rs = &cfg->render;
+    long total = frames_count(cfg->sim.duration, rs->fps);
+
+    Sim *sim = malloc(sizeof *sim);
+    SceneFrame *frame = malloc(sizeof *frame);
+    History *hist = malloc(sizeof *hist);
+    if (sim == NULL || frame == NULL || hist == NULL) {
+        fprintf(stderr, PROG ": out of memory\n");
+        free(sim);
+        free(frame);
+        free(hist);
+        return 1;
+    }
+    int rc = 1;
+    Renderer *r = NULL;
+    Encoder *enc = NULL;
+    VideoOut *vid = NULL;
+    if (sim_init(sim, &cfg->sim) != 0) {
+        fprintf(stderr, PROG ": %s: %s\n", cfg->path, sim->reason);
+        rc = 2;
+        goto out;
+    }
+    SceneDesc desc = scene_desc(cfg);
+    history_init(hist, &desc);
+
+    // GL context, shaders and font before any frame
+    r = renderer_create(&desc, rs->msaa, data_dir, err, sizeof err);
+    if (r == NULL) {
+        fprintf(stderr, PROG ": %s\n", err);
+        goto out;
+    }
+    EncDesc ed = {.mode = ENC_PNG,
+                  .width = rs->width,
+                  .height = rs->height,
+                  .png_level = rs->png_level,
+                  .dir = rs->out_dir};
+    if (o->video) {
+        vid = video_open(ffmpeg, o->video, rs->width, rs->height, rs->fps, err, sizeof err);
+        if (vid == NULL) {
+            fprintf(stderr, PROG ": %s\n", err);
+            goto out;
+        }
+        ed.mode = ENC_RAW;
+        ed.fd = video_fd(vid);
+    }
+    enc = enc_create(&ed, err, sizeof err);
+    if (enc == NULL) {
+        fprintf(stderr, PROG ": %s\n", err);
+        goto out;
+    }
+    long stale = o->video ? 0 : frames_next_free(rs->out_dir);
+
+    bool tty = !o->quiet && isatty(STDERR_FILENO);
+    double t0 = now_s(), last_print = 0.0;
+    long k = 0;
+    bool stopped = false, failed = false;
+    for (; k < total; k++) {
+        // the simulation at the frame's time: the last step with t <= k / fps
+        if (frames_advance(sim, frames_time(k, rs->fps)) != SIM_OK) {
+            stopped = true;
+            break;
+        }
+        history_add(hist, sim);
+        scene_capture(frame, sim, hist);
+        int slot;
+        uint8_t *px = enc_acquire(enc, &slot);
+        if (px == NULL) {
+            failed = true; // the encoder's error is reported below
+            break;
+        }
+        if (renderer_draw(r, frame, px, err, sizeof err) != 0) {
+            enc_cancel(enc, slot);
+            fprintf(stderr, "%s" PROG ": frame %ld: %s\n", tty ? "\n" : "", k, err);
+            failed = true;
+            break;
+        }
+        enc_submit(enc, slot, k);
+        double now = now_s();
+        if (tty && now - last_print >= 0.1) {
+            progress(enc_written(enc), total, now - t0);
+            last_print = now;
+        }
+    }
+    int enc_rc = enc_finish(enc, err, sizeof err);
+    double wall = now_s() - t0;
+    long written = enc_written(enc);
+    if (tty) {
+        progress(written, total, wall);
+        fputc('\n', stderr);
+    }
+    if (enc_rc != 0) {
+        fprintf(stderr, PROG ": %s\n", err);
+        failed = true;
+    }
+    if (vid) {
+        VideoOut *v = vid;
+        vid = NULL;
+        if (video_close(v, !failed && !stopped, err, sizeof err) != 0) {
+            fprintf(stderr, PROG ": %s\n", err);
+            failed = true;
+        }
+    }
+    if (stopped) {
+        fprintf(stderr,
+                PROG ": simulation stopped, no frame drawn from frame %ld (t = %.6g s) "
+                     "on: %s\n",
+                k, frames_time(k, rs->fps), sim->reason);
+        if (!o->video && written > 0) {
+            fprintf(stderr, PROG ": frames 0..%ld in %s are complete\n", written - 1, rs->out_dir);
+        }
+    }
+    if (failed || stopped) {
+        goto out;
+    }
+    rc = 0;
+    if (o->quiet) {
+        goto out;
+    }
+
+    // the summary
+    double fps_wall = wall > 0.0 ? (double)written / wall : 0.0;
+    char aa[48];
+    snprintf(aa, sizeof aa, rs->msaa > 0 ? "analytic edges + %dx MSAA" : "analytic edges",
+             rs->msaa);
+    if (o->video) {
+        printf(PROG " render: %s, %ld frames %dx%d at %g frames/s (t = 0 .. %g s)\n", o->video,
+               written, rs->width, rs->height, rs->fps, frames_time(total - 1, rs->fps));
+    } else {
+        printf(PROG " render: %ld frames %dx%d at %g frames/s (t = 0 .. %g s) in %s/\n", written,
+               rs->width, rs->height, rs->fps, frames_time(total - 1, rs->fps), rs->out_dir);
+    }
+    printf("  %.2f s wall, %.1f frames/s; %s, %s, %d %s\n", wall, fps_wall, renderer_name(r), aa,
+           enc_workers(enc), o->video ? "pipe writer" : "PNG threads");
+    printf("  tension %.2f .. %.2f N (limit %g N), largest swing %.1f deg, %lu events\n",
+           sim->stats.q_min, sim->stats.q_max, cfg->safety.tension_max,
+           sim->stats.phi_absmax * 180.0 / QT_PI, sim->log.count);
+    if (!o->video) {
+        if (stale > total) {
+            printf("  note: %s/ also holds older frames from frame_%06ld.png on (left alone)\n",
+                   rs->out_dir, total);
+        }
+        char pattern[4200], dirw[4200], outw[4200], name[4200];
+        snprintf(pattern, sizeof pattern, "%s/frame_%%06d.png", rs->out_dir);
+        shell_word(dirw, sizeof dirw, pattern);
+        snprintf(name, sizeof name, "%s", rs->out_dir);
+        size_t nl = strlen(name);
+        while (nl > 1 && name[nl - 1] == '/') {
+            name[--nl] = '\0';
+        }
+        snprintf(name + nl, sizeof name - nl, ".mp4");
+        shell_word(outw, sizeof outw, name);
+        printf("make a video with:\n  ffmpeg -framerate %g -i %s -frames:v %ld -c:v libx264 "
+               "-pix_fmt yuv420p %s\n",
+               rs->fps, dirw, written, outw);
+    }
+
+out:
+    if (vid) {
+        char e2[256];
+        video_close(vid, false, e2, sizeof e2);
+    }
+    enc_destroy(enc);
+    renderer_destroy(r);
+    free(sim);
+    free(frame);
+    free(hist);
+    return rc;
+}
+
+int cmd_render(int argc, char **argv) {
+    CliCommon common = {0};
+    RenderOpts o = {0};
+    const char *duration = NULL, *fps = NULL, *size = NULL, *out = NULL;
+    for (int i = 0; i < argc; i++) {
+        const char *v;
+        int r;
+        if ((r = cli_common(argc, argv, &i, &common)) != 0) {
+            if (r < 0) {
+                return 2;
+            }
+        } else if ((r = cli_value(argc, argv, &i, "--duration", &v)) != 0) {
+            if (r < 0) {
+                return 2;
+            }
+            duration = v;
+        } else if ((r = cli_value(argc, argv, &i, "--fps", &v)) != 0) {
+            if (r < 0) {
+                return 2;
+            }
+            fps = v;
+        } else if ((r = cli_value(argc, argv, &i, "--size", &v)) != 0) {
+            if (r < 0) {
+                return 2;
+            }
+            size = v;
+        } else if ((r = cli_value(argc, argv, &i, "--out", &v)) != 0) {
+            if (r < 0) {
+                return 2;
+            }
+            out = v;
+        } else if ((r = cli_value(argc, argv, &i, "--video", &v)) != 0) {
+            if (r < 0) {
+                return 2;
+            }
+            o.video = v;
+        } else if ((r = cli_value(argc, argv, &i, "--data-dir", &v)) != 0) {
+            if (r < 0) {
+                return 2;
+            }
+            o.data_dir = v;
+        } else if (strcmp(argv[i], "--quiet") == 0 || strcmp(argv[i], "-q") == 0) {
+            o.quiet = true;
+        } else if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+            fputs(render_usage, stdout);
+            return 0;
+        } else {
+            fprintf(stderr, PROG " render: unknown option '%s' (see " PROG " render --help)\n",
+                    argv[i]);
+            return 2;
+        }
+    }
+
+    // command-line values go through the config's own checks
+    char set_dur[96], set_fps[96], set_w[48], set_h[48], set_out[CFG_PATH_MAX + 32];
+    const char *extra[8] = {0};
+    int ne = 0;
+    double d;
+    if (duration) {
+        if (cli_double("--duration", duration, &d) != 0) {
+            return 2;
+        }
+        snprintf(set_dur, sizeof set_dur, "sim.duration=%s", duration);
+        extra[ne++] = set_dur;
+    }
+    if (fps) {
+        if (cli_double("--fps", fps, &d) != 0) {
+            return 2;
+        }
+        snprintf(set_fps, sizeof set_fps, "render.fps=%s", fps);
+        extra[ne++] = set_fps;
+    }
+    if (size) {
+        int w, h;
+        if (parse_size(size, &w, &h) != 0) {
+            return 2;
+        }
+        snprintf(set_w, sizeof set_w, "render.width=%d", w);
+        snprintf(set_h, sizeof set_h, "render.height=%d", h);
+        extra[ne++] = set_w;
+        extra[ne++] = set_h;
+    }
+    if (out) {
+        if (out[0] == '\0' || strlen(out) >= CFG_PATH_MAX) {
+            fprintf(stderr, PROG ": --out: expected a folder name\n");
+            return 2;
+        }
+        snprintf(set_out, sizeof set_out, "render.out_dir=%s", out);
+        extra[ne++] = set_out;
+    }
+    if (o.video) {
+        size_t n = strlen(o.video);
+        if (n == 0 || n >= 4000) {
+            fprintf(stderr, PROG ": --video: expected a file name such as out.mp4\n");
+            return 2;
+        }
+    }
+
+    // the tools and folders the run needs, before any simulation
+    char ffmpeg[4096] = "", err[4096];
+    if (o.video && video_find_ffmpeg(ffmpeg, sizeof ffmpeg, err, sizeof err) != 0) {
+        fprintf(stderr, PROG ": %s\n", err);
+        return 1;
+    }
+    Config cfg;
+    int rc = cli_load_config(&common, extra, NULL, &cfg);
+    if (rc != 0) {
+        return rc;
+    }
+    char data_dir[4096];
+    if (datadir_find(o.data_dir, data_dir, sizeof data_dir, err, sizeof err) != 0) {
+        fprintf(stderr, PROG ": %s\n", err);
+        cfg_fini(&cfg);
+        return 1;
+    }
+    if (o.video ? video_check_output(o.video, err, sizeof err) != 0
+                : frames_prepare_dir(cfg.render.out_dir, err, sizeof err) != 0) {
+        fprintf(stderr, PROG ": %s\n", err);
+        cfg_fini(&cfg);
+        return 1;
+    }
+    rc = render_frames(&cfg, &o, data_dir, ffmpeg);
+    cfg_fini(&cfg);
+    return rc;
+}
