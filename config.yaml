@@ -102,7 +102,8 @@ render:
   fps: 30                  # frames per second of simulated time [1/s]
   out_dir: frames          # folder for frame_000000.png ...
   png_compression: 1       # zlib level 0 (none) .. 9 (smallest, slowest)
-  antialias: 4             # multisamples: 0 (analytic edges only), 2, 4, 8, 16
+  antialias: 0             # multisamples on top of the analytic edges: 0 (none, fastest), 2, 4,
+                           # 8, 16 [-]; llvmpipe allows at most 4, and 4 costs about 3x the time
   camera: fixed            # fixed (fitted to the scenario) | follow (the drone)
   hud: true                # time, tension, swing, rope and events overlay
   plot: true               # strip plot of tension and swing

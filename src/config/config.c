@@ -148,7 +148,7 @@ void cfg_defaults(Config *cfg) {
         .height = 720,
         .fps = 30.0,
         .png_level = 1,
-        .msaa = 4,
+        .msaa = 0,
         .camera = CAM_FIXED,
         .hud = true,
         .plot = true,
