@@ -4,6 +4,7 @@
 
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include <GL/osmesa.h>
 
@@ -16,6 +17,16 @@ struct GlContext {
 };
 
 GlContext *glctx_create(int major, int minor, char *err, size_t errsz) {
+    // Mesa 22.3's OSMesa crashes (instead of failing) when GALLIUM_DRIVER names a driver it
+    // cannot start (zink without Vulkan, a misspelling): only the CPU drivers are let through
+    const char *drv = getenv("GALLIUM_DRIVER");
+    if (drv && drv[0] && strcmp(drv, "llvmpipe") != 0 && strcmp(drv, "softpipe") != 0) {
+        snprintf(err, errsz,
+                 "no OpenGL context: GALLIUM_DRIVER=%s, but OSMesa renders with llvmpipe or "
+                 "softpipe only (unset GALLIUM_DRIVER)",
+                 drv);
+        return NULL;
+    }
     GlContext *ctx = calloc(1, sizeof *ctx);
     if (ctx == NULL) {
         snprintf(err, errsz, "out of memory");
