@@ -176,7 +176,7 @@ static int render_frames(Config *cfg, const RenderOpts *o, const char *data_dir,
     long stale = o->video ? 0 : frames_next_free(rs->out_dir);
 
     bool tty = !o->quiet && isatty(STDERR_FILENO);
-    double t0 = now_s(), last_print = 0.0;
+    double t0 = now_s(), last_print = t0;
     long k = 0;
     bool stopped = false, failed = false;
     for (; k < total; k++) {
@@ -207,10 +207,9 @@ static int render_frames(Config *cfg, const RenderOpts *o, const char *data_dir,
         }
     }
     int enc_rc = enc_finish(enc, err, sizeof err);
-    double wall = now_s() - t0;
     long written = enc_written(enc);
     if (tty) {
-        progress(written, total, wall);
+        progress(written, total, now_s() - t0);
         fputc('\n', stderr);
     }
     if (enc_rc != 0) {
@@ -218,6 +217,7 @@ static int render_frames(Config *cfg, const RenderOpts *o, const char *data_dir,
         failed = true;
     }
     if (vid) {
+        // ffmpeg finishes the file after the last frame: its time counts too
         VideoOut *v = vid;
         vid = NULL;
         if (video_close(v, !failed && !stopped, err, sizeof err) != 0) {
@@ -225,6 +225,7 @@ static int render_frames(Config *cfg, const RenderOpts *o, const char *data_dir,
             failed = true;
         }
     }
+    double wall = now_s() - t0;
     if (stopped) {
         fprintf(stderr,
                 PROG ": simulation stopped, no frame drawn from frame %ld (t = %.6g s) "
