@@ -631,7 +631,7 @@ static void event_text(const Event *e, char *buf, size_t n) {
     }
     if (e->open) {
         size_t len = strlen(buf);
-        snprintf(buf + len, n - len, " ...");
+        snprintf(buf + len, n - len, ", ongoing");
     }
 }
 
@@ -662,7 +662,7 @@ static void draw_hud(Ctx *c) {
 
     float lx = x + 14.0f * ui, vx = x + 190.0f * ui, ux = vx + 6.0f * ui;
     float by = y + 14.0f * ui + 18.0f * ui;
-    char v[64];
+    char v[80];
     // time, tension, swing, rope, thrust: label, value right-aligned, unit
     fmt_num(v, sizeof v, f->t, 2);
     batch_text(b, font, lx, by, px, "time", ALIGN_LEFT, LABEL, 0, HALO);
@@ -693,7 +693,7 @@ static void draw_hud(Ctx *c) {
     batch_text(b, font, vx, by, px, v, ALIGN_RIGHT, WHITE, 0, HALO);
     batch_text(b, font, ux, by, px, "m", ALIGN_LEFT, LABEL, 0, HALO);
     fmt_num(v, sizeof v, f->ref.l, 2);
-    char refl[64];
+    char refl[96];
     snprintf(refl, sizeof refl, "ref %s", v);
     batch_text(b, font, ux + 22.0f * ui, by, small, refl, ALIGN_LEFT, LABEL, 0, HALO);
     by += line;
@@ -730,14 +730,14 @@ static void draw_hud(Ctx *c) {
 // --- strip plot
 // -----------------------------------------------------------------------------------
 
-// a round number at or above v from 1, 2, 2.5, 5 times a power of ten
+// a round number at or above v: 1, 1.5, 2, 2.5, 3, 4, 5, 6 or 8 times a power of ten
 static double nice_ceil(double v) {
     if (!(v > 0.0)) {
         return 1.0;
     }
     double e = pow(10.0, floor(log10(v)));
-    static const double m[] = {1.0, 2.0, 2.5, 5.0, 10.0};
-    for (int k = 0; k < 5; k++) {
+    static const double m[] = {1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0};
+    for (int k = 0; k < 10; k++) {
         if (m[k] * e >= v * (1.0 - 1e-9)) {
             return m[k] * e;
         }
@@ -780,8 +780,15 @@ static void draw_strip(Ctx *c, const Strip *s, int which, const char *title, Rgb
         float my = strip_y(s, c->desc->tension_max);
         batch_dashed(b, s->x0, my, s->x1, my, 0.8f * ui, 5.0f * ui, 4.0f * ui,
                      rgba_alpha(ROPE_OVER, 0.9f));
-        batch_text(b, c->font, s->x1 - 4.0f * ui, my - 4.0f * ui, 12.0f * ui, "overload",
-                   ALIGN_RIGHT, rgba(1.0f, 0.55f, 0.5f, 1), 0, HALO);
+        // named in the title row: a dash of the line, then the value
+        char lim[48], txt2[64];
+        snprintf(lim, sizeof lim, "%g", c->desc->tension_max);
+        snprintf(txt2, sizeof txt2, "limit %s N", lim);
+        float lx = s->x0 + 16.0f * ui + font_text_width(c->font, title, small);
+        batch_dashed(b, lx, s->y0 + 10.0f * ui, lx + 14.0f * ui, s->y0 + 10.0f * ui, 0.8f * ui,
+                     5.0f * ui, 4.0f * ui, rgba_alpha(ROPE_OVER, 0.9f));
+        batch_text(b, c->font, lx + 19.0f * ui, s->y0 + 15.0f * ui, small, txt2, ALIGN_LEFT,
+                   rgba(1.0f, 0.55f, 0.5f, 1), 0, HALO);
     }
 
     // the curve over the window, newest at the right edge
