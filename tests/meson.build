@@ -1,1 +1,3 @@
-
+if have_render
+  subdir('render')
+endif

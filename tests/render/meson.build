@@ -1,0 +1,23 @@
+# the renderer; test_render also drives the quadtether binary, so it depends on it
+render_test_args = ['-DQT_SOURCE_DIR="' + meson.project_source_root() + '"']
+# Mesa keeps some allocations until exit; LeakSanitizer is told to ignore those only
+render_test_env = {
+  'QUADTETHER_BIN': quadtether.full_path(),
+  'LSAN_OPTIONS': 'suppressions=' + meson.current_source_dir() / 'lsan.supp' + ':print_suppressions=0',
+}
+
+test_render = executable('test_render', 'test_render.c',
+  include_directories: inc,
+  c_args: render_test_args,
+  dependencies: [render_dep, m_dep],
+)
+test('render', test_render, env: render_test_env, depends: quadtether, suite: 'render',
+  timeout: 300)
+
+test_recorder = executable('test_recorder', 'test_recorder.c',
+  include_directories: inc,
+  c_args: render_test_args,
+  dependencies: [render_dep, thread_dep, m_dep],
+)
+test('recorder', test_recorder, env: render_test_env, suite: ['render', 'threads'],
+  timeout: 300)
