@@ -383,6 +383,11 @@ int cmd_render(int argc, char **argv) {
         snprintf(set_out, sizeof set_out, "render.out_dir=%s", out);
         extra[ne++] = set_out;
     }
+    if (o.video && out) {
+        fprintf(stderr, PROG ": --video writes no PNG frames, so --out has nothing to do: give "
+                             "one of them\n");
+        return 2;
+    }
     if (o.video) {
         size_t n = strlen(o.video);
         if (n == 0 || n >= 4000) {

@@ -26,13 +26,15 @@ typedef enum {
     SHAPE_TEXT,
 } ShapeKind;
 
-// one vertex as the vertex shader reads it (36 bytes)
+// one vertex as the vertex shader reads it (36 bytes, no padding)
 typedef struct {
     float x, y;      // position [px]
     float u, v;      // shape-local coordinates [px] or atlas uv
     float p[4];      // shape parameters [px]; p[3] = ShapeKind
     uint8_t rgba[4]; // straight-alpha colour
 } Vertex;
+
+_Static_assert(sizeof(Vertex) == 36, "Vertex must stay packed: gfx.c compares them bytewise");
 
 typedef struct {
     float r, g, b, a; // 0..1, straight alpha

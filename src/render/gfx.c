@@ -8,6 +8,14 @@
 #include "gl_api.h"
 #include "gl_context.h"
 
+// a layer kept between frames in a framebuffer of its own (as many samples as the draw
+// target), redrawn only when its shapes change
+typedef struct {
+    GLuint fbo, rbo;
+    Batch cache; // what fbo holds (when valid)
+    bool valid;
+} Layer;
+
 struct Gfx {
     GlContext *ctx;
     GlApi gl;
@@ -15,9 +23,7 @@ struct Gfx {
     GLuint prog[PROG_COUNT], vao, vbo, atlas;
     GLuint fbo, rbo;       // single-sample target, read back
     GLuint fbo_ms, rbo_ms; // multisampled target, resolved into fbo (msaa > 0)
-    GLuint fbo_bg, rbo_bg; // the background, as many samples as the draw target
-    Batch bg_cache;        // what fbo_bg holds (bg_valid)
-    bool bg_valid;
+    Layer sky, bg;         // cached layers: the sky, then the world's background over it
     char renderer[128];
 };
 
@@ -238,7 +244,8 @@ Gfx *gfx_create(const GfxDesc *desc, const Font *font, char *err, size_t errsz) 
     }
     if (build_programs(g, desc->data_dir, err, errsz) != 0 ||
         make_target(g, &g->fbo, &g->rbo, 0, err, errsz) != 0 ||
-        make_target(g, &g->fbo_bg, &g->rbo_bg, g->msaa, err, errsz) != 0 ||
+        make_target(g, &g->sky.fbo, &g->sky.rbo, g->msaa, err, errsz) != 0 ||
+        make_target(g, &g->bg.fbo, &g->bg.rbo, g->msaa, err, errsz) != 0 ||
         (g->msaa > 0 && make_target(g, &g->fbo_ms, &g->rbo_ms, g->msaa, err, errsz) != 0)) {
         gfx_destroy(g);
         return NULL;
@@ -294,76 +301,98 @@ static void draw_batch(Gfx *g, const Batch *b) {
     }
 }
 
-// does the cached background hold exactly bg?
-static bool bg_same(const Gfx *g, const Batch *bg) {
-    const Batch *c = &g->bg_cache;
-    return g->bg_valid && c->n == bg->n && c->nruns == bg->nruns &&
-           memcmp(c->v, bg->v, bg->n * sizeof *bg->v) == 0 &&
-           memcmp(c->runs, bg->runs, bg->nruns * sizeof *bg->runs) == 0;
+// does layer l hold exactly b? (vertices have no padding; runs are compared field by field)
+static bool layer_same(const Layer *l, const Batch *b) {
+    const Batch *c = &l->cache;
+    if (!l->valid || c->n != b->n || c->nruns != b->nruns) {
+        return false;
+    }
+    for (size_t i = 0; i < b->nruns; i++) {
+        const Run *x = &c->runs[i], *y = &b->runs[i];
+        if (x->prog != y->prog || x->first != y->first || x->count != y->count) {
+            return false;
+        }
+    }
+    return memcmp(c->v, b->v, b->n * sizeof *b->v) == 0;
 }
 
-// remember bg as the cached background; false when memory runs out
-static bool bg_store(Gfx *g, const Batch *bg) {
-    Batch *c = &g->bg_cache;
-    g->bg_valid = false;
-    if (c->cap < bg->n) {
-        Vertex *v = realloc(c->v, bg->n * sizeof *v);
+// remember b as what layer l holds; false when memory runs out
+static bool layer_store(Layer *l, const Batch *b) {
+    Batch *c = &l->cache;
+    l->valid = false;
+    if (c->cap < b->n) {
+        Vertex *v = realloc(c->v, b->n * sizeof *v);
         if (v == NULL) {
             return false;
         }
         c->v = v;
-        c->cap = bg->n;
+        c->cap = b->n;
     }
-    if (c->runs_cap < bg->nruns) {
-        Run *r = realloc(c->runs, bg->nruns * sizeof *r);
+    if (c->runs_cap < b->nruns) {
+        Run *r = realloc(c->runs, b->nruns * sizeof *r);
         if (r == NULL) {
             return false;
         }
         c->runs = r;
-        c->runs_cap = bg->nruns;
+        c->runs_cap = b->nruns;
     }
-    memcpy(c->v, bg->v, bg->n * sizeof *bg->v);
-    memcpy(c->runs, bg->runs, bg->nruns * sizeof *bg->runs);
-    c->n = bg->n;
-    c->nruns = bg->nruns;
-    g->bg_valid = true;
+    memcpy(c->v, b->v, b->n * sizeof *b->v);
+    memcpy(c->runs, b->runs, b->nruns * sizeof *b->runs);
+    c->n = b->n;
+    c->nruns = b->nruns;
+    l->valid = true;
     return true;
 }
 
-int gfx_draw(Gfx *g, const Batch *bg, const Batch *fg, uint8_t *rgba, char *err, size_t errsz) {
+// copy the whole of framebuffer from into to (a memcpy in llvmpipe)
+static void copy_fb(Gfx *g, GLuint from, GLuint to) {
+    const GlApi *gl = &g->gl;
+    gl->BindFramebuffer(GL_READ_FRAMEBUFFER, from);
+    gl->BindFramebuffer(GL_DRAW_FRAMEBUFFER, to);
+    gl->BlitFramebuffer(0, 0, g->w, g->h, 0, 0, g->w, g->h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+}
+
+int gfx_draw(Gfx *g, const Batch *sky, const Batch *bg, const Batch *fg, uint8_t *rgba, char *err,
+             size_t errsz) {
     const GlApi *gl = &g->gl;
     GLuint target = g->msaa > 0 ? g->fbo_ms : g->fbo;
     gl->Viewport(0, 0, g->w, g->h);
     gl->ClearColor(0.0f, 0.0f, 0.0f, 1.0f);
 
-    // the background is drawn only when it changed; every frame starts from a copy of it,
-    // so a frame's pixels are the same whether the copy was fresh or not
-    if (!bg_same(g, bg)) {
-        gl->BindFramebuffer(GL_FRAMEBUFFER, g->fbo_bg);
+    // the layers are redrawn only when they changed, each over a copy of the one below; so
+    // a frame's pixels are the same whether a copy was fresh or not
+    if (!layer_same(&g->sky, sky)) {
+        gl->BindFramebuffer(GL_FRAMEBUFFER, g->sky.fbo);
         gl->Clear(GL_COLOR_BUFFER_BIT);
+        draw_batch(g, sky);
+        g->bg.valid = false;
+        if (!layer_store(&g->sky, sky)) {
+            snprintf(err, errsz, "out of memory caching the sky");
+            return -1;
+        }
+    }
+    if (!layer_same(&g->bg, bg)) {
+        copy_fb(g, g->sky.fbo, g->bg.fbo);
+        gl->BindFramebuffer(GL_FRAMEBUFFER, g->bg.fbo);
         draw_batch(g, bg);
-        if (!bg_store(g, bg)) {
+        if (!layer_store(&g->bg, bg)) {
             snprintf(err, errsz, "out of memory caching the background");
             return -1;
         }
     }
-    gl->BindFramebuffer(GL_READ_FRAMEBUFFER, g->fbo_bg);
-    gl->BindFramebuffer(GL_DRAW_FRAMEBUFFER, target);
-    gl->BlitFramebuffer(0, 0, g->w, g->h, 0, 0, g->w, g->h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    copy_fb(g, g->bg.fbo, target);
 
     gl->BindFramebuffer(GL_FRAMEBUFFER, target);
     draw_batch(g, fg);
     if (g->msaa > 0) {
         // resolve the samples into the single-sample target
-        gl->BindFramebuffer(GL_READ_FRAMEBUFFER, g->fbo_ms);
-        gl->BindFramebuffer(GL_DRAW_FRAMEBUFFER, g->fbo);
-        gl->BlitFramebuffer(0, 0, g->w, g->h, 0, 0, g->w, g->h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+        copy_fb(g, g->fbo_ms, g->fbo);
     }
     gl->BindFramebuffer(GL_READ_FRAMEBUFFER, g->fbo);
     gl->ReadPixels(0, 0, g->w, g->h, GL_RGBA, GL_UNSIGNED_BYTE, rgba);
     GLenum e = gl->GetError();
     if (e != GL_NO_ERROR) {
-        g->bg_valid = false;
+        g->sky.valid = g->bg.valid = false;
         snprintf(err, errsz, "OpenGL error 0x%x while drawing a frame", (unsigned)e);
         return -1;
     }
@@ -390,10 +419,14 @@ void gfx_destroy(Gfx *g) {
         gl->DeleteRenderbuffers(1, &g->rbo);
         gl->DeleteFramebuffers(1, &g->fbo_ms);
         gl->DeleteRenderbuffers(1, &g->rbo_ms);
-        gl->DeleteFramebuffers(1, &g->fbo_bg);
-        gl->DeleteRenderbuffers(1, &g->rbo_bg);
+        Layer *layers[2] = {&g->sky, &g->bg};
+        for (int i = 0; i < 2; i++) {
+            gl->DeleteFramebuffers(1, &layers[i]->fbo);
+            gl->DeleteRenderbuffers(1, &layers[i]->rbo);
+        }
     }
     glctx_destroy(g->ctx);
-    batch_fini(&g->bg_cache);
+    batch_fini(&g->sky.cache);
+    batch_fini(&g->bg.cache);
     free(g);
 }

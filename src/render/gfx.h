@@ -23,10 +23,11 @@ typedef struct {
 // file name and the GL info log, several lines), too many samples, a framebuffer error.
 Gfx *gfx_create(const GfxDesc *desc, const Font *font, char *err, size_t errsz);
 
-// draw the background bg (kept between frames and redrawn only when it changes) and fg
-// over it, then read the frame back into rgba (width * height * 4 bytes, rows top first,
-// alpha 255). Returns 0, or -1 with a GL error in err.
-int gfx_draw(Gfx *g, const Batch *bg, const Batch *fg, uint8_t *rgba, char *err, size_t errsz);
+// draw sky, then bg over it, then fg, and read the frame back into rgba (width * height * 4
+// bytes, rows top first, alpha 255). sky and bg are kept between frames and redrawn only
+// when their shapes change. Returns 0, or -1 with a GL error in err.
+int gfx_draw(Gfx *g, const Batch *sky, const Batch *bg, const Batch *fg, uint8_t *rgba, char *err,
+             size_t errsz);
 
 // the GL renderer's name, e.g. "llvmpipe (LLVM 15.0.6, 256 bits)"
 const char *gfx_renderer_name(const Gfx *g);

@@ -10,7 +10,7 @@
 struct Renderer {
     SceneDesc desc;
     Font font;
-    Batch bg, fg;
+    Batch sky, bg, fg;
     Gfx *gfx;
 };
 
@@ -22,6 +22,7 @@ Renderer *renderer_create(const SceneDesc *desc, int msaa, const char *data_dir,
         return NULL;
     }
     r->desc = *desc;
+    batch_init(&r->sky);
     batch_init(&r->bg);
     batch_init(&r->fg);
     if (font_load(&r->font, data_dir, err, errsz) != 0) {
@@ -39,10 +40,10 @@ Renderer *renderer_create(const SceneDesc *desc, int msaa, const char *data_dir,
 }
 
 int renderer_draw(Renderer *r, const SceneFrame *f, uint8_t *rgba, char *err, size_t errsz) {
-    if (scene_build(&r->desc, &r->font, f, &r->bg, &r->fg, err, errsz) != 0) {
+    if (scene_build(&r->desc, &r->font, f, &r->sky, &r->bg, &r->fg, err, errsz) != 0) {
         return -1;
     }
-    return gfx_draw(r->gfx, &r->bg, &r->fg, rgba, err, errsz);
+    return gfx_draw(r->gfx, &r->sky, &r->bg, &r->fg, rgba, err, errsz);
 }
 
 const char *renderer_name(const Renderer *r) {
@@ -54,6 +55,7 @@ void renderer_destroy(Renderer *r) {
         return;
     }
     gfx_destroy(r->gfx);
+    batch_fini(&r->sky);
     batch_fini(&r->bg);
     batch_fini(&r->fg);
     font_fini(&r->font);

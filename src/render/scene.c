@@ -268,7 +268,6 @@ static void draw_background(Ctx *c) {
     float gx, gy;
     camera_project(cam, 0.0, 0.0, &gx, &gy);
     float horizon = fminf(fmaxf(gy, 0.0f), H);
-    batch_rect(b, 0, 0, W, horizon, SKY_TOP, rgba_mix(SKY_TOP, SKY_LOW, horizon / H));
     if (horizon < H) {
         batch_rect(b, 0, horizon, W, H, GROUND_TOP, GROUND_LOW);
     }
@@ -336,7 +335,8 @@ static void draw_background(Ctx *c) {
     }
 
     // height labels down the left edge, or just right of the HUD where it covers the edge
-    float zy = c->hud_y1 > 0.0f ? c->hud_y1 + 24.0f * ui : 24.0f * ui;
+    // the axis title low on the left, above the ground or the x labels, away from the drone
+    float zy = (horizon < H ? horizon : H - 24.0f * ui) - 30.0f * ui;
     batch_text(b, c->font, 10.0f * ui, zy, label_px, "z [m]", ALIGN_LEFT, WHITE, halo_w(c), HALO);
     for (double z = ceil(z0 / step) * step; z <= z1; z += step) {
         float px, py;
@@ -865,8 +865,9 @@ static bool frame_finite(const SceneFrame *f) {
     return isfinite(sum);
 }
 
-int scene_build(const SceneDesc *desc, const Font *font, const SceneFrame *f, Batch *bg, Batch *out,
-                char *err, size_t errsz) {
+int scene_build(const SceneDesc *desc, const Font *font, const SceneFrame *f, Batch *sky, Batch *bg,
+                Batch *out, char *err, size_t errsz) {
+    batch_clear(sky);
     batch_clear(bg);
     batch_clear(out);
     if (!frame_finite(f)) {
@@ -882,8 +883,9 @@ int scene_build(const SceneDesc *desc, const Font *font, const SceneFrame *f, Ba
     if (desc->hud) {
         hud_layout(&c);
     }
-    // layer by layer, each one's text above its shapes: first what changes only with the
-    // camera and the references, then what moves
+    // layer by layer, each one's text above its shapes: the sky, fixed in the frame; what
+    // changes only with the camera and the references; then what moves
+    batch_rect(sky, 0, 0, (float)desc->width, (float)desc->height, SKY_TOP, SKY_LOW);
     draw_background(&c);
     batch_layer(bg);
     draw_markers(&c);
@@ -902,7 +904,7 @@ int scene_build(const SceneDesc *desc, const Font *font, const SceneFrame *f, Ba
         draw_plot(&c);
         batch_layer(out);
     }
-    if (out->oom || bg->oom) {
+    if (out->oom || bg->oom || sky->oom) {
         snprintf(err, errsz, "out of memory building the frame");
         return -1;
     }

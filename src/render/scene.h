@@ -87,9 +87,10 @@ Camera scene_camera(const SceneDesc *desc, const SceneFrame *f);
 // world (x, z) [m] to pixel coordinates (y down)
 void camera_project(const Camera *cam, double x, double z, float *px, float *py);
 
-// the whole frame as shapes: the background (sky, ground, grid, labels, target and
-// reference markers: it changes only with the camera and the references) into bg, the rest
-// (drawn over it) into fg; both are cleared first. Returns 0, or -1 with a reason when the
-// frame holds a non-finite value (nothing is drawn then) or memory ran out.
-int scene_build(const SceneDesc *desc, const Font *font, const SceneFrame *f, Batch *bg, Batch *fg,
-                char *err, size_t errsz);
+// the whole frame as shapes, in three layers drawn one over the other: the sky (fixed in
+// the frame), the world's background (ground, grid, labels, target and reference markers:
+// it changes only with the camera and the references) and what moves; all three are
+// cleared first. Returns 0, or -1 with a reason when the frame holds a non-finite value
+// (nothing is drawn then) or memory ran out.
+int scene_build(const SceneDesc *desc, const Font *font, const SceneFrame *f, Batch *sky, Batch *bg,
+                Batch *fg, char *err, size_t errsz);
