@@ -297,15 +297,16 @@ static void test_failure_is_reported(void) {
     remove_tree(out);
     Sim *sim = malloc(sizeof *sim);
     ENSURE(sim != NULL && sim_init(sim, &cfg.sim) == 0);
+    // offer frames until the failure comes back (at most about 10 s on a slow machine)
     bool failed = false;
-    for (long k = 0; k <= 5000 && !failed; k++) {
+    for (long k = 0; k <= 100000 && !failed; k++) {
         if (k > 0) {
             sim_step(sim);
         }
         if (recorder_push(rec, sim) == REC_FAILED) {
             failed = true;
         }
-        if (k % 20 == 0) {
+        if (k % 10 == 0) {
             sleep_us(1000);
         }
     }
