@@ -29,9 +29,9 @@ struct Recorder {
 
     // simulation thread only
     History hist;
-    double next_t; // time of the next frame [s]
+    long next_k;   // the next frame on the grid k / fps
     double last_t; // time of the last offer [s]
-    bool started;  // a frame has been taken
+    bool started;  // the grid is set (next_k is valid)
 
     // guarded by lock
     pthread_mutex_t lock;
@@ -234,17 +234,33 @@ RecPush recorder_push(Recorder *r, const Sim *sim) {
         return REC_NOT_DUE;
     }
     double t = sim_time(sim);
+    double t_next = (double)(sim->step + 1) * sim->def.dt; // the step after this one
     double fps = r->desc.fps;
-    // back in time (a reset): the frame grid starts again from here
+    // the grid starts at the first frame time not before the first offer, and again after a
+    // reset (time going back)
     if (r->started && t < r->last_t) {
         r->started = false;
     }
     r->last_t = t;
-    if (r->started && t + FRAMES_EPS < r->next_t) {
+    if (!r->started) {
+        long k = (long)ceil((t - FRAMES_EPS) * fps);
+        while (k > 0 && frames_time(k - 1, fps) + FRAMES_EPS >= t) {
+            k--;
+        }
+        while (frames_time(k, fps) + FRAMES_EPS < t) {
+            k++;
+        }
+        r->next_k = k;
+        r->started = true;
+    }
+    // as in a batch render, frame k shows the last step with t <= k / fps: this one, when the
+    // next step is past the frame's time (a late offer takes the frame too)
+    if (t_next <= frames_time(r->next_k, fps) + FRAMES_EPS) {
         return REC_NOT_DUE;
     }
-    r->started = true;
-    r->next_t = (floor(t * fps + FRAMES_EPS) + 1.0) / fps;
+    while (t_next > frames_time(r->next_k, fps) + FRAMES_EPS) {
+        r->next_k++; // every frame this state serves (several when fps > 1/dt)
+    }
     history_add(&r->hist, sim);
 
     // reserve the slot at the tail, fill it outside the lock, then publish it

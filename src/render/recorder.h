@@ -5,7 +5,7 @@
 // frame is dropped and counted.
 //
 //   Recorder *r = recorder_create(&cfg, NULL, err, sizeof err);  // UI or sim thread
-//   ... on the sim thread, after every sim_step (or at least at each frame time):
+//   ... on the sim thread, after every sim_step:
 //   recorder_push(r, sim);
 //   ... anywhere: recorder_stats(r, &written, &dropped); recorder_error(r, msg, sizeof msg);
 //   recorder_destroy(r);                                         // drains, joins
@@ -34,10 +34,13 @@ typedef enum {
 // and font are ready. Returns NULL with a reason in err (may span lines for a shader error).
 Recorder *recorder_create(const Config *cfg, const char *data_dir, char *err, size_t errsz);
 
-// offer the Sim's current state. When a frame is due (t >= the next multiple of 1/fps, in
-// simulation time; the first call always takes one), the frame's data is copied and queued
-// and the call returns at once. Simulation thread only (one producer); does not block on
-// the render thread beyond a short lock.
+// offer the Sim's current state; call it after every sim_step. Frames are on the grid
+// t = k / fps of simulation time, and as in a batch render frame k shows the last step with
+// t <= k / fps: when the next step would be past the next frame's time, the frame's data is
+// copied and queued and the call returns at once (an offer that comes late, after a frame's
+// time, takes that frame). The grid starts at the first call and again when time goes back.
+// Simulation thread only (one producer); never waits for the render thread beyond a short
+// lock.
 RecPush recorder_push(Recorder *r, const Sim *sim);
 
 // frames written to disk so far and frames dropped (queue full, or lost to a failure).

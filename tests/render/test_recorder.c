@@ -19,6 +19,7 @@
 #include "render/gl_context.h"
 #include "render/pngio.h"
 #include "render/recorder.h"
+#include "render/renderer.h"
 #include "render/scene.h"
 
 #ifndef QT_SOURCE_DIR
@@ -386,12 +387,124 @@ static void test_with_gl(void) {
     remove_tree(dir);
 }
 
+static char *slurp(const char *path, size_t *len) {
+    FILE *f = fopen(path, "rb");
+    if (f == NULL) {
+        return NULL;
+    }
+    fseek(f, 0, SEEK_END);
+    long n = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    char *buf = malloc((size_t)n + 1);
+    if (buf && fread(buf, 1, (size_t)n, f) != (size_t)n) {
+        free(buf);
+        buf = NULL;
+    }
+    fclose(f);
+    *len = buf ? (size_t)n : 0;
+    return buf;
+}
+
+// a live recording offered every step (and given time, so nothing drops) is the same, byte
+// for byte, as a batch render of the same frames
+static void test_gl_matches_batch(void) {
+    if ((UNDER_TSAN && !getenv("QT_TEST_GL_UNDER_TSAN")) || getenv("QT_TEST_NO_GL")) {
+        SKIP("GL case left out (ThreadSanitizer build or QT_TEST_NO_GL)");
+    }
+    char err[2048];
+    GlContext *probe = glctx_create(3, 3, err, sizeof err);
+    if (probe == NULL) {
+        SKIP("no OSMesa context: %s", err);
+    }
+    glctx_destroy(probe);
+    char dir[512], live[600], batch[600];
+    temp_dir(dir, sizeof dir, "match");
+    snprintf(live, sizeof live, "%s/live", dir);
+    snprintf(batch, sizeof batch, "%s/batch", dir);
+    Config cfg;
+    cfg_defaults(&cfg);
+    cfg.render.width = 320;
+    cfg.render.height = 180;
+    cfg.render.fps = 24;
+    cfg.sim.duration = 0.5;
+    snprintf(cfg.render.out_dir, sizeof cfg.render.out_dir, "%s", live);
+    long frames = frames_count(cfg.sim.duration, cfg.render.fps);
+
+    // live: every step offered, waiting for each queued frame to be written
+    Recorder *rec = recorder_create(&cfg, QT_SOURCE_DIR, err, sizeof err);
+    ENSURE(rec != NULL);
+    Sim *sim = malloc(sizeof *sim);
+    ENSURE(sim != NULL && sim_init(sim, &cfg.sim) == 0);
+    long queued = 0, total = sim_steps_total(sim);
+    for (long k = 0; k <= total; k++) {
+        if (k > 0) {
+            sim_step(sim);
+        }
+        RecPush r = recorder_push(rec, sim);
+        ENSURE(r == REC_QUEUED || r == REC_NOT_DUE);
+        if (r == REC_QUEUED) {
+            queued++;
+            long written = 0, dropped = 0;
+            for (int spin = 0; spin < 20000 && written < queued; spin++) {
+                recorder_stats(rec, &written, &dropped);
+                sleep_us(500);
+            }
+        }
+    }
+    recorder_destroy(rec);
+    ENSURE(queued == frames);
+
+    // batch: the render command's loop
+    ENSURE(frames_prepare_dir(batch, err, sizeof err) == 0);
+    SceneDesc desc = scene_desc(&cfg);
+    Renderer *rd = renderer_create(&desc, 0, QT_SOURCE_DIR, err, sizeof err);
+    ENSURE(rd != NULL);
+    History *h = malloc(sizeof *h);
+    SceneFrame *f = malloc(sizeof *f);
+    uint8_t *px = malloc((size_t)320 * 180 * 4);
+    ENSURE(h && f && px);
+    history_init(h, &desc);
+    sim_reset(sim);
+    bool ok = true;
+    for (long k = 0; k < frames && ok; k++) {
+        char path[700];
+        ok = frames_advance(sim, frames_time(k, cfg.render.fps)) == SIM_OK;
+        history_add(h, sim);
+        scene_capture(f, sim, h);
+        frames_name(path, sizeof path, batch, k);
+        ok = ok && renderer_draw(rd, f, px, err, sizeof err) == 0 &&
+             pngout_write(path, px, 320, 180, cfg.render.png_level, err, sizeof err) == 0;
+    }
+    renderer_destroy(rd);
+    free(h);
+    free(f);
+    free(px);
+    free(sim);
+    ENSURE(ok);
+    for (long k = 0; k < frames; k++) {
+        char pa[700], pb[700];
+        frames_name(pa, sizeof pa, live, k);
+        frames_name(pb, sizeof pb, batch, k);
+        size_t la = 0, lb = 0;
+        char *a = slurp(pa, &la), *b = slurp(pb, &lb);
+        bool same = a && b && la == lb && memcmp(a, b, la) == 0;
+        free(a);
+        free(b);
+        if (!same) {
+            fprintf(stderr, "  frame %ld differs\n", k);
+        }
+        ENSURE(same);
+    }
+    remove_tree(dir);
+}
+
 static const TestCase cases[] = {
     {"queue_drops_when_full", test_queue_drops_when_full},
     {"keeps_up_and_numbers_on", test_keeps_up_and_numbers_on},
     {"failure_is_reported", test_failure_is_reported},
     {"create_errors", test_create_errors},
     {"with_gl", test_with_gl},
+    {"gl_matches_batch", test_gl_matches_batch},
     {0},
 };
 
