@@ -53,6 +53,17 @@ if ncurses_dep.found()
   app_args += '-DQT_HAVE_DASH=1'
 endif
 
+# the headless renderer (issue 4): OSMesa for GL on the CPU, libpng for the frames
+osmesa_dep = dependency('osmesa', required: get_option('render'))
+png_dep = dependency('libpng', required: get_option('render'))
+have_render = osmesa_dep.found() and png_dep.found()
+if have_render
+  subdir('src/render')
+  app_src += files('src/app/render_cmd.c')
+  app_deps += render_dep
+  app_args += '-DQT_HAVE_RENDER=1'
+endif
+
 # the program sits at the top of the build folder: ./build/quadtether
 quadtether = executable('quadtether', app_src,
   include_directories: inc,
@@ -67,5 +78,5 @@ subdir('tests')
 
 summary({
   'dashboard': ncurses_dep.found(),
-  'render': false,
+  'render': have_render,
 }, section: 'features')

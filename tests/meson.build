@@ -28,3 +28,7 @@ test('cli', find_program('test_cli.sh'),
 if ncurses_dep.found()
   subdir('dash')
 endif
+
+if have_render
+  subdir('render')
+endif

@@ -9,3 +9,6 @@ int cmd_bench(int argc, char **argv);
 
 // the live dashboard; stop is the signal flag of main.c: the dashboard ends when it is set
 int cmd_live(int argc, char **argv, volatile sig_atomic_t *stop);
+
+// draw the scenario into PNG frames or a video (built when the render feature is on)
+int cmd_render(int argc, char **argv);

@@ -754,6 +754,15 @@ void sim_resume_scenario(Sim *sim) {
     sim->player.t_start = sim_time(sim);
 }
 
+void sim_set_state(Sim *sim, const State *s) {
+    sim->s = *s;
+    sim->tether = TETHER_TAUT;
+    dyn_payload_to_x(&sim->s, sim->x + X_XP);
+    sim->r = sim->s.s[ST_L];
+    sim->rdot = sim->s.s[ST_LD];
+    sim_prepare(sim);
+}
+
 void sim_set_gains(Sim *sim, Loop loop, const PidGains *g) {
     sim->def.gains[loop] = *g;
     pid_set_gains(&sim->cascade.loop[loop], g);

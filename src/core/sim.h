@@ -197,6 +197,10 @@ void sim_reset(Sim *sim);
 // Returns the status (SIM_OK to go on); once not SIM_OK it stays so until sim_reset.
 SimStatus sim_step(Sim *sim);
 
+// put the run in state s on a taut rope at the current time (the payload follows from l and
+// phi); the input and tension are evaluated again for it. For tests and tools.
+void sim_set_state(Sim *sim, const State *s);
+
 // time of the current state [s]
 double sim_time(const Sim *sim);
 
