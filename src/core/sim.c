@@ -299,8 +299,9 @@ static void sim_stop(Sim *sim, SimStatus status, EventKind k, double peak, const
 // --- pieces of a step ----------------------------------------------------------------------
 
 // the actuator limits of every mode: rotors in [0, thrust_max], |u_l| <= rate_max and no
-// feed beyond the rope-length limits. Returns true when something was limited.
-static bool apply_limits(const Params *p, const State *s, Input *u) {
+// feed beyond the rope-length limits (*cut says those stopped a real command). Returns true
+// when something was limited.
+static bool apply_limits(const Params *p, const State *s, Input *u, bool *cut) {
     bool limited = false;
     for (int i = IN_T1; i <= IN_T4; i++) {
         double t = u->u[i];
@@ -309,7 +310,9 @@ static bool apply_limits(const Params *p, const State *s, Input *u) {
         u->u[i] = c;
     }
     double ul = fmin(fmax(u->u[IN_UL], -p->winch_rate_max), p->winch_rate_max);
+    *cut = false;
     if ((s->s[ST_L] >= p->length_max && ul > 0.0) || (s->s[ST_L] <= p->length_min && ul < 0.0)) {
+        *cut = fabs(ul) > 1e-6;
         ul = 0.0;
     }
     u->u[IN_UL] = ul;
@@ -398,7 +401,7 @@ static void control_update(Sim *sim, double t) {
         sim_stop(sim, SIM_DIVERGED, EV_DIVERGED, 0.0, "controller output is not finite", &sim->s);
         return;
     }
-    bool limited = apply_limits(p, &sim->s, &cmd);
+    bool limited = apply_limits(p, &sim->s, &cmd, &sim->winch_cut);
     if (sim->ctrl.self == &sim->cascade) {
         limited |= sim->cascade.mixer_limited;
     }
@@ -466,7 +469,7 @@ static SimStatus sim_prepare(Sim *sim) {
     double t = sim_time(sim);
 
     // rope at a length limit: the winch stops it there
-    bool at_limit = false;
+    bool stopped = false;
     if (s->s[ST_L] >= p->length_max || s->s[ST_L] <= p->length_min) {
         double lim = s->s[ST_L] >= p->length_max ? p->length_max : p->length_min;
         bool outward = lim == p->length_max ? s->s[ST_LD] > 0.0 : s->s[ST_LD] < 0.0;
@@ -475,11 +478,10 @@ static SimStatus sim_prepare(Sim *sim) {
             dyn_payload_to_x(s, sim->x + X_XP);
         }
         if (outward) {
+            stopped = fabs(s->s[ST_LD]) > 1e-9;
             rope_rate_set(sim, 0.0);
         }
-        at_limit = true;
     }
-    event_track(sim, EV_LENGTH_LIMIT, at_limit, t, s->s[ST_L]);
 
     if (sim->delay_s > 0) {
         sim->hist_s[sim->step % SIM_DELAY_MAX] = *s;
@@ -493,6 +495,9 @@ static SimStatus sim_prepare(Sim *sim) {
             return sim->status;
         }
     }
+    // the limit stopped the rope, or the winch command that would have gone past it
+    event_track(sim, EV_LENGTH_LIMIT, stopped || sim->winch_cut, t, s->s[ST_L]);
+
     // the actuators act on the command actuator_delay ago
     if (sim->delay_u == 0) {
         sim->u = sim->cmd;
@@ -784,7 +789,7 @@ void sim_reset(Sim *sim) {
     sim->landed = sim->released = false;
     sim->package[0] = sim->package[1] = 0.0;
     sim->wind[0] = sim->wind[1] = 0.0;
-    sim->saturated = sim->manual = sim->hold = sim->touchdown_seen = false;
+    sim->saturated = sim->winch_cut = sim->manual = sim->hold = sim->touchdown_seen = false;
     sim->low_q_time = sim->sat_run = sim->q_check = 0.0;
     sim->check_failed = false;
     sim->status = SIM_OK;

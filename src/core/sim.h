@@ -164,6 +164,7 @@ typedef struct {
     bool noisy;            // some sensor noise is set
     Reference ref;         // references in force
     bool saturated;        // an actuator limit is active for u
+    bool winch_cut;        // the rope-length limits stopped the winch command
     bool manual;           // the references are a person's, not the scenario's
     bool hold;             // safety hold engaged
     bool touchdown_seen;   // the tension drop has said the package is down

@@ -146,6 +146,8 @@ void scene_capture(SceneFrame *f, const Sim *sim, const History *h) {
 #define FIT_SIDE   0.07
 #define FIT_TOP    0.10
 #define FIT_BOTTOM 0.16
+// the HUD and the plot sit in the top corners: the fixed camera keeps the flight below them
+#define FIT_TOP_PANELS 0.35
 
 // the drone's extent around its centre [m]: sideways, above (thrust arrows), below
 static void drone_extent(const Params *p, double *side, double *up, double *down) {
@@ -159,7 +161,8 @@ Camera scene_camera(const SceneDesc *desc, const SceneFrame *f) {
     double side, up, down;
     drone_extent(&desc->params, &side, &up, &down);
     double W = desc->width, H = desc->height;
-    double avail_w = W * (1.0 - 2.0 * FIT_SIDE), avail_h = H * (1.0 - FIT_TOP - FIT_BOTTOM);
+    double top = desc->camera == CAM_FIXED && (desc->hud || desc->plot) ? FIT_TOP_PANELS : FIT_TOP;
+    double avail_w = W * (1.0 - 2.0 * FIT_SIDE), avail_h = H * (1.0 - top - FIT_BOTTOM);
     const double payload_pad = 0.15;
 
     if (desc->camera == CAM_FOLLOW) {
