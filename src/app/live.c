@@ -12,6 +12,66 @@
 #include "dash/dash.h"
 #include "sim/simthread.h"
 #endif
+#if defined(QT_HAVE_DASH) && defined(QT_HAVE_RENDER)
+#include "render/recorder.h"
+
+// live recording: the dashboard's f starts a recorder, and the simulation thread's frame hook
+// hands it the Sim at every 1 / render.fps of simulation time
+typedef struct {
+    SimThread *st;
+    const Config *cfg;
+    Recorder *rec;        // while recording
+    long frames, dropped; // the last recording's counts, kept after it stops
+} LiveRec;
+
+// on the simulation thread: copy and queue, never wait (a full queue drops and counts)
+static void rec_hook(const Sim *sim, void *user) {
+    LiveRec *lr = user;
+    recorder_push(lr->rec, sim);
+}
+
+static int rec_start(void *user, char *err, size_t errsz) {
+    LiveRec *lr = user;
+    lr->frames = lr->dropped = 0;
+    lr->rec = recorder_create(lr->cfg, NULL, err, errsz);
+    if (lr->rec == NULL) {
+        // a shader's log can span lines: the event list shows the first
+        char *nl = strchr(err, '\n');
+        if (nl != NULL) {
+            *nl = '\0';
+        }
+        return -1;
+    }
+    if (simthread_hook_on(lr->st, rec_hook, lr, lr->cfg->render.fps) != 0) {
+        recorder_destroy(lr->rec);
+        lr->rec = NULL;
+        snprintf(err, errsz, "the simulation is busy; press f again");
+        return -1;
+    }
+    return 0;
+}
+
+static void rec_stats(void *user, long *frames, long *dropped) {
+    LiveRec *lr = user;
+    if (lr->rec != NULL) {
+        recorder_stats(lr->rec, &lr->frames, &lr->dropped);
+    }
+    *frames = lr->frames;
+    *dropped = lr->dropped;
+}
+
+static void rec_stop(void *user) {
+    LiveRec *lr = user;
+    if (lr->rec == NULL) {
+        return;
+    }
+    // no hook call can be running once hook_off returns; then the queue is written out
+    simthread_hook_off(lr->st);
+    recorder_stats(lr->rec, &lr->frames, &lr->dropped);
+    recorder_destroy(lr->rec);
+    lr->rec = NULL;
+}
+#endif
 
 static const char live_usage[] =
     "usage: " PROG " [live] [options]\n"
@@ -20,6 +80,7 @@ static const char live_usage[] =
     "them into the config file. Press ? in the dashboard for every key.\n"
     "\n"
     "  --config FILE      config file (default ./config.yaml)\n"
+    "  --scenario NAME    play a scenario (delivery, swing, heavy, gust, slack) or a file\n"
     "  --set KEY=VALUE    override a config key, e.g. --set dashboard.speed=0.5 (repeatable)\n"
     "  --help             this text\n"
     "\n"
@@ -75,9 +136,18 @@ int cmd_live(int argc, char **argv, volatile sig_atomic_t *stop) {
         return 1;
     }
 
-    // no renderer in this build: the dashboard says so when f is pressed
     DashArgs args = {.cfg = &cfg, .chan = simthread_channel(st), .rec = NULL, .quit = stop};
+#ifdef QT_HAVE_RENDER
+    LiveRec lr = {.st = st, .cfg = &cfg};
+    const DashRecorder rec = {
+        .start = rec_start, .stop = rec_stop, .stats = rec_stats, .user = &lr};
+    args.rec = &rec;
+#endif
+    // (without the renderer, rec stays NULL and the dashboard says so when f is pressed)
     int r = dash_run(&args, err, sizeof err);
+#ifdef QT_HAVE_RENDER
+    rec_stop(&lr); // dash_run stops a recording on the way out; this is the safety net
+#endif
     simthread_destroy(st);
 
     // the terminal is back to normal: messages may go out now

@@ -154,4 +154,21 @@ poll shows 'delivery [0-9]+/12' || fail "a did not give the references back"
 t send-keys -t qt q
 poll shows '^EXIT=0' || fail "q did not quit the scenario run"
 ok "a scenario plays, a key takes manual control, a gives it back"
+
+# f records PNG frames through the renderer (when it is built), REC and the count on screen
+if "$BIN" render --help >/dev/null 2>&1; then
+    t send-keys -t qt -l "clear; '$BIN' --config config.yaml --set render.width=320 --set render.height=180; echo EXIT=\$?"
+    t send-keys -t qt Enter
+    poll shows 'RUNNING' || fail "the dashboard did not start for recording"
+    t send-keys -t qt f
+    LIMIT=10
+    poll shows 'REC [1-9][0-9]* fr' || fail "f did not start a recording"
+    LIMIT=5
+    t send-keys -t qt f
+    poll shows 'recording stopped: [1-9][0-9]* frames, 0 dropped' || fail "f did not stop it"
+    [ -s "$DIR/frames/frame_000000.png" ] || fail "no frame_000000.png in the render.out_dir"
+    t send-keys -t qt q
+    poll shows '^EXIT=0' || fail "q did not quit after recording"
+    ok "f records PNG frames and stops"
+fi
 exit 0
