@@ -26,7 +26,8 @@ static const char usage[] =
 #endif
     "\n"
     "Every command reads ./config.yaml unless --config FILE is given, and takes\n"
-    "--set KEY=VALUE overrides. '" PROG " COMMAND --help' lists a command's options.\n"
+    "--scenario NAME (delivery, swing, heavy, gust, slack) and --set KEY=VALUE overrides.\n"
+    "'" PROG " COMMAND --help' lists a command's options.\n"
     "  --help       this text\n"
     "  --version    the version\n";
 

@@ -25,6 +25,7 @@ static const char render_usage[] =
     "t = 0 to the last frame time <= the duration, written as DIR/frame_000000.png, ...\n"
     "\n"
     "  --config FILE      config file (default ./config.yaml)\n"
+    "  --scenario NAME    lay a scenario over the config (delivery, swing, heavy, gust, slack)\n"
     "  --duration S       simulated time [s] (default sim.duration)\n"
     "  --fps N            frames per second of simulated time (default render.fps)\n"
     "  --size WxH         frame size in pixels, both even (default render.width x height)\n"
