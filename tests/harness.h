@@ -94,6 +94,25 @@ static void h_report(const char *file, int line, const char *fmt, ...) {
         return;                                                                                    \
     } while (0)
 
+// a fresh empty folder under the system's temporary folder, named for tag
+static inline void harness_temp_dir(char *buf, size_t n, const char *tag) {
+    const char *base = getenv("TMPDIR") ? getenv("TMPDIR") : "/tmp";
+    snprintf(buf, n, "%s/qt-%s-XXXXXX", base, tag);
+    if (mkdtemp(buf) == NULL) {
+        perror("mkdtemp");
+        exit(1);
+    }
+}
+
+// remove a folder made by harness_temp_dir, with everything in it
+static inline void harness_remove_tree(const char *path) {
+    char cmd[4600];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", path);
+    if (system(cmd) != 0) {
+        fprintf(stderr, "  could not remove %s\n", path);
+    }
+}
+
 static int harness_main(int argc, char **argv, const TestCase *cases) {
     const char *filter = argc > 1 ? argv[1] : NULL;
     int passed = 0, failed = 0, skipped = 0;

@@ -413,16 +413,8 @@ static const TestCase cases[] = {
 };
 
 int main(int argc, char **argv) {
-    snprintf(tmpdir, sizeof tmpdir, "/tmp/qt-config-XXXXXX");
-    if (mkdtemp(tmpdir) == NULL) {
-        perror("mkdtemp");
-        return 1;
-    }
+    harness_temp_dir(tmpdir, sizeof tmpdir, "config");
     int rc = harness_main(argc, argv, cases);
-    char cmd[300];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
-    if (system(cmd) != 0) {
-        fprintf(stderr, "could not remove %s\n", tmpdir);
-    }
+    harness_remove_tree(tmpdir);
     return rc;
 }

@@ -16,12 +16,6 @@ static const char bench_usage[] =
     "Time N RK4 steps (default 2000000) of model plus controller on the config's scenario,\n"
     "R times (default 5), and print steps/s and ns/step of the best and median runs.\n";
 
-static double now_s(void) {
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 static int cmp_double(const void *a, const void *b) {
     double x = *(const double *)a, y = *(const double *)b;
     return x < y ? -1 : x > y;
@@ -29,32 +23,20 @@ static int cmp_double(const void *a, const void *b) {
 
 int cmd_bench(int argc, char **argv) {
     CliCommon common = {0};
+    const char *steps_s = NULL, *repeat_s = NULL;
+    const CliOpt opts[] = {{"--steps", &steps_s, NULL}, {"--repeat", &repeat_s, NULL}, {0}};
+    int pr = cli_parse(argc, argv, "bench", bench_usage, &common, opts);
+    if (pr != 0) {
+        return pr == 1 ? 0 : 2;
+    }
     long steps = 2000000, repeat = 5;
-    for (int i = 0; i < argc; i++) {
-        const char *v;
-        int r;
-        if ((r = cli_common(argc, argv, &i, &common)) != 0) {
-            if (r < 0) {
-                return 2;
-            }
-        } else if ((r = cli_value(argc, argv, &i, "--steps", &v)) != 0) {
-            if (r < 0 || cli_long("--steps", v, &steps) != 0 || steps < 1) {
-                fprintf(stderr, PROG " bench: --steps needs a positive whole number\n");
-                return 2;
-            }
-        } else if ((r = cli_value(argc, argv, &i, "--repeat", &v)) != 0) {
-            if (r < 0 || cli_long("--repeat", v, &repeat) != 0 || repeat < 1 || repeat > 100) {
-                fprintf(stderr, PROG " bench: --repeat needs a whole number in 1..100\n");
-                return 2;
-            }
-        } else if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
-            fputs(bench_usage, stdout);
-            return 0;
-        } else {
-            fprintf(stderr, PROG " bench: unknown option '%s' (see " PROG " bench --help)\n",
-                    argv[i]);
-            return 2;
-        }
+    if (steps_s && (cli_long("--steps", steps_s, &steps) != 0 || steps < 1)) {
+        fprintf(stderr, PROG " bench: --steps needs a positive whole number\n");
+        return 2;
+    }
+    if (repeat_s && (cli_long("--repeat", repeat_s, &repeat) != 0 || repeat < 1 || repeat > 100)) {
+        fprintf(stderr, PROG " bench: --repeat needs a whole number in 1..100\n");
+        return 2;
     }
     Config cfg;
     int rc = cli_load_config(&common, NULL, NULL, &cfg);
@@ -71,7 +53,7 @@ int cmd_bench(int argc, char **argv) {
     double secs[100];
     for (long r = 0; r < repeat; r++) {
         sim_reset(sim);
-        double t0 = now_s();
+        double t0 = cli_now();
         for (long k = 0; k < steps; k++) {
             if (sim_step(sim) != SIM_OK) {
                 fprintf(stderr, PROG " bench: run stopped: %s\n", sim->reason);
@@ -80,7 +62,7 @@ int cmd_bench(int argc, char **argv) {
                 return 1;
             }
         }
-        secs[r] = now_s() - t0;
+        secs[r] = cli_now() - t0;
     }
     qsort(secs, (size_t)repeat, sizeof secs[0], cmp_double);
     double best = secs[0], median = secs[repeat / 2];

@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 int cli_value(int argc, char **argv, int *i, const char *name, const char **val) {
     const char *a = argv[*i];
@@ -52,6 +53,48 @@ int cli_common(int argc, char **argv, int *i, CliCommon *c) {
         c->sets[c->nsets++] = v;
     }
     return r;
+}
+
+int cli_parse(int argc, char **argv, const char *cmd, const char *usage, CliCommon *c,
+              const CliOpt *opts) {
+    for (int i = 0; i < argc; i++) {
+        int r = cli_common(argc, argv, &i, c);
+        if (r < 0) {
+            return 2;
+        }
+        if (r > 0) {
+            continue;
+        }
+        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+            fputs(usage, stdout);
+            return 1;
+        }
+        const CliOpt *o = opts;
+        for (; o && o->name; o++) {
+            if (o->flag && strcmp(argv[i], o->name) == 0) {
+                *o->flag = true;
+                break;
+            }
+            if (o->value && (r = cli_value(argc, argv, &i, o->name, o->value)) != 0) {
+                if (r < 0) {
+                    return 2;
+                }
+                break;
+            }
+        }
+        if (o == NULL || o->name == NULL) {
+            fprintf(stderr, PROG " %s: unknown option '%s' (see " PROG " %s --help)\n", cmd,
+                    argv[i], cmd);
+            return 2;
+        }
+    }
+    return 0;
+}
+
+double cli_now(void) {
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
 int cli_load_config(const CliCommon *c, const char *const *extra, const char *inputs, Config *cfg) {

@@ -23,6 +23,22 @@ int cli_value(int argc, char **argv, int *i, const char *name, const char **val)
 // take --config, --scenario and --set at argv[*i]: 1 taken, 0 not these, -1 error (message printed)
 int cli_common(int argc, char **argv, int *i, CliCommon *c);
 
+// a command's own option: "--name VALUE" into *value, or a flag "--name" setting *flag
+typedef struct {
+    const char *name;
+    const char **value; // valued option (NULL for a flag)
+    bool *flag;         // flag
+} CliOpt;
+
+// parse a command's arguments: the common options, those of opts (ended by a zero entry)
+// and --help. Returns 0 to go on, 1 when --help printed usage (exit 0), 2 after a usage error
+// message naming cmd (exit 2).
+int cli_parse(int argc, char **argv, const char *cmd, const char *usage, CliCommon *c,
+              const CliOpt *opts);
+
+// the monotonic clock [s], for wall-time figures
+double cli_now(void);
+
 // load the config of c into cfg: defaults, the file, the scenario, the --set overrides, extra
 // assignments (NULL-terminated, may be NULL), then the checks. inputs, when not NULL, is an
 // open-loop CSV named on the command line (relative to the working folder). Prints the

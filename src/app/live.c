@@ -89,20 +89,9 @@ static const char live_usage[] =
 
 int cmd_live(int argc, char **argv, volatile sig_atomic_t *stop) {
     CliCommon common = {0};
-    for (int i = 0; i < argc; i++) {
-        int r = cli_common(argc, argv, &i, &common);
-        if (r < 0) {
-            return 2;
-        }
-        if (r > 0) {
-            continue;
-        }
-        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
-            fputs(live_usage, stdout);
-            return 0;
-        }
-        fprintf(stderr, PROG " live: unknown option '%s' (see " PROG " live --help)\n", argv[i]);
-        return 2;
+    int pr = cli_parse(argc, argv, "live", live_usage, &common, NULL);
+    if (pr != 0) {
+        return pr == 1 ? 0 : 2;
     }
 #ifndef QT_HAVE_DASH
     (void)stop;

@@ -40,12 +40,6 @@ static const char render_usage[] =
     "Exit status: 0 success, 1 runtime failure (no GL context, shader error, unwritable\n"
     "folder, full disk, divergence, ffmpeg), 2 usage or config error.\n";
 
-static double now_s(void) {
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 // --size WxH: two whole numbers, both even
 static int parse_size(const char *text, int *w, int *h) {
     char *end;
@@ -177,7 +171,7 @@ static int render_frames(Config *cfg, const RenderOpts *o, const char *data_dir,
     long stale = o->video ? 0 : frames_next_free(rs->out_dir);
 
     bool tty = !o->quiet && isatty(STDERR_FILENO);
-    double t0 = now_s(), last_print = t0;
+    double t0 = cli_now(), last_print = t0;
     long k = 0;
     bool stopped = false, failed = false;
     for (; k < total; k++) {
@@ -201,7 +195,7 @@ static int render_frames(Config *cfg, const RenderOpts *o, const char *data_dir,
             break;
         }
         enc_submit(enc, slot, k);
-        double now = now_s();
+        double now = cli_now();
         if (tty && now - last_print >= 0.1) {
             progress(enc_written(enc), total, now - t0);
             last_print = now;
@@ -210,7 +204,7 @@ static int render_frames(Config *cfg, const RenderOpts *o, const char *data_dir,
     int enc_rc = enc_finish(enc, err, sizeof err);
     long written = enc_written(enc);
     if (tty) {
-        progress(written, total, now_s() - t0);
+        progress(written, total, cli_now() - t0);
         fputc('\n', stderr);
     }
     if (enc_rc != 0) {
@@ -226,7 +220,7 @@ static int render_frames(Config *cfg, const RenderOpts *o, const char *data_dir,
             failed = true;
         }
     }
-    double wall = now_s() - t0;
+    double wall = cli_now() - t0;
     if (stopped) {
         fprintf(stderr,
                 PROG ": simulation stopped, no frame drawn from frame %ld (t = %.6g s) "
@@ -298,53 +292,20 @@ int cmd_render(int argc, char **argv) {
     CliCommon common = {0};
     RenderOpts o = {0};
     const char *duration = NULL, *fps = NULL, *size = NULL, *out = NULL;
-    for (int i = 0; i < argc; i++) {
-        const char *v;
-        int r;
-        if ((r = cli_common(argc, argv, &i, &common)) != 0) {
-            if (r < 0) {
-                return 2;
-            }
-        } else if ((r = cli_value(argc, argv, &i, "--duration", &v)) != 0) {
-            if (r < 0) {
-                return 2;
-            }
-            duration = v;
-        } else if ((r = cli_value(argc, argv, &i, "--fps", &v)) != 0) {
-            if (r < 0) {
-                return 2;
-            }
-            fps = v;
-        } else if ((r = cli_value(argc, argv, &i, "--size", &v)) != 0) {
-            if (r < 0) {
-                return 2;
-            }
-            size = v;
-        } else if ((r = cli_value(argc, argv, &i, "--out", &v)) != 0) {
-            if (r < 0) {
-                return 2;
-            }
-            out = v;
-        } else if ((r = cli_value(argc, argv, &i, "--video", &v)) != 0) {
-            if (r < 0) {
-                return 2;
-            }
-            o.video = v;
-        } else if ((r = cli_value(argc, argv, &i, "--data-dir", &v)) != 0) {
-            if (r < 0) {
-                return 2;
-            }
-            o.data_dir = v;
-        } else if (strcmp(argv[i], "--quiet") == 0 || strcmp(argv[i], "-q") == 0) {
-            o.quiet = true;
-        } else if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
-            fputs(render_usage, stdout);
-            return 0;
-        } else {
-            fprintf(stderr, PROG " render: unknown option '%s' (see " PROG " render --help)\n",
-                    argv[i]);
-            return 2;
-        }
+    const CliOpt opts[] = {
+        {"--duration", &duration, NULL},
+        {"--fps", &fps, NULL},
+        {"--size", &size, NULL},
+        {"--out", &out, NULL},
+        {"--video", &o.video, NULL},
+        {"--data-dir", &o.data_dir, NULL},
+        {"--quiet", NULL, &o.quiet},
+        {"-q", NULL, &o.quiet},
+        {0},
+    };
+    int pr = cli_parse(argc, argv, "render", render_usage, &common, opts);
+    if (pr != 0) {
+        return pr == 1 ? 0 : 2;
     }
 
     // command-line values go through the config's own checks

@@ -100,71 +100,34 @@ static void events_name(const char *csv, char *out, size_t n) {
 
 // --- the command -------------------------------------------------------------------------
 
-static double now_s(void) {
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 int cmd_run(int argc, char **argv) {
     CliCommon common = {0};
     const char *csv = NULL, *inputs = NULL, *duration = NULL, *summary = "text", *events = NULL;
-    long log_every = 1;
+    const char *every = NULL;
     bool quiet = false;
-
-    for (int i = 0; i < argc; i++) {
-        const char *v;
-        int r;
-        if ((r = cli_common(argc, argv, &i, &common)) != 0) {
-            if (r < 0) {
-                return 2;
-            }
-        } else if ((r = cli_value(argc, argv, &i, "--duration", &v)) != 0) {
-            if (r < 0) {
-                return 2;
-            }
-            duration = v;
-        } else if ((r = cli_value(argc, argv, &i, "--inputs", &v)) != 0) {
-            if (r < 0) {
-                return 2;
-            }
-            inputs = v;
-        } else if ((r = cli_value(argc, argv, &i, "--csv", &v)) != 0) {
-            if (r < 0) {
-                return 2;
-            }
-            csv = v;
-        } else if ((r = cli_value(argc, argv, &i, "--events", &v)) != 0) {
-            if (r < 0) {
-                return 2;
-            }
-            events = v;
-        } else if ((r = cli_value(argc, argv, &i, "--log-every", &v)) != 0) {
-            if (r < 0 || cli_long("--log-every", v, &log_every) != 0) {
-                return 2;
-            }
-            if (log_every < 1) {
-                fprintf(stderr, PROG ": --log-every: must be >= 1, got %ld\n", log_every);
-                return 2;
-            }
-        } else if ((r = cli_value(argc, argv, &i, "--summary", &v)) != 0) {
-            if (r < 0) {
-                return 2;
-            }
-            if (strcmp(v, "text") != 0 && strcmp(v, "json") != 0) {
-                fprintf(stderr, PROG ": --summary: expected text or json, got '%s'\n", v);
-                return 2;
-            }
-            summary = v;
-        } else if (strcmp(argv[i], "--quiet") == 0 || strcmp(argv[i], "-q") == 0) {
-            quiet = true;
-        } else if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
-            fputs(run_usage, stdout);
-            return 0;
-        } else {
-            fprintf(stderr, PROG " run: unknown option '%s' (see " PROG " run --help)\n", argv[i]);
-            return 2;
-        }
+    const CliOpt opts[] = {
+        {"--duration", &duration, NULL},
+        {"--inputs", &inputs, NULL},
+        {"--csv", &csv, NULL},
+        {"--events", &events, NULL},
+        {"--log-every", &every, NULL},
+        {"--summary", &summary, NULL},
+        {"--quiet", NULL, &quiet},
+        {"-q", NULL, &quiet},
+        {0},
+    };
+    int pr = cli_parse(argc, argv, "run", run_usage, &common, opts);
+    if (pr != 0) {
+        return pr == 1 ? 0 : 2;
+    }
+    long log_every = 1;
+    if (every && (cli_long("--log-every", every, &log_every) != 0 || log_every < 1)) {
+        fprintf(stderr, PROG ": --log-every: must be a whole number >= 1, got '%s'\n", every);
+        return 2;
+    }
+    if (strcmp(summary, "text") != 0 && strcmp(summary, "json") != 0) {
+        fprintf(stderr, PROG ": --summary: expected text or json, got '%s'\n", summary);
+        return 2;
     }
 
     // command-line overrides go through the same checks as the file
@@ -221,7 +184,7 @@ int cmd_run(int argc, char **argv) {
     }
 
     long total = sim_steps_total(sim);
-    double t0 = now_s();
+    double t0 = cli_now();
     for (;;) {
         if (tel.f && sim->step % log_every == 0) {
             report_csv_row(tel.f, sim);
@@ -230,7 +193,7 @@ int cmd_run(int argc, char **argv) {
             break;
         }
     }
-    double wall = now_s() - t0;
+    double wall = cli_now() - t0;
 
     rc = 0;
     if (evf.f) {

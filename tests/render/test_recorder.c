@@ -44,23 +44,6 @@ static void sleep_us(long us) {
     nanosleep(&ts, NULL);
 }
 
-static void temp_dir(char *buf, size_t n, const char *tag) {
-    const char *base = getenv("TMPDIR") ? getenv("TMPDIR") : "/tmp";
-    snprintf(buf, n, "%s/qt-rec-%s-XXXXXX", base, tag);
-    if (mkdtemp(buf) == NULL) {
-        perror("mkdtemp");
-        exit(1);
-    }
-}
-
-static void remove_tree(const char *path) {
-    char cmd[4600];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", path);
-    if (system(cmd) != 0) {
-        fprintf(stderr, "  could not remove %s\n", path);
-    }
-}
-
 static int count_pngs(const char *dir) {
     DIR *d = opendir(dir);
     int n = 0;
@@ -172,7 +155,7 @@ static void *sim_main(void *arg) {
 
 static void test_queue_drops_when_full(void) {
     char dir[512];
-    temp_dir(dir, sizeof dir, "queue");
+    harness_temp_dir(dir, sizeof dir, "rec-queue");
     Config cfg;
     small_config(&cfg, dir, 100.0);
     Fake fake = {.hold = true};
@@ -226,12 +209,12 @@ static void test_queue_drops_when_full(void) {
     }
     pthread_mutex_destroy(&fake.lock);
     pthread_cond_destroy(&fake.cond);
-    remove_tree(dir);
+    harness_remove_tree(dir);
 }
 
 static void test_keeps_up_and_numbers_on(void) {
     char dir[512], path[700];
-    temp_dir(dir, sizeof dir, "numbers");
+    harness_temp_dir(dir, sizeof dir, "rec-numbers");
     // an earlier recording left frames up to 4: this one starts at 5
     frames_name(path, sizeof path, dir, 4);
     fclose(fopen(path, "w"));
@@ -279,12 +262,12 @@ static void test_keeps_up_and_numbers_on(void) {
     ENSURE(access(path, F_OK) != 0 && fake.drawn == 41);
     pthread_mutex_destroy(&fake.lock);
     pthread_cond_destroy(&fake.cond);
-    remove_tree(dir);
+    harness_remove_tree(dir);
 }
 
 static void test_failure_is_reported(void) {
     char dir[512], out[700];
-    temp_dir(dir, sizeof dir, "fail");
+    harness_temp_dir(dir, sizeof dir, "rec-fail");
     snprintf(out, sizeof out, "%s/frames", dir);
     Config cfg;
     small_config(&cfg, out, 50.0);
@@ -295,7 +278,7 @@ static void test_failure_is_reported(void) {
     Recorder *rec = recorder_create_with(&cfg, &fake_drawer, &fake, err, sizeof err);
     ENSURE(rec != NULL);
     // the folder disappears under the recorder: writes fail and say so
-    remove_tree(out);
+    harness_remove_tree(out);
     Sim *sim = malloc(sizeof *sim);
     ENSURE(sim != NULL && sim_init(sim, &cfg.sim) == 0);
     // offer frames until the failure comes back (at most about 10 s on a slow machine)
@@ -322,12 +305,12 @@ static void test_failure_is_reported(void) {
     recorder_destroy(rec);
     pthread_mutex_destroy(&fake.lock);
     pthread_cond_destroy(&fake.cond);
-    remove_tree(dir);
+    harness_remove_tree(dir);
 }
 
 static void test_create_errors(void) {
     char dir[512], file[700];
-    temp_dir(dir, sizeof dir, "create");
+    harness_temp_dir(dir, sizeof dir, "rec-create");
     snprintf(file, sizeof file, "%s/plain", dir);
     fclose(fopen(file, "w"));
     char out[800];
@@ -342,7 +325,7 @@ static void test_create_errors(void) {
     small_config(&cfg, dir, 30.0);
     ENSURE(recorder_create(&cfg, dir, err, sizeof err) == NULL);
     ENSURE_CONTAINS(err, "no shaders");
-    remove_tree(dir);
+    harness_remove_tree(dir);
 }
 
 static void test_with_gl(void) {
@@ -356,7 +339,7 @@ static void test_with_gl(void) {
     }
     glctx_destroy(probe);
     char dir[512];
-    temp_dir(dir, sizeof dir, "gl");
+    harness_temp_dir(dir, sizeof dir, "rec-gl");
     Config cfg;
     cfg_defaults(&cfg);
     cfg.render.width = 320;
@@ -384,7 +367,7 @@ static void test_with_gl(void) {
     bool blue = sky[2] > sky[0];
     free(px);
     ENSURE(w == 320 && h == 180 && blue);
-    remove_tree(dir);
+    harness_remove_tree(dir);
 }
 
 static char *slurp(const char *path, size_t *len) {
@@ -418,7 +401,7 @@ static void test_gl_matches_batch(void) {
     }
     glctx_destroy(probe);
     char dir[512], live[600], batch[600];
-    temp_dir(dir, sizeof dir, "match");
+    harness_temp_dir(dir, sizeof dir, "rec-match");
     snprintf(live, sizeof live, "%s/live", dir);
     snprintf(batch, sizeof batch, "%s/batch", dir);
     Config cfg;
@@ -495,7 +478,7 @@ static void test_gl_matches_batch(void) {
         }
         ENSURE(same);
     }
-    remove_tree(dir);
+    harness_remove_tree(dir);
 }
 
 static const TestCase cases[] = {

@@ -56,24 +56,6 @@ static bool have_gl(void) {
         }                                                                                          \
     } while (0)
 
-// a fresh empty folder under the system's temporary folder
-static void temp_dir(char *buf, size_t n, const char *tag) {
-    const char *base = getenv("TMPDIR") ? getenv("TMPDIR") : "/tmp";
-    snprintf(buf, n, "%s/qt-render-%s-XXXXXX", base, tag);
-    if (mkdtemp(buf) == NULL) {
-        perror("mkdtemp");
-        exit(1);
-    }
-}
-
-static void remove_tree(const char *path) {
-    char cmd[4600];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", path);
-    if (system(cmd) != 0) {
-        fprintf(stderr, "  could not remove %s\n", path);
-    }
-}
-
 // names in dir, sorted, joined by spaces into buf; returns how many
 static int list_dir(const char *dir, char *buf, size_t n) {
     struct dirent **ents;
@@ -231,14 +213,14 @@ static void test_known_frame_colours(void) {
 
     // through a PNG file and back, as a user sees it
     char dir[512], path[600];
-    temp_dir(dir, sizeof dir, "colours");
+    harness_temp_dir(dir, sizeof dir, "render-colours");
     snprintf(path, sizeof path, "%s/frame.png", dir);
     ENSURE(pngout_write(path, rgba, w, h, 1, err, sizeof err) == 0);
     free(rgba);
     uint8_t *img;
     int iw, ih, ch;
     ENSURE(pngin_read(path, &img, &iw, &ih, &ch, err, sizeof err) == 0);
-    remove_tree(dir);
+    harness_remove_tree(dir);
     ENSURE(iw == w && ih == h && ch == 3);
 
     // the camera puts the drone and the payload at these pixels
@@ -287,7 +269,7 @@ static void test_png_round_trip(void) {
         rgba[i] = (uint8_t)(x >> 24);
     }
     char dir[512], path[600], err[512], names[1024];
-    temp_dir(dir, sizeof dir, "png");
+    harness_temp_dir(dir, sizeof dir, "render-png");
     for (int level = 0; level <= 9; level += 9) {
         snprintf(path, sizeof path, "%s/round.png", dir);
         ENSURE(pngout_write(path, rgba, w, h, level, err, sizeof err) == 0);
@@ -327,7 +309,7 @@ static void test_png_round_trip(void) {
     int a, b, c;
     ENSURE(pngin_read(path, &px, &a, &b, &c, err, sizeof err) != 0);
     ENSURE_CONTAINS(err, "not a PNG");
-    remove_tree(dir);
+    harness_remove_tree(dir);
 }
 
 static void test_frame_schedule(void) {
@@ -373,7 +355,7 @@ static void test_frame_schedule(void) {
 
     // numbering continues after the frames already in a folder
     char dir[512], path[700];
-    temp_dir(dir, sizeof dir, "next");
+    harness_temp_dir(dir, sizeof dir, "render-next");
     ENSURE(frames_next_free(dir) == 0);
     snprintf(path, sizeof path, "%s/frame_000041.png", dir);
     fclose(fopen(path, "w"));
@@ -382,7 +364,7 @@ static void test_frame_schedule(void) {
     snprintf(path, sizeof path, "%s/frame_000099.txt", dir);
     fclose(fopen(path, "w"));
     ENSURE(frames_next_free(dir) == 42);
-    remove_tree(dir);
+    harness_remove_tree(dir);
 }
 
 // --- the command --------------------------------------------------------------------------------
@@ -390,7 +372,7 @@ static void test_frame_schedule(void) {
 static void test_command_frame_names(void) {
     NEED_GL();
     char dir[512], names[4096];
-    temp_dir(dir, sizeof dir, "names");
+    harness_temp_dir(dir, sizeof dir, "render-names");
     char out[600];
     snprintf(out, sizeof out, "%s/frames", dir); // made by the command
     const char *args[] = {"--duration", "0.5",   "--fps", "10", "--size",
@@ -410,13 +392,13 @@ static void test_command_frame_names(void) {
     ENSURE(pngin_read(path, &px, &w, &h, &ch, err, sizeof err) == 0);
     free(px);
     ENSURE(w == 320 && h == 180 && ch == 3);
-    remove_tree(dir);
+    harness_remove_tree(dir);
 }
 
 static void test_command_deterministic(void) {
     NEED_GL();
     char dir[512], a[600], b[600];
-    temp_dir(dir, sizeof dir, "determinism");
+    harness_temp_dir(dir, sizeof dir, "render-determinism");
     snprintf(a, sizeof a, "%s/a", dir);
     snprintf(b, sizeof b, "%s/b", dir);
     for (int run = 0; run < 2; run++) {
@@ -445,13 +427,13 @@ static void test_command_deterministic(void) {
         free(db);
         ENSURE(same);
     }
-    remove_tree(dir);
+    harness_remove_tree(dir);
 }
 
 static void test_command_shader_error(void) {
     NEED_GL();
     char dir[512], path[700], out[700], names[1024];
-    temp_dir(dir, sizeof dir, "shader");
+    harness_temp_dir(dir, sizeof dir, "render-shader");
     snprintf(path, sizeof path, "%s/shaders", dir);
     ENSURE(mkdir(path, 0777) == 0);
     // the real vertex shader, a fragment shader with a type error, the real assets
@@ -476,12 +458,12 @@ static void test_command_shader_error(void) {
     ENSURE_CONTAINS(r.err, "does not compile");      // what happened
     ENSURE_CONTAINS(r.err, "error");                 // the GL info log
     ENSURE(list_dir(out, names, sizeof names) == 0); // no frame
-    remove_tree(dir);
+    harness_remove_tree(dir);
 }
 
 static void test_command_unwritable_folder(void) {
     char dir[512], out[700], file[700];
-    temp_dir(dir, sizeof dir, "unwritable");
+    harness_temp_dir(dir, sizeof dir, "render-unwritable");
     // a folder below a plain file can never be made, whoever runs the test
     snprintf(file, sizeof file, "%s/plain", dir);
     fclose(fopen(file, "w"));
@@ -503,14 +485,14 @@ static void test_command_unwritable_folder(void) {
         ENSURE_CONTAINS(r.err, "cannot write in this folder");
         chmod(out, 0755);
     }
-    remove_tree(dir);
+    harness_remove_tree(dir);
 }
 
 static void test_command_full_disk(void) {
     NEED_GL();
     // a file size limit makes every write past 40 kB fail, as a full disk would
     char dir[512], out[700], names[8192];
-    temp_dir(dir, sizeof dir, "full");
+    harness_temp_dir(dir, sizeof dir, "render-full");
     snprintf(out, sizeof out, "%s/frames", dir);
     const char *args[] = {"--duration", "1", "--fps", "10", "--out", out, NULL};
     RunResult r = run_qt(args, NULL, 40000);
@@ -532,7 +514,7 @@ static void test_command_full_disk(void) {
         ENSURE(pngin_read(path, &px, &w, &h, &ch, err, sizeof err) == 0);
         free(px);
     }
-    remove_tree(dir);
+    harness_remove_tree(dir);
 }
 
 static void test_command_bad_sizes(void) {
@@ -558,7 +540,7 @@ static void test_command_divergence(void) {
     NEED_GL();
     // the seed's tension iteration cannot converge with m_p = 2 m_q: the run must stop
     char dir[512], out[700], names[4096];
-    temp_dir(dir, sizeof dir, "diverge");
+    harness_temp_dir(dir, sizeof dir, "render-diverge");
     snprintf(out, sizeof out, "%s/frames", dir);
     const char *args[] = {
         "--duration",    "1", "--out", out, "--set", "model.tension=iterate", "--set",
@@ -570,13 +552,13 @@ static void test_command_divergence(void) {
     ENSURE_CONTAINS(r.err, "t=");
     ENSURE_CONTAINS(r.err, "x_q=");
     ENSURE(list_dir(out, names, sizeof names) == 0 || strstr(names, ".tmp") == NULL);
-    remove_tree(dir);
+    harness_remove_tree(dir);
 }
 
 static void test_command_video(void) {
     // without ffmpeg on PATH: a clear error before any work
     char dir[512], out[700];
-    temp_dir(dir, sizeof dir, "video");
+    harness_temp_dir(dir, sizeof dir, "render-video");
     snprintf(out, sizeof out, "%s/clip.mp4", dir);
     const char *args[] = {"--duration", "0.5", "--video", out, NULL};
     RunResult r = run_qt(args, "/nonexistent", 0);
@@ -588,7 +570,7 @@ static void test_command_video(void) {
 
     // with ffmpeg: an MP4 appears under its name
     if (system("command -v ffmpeg >/dev/null 2>&1") != 0) {
-        remove_tree(dir);
+        harness_remove_tree(dir);
         SKIP("no ffmpeg for the --video half");
     }
     NEED_GL();
@@ -604,7 +586,7 @@ static void test_command_video(void) {
     ENSURE(ftyp);
     char names[1024];
     ENSURE(list_dir(dir, names, sizeof names) == 1); // no temporary file beside it
-    remove_tree(dir);
+    harness_remove_tree(dir);
 }
 
 static const TestCase cases[] = {
