@@ -50,10 +50,34 @@ typedef struct {
     const char *data_dir;
 } GlArg;
 
+// llvmpipe compiles a shader on its first use: one frame of the initial state drawn and
+// thrown away, so that the first frames of a recording do not wait for it (and drop)
+static void gl_warm_up(Renderer *rd, const Config *cfg, const SceneDesc *desc) {
+    SceneFrame *f = calloc(1, sizeof *f);
+    unsigned char *px = malloc((size_t)desc->width * (size_t)desc->height * 4);
+    if (f != NULL && px != NULL) {
+        double v[2];
+        f->s = cfg->sim.initial;
+        f->ref = cfg->sim.ref;
+        dyn_payload(&f->s, f->pay, v);
+        f->q = cfg->sim.params.m_p * cfg->sim.params.g;
+        f->hist[0] = (HistSample){.xp = (float)f->pay[0], .zp = (float)f->pay[1], .q = (float)f->q};
+        f->nhist = 1;
+        char err[256];
+        renderer_draw(rd, f, px, err, sizeof err); // a failure here shows on the first real frame
+    }
+    free(f);
+    free(px);
+}
+
 static void *gl_open(void *arg, const Config *cfg, char *err, size_t errsz) {
     const GlArg *a = arg;
     SceneDesc desc = scene_desc(cfg);
-    return renderer_create(&desc, cfg->render.msaa, a->data_dir, err, errsz);
+    Renderer *rd = renderer_create(&desc, cfg->render.msaa, a->data_dir, err, errsz);
+    if (rd != NULL) {
+        gl_warm_up(rd, cfg, &desc);
+    }
+    return rd;
 }
 
 static int gl_draw(void *self, const void *frame, unsigned char *rgba, char *err, size_t errsz) {

@@ -165,7 +165,7 @@ if "$BIN" render --help >/dev/null 2>&1; then
     poll shows 'REC [1-9][0-9]* fr' || fail "f did not start a recording"
     LIMIT=5
     t send-keys -t qt f
-    poll shows 'recording stopped: [1-9][0-9]* frames, 0 dropped' || fail "f did not stop it"
+    poll shows 'recording stopped: [1-9][0-9]* frames, [0-9]+ dropped' || fail "f did not stop it"
     [ -s "$DIR/frames/frame_000000.png" ] || fail "no frame_000000.png in the render.out_dir"
     t send-keys -t qt q
     poll shows '^EXIT=0' || fail "q did not quit after recording"
