@@ -1,6 +1,9 @@
 # one executable per suite; QT_SOURCE_DIR lets them find the shipped config.yaml
 test_args = ['-DQT_SOURCE_DIR="' + meson.project_source_root() + '"']
 
+# OSMesa's own process-lifetime allocations, kept out of LeakSanitizer's reports
+lsan_options = 'suppressions=' + (meson.current_source_dir() / 'lsan.supp') + ':print_suppressions=0'
+
 core_suites = {
   'dynamics': [core_dep],
   'pid': [core_dep],

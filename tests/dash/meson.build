@@ -21,6 +21,7 @@ sh = find_program('sh')
 test('dash_tmux', sh,
   args: [files('tmux_e2e.sh'), quadtether, meson.project_source_root() / 'config.yaml'],
   suite: 'dash',
+  env: ['LSAN_OPTIONS=' + lsan_options], # recording frames makes an OSMesa context
   timeout: 60,
   is_parallel: false,
 )

@@ -3,7 +3,7 @@ render_test_args = ['-DQT_SOURCE_DIR="' + meson.project_source_root() + '"']
 # Mesa keeps some allocations until exit; LeakSanitizer is told to ignore those only
 render_test_env = {
   'QUADTETHER_BIN': quadtether.full_path(),
-  'LSAN_OPTIONS': 'suppressions=' + meson.current_source_dir() / 'lsan.supp' + ':print_suppressions=0',
+  'LSAN_OPTIONS': lsan_options,
 }
 
 test_render = executable('test_render', 'test_render.c',
