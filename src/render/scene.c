@@ -184,8 +184,9 @@ Camera scene_camera(const SceneDesc *desc, const SceneFrame *f) {
     double xmin = fmin(fmin(s0->s[ST_XQ], r->x), fb[0]) - side;
     double xmax = fmax(fmax(s0->s[ST_XQ], r->x), fb[1]) + side;
     double zmax = fmax(fmax(s0->s[ST_ZQ], r->z), fb[3]) + up;
-    double zmin = fmin(fmin(fmin(s0->s[ST_ZQ], r->z) - down, fmin(p0[1], r->z - r->l) - payload_pad),
-                       fb[2] - payload_pad);
+    double zmin =
+        fmin(fmin(fmin(s0->s[ST_ZQ], r->z) - down, fmin(p0[1], r->z - r->l) - payload_pad),
+             fb[2] - payload_pad);
     xmin = fmin(xmin, p0[0] - payload_pad);
     xmax = fmax(xmax, p0[0] + payload_pad);
     double height = zmax - zmin, gz = desc->ground_z;
@@ -397,8 +398,8 @@ static void draw_markers(Ctx *c) {
     const SceneFrame *f = c->f;
     float ui = c->ui;
     float tx, ty;
-    camera_project(&c->cam, c->desc->has_target ? c->desc->target_x : f->ref.x,
-                   c->desc->ground_z, &tx, &ty);
+    camera_project(&c->cam, c->desc->has_target ? c->desc->target_x : f->ref.x, c->desc->ground_z,
+                   &tx, &ty);
 
     // the delivery target: a pad on the ground at world.target_x (or under the x reference)
     float hw = fmaxf(0.25f * (float)c->cam.s, 16.0f * ui);
