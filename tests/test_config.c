@@ -24,15 +24,8 @@ static const char *write_file(const char *name, const char *text) {
 }
 
 static char *read_text(const char *path) {
-    FILE *f = fopen(path, "rb");
-    if (f == NULL) {
-        return NULL;
-    }
-    static char buf[65536];
-    size_t n = fread(buf, 1, sizeof buf - 1, f);
-    buf[n] = '\0';
-    fclose(f);
-    return strdup(buf);
+    size_t len;
+    return harness_slurp(path, &len);
 }
 
 // load text as a config; returns 0 or -1 with err

@@ -184,10 +184,10 @@ static void test_key_table(void) {
         {'\t', ACT_GAIN_NEXT},     {DK_BTAB, ACT_GAIN_PREV}, {'+', ACT_GAIN_MUL},
         {'-', ACT_GAIN_DIV},       {'*', ACT_GAIN_FINE_UP},  {'/', ACT_GAIN_FINE_DOWN},
         {DK_ENTER, ACT_GAIN_EDIT}, {'0', ACT_GAIN_ZERO},     {' ', ACT_PAUSE},
-        {'.', ACT_STEP},           {'r', ACT_RESET},         {'<', ACT_SLOWER},
-        {'>', ACT_FASTER},         {'s', ACT_SAVE},          {'f', ACT_RECORD},
-        {'?', ACT_HELP},           {'q', ACT_QUIT},          {DK_CTRL_C, ACT_QUIT},
-        {'x', ACT_NONE},           {'1', ACT_NONE},
+        {'.', ACT_STEP},           {'r', ACT_RESET},         {'a', ACT_AUTO},
+        {'<', ACT_SLOWER},         {'>', ACT_FASTER},        {'s', ACT_SAVE},
+        {'f', ACT_RECORD},         {'?', ACT_HELP},          {'q', ACT_QUIT},
+        {DK_CTRL_C, ACT_QUIT},     {'x', ACT_NONE},          {'1', ACT_NONE},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         ENSURE(ui_action_of(cases[i].key) == cases[i].act);

@@ -370,24 +370,6 @@ static void test_with_gl(void) {
     harness_remove_tree(dir);
 }
 
-static char *slurp(const char *path, size_t *len) {
-    FILE *f = fopen(path, "rb");
-    if (f == NULL) {
-        return NULL;
-    }
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char *buf = malloc((size_t)n + 1);
-    if (buf && fread(buf, 1, (size_t)n, f) != (size_t)n) {
-        free(buf);
-        buf = NULL;
-    }
-    fclose(f);
-    *len = buf ? (size_t)n : 0;
-    return buf;
-}
-
 // a live recording offered every step (and given time, so nothing drops) is the same, byte
 // for byte, as a batch render of the same frames
 static void test_gl_matches_batch(void) {
@@ -469,7 +451,7 @@ static void test_gl_matches_batch(void) {
         frames_name(pa, sizeof pa, live, k);
         frames_name(pb, sizeof pb, batch, k);
         size_t la = 0, lb = 0;
-        char *a = slurp(pa, &la), *b = slurp(pb, &lb);
+        char *a = harness_slurp(pa, &la), *b = harness_slurp(pb, &lb);
         bool same = a && b && la == lb && memcmp(a, b, la) == 0;
         free(a);
         free(b);

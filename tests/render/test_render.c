@@ -76,27 +76,6 @@ static int list_dir(const char *dir, char *buf, size_t n) {
     return count;
 }
 
-static char *slurp(const char *path, size_t *len) {
-    FILE *f = fopen(path, "rb");
-    if (f == NULL) {
-        return NULL;
-    }
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char *buf = malloc((size_t)n + 1);
-    if (buf && fread(buf, 1, (size_t)n, f) != (size_t)n) {
-        free(buf);
-        buf = NULL;
-    }
-    if (buf) {
-        buf[n] = '\0';
-        *len = (size_t)n;
-    }
-    fclose(f);
-    return buf;
-}
-
 typedef struct {
     int status;     // exit status, or 128 + signal
     char err[8192]; // what it wrote to stderr
@@ -142,7 +121,7 @@ static RunResult run_qt(const char *const *args, const char *env_path, long fsiz
     waitpid(pid, &st, 0);
     res.status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
     size_t len = 0;
-    char *text = slurp(errfile, &len);
+    char *text = harness_slurp(errfile, &len);
     if (text) {
         snprintf(res.err, sizeof res.err, "%s", text);
         free(text);
@@ -278,7 +257,7 @@ static void test_png_round_trip(void) {
 
         // an 8-bit RGB PNG: IHDR bit depth 8, colour type 2
         size_t len = 0;
-        char *raw = slurp(path, &len);
+        char *raw = harness_slurp(path, &len);
         ENSURE(raw != NULL && len > 33);
         ENSURE((unsigned char)raw[24] == 8 && (unsigned char)raw[25] == 2);
         free(raw);
@@ -418,7 +397,7 @@ static void test_command_deterministic(void) {
         frames_name(pa, sizeof pa, a, k);
         frames_name(pb, sizeof pb, b, k);
         size_t la = 0, lb = 0;
-        char *da = slurp(pa, &la), *db = slurp(pb, &lb);
+        char *da = harness_slurp(pa, &la), *db = harness_slurp(pb, &lb);
         bool same = da && db && la == lb && memcmp(da, db, la) == 0;
         if (!same) {
             fprintf(stderr, "  frame %d differs\n", k);
@@ -579,7 +558,7 @@ static void test_command_video(void) {
     fprintf(stderr, "%s", r.err);
     ENSURE(r.status == 0);
     size_t len = 0;
-    char *mp4 = slurp(out, &len);
+    char *mp4 = harness_slurp(out, &len);
     ENSURE(mp4 != NULL);
     bool ftyp = len > 12 && memcmp(mp4 + 4, "ftyp", 4) == 0;
     free(mp4);
