@@ -328,16 +328,23 @@ static void test_create_errors(void) {
     harness_remove_tree(dir);
 }
 
+// a GL case skips in a ThreadSanitizer build (Mesa's threads trip it), with QT_TEST_NO_GL, or
+// when no OSMesa context can be made; err is a buffer for the reason
+#define NEED_GL_CASE(err)                                                                          \
+    do {                                                                                           \
+        if ((UNDER_TSAN && !getenv("QT_TEST_GL_UNDER_TSAN")) || getenv("QT_TEST_NO_GL")) {         \
+            SKIP("GL case left out (ThreadSanitizer build or QT_TEST_NO_GL)");                     \
+        }                                                                                          \
+        GlContext *probe_ = glctx_create(3, 3, err, sizeof err);                                   \
+        if (probe_ == NULL) {                                                                      \
+            SKIP("no OSMesa context: %s", err);                                                    \
+        }                                                                                          \
+        glctx_destroy(probe_);                                                                     \
+    } while (0)
+
 static void test_with_gl(void) {
-    if ((UNDER_TSAN && !getenv("QT_TEST_GL_UNDER_TSAN")) || getenv("QT_TEST_NO_GL")) {
-        SKIP("GL case left out (ThreadSanitizer build or QT_TEST_NO_GL)");
-    }
     char err[2048];
-    GlContext *probe = glctx_create(3, 3, err, sizeof err);
-    if (probe == NULL) {
-        SKIP("no OSMesa context: %s", err);
-    }
-    glctx_destroy(probe);
+    NEED_GL_CASE(err);
     char dir[512];
     harness_temp_dir(dir, sizeof dir, "rec-gl");
     Config cfg;
@@ -373,15 +380,8 @@ static void test_with_gl(void) {
 // a live recording offered every step (and given time, so nothing drops) is the same, byte
 // for byte, as a batch render of the same frames
 static void test_gl_matches_batch(void) {
-    if ((UNDER_TSAN && !getenv("QT_TEST_GL_UNDER_TSAN")) || getenv("QT_TEST_NO_GL")) {
-        SKIP("GL case left out (ThreadSanitizer build or QT_TEST_NO_GL)");
-    }
     char err[2048];
-    GlContext *probe = glctx_create(3, 3, err, sizeof err);
-    if (probe == NULL) {
-        SKIP("no OSMesa context: %s", err);
-    }
-    glctx_destroy(probe);
+    NEED_GL_CASE(err);
     char dir[512], live[600], batch[600];
     harness_temp_dir(dir, sizeof dir, "rec-match");
     snprintf(live, sizeof live, "%s/live", dir);
