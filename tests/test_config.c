@@ -206,8 +206,8 @@ static void test_world_and_scenario(void) {
     ENSURE_NEAR(m->target[2], 2.0, 0);
     const ScnStep *a = &d->scenario.steps[2];
     ENSURE(a->release && a->nset == 2 && a->duration == 0.0);
-    ENSURE(a->set[0].loop == LOOP_PHI && a->set[0].gain == SCN_GAIN_KD && a->set[0].value == 0.0);
-    ENSURE(a->set[1].loop == LOOP_X && a->set[1].gain == SCN_GAIN_KP);
+    ENSURE(a->set[0].loop == LOOP_PHI && a->set[0].gain == PID_KD && a->set[0].value == 0.0);
+    ENSURE(a->set[1].loop == LOOP_X && a->set[1].gain == PID_KP);
 
     // the taut tether and no ground, by name
     rc = load_text("world:\n  ground: none\n  tether: taut\n", &cfg, err, sizeof err);

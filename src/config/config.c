@@ -623,9 +623,8 @@ static int step_set(Loader *L, ScnStep *st, yaml_node_t *v, const char *path) {
                 loop = l;
             }
         }
-        static const char *const gains[] = {"kp", "ki", "kd"};
-        for (int k = 0; dot && k < 3; k++) {
-            if (strcmp(dot + 1, gains[k]) == 0) {
+        for (int k = 0; dot && k < PID_TERM_COUNT; k++) {
+            if (strcmp(dot + 1, pid_term_names[k]) == 0) {
                 gain = k;
             }
         }
@@ -646,7 +645,7 @@ static int step_set(Loader *L, ScnStep *st, yaml_node_t *v, const char *path) {
         if (val < 0.0) {
             return at(L, vn->start_mark, kpath, "must be >= 0 (got %g)", val);
         }
-        st->set[st->nset++] = (ScnSet){.loop = (Loop)loop, .gain = (ScnGain)gain, .value = val};
+        st->set[st->nset++] = (ScnSet){.loop = (Loop)loop, .gain = (PidTerm)gain, .value = val};
     }
     return 0;
 }
@@ -1211,33 +1210,32 @@ int cfg_save_gains(const char *path, const PidGains gains[LOOP_COUNT], char *err
         free(text);
         return -1;
     }
-    static const char *const which[3] = {"kp", "ki", "kd"};
     Patch patches[LOOP_COUNT * 3];
     int np = 0, rc = 0;
     yaml_node_t *pid =
         map_get(&doc, map_get(&doc, yaml_document_get_root_node(&doc), "controller"), "pid");
     for (int l = 0; l < LOOP_COUNT && rc == 0; l++) {
         yaml_node_t *loop = map_get(&doc, pid, loop_names[l]);
-        const double v[3] = {gains[l].kp, gains[l].ki, gains[l].kd};
-        for (int j = 0; j < 3; j++) {
-            yaml_node_t *n = map_get(&doc, loop, which[j]);
+        for (int j = 0; j < PID_TERM_COUNT; j++) {
+            double v = pid_gain_get(&gains[l], (PidTerm)j);
+            yaml_node_t *n = map_get(&doc, loop, pid_term_names[j]);
             if (n == NULL || n->type != YAML_SCALAR_NODE) {
                 rc = errf(err, errsz,
                           "%s: controller.pid.%s.%s: not in the file, so it cannot be "
                           "saved in place; add the key and save again",
-                          path, loop_names[l], which[j]);
+                          path, loop_names[l], pid_term_names[j]);
                 break;
             }
             // a value that did not change keeps its spelling ("0.0" stays "0.0")
             char *end;
             double was = strtod((const char *)n->data.scalar.value, &end);
-            if (*end == '\0' && end != (char *)n->data.scalar.value && was == v[j]) {
+            if (*end == '\0' && end != (char *)n->data.scalar.value && was == v) {
                 continue;
             }
             Patch *p = &patches[np++];
             p->start = byte_offset(text, len, n->start_mark.line, n->start_mark.column);
             p->end = byte_offset(text, len, n->end_mark.line, n->end_mark.column);
-            cfg_format_double(v[j], p->text, sizeof p->text);
+            cfg_format_double(v, p->text, sizeof p->text);
         }
     }
     yaml_document_delete(&doc);

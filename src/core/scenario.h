@@ -10,12 +10,11 @@
 #define SCN_SETS_MAX  8
 
 typedef enum { SCN_UNTIL_NONE, SCN_UNTIL_TOUCHDOWN } ScnUntil;
-typedef enum { SCN_GAIN_KP, SCN_GAIN_KI, SCN_GAIN_KD } ScnGain;
 
 // a gain change made when a step starts
 typedef struct {
     Loop loop;
-    ScnGain gain;
+    PidTerm gain;
     double value;
 } ScnSet;
 

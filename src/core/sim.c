@@ -357,10 +357,7 @@ static void scenario_update(Sim *sim, double t) {
     }
     for (int k = 0; k < st->nset; k++) {
         PidGains g = sim->def.gains[st->set[k].loop];
-        double *f = st->set[k].gain == SCN_GAIN_KP
-                        ? &g.kp
-                        : (st->set[k].gain == SCN_GAIN_KI ? &g.ki : &g.kd);
-        *f = st->set[k].value;
+        *pid_gain(&g, st->set[k].gain) = st->set[k].value;
         sim_set_gains(sim, st->set[k].loop, &g);
     }
     if (st->release) {

@@ -85,6 +85,18 @@ typedef struct {
     double tf;               // derivative low-pass time constant [s], 0 = off
 } PidGains;
 
+// the three tunable gains of a loop, in the order files and screens list them
+typedef enum { PID_KP, PID_KI, PID_KD, PID_TERM_COUNT } PidTerm;
+
+// "kp", "ki", "kd"
+extern const char *const pid_term_names[PID_TERM_COUNT];
+
+// the field of g that holds gain k
+double *pid_gain(PidGains *g, PidTerm k);
+
+// the value of gain k of g
+double pid_gain_get(const PidGains *g, PidTerm k);
+
 // names of states, inputs and loops as they appear in files and on screen
 extern const char *const state_names[ST_COUNT];
 extern const char *const input_names[IN_COUNT];

@@ -113,14 +113,6 @@ double ui_ref_move(double v, double step, double lo, double hi) {
     return n;
 }
 
-static double *gain_field(PidGains *g, int which) {
-    return which == 0 ? &g->kp : which == 1 ? &g->ki : &g->kd;
-}
-
-double ui_gain_value(const PidGains *g, int which) {
-    return which == 0 ? g->kp : which == 1 ? g->ki : g->kd;
-}
-
 // --- notes ------------------------------------------------------------------------------
 
 static LogEntry *log_push(Ui *ui) {
@@ -272,12 +264,10 @@ static void send_ref(Ui *ui, Reference r) {
     }
 }
 
-static const char *const gain_names[3] = {"kp", "ki", "kd"};
-
 static void set_gain(Ui *ui, double v) {
     int loop = ui->sel / 3, which = ui->sel % 3;
     PidGains g = ui->gains[loop];
-    *gain_field(&g, which) = v;
+    *pid_gain(&g, (PidTerm)which) = v;
     SimCmd c = {.kind = CMD_GAINS, .gains = {.loop = (Loop)loop, .g = g}};
     if (send(ui, &c)) {
         ui->gains[loop] = g;
@@ -286,10 +276,10 @@ static void set_gain(Ui *ui, double v) {
 
 static void scale_gain(Ui *ui, double f) {
     int loop = ui->sel / 3, which = ui->sel % 3;
-    double v = ui_gain_value(&ui->gains[loop], which);
+    double v = pid_gain_get(&ui->gains[loop], (PidTerm)which);
     if (v == 0.0) {
         ui_flash(ui, "%s.%s is 0: press Enter to type a value", loop_names[loop],
-                 gain_names[which]);
+                 pid_term_names[which]);
         return;
     }
     set_gain(ui, fmt_round_sig(v * f, 4));

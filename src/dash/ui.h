@@ -160,8 +160,5 @@ void ui_note(Ui *ui, NoteLevel level, const char *fmt, ...) __attribute__((forma
 // the i-th newest entry of the event list (0 = newest), or NULL
 const LogEntry *ui_log_get(const Ui *ui, unsigned long i);
 
-// the value of gain which (0 kp, 1 ki, 2 kd) of g
-double ui_gain_value(const PidGains *g, int which);
-
 // stop a recording that is still going (before the app tears the renderer down)
 void ui_stop_recording(Ui *ui);

@@ -353,9 +353,8 @@ static void draw_gains(View *v, const Ui *ui, Grid *g) {
     bool used = strcmp(s->controller, "pid") == 0;
     bool unsaved = false;
     grid_text(g, x, y, "GAINS", STY_TITLE, -1);
-    static const char *const heads[] = {"kp", "ki", "kd"};
-    for (int j = 0; j < 3; j++) {
-        grid_text_right(g, x + 14 + 8 * j, y, heads[j], STY_TITLE);
+    for (int j = 0; j < PID_TERM_COUNT; j++) {
+        grid_text_right(g, x + 14 + 8 * j, y, pid_term_names[j], STY_TITLE);
     }
     grid_text_right(g, x + 41, y, "P", STY_TITLE);
     grid_text_right(g, x + 49, y, "I", STY_TITLE);
@@ -366,13 +365,13 @@ static void draw_gains(View *v, const Ui *ui, Grid *g) {
         y = r.y + 1 + k;
         grid_text(g, x, y, loop_names[k], STY_BOLD, 7);
         for (int j = 0; j < 3; j++) {
-            double val = ui_gain_value(&ui->gains[k], j);
+            double val = pid_gain_get(&ui->gains[k], (PidTerm)j);
             fmt_compact(b, sizeof b, val, 7);
             char cell[40];
             snprintf(cell, sizeof cell, "%7s", b);
             bool sel = ui->sel == k * 3 + j;
             grid_text(g, x + 7 + 8 * j, y, cell, sel ? STY_SEL : STY_NORMAL, 7);
-            if (val != ui_gain_value(&ui->saved[k], j)) {
+            if (val != pid_gain_get(&ui->saved[k], (PidTerm)j)) {
                 grid_text(g, x + 14 + 8 * j, y, "*", STY_WARN, 1);
                 unsaved = true;
             }
@@ -723,10 +722,9 @@ static void draw_footer(View *v, const Ui *ui, Grid *g) {
     char b[UI_NOTE_LEN + 64];
     if (ui->editing) {
         int loop = ui->sel / 3, which = ui->sel % 3;
-        static const char *const names[3] = {"kp", "ki", "kd"};
         char cur[40];
-        cfg_format_double(ui_gain_value(&ui->gains[loop], which), cur, sizeof cur);
-        snprintf(b, sizeof b, " set %s.%s = ", loop_names[loop], names[which]);
+        cfg_format_double(pid_gain_get(&ui->gains[loop], (PidTerm)which), cur, sizeof cur);
+        snprintf(b, sizeof b, " set %s.%s = ", loop_names[loop], pid_term_names[which]);
         pen_put(&p, b, STY_TITLE);
         pen_put(&p, ui->edit, STY_SEL);
         pen_put(&p, "_", STY_SEL);
