@@ -1,10 +1,13 @@
 # the model, integrator and control: libc and libm only, no I/O
+# the step is 10 % fewer instructions at -O3 than at -O2 (callgrind, BENCHMARKS.md)
+core_opt = get_option('optimization') in ['2', '3'] ? ['-O3'] : []
 core_lib = static_library('qtcore',
   'types.c', 'dynamics.c', 'pid.c', 'mixer.c', 'control.c', 'disturb.c', 'scenario.c',
   'sim.c',
   include_directories: inc,
-  # errno from libm is never read here; without it sqrt inlines and sin/cos pair up
-  c_args: cc.get_supported_arguments(['-fno-math-errno', '-O3']),
+  # errno from libm is never read here; without it sqrt inlines and sin/cos pair up.
+  # -O3 only where the build optimises anyway, so a debug build (-O0, -Og) stays debuggable
+  c_args: cc.get_supported_arguments(['-fno-math-errno'] + core_opt),
   dependencies: m_dep,
 )
 core_dep = declare_dependency(link_with: core_lib, include_directories: inc, dependencies: m_dep)
