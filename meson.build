@@ -42,12 +42,14 @@ inc = include_directories('src')
 datadir = get_option('prefix') / get_option('datadir') / meson.project_name()
 
 subdir('src/core')
+subdir('src/io')
 subdir('src/config')
 subdir('src/sim')
 if ncurses_dep.found()
   subdir('src/dash')
 endif
 subdir('src/app')
+app_deps += io_dep
 if ncurses_dep.found()
   app_deps += dash_dep
   app_args += '-DQT_HAVE_DASH=1'

@@ -28,6 +28,13 @@ test('cli', find_program('test_cli.sh'),
   timeout: 120,
 )
 
+test('outputs_cli', find_program('test_outputs.sh'),
+  args: [quadtether.full_path(), meson.project_source_root()],
+  depends: quadtether,
+  suite: 'core',
+  timeout: 120,
+)
+
 if ncurses_dep.found()
   subdir('dash')
 endif

@@ -5,6 +5,7 @@
 
 #include "cli.h"
 #include "commands.h"
+#include "io/outfile.h"
 
 #ifndef QT_VERSION
 #define QT_VERSION "unknown"
@@ -57,7 +58,59 @@ static int live(int argc, char **argv) {
     return cmd_live(argc, argv, &stop_signal);
 }
 
+// a signal that ends a headless command: its temporary files go, then the signal's default
+// action ends the process (a shell sees 128 + the signal)
+static void on_end_signal(int sig) {
+    io_remove_pending();
+    signal(sig, SIG_DFL);
+    raise(sig);
+}
+
+static void catch_end_signals(void) {
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_end_signal;
+    sigfillset(&sa.sa_mask);
+    static const int sigs[] = {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGPIPE};
+    for (size_t i = 0; i < sizeof sigs / sizeof sigs[0]; i++) {
+        sigaction(sigs[i], &sa, NULL);
+    }
+}
+
+// what a command wrote to stdout reached it, or the status says so
+static int finish(int rc) {
+    char err[256];
+    if (io_stdout_finish(err, sizeof err) != 0) {
+        if (err[0]) {
+            fprintf(stderr, PROG ": %s\n", err);
+        }
+        return rc == 0 ? 1 : rc;
+    }
+    return rc;
+}
+
+static int command(const char *cmd, int argc, char **argv) {
+    catch_end_signals();
+    if (strcmp(cmd, "run") == 0) {
+        return cmd_run(argc, argv);
+    }
+    if (strcmp(cmd, "bench") == 0) {
+        return cmd_bench(argc, argv);
+    }
+#if defined(QT_HAVE_RENDER)
+    return cmd_render(argc, argv);
+#else
+    (void)argc;
+    (void)argv;
+    fprintf(stderr, PROG ": render was not built (it needs osmesa and libpng; reconfigure "
+                         "with -Drender=enabled)\n");
+    return 2;
+#endif
+}
+
 int main(int argc, char **argv) {
+    // past a file-size limit a write fails with EFBIG and is reported, instead of a silent kill
+    signal(SIGXFSZ, SIG_IGN);
     // no command, or options only: the dashboard
     if (argc < 2 || (strncmp(argv[1], "--", 2) == 0 && strcmp(argv[1], "--help") != 0 &&
                      strcmp(argv[1], "--version") != 0)) {
@@ -66,29 +119,17 @@ int main(int argc, char **argv) {
     const char *cmd = argv[1];
     if (strcmp(cmd, "--help") == 0 || strcmp(cmd, "-h") == 0 || strcmp(cmd, "help") == 0) {
         fputs(usage, stdout);
-        return 0;
+        return finish(0);
     }
     if (strcmp(cmd, "--version") == 0) {
         printf(PROG " %s\n", QT_VERSION);
-        return 0;
+        return finish(0);
     }
     if (strcmp(cmd, "live") == 0) {
         return live(argc - 2, argv + 2);
     }
-    if (strcmp(cmd, "run") == 0) {
-        return cmd_run(argc - 2, argv + 2);
-    }
-    if (strcmp(cmd, "bench") == 0) {
-        return cmd_bench(argc - 2, argv + 2);
-    }
-    if (strcmp(cmd, "render") == 0) {
-#if defined(QT_HAVE_RENDER)
-        return cmd_render(argc - 2, argv + 2);
-#else
-        fprintf(stderr, PROG ": render was not built (it needs osmesa and libpng; reconfigure "
-                             "with -Drender=enabled)\n");
-        return 2;
-#endif
+    if (strcmp(cmd, "run") == 0 || strcmp(cmd, "bench") == 0 || strcmp(cmd, "render") == 0) {
+        return finish(command(cmd, argc - 2, argv + 2));
     }
     fprintf(stderr, PROG ": unknown command '%s' (see " PROG " --help)\n", cmd);
     return 2;

@@ -2,15 +2,14 @@
 // and a summary.
 #include "commands.h"
 
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
-#include <unistd.h>
 
 #include "cli.h"
+#include "io/outfile.h"
 #include "report.h"
 
 static const char run_usage[] =
@@ -31,65 +30,10 @@ static const char run_usage[] =
     "  --quiet            no summary\n"
     "  --help             this text\n"
     "\n"
-    "Exit status: 0 success, 1 runtime failure (divergence, tension iteration), 2 usage or\n"
-    "config error.\n";
+    "Exit status: 0 success, 1 runtime failure (divergence, tension iteration, a write\n"
+    "error), 2 usage or config error.\n";
 
 // --- output files ----------------------------------------------------------------------
-
-// a file written under a temporary name beside its final one and renamed when complete,
-// or stdout
-typedef struct {
-    FILE *f;
-    const char *path; // final name, or NULL for stdout
-    char tmp[CFG_PATH_MAX + 16];
-} OutFile;
-
-static int out_open(OutFile *o, const char *path) {
-    *o = (OutFile){0};
-    if (strcmp(path, "-") == 0) {
-        o->f = stdout;
-        return 0;
-    }
-    o->path = path;
-    snprintf(o->tmp, sizeof o->tmp, "%s.XXXXXX", path);
-    int fd = mkstemp(o->tmp);
-    if (fd < 0 || (o->f = fdopen(fd, "w")) == NULL) {
-        fprintf(stderr, PROG ": %s: cannot write: %s\n", path, strerror(errno));
-        if (fd >= 0) {
-            close(fd);
-            unlink(o->tmp);
-        }
-        return -1;
-    }
-    return 0;
-}
-
-// finish the file; on failure or when !keep, nothing is left under the final name
-static int out_close(OutFile *o, bool keep) {
-    if (o->f == NULL) {
-        return 0;
-    }
-    bool ok = fflush(o->f) == 0 && !ferror(o->f);
-    int saved = errno;
-    if (o->path == NULL) {
-        o->f = NULL;
-        if (!ok) {
-            fprintf(stderr, PROG ": writing to stdout failed: %s\n", strerror(saved));
-        }
-        return ok ? 0 : -1;
-    }
-    ok = fclose(o->f) == 0 && ok;
-    o->f = NULL;
-    if (ok && keep && rename(o->tmp, o->path) == 0) {
-        return 0;
-    }
-    saved = ok ? errno : saved;
-    unlink(o->tmp);
-    if (keep) {
-        fprintf(stderr, PROG ": %s: cannot write: %s\n", o->path, strerror(saved));
-    }
-    return keep ? -1 : 0;
-}
 
 // run.csv -> run.events.csv (the extension, if any, replaced)
 static void events_name(const char *csv, char *out, size_t n) {
@@ -151,31 +95,36 @@ int cmd_run(int argc, char **argv) {
         return rc;
     }
 
+    // one clean-up ladder: each label undoes what was set up before it
+    char err[CFG_PATH_MAX + 256];
+    IoOut tel = {0}, evf = {0};
     Sim *sim = malloc(sizeof *sim);
     if (sim == NULL) {
         fprintf(stderr, PROG ": out of memory\n");
-        cfg_fini(&cfg);
-        return 1;
+        rc = 1;
+        goto out_cfg;
     }
     if (sim_init(sim, &cfg.sim) != 0) {
         fprintf(stderr, PROG ": %s: %s\n", cfg.path, sim->reason);
-        free(sim);
-        cfg_fini(&cfg);
-        return 2;
+        rc = 2;
+        goto out_sim;
     }
 
-    // the events file: named, or beside the telemetry
+    // the telemetry, then the events: named, or beside a telemetry file (not a device or FIFO)
+    if (csv && io_out_open(&tel, csv, 0, err, sizeof err) != 0) {
+        fprintf(stderr, PROG ": %s\n", err);
+        rc = 1;
+        goto out_sim;
+    }
     char evname[CFG_PATH_MAX + 16];
-    if (events == NULL && csv && strcmp(csv, "-") != 0) {
+    if (events == NULL && csv && io_out_renames(&tel)) {
         events_name(csv, evname, sizeof evname);
         events = evname;
     }
-    OutFile tel = {0}, evf = {0};
-    if ((csv && out_open(&tel, csv) != 0) || (events && out_open(&evf, events) != 0)) {
-        out_close(&tel, false);
-        free(sim);
-        cfg_fini(&cfg);
-        return 1;
+    if (events && io_out_open(&evf, events, 0, err, sizeof err) != 0) {
+        fprintf(stderr, PROG ": %s\n", err);
+        rc = 1;
+        goto out_tel;
     }
     if (tel.f) {
         static char buf[1 << 16];
@@ -183,11 +132,17 @@ int cmd_run(int argc, char **argv) {
         report_csv_header(tel.f);
     }
 
+    // a write error (full disk, file-size limit) stops the run at once
     long total = sim_steps_total(sim);
     double t0 = cli_now();
+    bool write_failed = false;
     for (;;) {
         if (tel.f && sim->step % log_every == 0) {
             report_csv_row(tel.f, sim);
+            if (io_out_failed(&tel)) {
+                write_failed = true;
+                break;
+            }
         }
         if (sim->step >= total || sim_step(sim) != SIM_OK) {
             break;
@@ -196,10 +151,19 @@ int cmd_run(int argc, char **argv) {
     double wall = cli_now() - t0;
 
     rc = 0;
+    if (io_out_commit(&tel, err, sizeof err) != 0) {
+        fprintf(stderr, PROG ": %s\n", err);
+        rc = 1;
+        write_failed = true;
+    }
+    if (write_failed) {
+        goto out_evf; // no events and no summary of a run cut short by its output
+    }
     if (evf.f) {
         report_events_csv(evf.f, sim);
     }
-    if (out_close(&tel, true) != 0 || out_close(&evf, true) != 0) {
+    if (io_out_commit(&evf, err, sizeof err) != 0) {
+        fprintf(stderr, PROG ": %s\n", err);
         rc = 1;
     }
     if (sim->status != SIM_OK) {
@@ -207,7 +171,13 @@ int cmd_run(int argc, char **argv) {
         rc = 1;
     }
     if (!quiet) {
-        FILE *out = csv && strcmp(csv, "-") == 0 ? stderr : stdout;
+        // the summary goes to stdout, or to stderr when the CSV takes stdout
+        IoOut sum = {0};
+        bool to_stdout = !(csv && strcmp(csv, "-") == 0);
+        if (to_stdout) {
+            io_out_open(&sum, "-", 0, err, sizeof err);
+        }
+        FILE *out = to_stdout ? sum.f : stderr;
         ReportInfo info = {
             .config = cfg.path,
             .scenario = cfg.scenario_path,
@@ -220,8 +190,19 @@ int cmd_run(int argc, char **argv) {
         } else {
             report_summary_text(out, sim, &info);
         }
+        if (to_stdout && io_out_commit(&sum, err, sizeof err) != 0) {
+            fprintf(stderr, PROG ": %s\n", err);
+            rc = 1;
+        }
     }
+
+out_evf:
+    io_out_abort(&evf);
+out_tel:
+    io_out_abort(&tel);
+out_sim:
     free(sim);
+out_cfg:
     cfg_fini(&cfg);
     return rc;
 }

@@ -2,6 +2,6 @@
 config_lib = static_library('qtconfig',
   'config.c', 'inputs.c',
   include_directories: inc,
-  dependencies: [core_dep, yaml_dep],
+  dependencies: [core_dep, io_dep, yaml_dep],
 )
-config_dep = declare_dependency(link_with: config_lib, dependencies: core_dep)
+config_dep = declare_dependency(link_with: config_lib, dependencies: [core_dep, io_dep])
