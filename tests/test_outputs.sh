@@ -2,10 +2,11 @@
 # End to end: how run's outputs reach their paths. A device, FIFO or symlink stays what it is,
 # every write error is exit 1 with a message, no temporary file outlives an error or a signal,
 # new files get the umask's mode and replaced ones keep theirs.
-#   test_outputs.sh QUADTETHER SOURCE_DIR
+#   test_outputs.sh QUADTETHER SOURCE_DIR [render]   (render: the renderer is built)
 set -u
 Q=$1
 SRC=$2
+RENDER=${3:-}
 CFG=$SRC/config.yaml
 T=$(mktemp -d /tmp/qt-outputs-XXXXXX)
 trap 'chmod -R u+w "$T"; rm -rf "$T"' EXIT
@@ -197,6 +198,78 @@ t_read_only() {
         no_temps "$d"
 }
 
+# wait until folder $1 holds a name matching $2 (up to 5 s)
+wait_for() {
+    local i
+    for i in $(seq 100); do
+        ls -A "$1" 2>/dev/null | grep -q -- "$2" && return 0
+        sleep 0.05
+    done
+    echo "  nothing like $2 in $1: $(ls -A "$1" 2>/dev/null)" >&2
+    return 1
+}
+
+# a render of a frame works here (an OSMesa context can be made)
+render_ok() {
+    [ "$RENDER" = render ] || return 1
+    "$Q" render --config "$CFG" --duration 0.01 --size 64x64 --out "$T/probe" --quiet 2>/dev/null
+}
+
+t_render_unwritable() {
+    [ "$RENDER" = render ] || return 77
+    : >"$T/plain"
+    status 1 "$Q" render --config "$CFG" --duration 0.2 --out "$T/plain/frames" &&
+        [ "$(wc -l <"$T/err")" = 1 ] && has "cannot create folder" "$T/err"
+}
+
+t_render_sigterm() {
+    render_ok || return 77
+    local d=$T/rterm sig
+    for sig in TERM INT; do
+        rm -rf "$d" && mkdir -p "$d"
+        (trap - INT; exec "$Q" render --config "$CFG" --duration 100 --size 320x180 --out "$d" --quiet) &
+        local pid=$!
+        wait_for "$d" '^frame_000002.png$' || { kill -KILL $pid; return 1; }
+        kill -$sig $pid
+        wait $pid
+        local rc=$?
+        [ "$rc" = $((128 + $(kill -l $sig))) ] || { echo "  SIG$sig: exit $rc" >&2; return 1; }
+        [ -z "$(ls -A "$d" | grep -v '^frame_[0-9]*\.png$')" ] || {
+            echo "  SIG$sig left: $(ls -A "$d" | grep -v '^frame_[0-9]*\.png$')" >&2
+            return 1
+        }
+    done
+}
+
+t_video_sigterm() {
+    render_ok && command -v ffmpeg >/dev/null || return 77
+    local d=$T/vterm
+    mkdir -p "$d"
+    (exec "$Q" render --config "$CFG" --duration 100 --size 320x180 --video "$d/clip.mp4" --quiet) \
+        2>/dev/null &
+    local pid=$!
+    wait_for "$d" '\.tmp$' || { kill -KILL $pid; return 1; }
+    sleep 0.5
+    kill -TERM $pid
+    wait $pid
+    local rc=$?
+    sleep 0.5 # ffmpeg sees the pipe close and ends
+    [ "$rc" = 143 ] && [ -z "$(ls -A "$d")" ] || { echo "  exit $rc, left: $(ls -A "$d")" >&2; return 1; }
+}
+
+t_render_modes() {
+    render_ok || return 77
+    local d=$T/rmodes
+    (umask 027 && "$Q" render --config "$CFG" --duration 0.01 --size 64x64 --out "$d" --quiet) &&
+        [ "$(stat -c %a "$d/frame_000000.png")" = 640 ] || return 1
+    chmod 604 "$d/frame_000000.png"
+    "$Q" render --config "$CFG" --duration 0.01 --size 64x64 --out "$d" --quiet &&
+        [ "$(stat -c %a "$d/frame_000000.png")" = 604 ] || return 1
+    command -v ffmpeg >/dev/null || return 0
+    (umask 022 && "$Q" render --config "$CFG" --duration 0.2 --size 64x64 --video "$d/c.mp4" --quiet) &&
+        [ "$(stat -c %a "$d/c.mp4")" = 644 ]
+}
+
 check fifo t_fifo
 check dev_null t_dev_null
 check symlink t_symlink
@@ -206,5 +279,9 @@ check file_size_limit t_file_size_limit
 check sigterm t_sigterm
 check modes t_modes
 check read_only t_read_only
+check render_unwritable t_render_unwritable
+check render_sigterm t_render_sigterm
+check video_sigterm t_video_sigterm
+check render_modes t_render_modes
 echo "$passed passed, $failed failed, $skipped skipped" >&2
 [ "$failed" = 0 ]

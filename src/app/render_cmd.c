@@ -121,20 +121,18 @@ static int render_frames(Config *cfg, const RenderOpts *o, const char *data_dir,
     const RenderSettings *rs = &cfg->render;
     long total = frames_count(cfg->sim.duration, rs->fps);
 
+    // one clean-up ladder at the end: everything below starts empty and is undone there
+    int rc = 1;
+    Renderer *r = NULL;
+    Encoder *enc = NULL;
+    VideoOut *vid = NULL;
     Sim *sim = malloc(sizeof *sim);
     SceneFrame *frame = malloc(sizeof *frame);
     History *hist = malloc(sizeof *hist);
     if (sim == NULL || frame == NULL || hist == NULL) {
         fprintf(stderr, PROG ": out of memory\n");
-        free(sim);
-        free(frame);
-        free(hist);
-        return 1;
+        goto out;
     }
-    int rc = 1;
-    Renderer *r = NULL;
-    Encoder *enc = NULL;
-    VideoOut *vid = NULL;
     if (sim_init(sim, &cfg->sim) != 0) {
         fprintf(stderr, PROG ": %s: %s\n", cfg->path, sim->reason);
         rc = 2;
@@ -369,19 +367,19 @@ int cmd_render(int argc, char **argv) {
     if (rc != 0) {
         return rc;
     }
+    rc = 1;
     char data_dir[4096];
     if (datadir_find(o.data_dir, data_dir, sizeof data_dir, err, sizeof err) != 0) {
         fprintf(stderr, PROG ": %s\n", err);
-        cfg_fini(&cfg);
-        return 1;
+        goto out_cfg;
     }
     if (o.video ? video_check_output(o.video, err, sizeof err) != 0
                 : frames_prepare_dir(cfg.render.out_dir, err, sizeof err) != 0) {
         fprintf(stderr, PROG ": %s\n", err);
-        cfg_fini(&cfg);
-        return 1;
+        goto out_cfg;
     }
     rc = render_frames(&cfg, &o, data_dir, ffmpeg);
+out_cfg:
     cfg_fini(&cfg);
     return rc;
 }

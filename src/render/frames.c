@@ -2,14 +2,13 @@
 
 #include <dirent.h>
 #include <errno.h>
-#include <fcntl.h>
 #include <math.h>
-#include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#include <unistd.h>
+
+#include "io/outfile.h"
 
 long frames_count(double duration, double fps) {
     return (long)floor(duration * fps + FRAMES_EPS) + 1;
@@ -70,20 +69,12 @@ int frames_prepare_dir(const char *dir, char *err, size_t errsz) {
     if (make_dirs(dir, err, errsz) != 0) {
         return -1;
     }
-    // a probe file proves we can create and write files there
-    char probe[4096];
-    snprintf(probe, sizeof probe, "%s/.quadtether-probe.%ld", dir, (long)getpid());
-    int fd = open(probe, O_WRONLY | O_CREAT | O_TRUNC, 0666);
-    if (fd < 0) {
+    // a probe file proves we can create and write files there (made and removed as any frame
+    // is, through a registered temporary file)
+    char probe[4200], why[4400];
+    snprintf(probe, sizeof probe, "%s/.quadtether-probe", dir);
+    if (io_out_probe(probe, why, sizeof why) != 0) {
         snprintf(err, errsz, "%s: cannot write in this folder: %s", dir, strerror(errno));
-        return -1;
-    }
-    bool ok = write(fd, "x", 1) == 1;
-    int saved = errno;
-    close(fd);
-    unlink(probe);
-    if (!ok) {
-        snprintf(err, errsz, "%s: cannot write in this folder: %s", dir, strerror(saved));
         return -1;
     }
     return 0;

@@ -1,28 +1,34 @@
 #include "pngio.h"
 
 #include <errno.h>
-#include <fcntl.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 #include <png.h>
 
-// what libpng's callbacks report back; the first error wins
+#include "io/outfile.h"
+
+// libpng's own message, first error wins; the first member of both the writer's and the
+// reader's context, so one error callback serves both
 typedef struct {
-    FILE *f;
-    int err_no;    // errno of a failed write or flush, 0 if none
-    char msg[200]; // libpng's own message
-} PngIo;
+    char msg[200];
+} PngErr;
 
 static void on_error(png_structp png, png_const_charp msg) {
-    PngIo *io = png_get_error_ptr(png);
-    if (io->msg[0] == '\0') {
-        snprintf(io->msg, sizeof io->msg, "%s", msg);
+    PngErr *pe = png_get_error_ptr(png);
+    if (pe->msg[0] == '\0') {
+        snprintf(pe->msg, sizeof pe->msg, "%s", msg);
     }
     png_longjmp(png, 1);
 }
+
+// what the write callbacks report back
+typedef struct {
+    PngErr e;
+    FILE *f;
+    int err_no; // errno of a failed write, 0 if none
+} PngIo;
 
 static void on_warning(png_structp png, png_const_charp msg) {
     (void)png;
@@ -41,24 +47,17 @@ static void on_flush(png_structp png) {
     (void)png; // the file is flushed once, at the end
 }
 
-// the temporary name: hidden, beside the final one, unique to this process
-static void tmp_name(const char *path, char *tmp, size_t n) {
-    const char *slash = strrchr(path, '/');
-    size_t dirlen = slash ? (size_t)(slash - path) + 1 : 0;
-    snprintf(tmp, n, "%.*s.%s.%ld.tmp", (int)dirlen, path, path + dirlen, (long)getpid());
-}
-
 // libpng jumps back here on error; the volatile locals survive the longjmp
 static int write_stream(PngIo *io, const uint8_t *rgba, int w, int h, int level) {
-    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, io, on_error, on_warning);
+    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &io->e, on_error, on_warning);
     if (png == NULL) {
-        snprintf(io->msg, sizeof io->msg, "out of memory");
+        snprintf(io->e.msg, sizeof io->e.msg, "out of memory");
         return -1;
     }
     png_infop info = png_create_info_struct(png);
     if (info == NULL) {
         png_destroy_write_struct(&png, NULL);
-        snprintf(io->msg, sizeof io->msg, "out of memory");
+        snprintf(io->e.msg, sizeof io->e.msg, "out of memory");
         return -1;
     }
     if (setjmp(png_jmpbuf(png))) {
@@ -85,75 +84,49 @@ static int write_stream(PngIo *io, const uint8_t *rgba, int w, int h, int level)
 
 int pngout_write(const char *path, const uint8_t *rgba, int w, int h, int level, char *err,
                  size_t errsz) {
-    char tmp[4096];
-    tmp_name(path, tmp, sizeof tmp);
-    int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC, 0666);
-    if (fd < 0) {
-        snprintf(err, errsz, "%s: cannot write: %s", path, strerror(errno));
+    IoOut out;
+    if (io_out_open(&out, path, 0, err, errsz) != 0) {
         return -1;
     }
-    PngIo io = {.f = fdopen(fd, "wb")};
-    if (io.f == NULL) {
-        snprintf(err, errsz, "%s: cannot write: %s", path, strerror(errno));
-        close(fd);
-        unlink(tmp);
-        return -1;
-    }
+    PngIo io = {.f = out.f};
+    // the buffer outlives the stream: freed after commit or abort
     static const size_t bufsz = 1 << 18;
     char *buf = malloc(bufsz);
     if (buf) {
         setvbuf(io.f, buf, _IOFBF, bufsz);
     }
     errno = 0;
-    int rc = write_stream(&io, rgba, w, h, level);
-    if (rc == 0 && fflush(io.f) != 0) {
-        io.err_no = errno ? errno : EIO;
+    int rc = 0;
+    if (write_stream(&io, rgba, w, h, level) != 0) {
+        io_out_abort(&out);
+        snprintf(err, errsz, "%s: cannot write: %s", path,
+                 io.err_no ? strerror(io.err_no) : io.e.msg);
         rc = -1;
-    }
-    if (fclose(io.f) != 0 && rc == 0) {
-        io.err_no = errno ? errno : EIO;
+    } else if (io_out_commit(&out, err, errsz) != 0) {
         rc = -1;
     }
     free(buf);
-    if (rc == 0 && rename(tmp, path) != 0) {
-        io.err_no = errno;
-        rc = -1;
-    }
-    if (rc != 0) {
-        unlink(tmp);
-        snprintf(err, errsz, "%s: cannot write: %s", path,
-                 io.err_no ? strerror(io.err_no) : io.msg);
-        return -1;
-    }
-    return 0;
+    return rc;
 }
 
 // reading: into a malloc'd buffer; the pointers a longjmp must not lose live in a struct
 typedef struct {
+    PngErr e;
     FILE *f;
     uint8_t *pixels;
     png_bytep *rows;
-    char msg[200];
 } PngRead;
 
-static void on_read_error(png_structp png, png_const_charp msg) {
-    PngRead *rd = png_get_error_ptr(png);
-    if (rd->msg[0] == '\0') {
-        snprintf(rd->msg, sizeof rd->msg, "%s", msg);
-    }
-    png_longjmp(png, 1);
-}
-
 static int read_stream(PngRead *rd, int *w, int *h, int *channels) {
-    png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, rd, on_read_error, on_warning);
+    png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &rd->e, on_error, on_warning);
     if (png == NULL) {
-        snprintf(rd->msg, sizeof rd->msg, "out of memory");
+        snprintf(rd->e.msg, sizeof rd->e.msg, "out of memory");
         return -1;
     }
     png_infop info = png_create_info_struct(png);
     if (info == NULL) {
         png_destroy_read_struct(&png, NULL, NULL);
-        snprintf(rd->msg, sizeof rd->msg, "out of memory");
+        snprintf(rd->e.msg, sizeof rd->e.msg, "out of memory");
         return -1;
     }
     if (setjmp(png_jmpbuf(png))) {
@@ -169,7 +142,7 @@ static int read_stream(PngRead *rd, int *w, int *h, int *channels) {
     png_uint_32 pw = png_get_image_width(png, info), ph = png_get_image_height(png, info);
     int ch = png_get_channels(png, info);
     if (pw == 0 || ph == 0 || pw > 16384 || ph > 16384) {
-        snprintf(rd->msg, sizeof rd->msg, "unsupported image size %lux%lu", (unsigned long)pw,
+        snprintf(rd->e.msg, sizeof rd->e.msg, "unsupported image size %lux%lu", (unsigned long)pw,
                  (unsigned long)ph);
         png_destroy_read_struct(&png, &info, NULL);
         return -1;
@@ -178,7 +151,7 @@ static int read_stream(PngRead *rd, int *w, int *h, int *channels) {
     rd->pixels = malloc(stride * ph);
     rd->rows = malloc(sizeof *rd->rows * ph);
     if (rd->pixels == NULL || rd->rows == NULL) {
-        snprintf(rd->msg, sizeof rd->msg, "out of memory");
+        snprintf(rd->e.msg, sizeof rd->e.msg, "out of memory");
         png_destroy_read_struct(&png, &info, NULL);
         return -1;
     }
@@ -213,7 +186,7 @@ int pngin_read(const char *path, uint8_t **pixels, int *w, int *h, int *channels
     free(rd.rows);
     if (rc != 0) {
         free(rd.pixels);
-        snprintf(err, errsz, "%s: %s", path, rd.msg);
+        snprintf(err, errsz, "%s: %s", path, rd.e.msg);
         return -1;
     }
     *pixels = rd.pixels;

@@ -6,10 +6,10 @@
 #include <stdint.h>
 
 // write w x h pixels given as 8-bit RGBA (rows top first, tightly packed) to path as an
-// 8-bit RGB PNG (the alpha byte is dropped) with zlib level 0..9 and filter NONE. The file appears
-// under path only when complete: it is written to a temporary name in the same folder and renamed.
-// Returns 0, or -1 with "path: what went wrong" in err (nothing is left behind). Safe to call from
-// any thread.
+// 8-bit RGB PNG (the alpha byte is dropped) with zlib level 0..9 and filter NONE, through
+// io_out_open: a frame appears under path only when complete (a hidden temporary file in the
+// same folder, renamed), a replaced frame keeps its mode. Returns 0, or -1 with "path: what
+// went wrong" in err (nothing is left behind). Safe to call from any thread.
 int pngout_write(const char *path, const uint8_t *rgba, int w, int h, int level, char *err,
                  size_t errsz);
 

@@ -11,12 +11,14 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "io/outfile.h"
+
 extern char **environ;
 
 struct VideoOut {
     pid_t pid;
-    int fd; // writing end of ffmpeg's stdin
-    char file[4096], tmp[4200];
+    int fd;    // writing end of ffmpeg's stdin
+    IoOut out; // the file ffmpeg writes: made here (mode, registry), written by ffmpeg by name
     char cmd[8192];
 };
 
@@ -43,28 +45,12 @@ int video_find_ffmpeg(char *path, size_t n, char *err, size_t errsz) {
     return -1;
 }
 
-// the temporary name: hidden, beside the final one, unique to this process
-static void tmp_name(const char *file, char *tmp, size_t n) {
-    const char *slash = strrchr(file, '/');
-    size_t dirlen = slash ? (size_t)(slash - file) + 1 : 0;
-    snprintf(tmp, n, "%.*s.%s.%ld.tmp", (int)dirlen, file, file + dirlen, (long)getpid());
-}
-
 int video_check_output(const char *file, char *err, size_t errsz) {
-    struct stat st;
-    if (stat(file, &st) == 0 && S_ISDIR(st.st_mode)) {
-        snprintf(err, errsz, "--video %s: is a folder, expected a file name", file);
+    char why[4400];
+    if (io_out_probe(file, why, sizeof why) != 0) {
+        snprintf(err, errsz, "--video %s", why);
         return -1;
     }
-    char tmp[4200];
-    tmp_name(file, tmp, sizeof tmp);
-    int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC, 0666);
-    if (fd < 0) {
-        snprintf(err, errsz, "--video %s: cannot write there: %s", file, strerror(errno));
-        return -1;
-    }
-    close(fd);
-    unlink(tmp);
     return 0;
 }
 
@@ -75,8 +61,11 @@ VideoOut *video_open(const char *ffmpeg, const char *file, int w, int h, double 
         snprintf(err, errsz, "out of memory");
         return NULL;
     }
-    snprintf(v->file, sizeof v->file, "%s", file);
-    tmp_name(file, v->tmp, sizeof v->tmp);
+    // the temporary file beside file (or a device in place), opened by ffmpeg with -y
+    if (io_out_open(&v->out, file, 0, err, errsz) != 0) {
+        free(v);
+        return NULL;
+    }
     char size[32], rate[32];
     snprintf(size, sizeof size, "%dx%d", w, h);
     snprintf(rate, sizeof rate, "%.10g", fps);
@@ -110,7 +99,7 @@ VideoOut *video_open(const char *ffmpeg, const char *file, int w, int h, double 
         (char *)"+faststart",
         (char *)"-f",
         (char *)"mp4",
-        v->tmp,
+        (char *)io_out_path(&v->out),
         NULL,
     };
     size_t off = 0;
@@ -122,6 +111,7 @@ VideoOut *video_open(const char *ffmpeg, const char *file, int w, int h, double 
     int p[2];
     if (pipe(p) != 0) {
         snprintf(err, errsz, "cannot make a pipe to ffmpeg: %s", strerror(errno));
+        io_out_abort(&v->out);
         free(v);
         return NULL;
     }
@@ -148,6 +138,7 @@ VideoOut *video_open(const char *ffmpeg, const char *file, int w, int h, double 
     if (rc != 0) {
         snprintf(err, errsz, "cannot start %s: %s", ffmpeg, strerror(rc));
         close(p[1]);
+        io_out_abort(&v->out);
         free(v);
         return NULL;
     }
@@ -175,9 +166,7 @@ int video_close(VideoOut *v, bool keep, char *err, size_t errsz) {
     }
     if (rc == 0 && keep) {
         if (WIFEXITED(status) && WEXITSTATUS(status) == 0) {
-            if (rename(v->tmp, v->file) != 0) {
-                snprintf(err, errsz, "%s: cannot rename the video into place: %s", v->file,
-                         strerror(errno));
+            if (io_out_commit(&v->out, err, errsz) != 0) {
                 rc = -1;
             }
         } else if (WIFEXITED(status)) {
@@ -190,9 +179,7 @@ int video_close(VideoOut *v, bool keep, char *err, size_t errsz) {
             rc = -1;
         }
     }
-    if (rc != 0 || !keep) {
-        unlink(v->tmp);
-    }
+    io_out_abort(&v->out); // a no-op once committed
     free(v);
     return rc;
 }
