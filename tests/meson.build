@@ -11,6 +11,7 @@ core_suites = {
   'config': [config_dep],
   'world': [core_dep],
   'scenarios': [config_dep],
+  'outputs': [config_dep],
 }
 foreach name, deps : core_suites
   exe = executable('test_' + name, 'test_' + name + '.c',

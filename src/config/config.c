@@ -14,6 +14,7 @@
 #include <yaml.h>
 
 #include "inputs.h"
+#include "io/outfile.h"
 
 // --- the schema ------------------------------------------------------------------------
 
@@ -1169,34 +1170,20 @@ static char *read_all(const char *path, size_t *len, char *err, size_t errsz) {
     return buf;
 }
 
-// write data to path through a temporary file in the same folder and a rename
-static int write_atomic(const char *path, const char *data, size_t len, mode_t mode, char *err,
-                        size_t errsz) {
-    char tmp[CFG_PATH_MAX + 16];
-    snprintf(tmp, sizeof tmp, "%s.XXXXXX", path);
-    int fd = mkstemp(tmp);
-    if (fd < 0) {
-        return errf(err, errsz, "%s: cannot create a temporary file beside it: %s", path,
-                    strerror(errno));
+// write data to path through io: a temporary file beside the file (a symlink's target), with
+// its mode and owner, fsync'd and renamed over it. A read-only file is refused and left as it is.
+static int write_atomic(const char *path, const char *data, size_t len, char *err, size_t errsz) {
+    IoOut out;
+    int rc = io_out_open(&out, path, IO_OUT_SYNC, err, errsz);
+    if (rc == IO_READONLY) {
+        return errf(err, errsz, "%s: read-only, gains not saved", path);
     }
-    FILE *f = fdopen(fd, "wb");
-    if (f == NULL) {
-        close(fd);
-        unlink(tmp);
-        return errf(err, errsz, "%s: %s", tmp, strerror(errno));
+    if (rc != 0) {
+        return -1;
     }
-    bool ok = fwrite(data, 1, len, f) == len;
-    ok = fflush(f) == 0 && ok;
-    ok = fchmod(fileno(f), mode) == 0 && ok;
-    ok = fsync(fileno(f)) == 0 && ok;
-    int saved = errno;
-    ok = fclose(f) == 0 && ok;
-    if (!ok || rename(tmp, path) != 0) {
-        saved = ok ? errno : saved;
-        unlink(tmp);
-        return errf(err, errsz, "%s: cannot write: %s", path, strerror(saved));
-    }
-    return 0;
+    fwrite(data, 1, len, out.f);
+    io_out_failed(&out);
+    return io_out_commit(&out, err, errsz);
 }
 
 int cfg_save_gains(const char *path, const PidGains gains[LOOP_COUNT], char *err, size_t errsz) {
@@ -1264,9 +1251,7 @@ int cfg_save_gains(const char *path, const PidGains gains[LOOP_COUNT], char *err
     memcpy(out + o, text + from, len - from);
     o += len - from;
 
-    struct stat st;
-    mode_t mode = stat(path, &st) == 0 ? (st.st_mode & 07777) : 0644;
-    rc = write_atomic(path, out, o, mode, err, errsz);
+    rc = write_atomic(path, out, o, err, errsz);
     free(out);
     free(text);
     return rc;
