@@ -248,8 +248,8 @@ t_video_sigterm() {
     (exec "$Q" render --config "$CFG" --duration 100 --size 320x180 --video "$d/clip.mp4" --quiet) \
         2>/dev/null &
     local pid=$!
+    # at once: ffmpeg may not even have opened the file yet
     wait_for "$d" '\.tmp$' || { kill -KILL $pid; return 1; }
-    sleep 0.5
     kill -TERM $pid
     wait $pid
     local rc=$?

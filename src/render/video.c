@@ -66,6 +66,11 @@ VideoOut *video_open(const char *ffmpeg, const char *file, int w, int h, double 
         free(v);
         return NULL;
     }
+    // ffmpeg writes the file through a descriptor it inherits, never by name: when this process
+    // ends on a signal and its handler removes the temporary file, ffmpeg cannot make it again
+    int keep = fileno(v->out.f), child_fd = keep == 3 ? 4 : 3;
+    char outname[32];
+    snprintf(outname, sizeof outname, "/dev/fd/%d", child_fd);
     char size[32], rate[32];
     snprintf(size, sizeof size, "%dx%d", w, h);
     snprintf(rate, sizeof rate, "%.10g", fps);
@@ -99,7 +104,7 @@ VideoOut *video_open(const char *ffmpeg, const char *file, int w, int h, double 
         (char *)"+faststart",
         (char *)"-f",
         (char *)"mp4",
-        (char *)io_out_path(&v->out),
+        outname,
         NULL,
     };
     size_t off = 0;
@@ -120,6 +125,7 @@ VideoOut *video_open(const char *ffmpeg, const char *file, int w, int h, double 
     posix_spawn_file_actions_init(&fa);
     posix_spawn_file_actions_adddup2(&fa, p[0], STDIN_FILENO);
     posix_spawn_file_actions_addclose(&fa, p[0]);
+    posix_spawn_file_actions_adddup2(&fa, keep, child_fd);
     // ffmpeg gets the default signal handling, whatever this process ignores or blocks
     posix_spawnattr_t at;
     posix_spawnattr_init(&at);

@@ -1,5 +1,6 @@
-// --video: raw RGBA frames piped into ffmpeg (libx264, yuv420p), which writes an MP4 under a
-// temporary name that is renamed when ffmpeg succeeds.
+// --video: raw RGBA frames piped into ffmpeg (libx264, yuv420p), which writes an MP4 into a
+// temporary file (made by io_out_open, handed to ffmpeg as an inherited descriptor) that is
+// renamed when ffmpeg succeeds.
 #pragma once
 
 #include <stdbool.h>
