@@ -31,6 +31,7 @@ test('cli', find_program('test_cli.sh'),
 
 test('outputs_cli', find_program('test_outputs.sh'),
   args: [quadtether.full_path(), meson.project_source_root(), have_render ? 'render' : ''],
+  env: {'LSAN_OPTIONS': lsan_options},
   depends: quadtether,
   suite: 'core',
   timeout: 120,
