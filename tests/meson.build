@@ -11,6 +11,7 @@ core_suites = {
   'config': [config_dep],
   'world': [core_dep],
   'scenarios': [config_dep],
+  'outputs': [config_dep],
 }
 foreach name, deps : core_suites
   exe = executable('test_' + name, 'test_' + name + '.c',
@@ -23,6 +24,14 @@ endforeach
 
 test('cli', find_program('test_cli.sh'),
   args: [quadtether.full_path(), meson.project_source_root()],
+  depends: quadtether,
+  suite: 'core',
+  timeout: 120,
+)
+
+test('outputs_cli', find_program('test_outputs.sh'),
+  args: [quadtether.full_path(), meson.project_source_root(), have_render ? 'render' : ''],
+  env: {'LSAN_OPTIONS': lsan_options},
   depends: quadtether,
   suite: 'core',
   timeout: 120,
