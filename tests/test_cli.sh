@@ -183,6 +183,23 @@ t_scenario_file_errors() {
         has "bad.yaml:4:17: scenario.steps\[1\].y: unknown key 'y'" "$T/err"
 }
 
+t_config_strict() {
+    # a folder, an empty output folder, a syntax error, a tag, a second document: one line, exit 2
+    status 2 "$Q" run --config "$T" && one_line "$T/err" && has ": is a directory" "$T/err" &&
+        status 2 "$Q" run --config "$CFG" --set render.out_dir= && one_line "$T/err" &&
+        has "render.out_dir: missing value" "$T/err" || return 1
+    printf 'model:\n  m_q: [1,\n    2\n\n  x: 3\n' >"$T/flow.yaml"
+    status 2 "$Q" run --config "$T/flow.yaml" && one_line "$T/err" &&
+        has "flow.yaml:2:8: flow sequence started here; .*flow.yaml:5:4: expected ',' or ']'" \
+            "$T/err" || return 1
+    printf 'model:\n  m_q: !!str 7\n' >"$T/tag.yaml"
+    status 2 "$Q" run --config "$T/tag.yaml" && one_line "$T/err" && has "tag.yaml:2:8: a YAML tag" "$T/err" ||
+        return 1
+    { cat "$CFG"; printf -- '---\nmodel: {m_q: 2}\n'; } >"$T/two.yaml"
+    status 2 "$Q" run --config "$T/two.yaml" && one_line "$T/err" &&
+        has "two.yaml:[0-9]*:1: a second YAML document" "$T/err"
+}
+
 check help t_help
 check run_shipped t_run_shipped
 check csv_header_and_time t_csv_header_and_time
@@ -199,5 +216,6 @@ check scenarios t_scenarios
 check events_file t_events_file
 check same_seed_same_bytes t_same_seed_same_bytes
 check scenario_file_errors t_scenario_file_errors
+check config_strict t_config_strict
 echo "$passed passed, $failed failed, 0 skipped" >&2
 [ "$failed" = 0 ]

@@ -136,22 +136,58 @@ static void test_bad_files(void) {
         {"model: 3\n", "1:8: model: expected a mapping of keys, got a value"},
         {"- a\n- b\n", "1:1: (top): expected a mapping of sections, got a list"},
         {"", "1:1: (top): the file is empty"},
-        {"model:\n  m_q: [1\n", "(yaml): did not find expected ',' or ']'"},
-        {"model:\n\tm_q: 1\n", "(yaml):"},
+        // a syntax error names where the construct began and where libyaml noticed it
+        {"model:\n  m_q: [1\n", "2:8: flow sequence started here; "},
+        {"model:\n  m_q: [1\n", ":3:1: expected ',' or ']'"},
+        {"model:\n\tm_q: 1\n", "2:1: found character that cannot start any token"},
+        {"model:\n  m_q: \xff\n", "2:8: invalid leading UTF-8 octet"},
+        // a second document is an error, also when it is malformed
+        {"model:\n  m_q: 1\n---\nmodel:\n  m_q: 2\n", "3:1: a second YAML document"},
+        {"model:\n  m_q: 1\n---\nmodel: {m_q: [\n", "5:1: expected node content"},
+        // a NUL inside a quoted value or key would cut it short
+        {"scenario:\n  name: \"x\\0evil\"\n", "2:9: a NUL character"},
+        {"model:\n  \"m_q\\0x\": 1\n", "2:3: a NUL character"},
+        // tags are not read
+        {"model:\n  m_q: !!str 7\n", "2:8: a YAML tag (tag:yaml.org,2002:str)"},
+        {"model:\n  m_q: !foo 7\n", "2:8: a YAML tag (!foo)"},
+        {"model: !!map\n  m_q: 7\n", "1:8: a YAML tag"},
+        // a gain changed twice in one step
+        {"scenario:\n  steps:\n    - {set: {phi.kd: 0, phi.kd: 1}}\n",
+         "3:25: scenario.steps[0].set.phi.kd: duplicate key (first given on line 3)"},
+        // a block scalar's value on one line
+        {"model:\n  m_q: |\n    1.5\n", "2:8: model.m_q: expected a number, got '1.5\\n'"},
+        // enough digits to show why a value is out of range
+        {"render:\n  fps: 1000.0000001\n", "2:8: render.fps: must be <= 1000 (got 1000.0000001)"},
+        {"render:\n  out_dir: \"\"\n", "2:12: render.out_dir: missing value"},
     };
+    int bad = 0; // every case is tried, each failure printed
     for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
         Config cfg;
         char err[1024] = "";
         int rc = load_text(cases[k].text, &cfg, err, sizeof err);
         cfg_fini(&cfg);
-        if (rc == 0) {
-            fprintf(stderr, "  case %zu loaded: %s", k, cases[k].text);
+        if (rc == 0 || strchr(err, '\n') != NULL || strstr(err, tmpdir) == NULL ||
+            strstr(err, cases[k].expect) == NULL) {
+            fprintf(stderr, "  case %zu: %s\n    got: %s\n", k, cases[k].expect,
+                    rc == 0 ? "(loaded)" : err);
+            bad++;
         }
-        ENSURE(rc != 0);
-        ENSURE(strchr(err, '\n') == NULL);
-        ENSURE_CONTAINS(err, tmpdir); // names the file
-        ENSURE_CONTAINS(err, cases[k].expect);
     }
+    ENSURE(bad == 0);
+}
+
+// a folder given as the config or the CSV says so
+static void test_directory(void) {
+    Config cfg;
+    char err[512] = "";
+    cfg_defaults(&cfg);
+    ENSURE(cfg_load(&cfg, tmpdir, err, sizeof err) != 0);
+    ENSURE_CONTAINS(err, tmpdir);
+    ENSURE_CONTAINS(err, ": is a directory");
+    InputRow *rows = NULL;
+    size_t n = 0;
+    ENSURE(inputs_load(tmpdir, &rows, &n, err, sizeof err) != 0);
+    ENSURE_CONTAINS(err, ": is a directory");
 }
 
 // a good file: any subset of keys, the rest default; l starts at reference.l
@@ -272,6 +308,7 @@ static void test_inputs_csv(void) {
         {"t,T1,T2,T3,T4,u_l\n0,1,1,x,1,0\n", ":2: T3: expected a finite number, got 'x'"},
         {"t,T1,T2,T3,T4,u_l\n0,1,1,1,1,0\n0.5,1,1,1,1,0\n0.2,1,1,1,1,0\n", ":4: t=0.2 s is before"},
         {"t,T1,T2,T3,T4,u_l\n0.5,1,1,1,1,0\n", ":2: the first row is at t=0.5 s"},
+        {"t,T1,T2,T3,T4,u_l\n-5,1,1,1,1,0\n", ":2: the first row is at t=-5 s"},
         {"t,T1,T2,T3,T4,u_l\n0,1,1,1,1,0,7\n",
          ":2: expected 6 values (t,T1,T2,T3,T4,u_l), found more"},
         {"t,T1,T2,T3,T4,u_l\n", ":2: no command rows"},
@@ -382,18 +419,27 @@ static void test_save_gains_utf8(void) {
 
 static void test_format_double(void) {
     char buf[40];
-    static const double v[] = {0.1, 1.0, 2.5, 0.123456789, 1e-7, 123456789.0, 1.0 / 3.0};
+    static const double v[] = {0.1,       1.0, 2.5,   0.123456789, 1e-7,  123456789.0,
+                               1.0 / 3.0, 1e3, 1.5e3, 1e16,        1e300, -0.0};
     for (size_t k = 0; k < sizeof v / sizeof v[0]; k++) {
         cfg_format_double(v[k], buf, sizeof buf);
         ENSURE_NEAR(strtod(buf, NULL), v[k], 0);
     }
     cfg_format_double(0.1, buf, sizeof buf);
     ENSURE_STR(buf, "0.1");
+    // a whole part in digits, not an exponent
+    cfg_format_double(1000.0, buf, sizeof buf);
+    ENSURE_STR(buf, "1000");
+    cfg_format_double(-1500.0, buf, sizeof buf);
+    ENSURE_STR(buf, "-1500");
+    cfg_format_double(1e-7, buf, sizeof buf);
+    ENSURE_STR(buf, "1e-07");
 }
 
 static const TestCase cases[] = {
     {"shipped_config", test_shipped_config},
     {"bad_files", test_bad_files},
+    {"directory", test_directory},
     {"partial_file", test_partial_file},
     {"world_and_scenario", test_world_and_scenario},
     {"set", test_set},

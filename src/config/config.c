@@ -14,6 +14,7 @@
 #include <yaml.h>
 
 #include "inputs.h"
+#include "util.h"
 
 // --- the schema ------------------------------------------------------------------------
 
@@ -231,14 +232,6 @@ void cfg_fini(Config *cfg) {
 
 // --- messages ------------------------------------------------------------------------
 
-static int errf(char *err, size_t n, const char *fmt, ...) {
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(err, n, fmt, ap);
-    va_end(ap);
-    return -1;
-}
-
 // "where: key: " for key k according to where its value came from
 static void origin_prefix(const Config *cfg, int k, char *buf, size_t n) {
     const CfgOrigin *o = &cfg->origin[k];
@@ -265,8 +258,11 @@ static int key_err(const Config *cfg, int k, char *err, size_t n, const char *fm
     va_start(ap, fmt);
     vsnprintf(what, sizeof what, fmt, ap);
     va_end(ap);
+    if (k < 0) {
+        return cfg_errf(err, n, "%s: %s", cfg->path[0] ? cfg->path : "config", what);
+    }
     origin_prefix(cfg, k, where, sizeof where);
-    return errf(err, n, "%s: %s", where, what);
+    return cfg_errf(err, n, "%s: %s", where, what);
 }
 
 static size_t edit_distance(const char *a, const char *b) {
@@ -346,17 +342,22 @@ static const char *type_word(const Key *k) {
 }
 
 static int check_range(const Key *k, double v, char *what, size_t n) {
+    // the shortest text that reads back: 1000.0000001 is not shown as 1000
+    char got[40], lo[40], hi[40];
+    cfg_format_double(v, got, sizeof got);
+    cfg_format_double(k->lo, lo, sizeof lo);
+    cfg_format_double(k->hi, hi, sizeof hi);
     if ((k->range & R_GT) && !(v > k->lo)) {
-        return errf(what, n, "must be > %g (got %g)", k->lo, v);
+        return cfg_errf(what, n, "must be > %s (got %s)", lo, got);
     }
     if ((k->range & R_GE) && !(v >= k->lo)) {
-        return errf(what, n, "must be >= %g (got %g)", k->lo, v);
+        return cfg_errf(what, n, "must be >= %s (got %s)", lo, got);
     }
     if ((k->range & R_LT) && !(v < k->hi)) {
-        return errf(what, n, "must be < %g (got %g)", k->hi, v);
+        return cfg_errf(what, n, "must be < %s (got %s)", hi, got);
     }
     if ((k->range & R_LE) && !(v <= k->hi)) {
-        return errf(what, n, "must be <= %g (got %g)", k->hi, v);
+        return cfg_errf(what, n, "must be <= %s (got %s)", hi, got);
     }
     return 0;
 }
@@ -366,8 +367,10 @@ static int check_range(const Key *k, double v, char *what, size_t n) {
 static int value_set(Config *cfg, const Key *k, const char *text, bool quoted, char *what,
                      size_t n) {
     char *base = (char *)cfg + k->off;
+    char shown[96]; // the value as a message shows it: one line, a block scalar's \n escaped
+    cfg_show(text, strlen(text), shown, sizeof shown);
     if (text[0] == '\0' && k->type != KT_STRING) {
-        return errf(what, n, "missing value: expected %s", type_word(k));
+        return cfg_errf(what, n, "missing value: expected %s", type_word(k));
     }
     switch (k->type) {
     case KT_DOUBLE: {
@@ -377,13 +380,13 @@ static int value_set(Config *cfg, const Key *k, const char *text, bool quoted, c
         // YAML spells infinity and NaN .inf and .nan
         const char *bare = text + (text[0] == '-' || text[0] == '+');
         if (!quoted && (strcasecmp(bare, ".inf") == 0 || strcasecmp(bare, ".nan") == 0)) {
-            return errf(what, n, "must be a finite number (got '%s')", text);
+            return cfg_errf(what, n, "must be a finite number (got '%s')", shown);
         }
         if (quoted || end == text || *end != '\0') {
-            return errf(what, n, "expected a number, got '%s'", text);
+            return cfg_errf(what, n, "expected a number, got '%s'", shown);
         }
         if (!isfinite(v) || errno == ERANGE) {
-            return errf(what, n, "must be a finite number (got '%s')", text);
+            return cfg_errf(what, n, "must be a finite number (got '%s')", shown);
         }
         if (check_range(k, v, what, n) != 0) {
             return -1;
@@ -396,10 +399,10 @@ static int value_set(Config *cfg, const Key *k, const char *text, bool quoted, c
         errno = 0;
         long v = strtol(text, &end, 10);
         if (quoted || end == text || *end != '\0') {
-            return errf(what, n, "expected a whole number, got '%s'", text);
+            return cfg_errf(what, n, "expected a whole number, got '%s'", shown);
         }
         if (errno == ERANGE || v < INT_MIN || v > INT_MAX) {
-            return errf(what, n, "out of range (got '%s')", text);
+            return cfg_errf(what, n, "out of range (got '%s')", shown);
         }
         if (check_range(k, (double)v, what, n) != 0) {
             return -1;
@@ -416,7 +419,7 @@ static int value_set(Config *cfg, const Key *k, const char *text, bool quoted, c
                 return 0;
             }
         }
-        return errf(what, n, "expected true or false, got '%s'", text);
+        return cfg_errf(what, n, "expected true or false, got '%s'", shown);
     }
     case KT_ENUM: {
         char list[160] = "";
@@ -432,14 +435,14 @@ static int value_set(Config *cfg, const Key *k, const char *text, bool quoted, c
             size_t l = strlen(list);
             snprintf(list + l, sizeof list - l, "%s%s", i ? " | " : "", k->names[i]);
         }
-        return errf(what, n, "expected %s, got '%s'", list, text);
+        return cfg_errf(what, n, "expected %s, got '%s'", list, shown);
     }
     case KT_U64: {
         char *end;
         errno = 0;
         unsigned long long v = strtoull(text, &end, 10);
         if (quoted || end == text || *end != '\0' || text[0] == '-' || errno == ERANGE) {
-            return errf(what, n, "expected a whole number >= 0, got '%s'", text);
+            return cfg_errf(what, n, "expected a whole number >= 0, got '%s'", shown);
         }
         *(uint64_t *)(void *)base = (uint64_t)v;
         return 0;
@@ -453,7 +456,7 @@ static int value_set(Config *cfg, const Key *k, const char *text, bool quoted, c
         char *end;
         double v = strtod(text, &end);
         if (quoted || end == text || *end != '\0' || !isfinite(v)) {
-            return errf(what, n, "expected a height [m] or none, got '%s'", text);
+            return cfg_errf(what, n, "expected a height [m] or none, got '%s'", shown);
         }
         cfg->sim.params.ground = true;
         cfg->sim.params.ground_z = v;
@@ -461,10 +464,10 @@ static int value_set(Config *cfg, const Key *k, const char *text, bool quoted, c
     }
     case KT_STEPS:
     case KT_GUSTS:
-        return errf(what, n, "is a list: give it in a file");
+        return cfg_errf(what, n, "is a list: give it in a file");
     case KT_STRING:
         if (strlen(text) >= k->size) {
-            return errf(what, n, "too long (at most %zu characters)", k->size - 1);
+            return cfg_errf(what, n, "too long (at most %zu characters)", k->size - 1);
         }
         memcpy(base, text, strlen(text) + 1);
         return 0;
@@ -491,8 +494,8 @@ static int at(Loader *L, yaml_mark_t m, const char *path, const char *fmt, ...) 
     va_start(ap, fmt);
     vsnprintf(what, sizeof what, fmt, ap);
     va_end(ap);
-    return errf(L->err, L->errsz, "%s:%zu:%zu: %s: %s", L->file, m.line + 1, m.column + 1, path,
-                what);
+    return cfg_errf(L->err, L->errsz, "%s:%zu:%zu: %s: %s", L->file, m.line + 1, m.column + 1, path,
+                    what);
 }
 
 static const char *node_kind(const yaml_node_t *n) {
@@ -530,7 +533,9 @@ static int node_number(Loader *L, yaml_node_t *n, const char *path, double *v) {
     char *end;
     *v = strtod(text, &end);
     if (end == text || *end != '\0' || !isfinite(*v)) {
-        return at(L, n->start_mark, path, "expected a finite number, got '%s'", text);
+        char shown[96];
+        cfg_show(text, strlen(text), shown, sizeof shown);
+        return at(L, n->start_mark, path, "expected a finite number, got '%s'", shown);
     }
     return 0;
 }
@@ -615,6 +620,9 @@ static int step_set(Loader *L, ScnStep *st, yaml_node_t *v, const char *path) {
         const char *name = kn->type == YAML_SCALAR_NODE ? (const char *)kn->data.scalar.value : "";
         char kpath[400];
         snprintf(kpath, sizeof kpath, "%s.%s", path, name);
+        if (dup_check(L, v, pr, kpath) != 0) {
+            return -1;
+        }
         const char *dot = strchr(name, '.');
         int loop = -1, gain = -1;
         for (int l = 0; dot && l < LOOP_COUNT; l++) {
@@ -728,14 +736,8 @@ static int walk(Loader *L, yaml_node_t *map, const char *prefix) {
         char path[256];
         snprintf(path, sizeof path, "%s%s%s", prefix, prefix[0] ? "." : "", name);
 
-        // a key given twice in one mapping
-        for (yaml_node_pair_t *q = map->data.mapping.pairs.start; q < pr; q++) {
-            yaml_node_t *qk = yaml_document_get_node(L->doc, q->key);
-            if (qk->type == YAML_SCALAR_NODE &&
-                strcmp((const char *)qk->data.scalar.value, name) == 0) {
-                return at(L, kn->start_mark, path, "duplicate key (first given on line %zu)",
-                          qk->start_mark.line + 1);
-            }
+        if (dup_check(L, map, pr, path) != 0) {
+            return -1;
         }
 
         int k = key_find(path);
@@ -800,33 +802,141 @@ static int walk(Loader *L, yaml_node_t *map, const char *prefix) {
     return 0;
 }
 
-// parse a whole YAML file into doc; on a syntax error writes FILE:LINE:COL
-static int parse_file(const char *path, yaml_document_t *doc, char *err, size_t errsz) {
-    FILE *f = fopen(path, "rb");
-    if (f == NULL) {
-        return errf(err, errsz, "%s: cannot open: %s", path, strerror(errno));
+// libyaml's error as one line: where the construct began (its context mark), then where the
+// problem was noticed, e.g. "f:10:8: flow sequence started here; f:12:3: expected ']'"
+static int syntax_err(const char *path, const yaml_parser_t *p, const char *text, char *err,
+                      size_t errsz) {
+    const char *problem = p->problem ? p->problem : "malformed YAML";
+    if (strncmp(problem, "did not find expected ", 22) == 0) {
+        problem += 13; // "expected ..."
     }
+    yaml_mark_t m = p->problem_mark;
+    if (p->error == YAML_READER_ERROR) {
+        // the reader reports a byte offset: count lines and characters up to it
+        m = (yaml_mark_t){0};
+        for (size_t i = 0; i < p->problem_offset && text[i]; i++) {
+            if (text[i] == '\n') {
+                m.line++;
+                m.column = 0;
+            } else if (((unsigned char)text[i] & 0xC0) != 0x80) {
+                m.column++;
+            }
+        }
+        return cfg_errf(err, errsz, "%s:%zu:%zu: %s (byte 0x%02X)", path, m.line + 1, m.column + 1,
+                        problem, (unsigned)p->problem_value & 0xFF);
+    }
+    const char *ctx = p->context;
+    yaml_mark_t c = p->context_mark;
+    bool elsewhere = ctx && (c.line != m.line || c.column != m.column);
+    const char *what = NULL;
+    if (elsewhere) {
+        static const char *const lead[] = {"while parsing an ", "while parsing a ",
+                                           "while scanning an ", "while scanning a "};
+        for (size_t i = 0; i < sizeof lead / sizeof lead[0] && what == NULL; i++) {
+            if (strncmp(ctx, lead[i], strlen(lead[i])) == 0) {
+                what = ctx + strlen(lead[i]);
+            }
+        }
+    }
+    if (what) {
+        return cfg_errf(err, errsz, "%s:%zu:%zu: %s started here; %s:%zu:%zu: %s", path, c.line + 1,
+                        c.column + 1, what, path, m.line + 1, m.column + 1, problem);
+    }
+    return cfg_errf(err, errsz, "%s:%zu:%zu: %s%s%s", path, m.line + 1, m.column + 1, problem,
+                    ctx ? " " : "", ctx ? ctx : "");
+}
+
+// what the document loader does not show: a tag (!!str 7 would read as the number 7), a
+// NUL inside a scalar (the loader's strings would end there) and a second document. Walks
+// the events of the whole stream, so a syntax error anywhere is reported too.
+static int check_events(const char *path, const char *text, size_t len, char *err, size_t errsz) {
     yaml_parser_t parser;
     yaml_parser_initialize(&parser);
-    yaml_parser_set_input_file(&parser, f);
-    int rc = 0;
-    if (!yaml_parser_load(&parser, doc)) {
-        yaml_mark_t m = parser.problem_mark;
-        rc = errf(err, errsz, "%s:%zu:%zu: (yaml): %s%s%s", path, m.line + 1, m.column + 1,
-                  parser.problem ? parser.problem : "malformed YAML", parser.context ? " " : "",
-                  parser.context ? parser.context : "");
-    } else if (ferror(f)) {
-        yaml_document_delete(doc);
-        rc = errf(err, errsz, "%s: read error", path);
+    yaml_parser_set_input_string(&parser, (const unsigned char *)text, len);
+    int rc = 0, docs = 0;
+    yaml_mark_t second = {0}; // where a second document starts (reported after syntax errors)
+    for (bool end = false; !end && rc == 0;) {
+        yaml_event_t ev;
+        if (!yaml_parser_parse(&parser, &ev)) {
+            rc = syntax_err(path, &parser, text, err, errsz);
+            break;
+        }
+        yaml_mark_t m = ev.start_mark;
+        const yaml_char_t *tag = NULL;
+        switch (ev.type) {
+        case YAML_STREAM_END_EVENT:
+            end = true;
+            break;
+        case YAML_DOCUMENT_START_EVENT:
+            if (++docs == 2) {
+                second = m;
+            }
+            break;
+        case YAML_SCALAR_EVENT:
+            tag = ev.data.scalar.tag;
+            if (strlen((const char *)ev.data.scalar.value) != ev.data.scalar.length) {
+                rc = cfg_errf(err, errsz, "%s:%zu:%zu: a NUL character (\\0) inside a value", path,
+                              m.line + 1, m.column + 1);
+            }
+            break;
+        case YAML_SEQUENCE_START_EVENT:
+            tag = ev.data.sequence_start.tag;
+            break;
+        case YAML_MAPPING_START_EVENT:
+            tag = ev.data.mapping_start.tag;
+            break;
+        default:
+            break;
+        }
+        if (rc == 0 && tag != NULL) {
+            char shown[64];
+            cfg_show((const char *)tag, strlen((const char *)tag), shown, sizeof shown);
+            rc = cfg_errf(err, errsz,
+                          "%s:%zu:%zu: a YAML tag (%s): tags are not read, write the "
+                          "plain value",
+                          path, m.line + 1, m.column + 1, shown);
+        }
+        yaml_event_delete(&ev);
     }
     yaml_parser_delete(&parser);
-    fclose(f);
+    if (rc == 0 && docs > 1) {
+        rc = cfg_errf(err, errsz, "%s:%zu:%zu: a second YAML document: a config file holds one",
+                      path, second.line + 1, second.column + 1);
+    }
+    return rc;
+}
+
+// parse a whole YAML file into doc; on a syntax error writes FILE:LINE:COL. The file's bytes
+// are left in *textp (free() them) when textp is not NULL.
+static int parse_file(const char *path, yaml_document_t *doc, char **textp, size_t *lenp, char *err,
+                      size_t errsz) {
+    size_t len = 0;
+    char *text = cfg_read_all(path, &len, err, errsz);
+    if (text == NULL) {
+        return -1;
+    }
+    int rc = check_events(path, text, len, err, errsz);
+    if (rc == 0) {
+        yaml_parser_t parser;
+        yaml_parser_initialize(&parser);
+        yaml_parser_set_input_string(&parser, (const unsigned char *)text, len);
+        if (!yaml_parser_load(&parser, doc)) {
+            rc = syntax_err(path, &parser, text, err, errsz);
+        }
+        yaml_parser_delete(&parser);
+    }
+    if (rc == 0 && textp) {
+        *textp = text;
+        *lenp = len;
+    } else {
+        free(text);
+    }
     return rc;
 }
 
 static int load_into(Config *cfg, const char *path, int file_index, char *err, size_t errsz) {
     yaml_document_t doc;
-    if (parse_file(path, &doc, err, errsz) != 0) {
+    if (parse_file(path, &doc, NULL, NULL, err, errsz) != 0) {
         return -1;
     }
     Loader L = {.cfg = cfg,
@@ -838,7 +948,7 @@ static int load_into(Config *cfg, const char *path, int file_index, char *err, s
     yaml_node_t *root = yaml_document_get_root_node(&doc);
     int rc = 0;
     if (root == NULL) {
-        rc = errf(err, errsz, "%s:1:1: (top): the file is empty", path);
+        rc = cfg_errf(err, errsz, "%s:1:1: (top): the file is empty", path);
     } else if (root->type != YAML_MAPPING_NODE) {
         rc = at(&L, root->start_mark, "(top)", "expected a mapping of sections, got %s",
                 node_kind(root));
@@ -851,7 +961,7 @@ static int load_into(Config *cfg, const char *path, int file_index, char *err, s
 
 int cfg_load(Config *cfg, const char *path, char *err, size_t errsz) {
     if (strlen(path) >= sizeof cfg->path) {
-        return errf(err, errsz, "%s: path too long", path);
+        return cfg_errf(err, errsz, "%s: path too long", path);
     }
     snprintf(cfg->path, sizeof cfg->path, "%s", path);
     return load_into(cfg, path, 0, err, errsz);
@@ -859,7 +969,7 @@ int cfg_load(Config *cfg, const char *path, char *err, size_t errsz) {
 
 int cfg_load_scenario(Config *cfg, const char *path, char *err, size_t errsz) {
     if (strlen(path) >= sizeof cfg->scenario_path) {
-        return errf(err, errsz, "%s: path too long", path);
+        return cfg_errf(err, errsz, "%s: path too long", path);
     }
     snprintf(cfg->scenario_path, sizeof cfg->scenario_path, "%s", path);
     return load_into(cfg, path, 1, err, errsz);
@@ -889,18 +999,18 @@ int cfg_find_scenario(const Config *cfg, const char *name, const char *const *di
             snprintf(tried + tl, sizeof tried - tl, "%s%.400s/scenarios", tl ? ", " : "", dir);
         }
     }
-    return errf(err, errsz, "--scenario %s: no %s.yaml in %s", name, name, tried);
+    return cfg_errf(err, errsz, "--scenario %s: no %s.yaml in %s", name, name, tried);
 }
 
 int cfg_set(Config *cfg, const char *assign, char *err, size_t errsz) {
     const char *eq = strchr(assign, '=');
     if (eq == NULL || eq == assign) {
-        return errf(err, errsz, "--set %s: expected key.path=value", assign);
+        return cfg_errf(err, errsz, "--set %s: expected key.path=value", assign);
     }
     char path[256];
     size_t pl = (size_t)(eq - assign);
     if (pl >= sizeof path) {
-        return errf(err, errsz, "--set %s: key too long", assign);
+        return cfg_errf(err, errsz, "--set %s: key too long", assign);
     }
     memcpy(path, assign, pl);
     path[pl] = '\0';
@@ -908,12 +1018,12 @@ int cfg_set(Config *cfg, const char *assign, char *err, size_t errsz) {
     if (k < 0) {
         char hint[128];
         suggest(path, hint, sizeof hint);
-        return errf(err, errsz, "--set %s: %s: %s%s", assign, path,
-                    is_section(path) ? "is a section, not a key" : "unknown key", hint);
+        return cfg_errf(err, errsz, "--set %s: %s: %s%s", assign, path,
+                        is_section(path) ? "is a section, not a key" : "unknown key", hint);
     }
     char what[400];
     if (value_set(cfg, &keys[k], eq + 1, false, what, sizeof what) != 0) {
-        return errf(err, errsz, "--set %s: %s: %s", assign, path, what);
+        return cfg_errf(err, errsz, "--set %s: %s: %s", assign, path, what);
     }
     cfg->origin[k] = (CfgOrigin){.src = CFG_SRC_SET, .assign = assign};
     return 0;
@@ -921,13 +1031,16 @@ int cfg_set(Config *cfg, const char *assign, char *err, size_t errsz) {
 
 // --- checks across keys ------------------------------------------------------------------
 
+// the schema index of a key named in the checks below; -1 (reported by key_err as a message
+// without a location, never a crash) if a name here ever drifts from the table
 static int K(const char *path) {
+    return key_find(path);
+}
+
+// the key still holds its built-in default
+static bool from_default(const Config *cfg, const char *path) {
     int k = key_find(path);
-    // every name used here is in the table
-    if (k < 0) {
-        abort();
-    }
-    return k;
+    return k < 0 || cfg->origin[k].src == CFG_SRC_DEFAULT;
 }
 
 static int resolve_inputs(Config *cfg, char *err, size_t errsz) {
@@ -959,10 +1072,10 @@ int cfg_finish(Config *cfg, char *err, size_t errsz) {
 
     // the rope starts at its reference length, and the controller runs every step, unless
     // the file says otherwise
-    if (cfg->origin[K("initial.l")].src == CFG_SRC_DEFAULT) {
+    if (from_default(cfg, "initial.l")) {
         d->initial.s[ST_L] = d->ref.l;
     }
-    if (cfg->origin[K("sim.control_dt")].src == CFG_SRC_DEFAULT) {
+    if (from_default(cfg, "sim.control_dt")) {
         d->control_dt = d->dt;
     }
     if (!(p->length_min < p->length_max)) {
@@ -972,8 +1085,7 @@ int cfg_finish(Config *cfg, char *err, size_t errsz) {
     }
     double l0 = d->initial.s[ST_L];
     if (l0 < p->length_min || l0 > p->length_max) {
-        int k =
-            cfg->origin[K("initial.l")].src == CFG_SRC_DEFAULT ? K("reference.l") : K("initial.l");
+        int k = from_default(cfg, "initial.l") ? K("reference.l") : K("initial.l");
         return key_err(cfg, k, err, errsz,
                        "initial rope length %g m is outside [winch.length_min, winch.length_max] "
                        "= [%g, %g] m",
@@ -1066,6 +1178,10 @@ int cfg_finish(Config *cfg, char *err, size_t errsz) {
                        "expected 0 (analytic edges only), 2, 4, 8 or 16 samples, got %d",
                        cfg->render.msaa);
     }
+    if (cfg->render.out_dir[0] == '\0') {
+        return key_err(cfg, K("render.out_dir"), err, errsz,
+                       "missing value: expected a folder for the frames");
+    }
 
     // open loop: read the commands
     if (d->controller == CTRL_OPEN_LOOP) {
@@ -1085,13 +1201,20 @@ int cfg_finish(Config *cfg, char *err, size_t errsz) {
 // --- saving gains in place -------------------------------------------------------------
 
 void cfg_format_double(double v, char *buf, size_t n) {
-    for (int prec = 1; prec <= 17; prec++) {
+    int prec = 1;
+    for (; prec <= 17; prec++) {
         snprintf(buf, n, "%.*g", prec, v);
         if (strtod(buf, NULL) == v) {
             break;
         }
     }
-    // keep it a number to a YAML reader: "1e+02" and "3" both read back as numbers
+    // a whole part written out rather than an exponent: 1000, not 1e+03 (both read back)
+    double a = fabs(v);
+    if (strchr(buf, 'e') != NULL && a >= 1.0 && a < 1e17) {
+        int digits = (int)floor(log10(a)) + 1;
+        snprintf(buf, n, "%.*g", digits > prec ? digits : prec, v);
+    }
+    // keep it a number to a YAML reader: "1e-07" and "3" both read back as numbers
 }
 
 // byte offset of (0-based) line and character column in text; libyaml counts characters
@@ -1136,39 +1259,6 @@ static int patch_cmp(const void *a, const void *b) {
     return x->start < y->start ? -1 : x->start > y->start;
 }
 
-static char *read_all(const char *path, size_t *len, char *err, size_t errsz) {
-    FILE *f = fopen(path, "rb");
-    if (f == NULL) {
-        errf(err, errsz, "%s: cannot open: %s", path, strerror(errno));
-        return NULL;
-    }
-    size_t cap = 4096, n = 0;
-    char *buf = malloc(cap);
-    while (buf != NULL) {
-        n += fread(buf + n, 1, cap - n, f);
-        if (n < cap) {
-            break;
-        }
-        char *nb = realloc(buf, cap * 2);
-        if (nb == NULL) {
-            free(buf);
-            buf = NULL;
-            break;
-        }
-        buf = nb;
-        cap *= 2;
-    }
-    bool bad = buf == NULL || ferror(f);
-    fclose(f);
-    if (bad) {
-        free(buf);
-        errf(err, errsz, "%s: read error", path);
-        return NULL;
-    }
-    *len = n;
-    return buf;
-}
-
 // write data to path through a temporary file in the same folder and a rename
 static int write_atomic(const char *path, const char *data, size_t len, mode_t mode, char *err,
                         size_t errsz) {
@@ -1176,14 +1266,14 @@ static int write_atomic(const char *path, const char *data, size_t len, mode_t m
     snprintf(tmp, sizeof tmp, "%s.XXXXXX", path);
     int fd = mkstemp(tmp);
     if (fd < 0) {
-        return errf(err, errsz, "%s: cannot create a temporary file beside it: %s", path,
-                    strerror(errno));
+        return cfg_errf(err, errsz, "%s: cannot create a temporary file beside it: %s", path,
+                        strerror(errno));
     }
     FILE *f = fdopen(fd, "wb");
     if (f == NULL) {
         close(fd);
         unlink(tmp);
-        return errf(err, errsz, "%s: %s", tmp, strerror(errno));
+        return cfg_errf(err, errsz, "%s: %s", tmp, strerror(errno));
     }
     bool ok = fwrite(data, 1, len, f) == len;
     ok = fflush(f) == 0 && ok;
@@ -1194,20 +1284,16 @@ static int write_atomic(const char *path, const char *data, size_t len, mode_t m
     if (!ok || rename(tmp, path) != 0) {
         saved = ok ? errno : saved;
         unlink(tmp);
-        return errf(err, errsz, "%s: cannot write: %s", path, strerror(saved));
+        return cfg_errf(err, errsz, "%s: cannot write: %s", path, strerror(saved));
     }
     return 0;
 }
 
 int cfg_save_gains(const char *path, const PidGains gains[LOOP_COUNT], char *err, size_t errsz) {
     size_t len = 0;
-    char *text = read_all(path, &len, err, errsz);
-    if (text == NULL) {
-        return -1;
-    }
+    char *text = NULL;
     yaml_document_t doc;
-    if (parse_file(path, &doc, err, errsz) != 0) {
-        free(text);
+    if (parse_file(path, &doc, &text, &len, err, errsz) != 0) {
         return -1;
     }
     Patch patches[LOOP_COUNT * 3];
@@ -1220,10 +1306,10 @@ int cfg_save_gains(const char *path, const PidGains gains[LOOP_COUNT], char *err
             double v = pid_gain_get(&gains[l], (PidTerm)j);
             yaml_node_t *n = map_get(&doc, loop, pid_term_names[j]);
             if (n == NULL || n->type != YAML_SCALAR_NODE) {
-                rc = errf(err, errsz,
-                          "%s: controller.pid.%s.%s: not in the file, so it cannot be "
-                          "saved in place; add the key and save again",
-                          path, loop_names[l], pid_term_names[j]);
+                rc = cfg_errf(err, errsz,
+                              "%s: controller.pid.%s.%s: not in the file, so it cannot be "
+                              "saved in place; add the key and save again",
+                              path, loop_names[l], pid_term_names[j]);
                 break;
             }
             // a value that did not change keeps its spelling ("0.0" stays "0.0")
@@ -1250,7 +1336,7 @@ int cfg_save_gains(const char *path, const PidGains gains[LOOP_COUNT], char *err
     char *out = malloc(cap);
     if (out == NULL) {
         free(text);
-        return errf(err, errsz, "%s: out of memory", path);
+        return cfg_errf(err, errsz, "%s: out of memory", path);
     }
     size_t o = 0, from = 0;
     for (int i = 0; i < np; i++) {

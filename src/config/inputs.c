@@ -8,15 +8,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-static const char *const columns[1 + IN_COUNT] = {"t", "T1", "T2", "T3", "T4", "u_l"};
+#include "util.h"
 
-static int errf(char *err, size_t n, const char *fmt, ...) {
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(err, n, fmt, ap);
-    va_end(ap);
-    return -1;
-}
+static const char *const columns[1 + IN_COUNT] = {"t", "T1", "T2", "T3", "T4", "u_l"};
 
 static char *trim(char *s) {
     while (*s == ' ' || *s == '\t') {
@@ -53,15 +47,15 @@ static int check_header(const char *path, char *line, char *err, size_t errsz) {
         ok = strcmp(trim(f[i]), columns[i]) == 0;
     }
     if (!ok) {
-        return errf(err, errsz, "%s:1: expected the header t,T1,T2,T3,T4,u_l", path);
+        return cfg_errf(err, errsz, "%s:1: expected the header t,T1,T2,T3,T4,u_l", path);
     }
     return 0;
 }
 
 int inputs_load(const char *path, InputRow **rows, size_t *n, char *err, size_t errsz) {
-    FILE *f = fopen(path, "r");
+    FILE *f = cfg_open_read(path, err, errsz);
     if (f == NULL) {
-        return errf(err, errsz, "%s: cannot open: %s", path, strerror(errno));
+        return -1;
     }
     InputRow *out = NULL;
     size_t cnt = 0, cap = 0;
@@ -86,9 +80,10 @@ int inputs_load(const char *path, InputRow **rows, size_t *n, char *err, size_t 
         char *fld[8];
         int nf = split(s, fld, 1 + IN_COUNT);
         if (nf != 1 + IN_COUNT) {
-            rc = errf(err, errsz, "%s:%ld: expected %d values (t,T1,T2,T3,T4,u_l), found %s%d%s",
-                      path, lineno, 1 + IN_COUNT, nf > 1 + IN_COUNT ? "more than " : "",
-                      nf > 1 + IN_COUNT ? 1 + IN_COUNT : nf, complete ? "" : " (file truncated?)");
+            rc = cfg_errf(
+                err, errsz, "%s:%ld: expected %d values (t,T1,T2,T3,T4,u_l), found %s%d%s", path,
+                lineno, 1 + IN_COUNT, nf > 1 + IN_COUNT ? "more than " : "",
+                nf > 1 + IN_COUNT ? 1 + IN_COUNT : nf, complete ? "" : " (file truncated?)");
             break;
         }
         double v[1 + IN_COUNT];
@@ -97,30 +92,31 @@ int inputs_load(const char *path, InputRow **rows, size_t *n, char *err, size_t 
             errno = 0;
             v[i] = strtod(t, &end);
             if (end == t || *end != '\0' || !isfinite(v[i]) || errno == ERANGE) {
-                rc = errf(err, errsz, "%s:%ld: %s: expected a finite number, got '%s'", path,
-                          lineno, columns[i], t);
+                rc = cfg_errf(err, errsz, "%s:%ld: %s: expected a finite number, got '%s'", path,
+                              lineno, columns[i], t);
             }
         }
         if (rc != 0) {
             break;
         }
-        if (cnt == 0 && v[0] > 0.0) {
-            rc = errf(err, errsz, "%s:%ld: the first row is at t=%g s; commands must start at t=0",
-                      path, lineno, v[0]);
+        if (cnt == 0 && v[0] != 0.0) {
+            rc = cfg_errf(err, errsz,
+                          "%s:%ld: the first row is at t=%g s; commands must start at t=0", path,
+                          lineno, v[0]);
             break;
         }
         if (cnt > 0 && v[0] < out[cnt - 1].t) {
-            rc = errf(err, errsz,
-                      "%s:%ld: t=%g s is before the previous row's t=%g s (times must "
-                      "ascend)",
-                      path, lineno, v[0], out[cnt - 1].t);
+            rc = cfg_errf(err, errsz,
+                          "%s:%ld: t=%g s is before the previous row's t=%g s (times must "
+                          "ascend)",
+                          path, lineno, v[0], out[cnt - 1].t);
             break;
         }
         if (cnt == cap) {
             cap = cap ? cap * 2 : 256;
             InputRow *nr = realloc(out, cap * sizeof *out);
             if (nr == NULL) {
-                rc = errf(err, errsz, "%s:%ld: out of memory", path, lineno);
+                rc = cfg_errf(err, errsz, "%s:%ld: out of memory", path, lineno);
                 break;
             }
             out = nr;
@@ -132,13 +128,13 @@ int inputs_load(const char *path, InputRow **rows, size_t *n, char *err, size_t 
         cnt++;
     }
     if (rc == 0 && ferror(f)) {
-        rc = errf(err, errsz, "%s: read error", path);
+        rc = cfg_errf(err, errsz, "%s: read error", path);
     }
     if (rc == 0 && lineno == 0) {
-        rc = errf(err, errsz, "%s:1: empty file: expected the header t,T1,T2,T3,T4,u_l", path);
+        rc = cfg_errf(err, errsz, "%s:1: empty file: expected the header t,T1,T2,T3,T4,u_l", path);
     }
     if (rc == 0 && cnt == 0) {
-        rc = errf(err, errsz, "%s:%ld: no command rows after the header", path, lineno + 1);
+        rc = cfg_errf(err, errsz, "%s:%ld: no command rows after the header", path, lineno + 1);
     }
     free(line);
     fclose(f);

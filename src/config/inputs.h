@@ -5,7 +5,7 @@
 
 #include "core/control.h"
 
-// read path into a new array *rows of *n rows (free() it). Times must start at or before 0 and
-// never decrease; every row has six finite numbers. Returns 0, or -1 with "FILE:LINE: what"
+// read path into a new array *rows of *n rows (free() it). Times start at 0 and never
+// decrease; every row has six finite numbers. Returns 0, or -1 with "FILE:LINE: what"
 // in err.
 int inputs_load(const char *path, InputRow **rows, size_t *n, char *err, size_t errsz);

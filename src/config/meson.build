@@ -1,6 +1,6 @@
 # config.yaml and the open-loop CSV: the only includer of <yaml.h>
 config_lib = static_library('qtconfig',
-  'config.c', 'inputs.c',
+  'config.c', 'inputs.c', 'util.c',
   include_directories: inc,
   dependencies: [core_dep, yaml_dep],
 )

@@ -1,0 +1,20 @@
+// Helpers the config module's files share: one error formatter, reading a whole file with
+// one clear message, and showing a value's text on one line.
+#pragma once
+
+#include <stdio.h>
+#include <stddef.h>
+
+// format into err (n bytes) and return -1, so `return cfg_errf(...)` reports and fails.
+int cfg_errf(char *err, size_t n, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+
+// open path for reading, refusing a folder ("is a directory"); NULL with the error in err.
+FILE *cfg_open_read(const char *path, char *err, size_t n);
+
+// the bytes of path in a new NUL-terminated buffer (free() it), the length in *len; NULL
+// with "PATH: what" in err.
+char *cfg_read_all(const char *path, size_t *len, char *err, size_t n);
+
+// text as it may appear inside one line of a message: control characters escaped (\n, \t,
+// \xNN), a NUL shown as \0 up to len bytes, cut with "..." when longer than buf.
+void cfg_show(const char *text, size_t len, char *buf, size_t n);
