@@ -417,6 +417,183 @@ static void test_save_gains_utf8(void) {
     free(now);
 }
 
+// text with every "\n" of tmpl replaced by br
+static void with_breaks(const char *tmpl, const char *br, char *out, size_t n) {
+    size_t o = 0;
+    for (const char *c = tmpl; *c && o + 4 < n; c++) {
+        if (*c == '\n') {
+            o += (size_t)snprintf(out + o, n - o, "%s", br);
+        } else {
+            out[o++] = *c;
+        }
+    }
+    out[o] = '\0';
+}
+
+// the first "from" in text replaced by "to"
+static void replace_once(char *text, size_t n, const char *from, const char *to) {
+    char *at = strstr(text, from);
+    if (at == NULL || strlen(text) - strlen(from) + strlen(to) >= n) {
+        return;
+    }
+    memmove(at + strlen(to), at + strlen(from), strlen(at + strlen(from)) + 1);
+    memcpy(at, to, strlen(to));
+}
+
+static void gains_of(double v[LOOP_COUNT][3], PidGains g[LOOP_COUNT]) {
+    memset(g, 0, sizeof(PidGains) * LOOP_COUNT);
+    for (int l = 0; l < LOOP_COUNT; l++) {
+        g[l].kp = v[l][0];
+        g[l].ki = v[l][1];
+        g[l].kd = v[l][2];
+    }
+}
+
+// line breaks libyaml counts that a newline count misses: NEL, LS, PS in a comment, CRLF,
+// CR alone. The saver finds each scalar by libyaml's character index, whatever the breaks.
+static void test_save_gains_breaks(void) {
+    static const char *const tmpl =
+        "# tuned%s# by hand\ncontroller:\n  pid:\n    x: {kp: 0.2, ki: 0, kd: 0.35}  # x\n"
+        "    z: {kp: 25, ki: 1, kd: 12}\n    theta: {kp: 18, ki: 0, kd: 1.2}\n"
+        "    phi: {kp: 1, ki: 0, kd: 0.4}\n    l: {kp: 3, ki: 0, kd: 0}\n";
+    static const struct {
+        const char *name, *inner, *br;
+    } cases[] = {
+        {"NEL", "\xc2\x85", "\n"}, {"LS", "\xe2\x80\xa8", "\n"}, {"PS", "\xe2\x80\xa9", "\n"},
+        {"CRLF", "\r\n", "\r\n"},  {"CR", "\r", "\r"},           {"BOM", "\n", "\n"},
+    };
+    double v[LOOP_COUNT][3] = {{0.2, 0, 0.35}, {25, 1, 12}, {18, 0, 1.2}, {1, 0, 0.4}, {3, 0, 0}};
+    int bad = 0; // every case tried, each failure printed
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+        char t1[1024], text[1200], expect[1200];
+        snprintf(t1, sizeof t1, tmpl, cases[k].inner);
+        with_breaks(t1, cases[k].br, text + 3, sizeof text - 3);
+        const char *orig = text + 3;
+        if (strcmp(cases[k].name, "BOM") == 0) {
+            memcpy(text, "\xef\xbb\xbf", 3); // libyaml does not count a BOM
+            orig = text;
+        }
+        snprintf(expect, sizeof expect, "%s", orig);
+        replace_once(expect, sizeof expect, "kd: 0.35", "kd: 0.77");
+        replace_once(expect, sizeof expect, "phi: {kp: 1,", "phi: {kp: 2.5,");
+        const char *path = write_file("br.yaml", orig);
+        PidGains g[LOOP_COUNT];
+        gains_of(v, g);
+        g[LOOP_X].kd = 0.77;
+        g[LOOP_PHI].kp = 2.5;
+        char err[512] = "";
+        int rc = cfg_save_gains(path, g, err, sizeof err);
+        char *now = read_text(path);
+        if (rc != 0 || now == NULL || strcmp(now, expect) != 0) {
+            fprintf(stderr, "  %s: rc %d %s\n", cases[k].name, rc, err);
+            bad++;
+        }
+        free(now);
+    }
+    ENSURE(bad == 0);
+}
+
+// where a scalar cannot be edited in place the saver refuses and leaves every byte
+static void test_save_gains_refused(void) {
+    static const char *const rest =
+        "    theta: {kp: 18, ki: 0, kd: 1.2}\n"
+        "    phi: {kp: 1, ki: 0, kd: 0.4}\n    l: {kp: 3, ki: 0, kd: 0}\n";
+    static const struct {
+        const char *head; // controller.pid.x and .z
+        int loop, term;   // the gain changed
+        const char *expect;
+    } cases[] = {
+        // one loop's mapping shared by another through an alias
+        {"    x: &g {kp: 0.2, ki: 0, kd: 0.35}\n    z: *g\n", LOOP_X, PID_KD,
+         "controller.pid.x.kd: shared through a YAML anchor and alias"},
+        {"    x: &g {kp: 0.2, ki: 0, kd: 0.35}\n    z: *g\n", LOOP_Z, PID_KP,
+         "controller.pid.z.kp: shared through a YAML anchor and alias"},
+        // one scalar used twice
+        {"    x: {kp: &k 0.2, ki: 0, kd: 0.35}\n    z: {kp: 25, ki: *k, kd: 12}\n", LOOP_X, PID_KP,
+         "3:13: controller.pid.x.kp: shared through"},
+        // the section itself is an alias
+        {"    x: {kp: 0.2, ki: 0, kd: 0.35}\n    z: {kp: 25, ki: 1, kd: 12}\n", -1, PID_KP,
+         "controller.pid.x.kp: shared through"},
+    };
+    int bad = 0;
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+        char text[1024];
+        if (cases[k].loop < 0) {
+            snprintf(text, sizeof text, "base: &c\n  pid:\n%s%scontroller: *c\n", cases[k].head,
+                     rest);
+        } else {
+            snprintf(text, sizeof text, "controller:\n  pid:\n%s%s", cases[k].head, rest);
+        }
+        const char *path = write_file("alias.yaml", text);
+        // the gains as the file holds them, one changed
+        Config cfg;
+        char err[512] = "";
+        cfg_defaults(&cfg);
+        PidGains g[LOOP_COUNT];
+        if (cases[k].loop < 0) {
+            double v[LOOP_COUNT][3] = {
+                {0.2, 0, 0.35}, {25, 1, 12}, {18, 0, 1.2}, {1, 0, 0.4}, {3, 0, 0}};
+            gains_of(v, g);
+            g[LOOP_X].kp = 0.5;
+        } else {
+            ENSURE(cfg_load(&cfg, path, err, sizeof err) == 0);
+            memcpy(g, cfg.sim.gains, sizeof g);
+            *pid_gain(&g[cases[k].loop], (PidTerm)cases[k].term) += 0.5;
+        }
+        int rc = cfg_save_gains(path, g, err, sizeof err);
+        char *now = read_text(path);
+        if (rc == 0 || strstr(err, cases[k].expect) == NULL || strchr(err, '\n') != NULL ||
+            now == NULL || strcmp(now, text) != 0) {
+            fprintf(stderr, "  case %zu: rc %d: %s\n", k, rc, rc ? err : "(saved)");
+            bad++;
+        }
+        free(now);
+    }
+    ENSURE(bad == 0);
+
+    // an anchor used nowhere else stays, and a gain beside a shared one may change
+    const char *text = "controller:\n  pid:\n    x: {kp: &k 0.2, ki: 0, kd: 0.35}\n"
+                       "    z: {kp: 25, ki: 1, kd: 12}\n    theta: {kp: 18, ki: 0, kd: 1.2}\n"
+                       "    phi: {kp: 1, ki: 0, kd: 0.4}\n    l: {kp: 3, ki: 0, kd: 0}\n";
+    const char *path = write_file("anchor.yaml", text);
+    double v[LOOP_COUNT][3] = {{0.5, 0, 0.35}, {25, 1, 12}, {18, 0, 1.2}, {1, 0, 0.4}, {3, 0, 0}};
+    PidGains g[LOOP_COUNT];
+    gains_of(v, g);
+    char err[512] = "";
+    ENSURE(cfg_save_gains(path, g, err, sizeof err) == 0);
+    char *now = read_text(path);
+    ENSURE_CONTAINS(now, "x: {kp: &k 0.5, ki: 0, kd: 0.35}");
+    free(now);
+
+    // a file libyaml reads as UTF-16: the character index is not a UTF-8 offset, and the
+    // check of the edited text refuses it
+    const char *u8 = "controller:\n  pid:\n    x: {kp: 0.2, ki: 0, kd: 0.35}\n"
+                     "    z: {kp: 25, ki: 1, kd: 12}\n    theta: {kp: 18, ki: 0, kd: 1.2}\n"
+                     "    phi: {kp: 1, ki: 0, kd: 0.4}\n    l: {kp: 3, ki: 0, kd: 0}\n";
+    char u16[2048];
+    size_t n = 0;
+    u16[n++] = '\xff';
+    u16[n++] = '\xfe';
+    for (const char *c = u8; *c; c++) {
+        u16[n++] = *c;
+        u16[n++] = '\0';
+    }
+    char upath[600];
+    snprintf(upath, sizeof upath, "%s/u16.yaml", tmpdir);
+    FILE *f = fopen(upath, "wb");
+    ENSURE(f != NULL);
+    fwrite(u16, 1, n, f);
+    fclose(f);
+    gains_of(v, g);
+    g[LOOP_Z].kd = 13;
+    ENSURE(cfg_save_gains(upath, g, err, sizeof err) != 0);
+    ENSURE_CONTAINS(err, "not saved");
+    size_t got = 0;
+    char *back = harness_slurp(upath, &got);
+    ENSURE(back != NULL && got == n && memcmp(back, u16, n) == 0);
+    free(back);
+}
+
 static void test_format_double(void) {
     char buf[40];
     static const double v[] = {0.1,       1.0, 2.5,   0.123456789, 1e-7,  123456789.0,
@@ -447,6 +624,8 @@ static const TestCase cases[] = {
     {"open_loop_config", test_open_loop_config},
     {"save_gains", test_save_gains},
     {"save_gains_utf8", test_save_gains_utf8},
+    {"save_gains_breaks", test_save_gains_breaks},
+    {"save_gains_refused", test_save_gains_refused},
     {"format_double", test_format_double},
     {0},
 };

@@ -906,8 +906,24 @@ static int check_events(const char *path, const char *text, size_t len, char *er
     return rc;
 }
 
-// parse a whole YAML file into doc; on a syntax error writes FILE:LINE:COL. The file's bytes
-// are left in *textp (free() them) when textp is not NULL.
+// parse text, the bytes of the file name, into doc; on a syntax error writes FILE:LINE:COL
+static int parse_text(const char *name, const char *text, size_t len, yaml_document_t *doc,
+                      char *err, size_t errsz) {
+    int rc = check_events(name, text, len, err, errsz);
+    if (rc == 0) {
+        yaml_parser_t parser;
+        yaml_parser_initialize(&parser);
+        yaml_parser_set_input_string(&parser, (const unsigned char *)text, len);
+        if (!yaml_parser_load(&parser, doc)) {
+            rc = syntax_err(name, &parser, text, err, errsz);
+        }
+        yaml_parser_delete(&parser);
+    }
+    return rc;
+}
+
+// parse a whole YAML file into doc. The file's bytes are left in *textp (free() them) when
+// textp is not NULL.
 static int parse_file(const char *path, yaml_document_t *doc, char **textp, size_t *lenp, char *err,
                       size_t errsz) {
     size_t len = 0;
@@ -915,16 +931,7 @@ static int parse_file(const char *path, yaml_document_t *doc, char **textp, size
     if (text == NULL) {
         return -1;
     }
-    int rc = check_events(path, text, len, err, errsz);
-    if (rc == 0) {
-        yaml_parser_t parser;
-        yaml_parser_initialize(&parser);
-        yaml_parser_set_input_string(&parser, (const unsigned char *)text, len);
-        if (!yaml_parser_load(&parser, doc)) {
-            rc = syntax_err(path, &parser, text, err, errsz);
-        }
-        yaml_parser_delete(&parser);
-    }
+    int rc = parse_text(path, text, len, doc, err, errsz);
     if (rc == 0 && textp) {
         *textp = text;
         *lenp = len;
@@ -934,21 +941,23 @@ static int parse_file(const char *path, yaml_document_t *doc, char **textp, size
     return rc;
 }
 
-static int load_into(Config *cfg, const char *path, int file_index, char *err, size_t errsz) {
+// read the text of file name over cfg
+static int load_text(Config *cfg, const char *name, const char *text, size_t len, int file_index,
+                     char *err, size_t errsz) {
     yaml_document_t doc;
-    if (parse_file(path, &doc, NULL, NULL, err, errsz) != 0) {
+    if (parse_text(name, text, len, &doc, err, errsz) != 0) {
         return -1;
     }
     Loader L = {.cfg = cfg,
                 .doc = &doc,
-                .file = path,
+                .file = name,
                 .file_index = file_index,
                 .err = err,
                 .errsz = errsz};
     yaml_node_t *root = yaml_document_get_root_node(&doc);
     int rc = 0;
     if (root == NULL) {
-        rc = cfg_errf(err, errsz, "%s:1:1: (top): the file is empty", path);
+        rc = cfg_errf(err, errsz, "%s:1:1: (top): the file is empty", name);
     } else if (root->type != YAML_MAPPING_NODE) {
         rc = at(&L, root->start_mark, "(top)", "expected a mapping of sections, got %s",
                 node_kind(root));
@@ -956,6 +965,17 @@ static int load_into(Config *cfg, const char *path, int file_index, char *err, s
         rc = walk(&L, root, "");
     }
     yaml_document_delete(&doc);
+    return rc;
+}
+
+static int load_into(Config *cfg, const char *path, int file_index, char *err, size_t errsz) {
+    size_t len = 0;
+    char *text = cfg_read_all(path, &len, err, errsz);
+    if (text == NULL) {
+        return -1;
+    }
+    int rc = load_text(cfg, path, text, len, file_index, err, errsz);
+    free(text);
     return rc;
 }
 
@@ -1217,21 +1237,46 @@ void cfg_format_double(double v, char *buf, size_t n) {
     // keep it a number to a YAML reader: "1e-07" and "3" both read back as numbers
 }
 
-// byte offset of (0-based) line and character column in text; libyaml counts characters
-static size_t byte_offset(const char *text, size_t len, size_t line, size_t col) {
-    size_t i = 0;
-    for (size_t l = 0; l < line && i < len; i++) {
-        if (text[i] == '\n') {
-            l++;
-        }
-    }
-    for (size_t c = 0; c < col && i < len; c++) {
+// byte offset of libyaml's character index in UTF-8 text: every break (LF, CR, CRLF, NEL, LS,
+// PS) and every other character counts one per character, a leading BOM not at all
+static size_t byte_offset(const char *text, size_t len, size_t index) {
+    size_t i = len >= 3 && memcmp(text, "\xEF\xBB\xBF", 3) == 0 ? 3 : 0;
+    for (size_t c = 0; c < index && i < len; c++) {
         i++;
         while (i < len && ((unsigned char)text[i] & 0xC0) == 0x80) {
             i++; // continuation bytes of a UTF-8 character
         }
     }
     return i;
+}
+
+// how many times each node of doc is used: more than once means an alias shares it
+static int *node_uses(yaml_document_t *doc) {
+    size_t count = (size_t)(doc->nodes.top - doc->nodes.start);
+    int *uses = calloc(count + 1, sizeof *uses);
+    if (uses == NULL) {
+        return NULL;
+    }
+    for (yaml_node_t *n = doc->nodes.start; n < doc->nodes.top; n++) {
+        if (n->type == YAML_MAPPING_NODE) {
+            for (yaml_node_pair_t *pr = n->data.mapping.pairs.start; pr < n->data.mapping.pairs.top;
+                 pr++) {
+                uses[pr->key]++;
+                uses[pr->value]++;
+            }
+        } else if (n->type == YAML_SEQUENCE_NODE) {
+            for (yaml_node_item_t *it = n->data.sequence.items.start;
+                 it < n->data.sequence.items.top; it++) {
+                uses[*it]++;
+            }
+        }
+    }
+    return uses;
+}
+
+// the document's node id of n
+static int node_id(yaml_document_t *doc, const yaml_node_t *n) {
+    return (int)(n - doc->nodes.start) + 1;
 }
 
 static yaml_node_t *map_get(yaml_document_t *doc, yaml_node_t *map, const char *name) {
@@ -1289,6 +1334,98 @@ static int write_atomic(const char *path, const char *data, size_t len, mode_t m
     return 0;
 }
 
+// true when a and b hold the same value for schema key k
+static bool key_equal(const Config *a, const Config *b, const Key *k) {
+    const char *x = (const char *)a + k->off, *y = (const char *)b + k->off;
+    switch (k->type) {
+    case KT_DOUBLE:
+        return memcmp(x, y, sizeof(double)) == 0;
+    case KT_INT:
+        return *(const int *)(const void *)x == *(const int *)(const void *)y;
+    case KT_U64:
+        return *(const uint64_t *)(const void *)x == *(const uint64_t *)(const void *)y;
+    case KT_BOOL:
+        return *(const bool *)(const void *)x == *(const bool *)(const void *)y;
+    case KT_ENUM:
+        return k->size == sizeof(bool)
+                   ? *(const bool *)(const void *)x == *(const bool *)(const void *)y
+                   : *(const int *)(const void *)x == *(const int *)(const void *)y;
+    case KT_STRING:
+        return strcmp(x, y) == 0;
+    case KT_GROUND:
+        return a->sim.params.ground == b->sim.params.ground &&
+               (!a->sim.params.ground || a->sim.params.ground_z == b->sim.params.ground_z);
+    case KT_STEPS:
+        return a->sim.scenario.nsteps == b->sim.scenario.nsteps &&
+               memcmp(a->sim.scenario.steps, b->sim.scenario.steps,
+                      (size_t)a->sim.scenario.nsteps * sizeof a->sim.scenario.steps[0]) == 0;
+    case KT_GUSTS:
+        return a->sim.disturb.ngusts == b->sim.disturb.ngusts &&
+               memcmp(a->sim.disturb.gusts, b->sim.disturb.gusts,
+                      (size_t)a->sim.disturb.ngusts * sizeof a->sim.disturb.gusts[0]) == 0;
+    }
+    return false;
+}
+
+// load the old and the new text of path and compare every key: the gains must read as
+// wanted, every other value as before. On a difference writes which key into err.
+static int saved_text_check(const char *path, const char *old, size_t oldlen, const char *now,
+                            size_t nowlen, const PidGains gains[LOOP_COUNT], char *err,
+                            size_t errsz) {
+    Config *a = malloc(sizeof *a), *b = malloc(sizeof *b);
+    int rc = 0;
+    char why[600] = "";
+    if (a == NULL || b == NULL) {
+        rc = cfg_errf(err, errsz, "%s: out of memory", path);
+    }
+    if (rc == 0) {
+        cfg_defaults(a);
+        if (load_text(a, path, old, oldlen, 0, why, sizeof why) != 0) {
+            rc = cfg_errf(err, errsz, "%s: not saved: the file does not load as it is: %s", path,
+                          why);
+        }
+    }
+    if (rc == 0) {
+        cfg_defaults(b);
+        if (load_text(b, path, now, nowlen, 0, why, sizeof why) != 0) {
+            rc = cfg_errf(err, errsz, "%s: not saved: the edited text would not load (%s)", path,
+                          why);
+        }
+    }
+    if (rc == 0) {
+        // kp, ki, kd are compared with what was wanted below; every other key with before
+        for (int l = 0; l < LOOP_COUNT; l++) {
+            for (int j = 0; j < PID_TERM_COUNT; j++) {
+                *pid_gain(&a->sim.gains[l], (PidTerm)j) =
+                    pid_gain_get(&b->sim.gains[l], (PidTerm)j);
+            }
+        }
+        for (int k = 0; k < KEY_COUNT && rc == 0; k++) {
+            if (!key_equal(a, b, &keys[k])) {
+                rc = cfg_errf(err, errsz,
+                              "%s: not saved: editing the gains in place would "
+                              "change %s",
+                              path, keys[k].path);
+            }
+        }
+        for (int l = 0; l < LOOP_COUNT && rc == 0; l++) {
+            for (int j = 0; j < PID_TERM_COUNT && rc == 0; j++) {
+                double want = pid_gain_get(&gains[l], (PidTerm)j);
+                if (pid_gain_get(&b->sim.gains[l], (PidTerm)j) != want) {
+                    rc = cfg_errf(err, errsz,
+                                  "%s: not saved: controller.pid.%s.%s would read "
+                                  "back as %.17g, not %.17g",
+                                  path, loop_names[l], pid_term_names[j],
+                                  pid_gain_get(&b->sim.gains[l], (PidTerm)j), want);
+                }
+            }
+        }
+    }
+    free(a);
+    free(b);
+    return rc;
+}
+
 int cfg_save_gains(const char *path, const PidGains gains[LOOP_COUNT], char *err, size_t errsz) {
     size_t len = 0;
     char *text = NULL;
@@ -1298,8 +1435,12 @@ int cfg_save_gains(const char *path, const PidGains gains[LOOP_COUNT], char *err
     }
     Patch patches[LOOP_COUNT * 3];
     int np = 0, rc = 0;
-    yaml_node_t *pid =
-        map_get(&doc, map_get(&doc, yaml_document_get_root_node(&doc), "controller"), "pid");
+    int *uses = node_uses(&doc);
+    if (uses == NULL) {
+        rc = cfg_errf(err, errsz, "%s: out of memory", path);
+    }
+    yaml_node_t *ctrl = map_get(&doc, yaml_document_get_root_node(&doc), "controller");
+    yaml_node_t *pid = map_get(&doc, ctrl, "pid");
     for (int l = 0; l < LOOP_COUNT && rc == 0; l++) {
         yaml_node_t *loop = map_get(&doc, pid, loop_names[l]);
         for (int j = 0; j < PID_TERM_COUNT; j++) {
@@ -1318,20 +1459,53 @@ int cfg_save_gains(const char *path, const PidGains gains[LOOP_COUNT], char *err
             if (*end == '\0' && end != (char *)n->data.scalar.value && was == v) {
                 continue;
             }
+            // a value reached through an alias is also the value of its anchor's key
+            const yaml_node_t *chain[] = {ctrl, pid, loop, n};
+            for (int c = 0; c < 4 && rc == 0; c++) {
+                if (uses[node_id(&doc, chain[c])] > 1) {
+                    rc =
+                        cfg_errf(err, errsz,
+                                 "%s:%zu:%zu: controller.pid.%s.%s: shared through a YAML anchor "
+                                 "and alias, so it cannot be saved in place; write the values "
+                                 "out in full and save again",
+                                 path, chain[c]->start_mark.line + 1,
+                                 chain[c]->start_mark.column + 1, loop_names[l], pid_term_names[j]);
+                }
+            }
+            if (rc != 0) {
+                break;
+            }
             Patch *p = &patches[np++];
-            p->start = byte_offset(text, len, n->start_mark.line, n->start_mark.column);
-            p->end = byte_offset(text, len, n->end_mark.line, n->end_mark.column);
+            p->start = byte_offset(text, len, n->start_mark.index);
+            p->end = byte_offset(text, len, n->end_mark.index);
+            // an anchor of its own (&name) stays in front of the new value
+            if (p->start < p->end && text[p->start] == '&') {
+                while (p->start < p->end && !strchr(" \t\r\n", text[p->start])) {
+                    p->start++;
+                }
+                while (p->start < p->end && strchr(" \t", text[p->start])) {
+                    p->start++;
+                }
+            }
             cfg_format_double(v, p->text, sizeof p->text);
         }
     }
+    free(uses);
     yaml_document_delete(&doc);
+    // patches never overlap (no node is used twice); say so rather than splice wrongly
+    qsort(patches, (size_t)np, sizeof patches[0], patch_cmp);
+    for (int i = 0; i < np && rc == 0; i++) {
+        if (patches[i].end < patches[i].start || patches[i].end > len ||
+            (i > 0 && patches[i].start < patches[i - 1].end)) {
+            rc = cfg_errf(err, errsz, "%s: the gains' places in the file overlap; not saved", path);
+        }
+    }
     if (rc != 0) {
         free(text);
         return rc;
     }
 
     // splice the new scalars into the old bytes
-    qsort(patches, (size_t)np, sizeof patches[0], patch_cmp);
     size_t cap = len + (size_t)np * sizeof patches[0].text + 1;
     char *out = malloc(cap);
     if (out == NULL) {
@@ -1349,6 +1523,13 @@ int cfg_save_gains(const char *path, const PidGains gains[LOOP_COUNT], char *err
     }
     memcpy(out + o, text + from, len - from);
     o += len - from;
+
+    // the new text must load back to the same values with only the gains changed
+    if (saved_text_check(path, text, len, out, o, gains, err, errsz) != 0) {
+        free(out);
+        free(text);
+        return -1;
+    }
 
     struct stat st;
     mode_t mode = stat(path, &st) == 0 ? (st.st_mode & 07777) : 0644;
