@@ -200,6 +200,14 @@ t_config_strict() {
         has "two.yaml:[0-9]*:1: a second YAML document" "$T/err"
 }
 
+t_step_count() {
+    # more steps than a run can count: a config error, not a run of 0 steps
+    status 2 "$Q" run --config "$CFG" --set sim.dt=1e-300 && one_line "$T/err" &&
+        has "sim.dt: .* steps; a run takes at most 1e+12" "$T/err" &&
+        status 2 "$Q" run --config "$CFG" --set sim.dt=1e-12 --set sim.duration=1e7 &&
+        one_line "$T/err" && has "steps; a run takes at most" "$T/err"
+}
+
 check help t_help
 check run_shipped t_run_shipped
 check csv_header_and_time t_csv_header_and_time
@@ -217,5 +225,6 @@ check events_file t_events_file
 check same_seed_same_bytes t_same_seed_same_bytes
 check scenario_file_errors t_scenario_file_errors
 check config_strict t_config_strict
+check step_count t_step_count
 echo "$passed passed, $failed failed, 0 skipped" >&2
 [ "$failed" = 0 ]

@@ -159,6 +159,12 @@ static void test_bad_files(void) {
         // enough digits to show why a value is out of range
         {"render:\n  fps: 1000.0000001\n", "2:8: render.fps: must be <= 1000 (got 1000.0000001)"},
         {"render:\n  out_dir: \"\"\n", "2:12: render.out_dir: missing value"},
+        // step counts beyond what a run can hold
+        {"sim:\n  dt: 1e-300\n", "2:7: sim.dt: sim.duration / sim.dt = 10 s / 1e-300 s is 1e+301 "
+                                 "steps; a run takes at most 1e+12"},
+        {"sim:\n  dt: 1e-12\n  duration: 1e7\nwinch:\n  omega: 10\n", "2:7: sim.dt: "},
+        {"sim:\n  dt: 5.684341886080802e-14\n  control_dt: 1\n  duration: 9.094947017729282e-13\n",
+         "3:15: sim.control_dt: is 1.76e+13 steps of sim.dt; at most 1e+12"},
     };
     int bad = 0; // every case is tried, each failure printed
     for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {

@@ -1144,6 +1144,23 @@ int cfg_finish(Config *cfg, char *err, size_t errsz) {
         return key_err(cfg, K("sim.duration"), err, errsz, "shorter than one step (sim.dt = %g s)",
                        d->dt);
     }
+    // step counts a run can hold: beyond CFG_STEPS_MAX (far below what a long counts) the
+    // run would silently do nothing
+    double steps = d->duration / d->dt;
+    if (!(steps <= CFG_STEPS_MAX)) {
+        char a[40], b[40];
+        cfg_format_double(d->duration, a, sizeof a);
+        cfg_format_double(d->dt, b, sizeof b);
+        return key_err(cfg, from_default(cfg, "sim.dt") ? K("sim.duration") : K("sim.dt"), err,
+                       errsz,
+                       "sim.duration / sim.dt = %s s / %s s is %.3g steps; a run takes at most "
+                       "%.0e",
+                       a, b, steps, CFG_STEPS_MAX);
+    }
+    if (!(ratio <= CFG_STEPS_MAX)) {
+        return key_err(cfg, K("sim.control_dt"), err, errsz,
+                       "is %.3g steps of sim.dt; at most %.0e", ratio, CFG_STEPS_MAX);
+    }
     for (int l = 0; l < LOOP_COUNT; l++) {
         if (!(d->gains[l].out_min < d->gains[l].out_max)) {
             char path[64];

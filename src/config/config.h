@@ -8,8 +8,9 @@
 
 #include "core/sim.h"
 
-#define CFG_PATH_MAX 1024
-#define CFG_KEYS_MAX 128
+#define CFG_PATH_MAX  1024
+#define CFG_KEYS_MAX  128
+#define CFG_STEPS_MAX 1e12 // most steps of sim.dt in sim.duration (and in sim.control_dt)
 
 typedef enum { CAM_FIXED, CAM_FOLLOW } CameraMode;
 
