@@ -208,6 +208,24 @@ t_step_count() {
         one_line "$T/err" && has "steps; a run takes at most" "$T/err"
 }
 
+t_overlays() {
+    # --scenario twice: laid over in order, the later wins
+    status 0 "$Q" run --config "$CFG" --scenario heavy --scenario gust --summary json || return 1
+    python3 - "$T/out" <<'EOF'
+import json, sys
+j = json.load(open(sys.argv[1]))
+assert j['scenario'] == 'gust' and j['status'] == 'ok' and j['t'] == 22, (j['scenario'], j['t'])
+EOF
+    # a list item by its message name, or the whole list as YAML: the same run
+    local g=(run --config "$CFG" --scenario gust --quiet)
+    "$Q" "${g[@]}" --set 'disturbances.gusts[0].x=8' --csv "$T/e1.csv" &&
+        "$Q" "${g[@]}" --set 'disturbances.gusts=[{t: 10, duration: 3, x: 8}]' --csv "$T/e2.csv" &&
+        "$Q" "${g[@]}" --csv "$T/e0.csv" && cmp -s "$T/e1.csv" "$T/e2.csv" &&
+        ! cmp -s "$T/e0.csv" "$T/e1.csv" || return 1
+    status 2 "$Q" "${g[@]}" --set 'disturbances.gusts[2].x=1' && one_line "$T/err" &&
+        has "no such item: the list has 1" "$T/err"
+}
+
 check help t_help
 check run_shipped t_run_shipped
 check csv_header_and_time t_csv_header_and_time
@@ -226,5 +244,6 @@ check same_seed_same_bytes t_same_seed_same_bytes
 check scenario_file_errors t_scenario_file_errors
 check config_strict t_config_strict
 check step_count t_step_count
+check overlays t_overlays
 echo "$passed passed, $failed failed, 0 skipped" >&2
 [ "$failed" = 0 ]

@@ -292,6 +292,141 @@ static void test_set(void) {
     cfg_fini(&cfg);
 }
 
+// --set takes YAML values: lists and mappings, and list items named as messages name them
+static void test_set_yaml(void) {
+    Config cfg;
+    char err[512] = "";
+    cfg_defaults(&cfg);
+    static const char *const ok[] = {
+        "disturbances.gusts=[{t: 1, duration: 2, x: 3}]",
+        "disturbances.gusts[1]={t: 5, duration: 1, z: -1}",
+        "disturbances.gusts[0].x=8",
+        "scenario.steps=[{wait: 1}, {move: 2, x: 1}]",
+        "scenario.steps[1].move=3",
+        "scenario.steps[2]={set: {phi.kd: 0, x.kp: 0.5}}",
+        "scenario.steps[2].set={z.ki: 0.25}",
+        "model={m_q: 2, m_p: 0.6}",
+        "scenario.name=two words",
+        "render.hud=off",
+    };
+    for (size_t k = 0; k < sizeof ok / sizeof ok[0]; k++) {
+        if (cfg_set(&cfg, ok[k], err, sizeof err) != 0) {
+            fprintf(stderr, "  %s: %s\n", ok[k], err);
+        }
+        ENSURE(cfg_set(&cfg, ok[k], err, sizeof err) == 0);
+    }
+    const Disturb *d = &cfg.sim.disturb;
+    ENSURE(d->ngusts == 2);
+    ENSURE_NEAR(d->gusts[0].vx, 8, 0);
+    ENSURE_NEAR(d->gusts[0].duration, 2, 0);
+    ENSURE_NEAR(d->gusts[1].vz, -1, 0);
+    const Scenario *sc = &cfg.sim.scenario;
+    ENSURE(sc->nsteps == 3);
+    ENSURE_NEAR(sc->steps[1].duration, 3, 0);
+    ENSURE(sc->steps[1].has[0] && sc->steps[1].target[0] == 1.0);
+    ENSURE(sc->steps[2].nset == 1 && sc->steps[2].set[0].loop == LOOP_Z);
+    ENSURE_NEAR(cfg.sim.params.m_q, 2, 0);
+    ENSURE_NEAR(cfg.sim.params.m_p, 0.6, 0);
+    ENSURE_STR(cfg.scenario_name, "two words");
+    ENSURE(!cfg.render.hud);
+
+    // the same checks as a file, each one line naming the --set
+    static const struct {
+        const char *assign, *expect;
+    } bad[] = {
+        {"disturbances.gusts[3].x=1", "disturbances.gusts[3]: no such item: the list has 2 "
+                                      "(disturbances.gusts[2] adds one)"},
+        {"disturbances.gusts[2].x=1", "disturbances.gusts[2]: a gust needs t >= 0"},
+        {"disturbances.gusts[0].speed=1", "disturbances.gusts[0].speed: unknown key 'speed'"},
+        {"disturbances.gusts=[{t: 1, duration: 2, t: 3}]", "gusts[0].t: duplicate key"},
+        {"scenario.steps[0].x=1", "scenario.steps[0]: targets x, z, l need move"},
+        {"scenario.steps[x].move=1", "expected LIST[N] or LIST[N].key"},
+        {"model.m_q[0]=1", "model.m_q: not a list"},
+        {"model.m_q=[1]", "--set model.m_q=[1]: model.m_q: expected a number, got a list"},
+        {"model.m_q=[1", "--set model.m_q=[1: the value at character 1: flow sequence started "
+                         "here; at character 3: expected ',' or ']'"},
+        {"model.m_q=!!str 7", "a YAML tag"},
+        {"model.m_q=\"7\"", "model.m_q: expected a number, got '7'"},
+        {"model={m_q: -1}", "--set model={m_q: -1}: model.m_q: must be > 0 (got -1)"},
+        {"model={mq: 1}", "model.mq: unknown key (did you mean 'model.m_q'?)"},
+        {"model=3", "model: is a section, not a key"},
+        {"model.m_q=", "model.m_q: missing value"},
+    };
+    int nbad = 0;
+    for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+        int rc = cfg_set(&cfg, bad[k].assign, err, sizeof err);
+        if (rc == 0 || strstr(err, bad[k].expect) == NULL || strchr(err, '\n') != NULL ||
+            strncmp(err, "--set ", 6) != 0) {
+            fprintf(stderr, "  %s: want %s\n    got: %s\n", bad[k].assign, bad[k].expect,
+                    rc == 0 ? "(accepted)" : err);
+            nbad++;
+        }
+    }
+    ENSURE(nbad == 0);
+    cfg_fini(&cfg);
+}
+
+// scenarios laid over in order, later wins; each key's messages and paths name the file that
+// set it
+static void test_overlays_and_paths(void) {
+    char dir[600], sub[700];
+    snprintf(dir, sizeof dir, "%s/ov", tmpdir);
+    snprintf(sub, sizeof sub, "%s/ov/other", tmpdir);
+    mkdir(dir, 0755);
+    mkdir(sub, 0755);
+    const char *base = write_file("ov/config.yaml", "reference:\n  x: 0.5\n");
+    char basep[600];
+    snprintf(basep, sizeof basep, "%s", base);
+    write_file("ov/other/one.yaml", "reference:\n  x: 1\nmodel:\n  m_p: 0.7\ncontroller:\n"
+                                    "  type: open_loop\n  inputs: cmds.csv\n");
+    write_file("ov/other/cmds.csv", "t,T1,T2,T3,T4,u_l\n0,4.905,4.905,4.905,4.905,0\n");
+    write_file("ov/two.yaml", "reference:\n  x: 2\n");
+    write_file("ov/bad.yaml", "winch:\n  length_max: 0.1\n");
+    char one[700], two[700], badp[700];
+    snprintf(one, sizeof one, "%s/one.yaml", sub);
+    snprintf(two, sizeof two, "%s/two.yaml", dir);
+    snprintf(badp, sizeof badp, "%s/bad.yaml", dir);
+
+    Config cfg;
+    char err[1024] = "";
+    cfg_defaults(&cfg);
+    ENSURE(cfg_load(&cfg, basep, err, sizeof err) == 0);
+    ENSURE(cfg_load_scenario(&cfg, one, err, sizeof err) == 0);
+    ENSURE(cfg_load_scenario(&cfg, two, err, sizeof err) == 0);
+    int rc = cfg_finish(&cfg, err, sizeof err);
+    if (rc != 0) {
+        fprintf(stderr, "  %s\n", err);
+    }
+    ENSURE(rc == 0);
+    ENSURE_NEAR(cfg.sim.ref.x, 2, 0);
+    ENSURE_NEAR(cfg.sim.params.m_p, 0.7, 0);
+    // the CSV beside the scenario that names it, not beside the config
+    char want[800];
+    snprintf(want, sizeof want, "%s/cmds.csv", sub);
+    ENSURE_STR(cfg.inputs_path, want);
+    ENSURE(cfg.sim.nrows == 1);
+    cfg_fini(&cfg);
+
+    // a cross-key error names the scenario that set the key, not the last one
+    cfg_defaults(&cfg);
+    ENSURE(cfg_load(&cfg, basep, err, sizeof err) == 0);
+    ENSURE(cfg_load_scenario(&cfg, badp, err, sizeof err) == 0);
+    ENSURE(cfg_load_scenario(&cfg, two, err, sizeof err) == 0);
+    ENSURE(cfg_finish(&cfg, err, sizeof err) != 0);
+    snprintf(want, sizeof want, "%s:2:15: winch.length_max: must be greater", badp);
+    ENSURE_CONTAINS(err, want);
+    cfg_fini(&cfg);
+
+    // a --set path is relative to the working folder
+    cfg_defaults(&cfg);
+    ENSURE(cfg_load(&cfg, basep, err, sizeof err) == 0);
+    ENSURE(cfg_set(&cfg, "controller.type=open_loop", err, sizeof err) == 0);
+    ENSURE(cfg_set(&cfg, "controller.inputs=no/such.csv", err, sizeof err) == 0);
+    ENSURE(cfg_finish(&cfg, err, sizeof err) != 0);
+    ENSURE_STR(cfg.inputs_path, "no/such.csv");
+    cfg_fini(&cfg);
+}
+
 static void test_inputs_csv(void) {
     InputRow *rows = NULL;
     size_t n = 0;
@@ -626,6 +761,8 @@ static const TestCase cases[] = {
     {"partial_file", test_partial_file},
     {"world_and_scenario", test_world_and_scenario},
     {"set", test_set},
+    {"set_yaml", test_set_yaml},
+    {"overlays_and_paths", test_overlays_and_paths},
     {"inputs_csv", test_inputs_csv},
     {"open_loop_config", test_open_loop_config},
     {"save_gains", test_save_gains},

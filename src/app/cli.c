@@ -40,6 +40,12 @@ int cli_common(int argc, char **argv, int *i, CliCommon *c) {
     r = cli_value(argc, argv, i, "--scenario", &v);
     if (r != 0) {
         if (r > 0) {
+            if (c->nscenarios == CLI_SCENARIOS_MAX) {
+                fprintf(stderr, PROG ": too many --scenario options (at most %d)\n",
+                        CLI_SCENARIOS_MAX);
+                return -1;
+            }
+            c->scenarios[c->nscenarios++] = v;
             c->scenario = v;
         }
         return r;
@@ -105,18 +111,20 @@ int cli_load_config(const CliCommon *c, const char *const *extra, const char *in
         fprintf(stderr, "%s\n", err);
         return 2;
     }
-    if (c->scenario) {
-        // beside the config, then $QUADTETHER_DATA, the installed data, the source tree
-        const char *env = getenv("QUADTETHER_DATA");
-        const char *dirs[4] = {0};
-        int nd = 0;
-        if (env && env[0]) {
-            dirs[nd++] = env;
-        }
-        dirs[nd++] = QT_DATA_DIR;
-        dirs[nd++] = QT_SOURCE_DIR;
+    // each scenario over the one before: beside the config, then $QUADTETHER_DATA, the
+    // installed data, the source tree
+    const char *env = getenv("QUADTETHER_DATA");
+    const char *dirs[4] = {0};
+    int nd = 0;
+    if (env && env[0]) {
+        dirs[nd++] = env;
+    }
+    dirs[nd++] = QT_DATA_DIR;
+    dirs[nd++] = QT_SOURCE_DIR;
+    for (int k = 0; k < c->nscenarios; k++) {
         char spath[CFG_PATH_MAX];
-        if (cfg_find_scenario(cfg, c->scenario, dirs, spath, sizeof spath, err, sizeof err) != 0 ||
+        if (cfg_find_scenario(cfg, c->scenarios[k], dirs, spath, sizeof spath, err, sizeof err) !=
+                0 ||
             cfg_load_scenario(cfg, spath, err, sizeof err) != 0) {
             fprintf(stderr, "%s\n", err);
             return 2;
@@ -129,7 +137,7 @@ int cli_load_config(const CliCommon *c, const char *const *extra, const char *in
         }
     }
     for (int k = 0; extra && extra[k]; k++) {
-        if (cfg_set(cfg, extra[k], err, sizeof err) != 0) {
+        if (cfg_set_plain(cfg, extra[k], err, sizeof err) != 0) {
             fprintf(stderr, "%s\n", err);
             return 2;
         }

@@ -5,12 +5,15 @@
 
 #include "config/config.h"
 
-#define CLI_SETS_MAX 64
+#define CLI_SETS_MAX      64
+#define CLI_SCENARIOS_MAX (CFG_FILES_MAX - 1)
 
 // options every subcommand that runs a scenario takes
 typedef struct {
-    const char *config;             // --config FILE (default ./config.yaml)
-    const char *scenario;           // --scenario NAME: a scenario file laid over it
+    const char *config;                       // --config FILE (default ./config.yaml)
+    const char *scenario;                     // the last --scenario NAME (NULL for none)
+    const char *scenarios[CLI_SCENARIOS_MAX]; // every --scenario, laid over it in order
+    int nscenarios;
     const char *sets[CLI_SETS_MAX]; // --set k=v, in order
     int nsets;
 } CliCommon;
@@ -39,8 +42,9 @@ int cli_parse(int argc, char **argv, const char *cmd, const char *usage, CliComm
 // the monotonic clock [s], for wall-time figures
 double cli_now(void);
 
-// load the config of c into cfg: defaults, the file, the scenario, the --set overrides, extra
-// assignments (NULL-terminated, may be NULL), then the checks. inputs, when not NULL, is an
+// load the config of c into cfg: defaults, the file, each scenario in order (later wins), the
+// --set overrides, extra assignments (NULL-terminated, may be NULL; plain values, not YAML),
+// then the checks. inputs, when not NULL, is an
 // open-loop CSV named on the command line (relative to the working folder). Prints the
 // one-line error and returns 2 on failure, 0 on success.
 int cli_load_config(const CliCommon *c, const char *const *extra, const char *inputs, Config *cfg);

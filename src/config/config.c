@@ -1,5 +1,6 @@
 #include "config.h"
 
+#include <ctype.h>
 #include <errno.h>
 #include <limits.h>
 #include <math.h>
@@ -236,8 +237,8 @@ void cfg_fini(Config *cfg) {
 static void origin_prefix(const Config *cfg, int k, char *buf, size_t n) {
     const CfgOrigin *o = &cfg->origin[k];
     const char *file = cfg->path[0] ? cfg->path : "config";
-    if (o->src == CFG_SRC_FILE && o->file == 1) {
-        file = cfg->scenario_path;
+    if (o->src == CFG_SRC_FILE && o->file > 0 && o->file < cfg->nfiles) {
+        file = cfg->files[o->file];
     }
     switch (o->src) {
     case CFG_SRC_FILE:
@@ -481,7 +482,8 @@ typedef struct {
     Config *cfg;
     yaml_document_t *doc;
     const char *file;
-    int file_index; // 0 the config file, 1 a scenario file
+    int file_index;     // index into cfg->files
+    const char *assign; // a --set argument being applied (NULL for a file)
     char *err;
     size_t errsz;
     unsigned char step_kw[SCN_STEPS_MAX]; // per scenario step: 1 move, 2 wait, 0 neither
@@ -494,6 +496,9 @@ static int at(Loader *L, yaml_mark_t m, const char *path, const char *fmt, ...) 
     va_start(ap, fmt);
     vsnprintf(what, sizeof what, fmt, ap);
     va_end(ap);
+    if (L->assign) {
+        return cfg_errf(L->err, L->errsz, "--set %s: %s: %s", L->assign, path, what);
+    }
     return cfg_errf(L->err, L->errsz, "%s:%zu:%zu: %s: %s", L->file, m.line + 1, m.column + 1, path,
                     what);
 }
@@ -543,6 +548,25 @@ static int node_number(Loader *L, yaml_node_t *n, const char *path, double *v) {
 // the items of a list of mappings; each visits its pairs through fn
 typedef int (*ItemFn)(Loader *L, void *item, const char *name, yaml_node_t *v, const char *path);
 
+// the pairs of the list item n (a mapping) at ipath into item, each through fn
+static int read_item(Loader *L, yaml_node_t *n, const char *ipath, void *item, ItemFn fn) {
+    for (yaml_node_pair_t *pr = n->data.mapping.pairs.start; pr < n->data.mapping.pairs.top; pr++) {
+        yaml_node_t *kn = yaml_document_get_node(L->doc, pr->key);
+        if (kn->type != YAML_SCALAR_NODE) {
+            return at(L, kn->start_mark, ipath, "keys must be plain names");
+        }
+        char kpath[400];
+        snprintf(kpath, sizeof kpath, "%s.%s", ipath, (const char *)kn->data.scalar.value);
+        L->key_mark = kn->start_mark;
+        if (dup_check(L, n, pr, kpath) != 0 ||
+            fn(L, item, (const char *)kn->data.scalar.value,
+               yaml_document_get_node(L->doc, pr->value), kpath) != 0) {
+            return -1;
+        }
+    }
+    return 0;
+}
+
 static int parse_list(Loader *L, yaml_node_t *seq, const char *path, int max, void *items,
                       size_t item_size, int *count, ItemFn fn,
                       int (*done)(Loader *, void *, yaml_node_t *, const char *)) {
@@ -560,22 +584,7 @@ static int parse_list(Loader *L, yaml_node_t *seq, const char *path, int max, vo
         }
         void *item = (char *)items + (size_t)*count * item_size;
         memset(item, 0, item_size);
-        for (yaml_node_pair_t *pr = n->data.mapping.pairs.start; pr < n->data.mapping.pairs.top;
-             pr++) {
-            yaml_node_t *kn = yaml_document_get_node(L->doc, pr->key);
-            if (kn->type != YAML_SCALAR_NODE) {
-                return at(L, kn->start_mark, ipath, "keys must be plain names");
-            }
-            char kpath[400];
-            snprintf(kpath, sizeof kpath, "%s.%s", ipath, (const char *)kn->data.scalar.value);
-            L->key_mark = kn->start_mark;
-            if (dup_check(L, n, pr, kpath) != 0 ||
-                fn(L, item, (const char *)kn->data.scalar.value,
-                   yaml_document_get_node(L->doc, pr->value), kpath) != 0) {
-                return -1;
-            }
-        }
-        if (done(L, item, n, ipath) != 0) {
+        if (read_item(L, n, ipath, item, fn) != 0 || done(L, item, n, ipath) != 0) {
             return -1;
         }
         (*count)++;
@@ -724,6 +733,83 @@ static int step_done(Loader *L, void *item, yaml_node_t *n, const char *path) {
     return 0;
 }
 
+// where key k's value came from: this file's node at m, or the --set being applied
+static void set_origin(Loader *L, int k, yaml_mark_t m) {
+    if (L->assign) {
+        L->cfg->origin[k] = (CfgOrigin){.src = CFG_SRC_SET, .assign = L->assign};
+    } else {
+        L->cfg->origin[k] = (CfgOrigin){
+            .src = CFG_SRC_FILE,
+            .file = L->file_index,
+            .line = (int)m.line + 1,
+            .col = (int)m.column + 1,
+        };
+    }
+}
+
+// the list key k: its items, its size and the functions that read one
+typedef struct {
+    void *items;
+    size_t item_size;
+    int *count, max;
+    ItemFn fn;
+    int (*done)(Loader *, void *, yaml_node_t *, const char *);
+} ListKey;
+
+static ListKey list_key(Loader *L, int k) {
+    if (keys[k].type == KT_STEPS) {
+        Scenario *sc = &L->cfg->sim.scenario;
+        return (ListKey){sc->steps,     sizeof sc->steps[0], &sc->nsteps,
+                         SCN_STEPS_MAX, step_item,           step_done};
+    }
+    Disturb *d = &L->cfg->sim.disturb;
+    return (ListKey){d->gusts, sizeof d->gusts[0], &d->ngusts, GUSTS_MAX, gust_item, gust_done};
+}
+
+static int walk(Loader *L, yaml_node_t *map, const char *prefix);
+
+// the value vn of the key at path (its key's mark km, for an unknown key)
+static int walk_value(Loader *L, const char *path, yaml_mark_t km, yaml_node_t *vn) {
+    int k = key_find(path);
+    if (k >= 0 && (keys[k].type == KT_STEPS || keys[k].type == KT_GUSTS)) {
+        if (vn->type != YAML_SEQUENCE_NODE) {
+            return at(L, vn->start_mark, path, "expected a list, got %s", node_kind(vn));
+        }
+        ListKey lk = list_key(L, k);
+        if (parse_list(L, vn, path, lk.max, lk.items, lk.item_size, lk.count, lk.fn, lk.done) !=
+            0) {
+            return -1;
+        }
+        set_origin(L, k, vn->start_mark);
+    } else if (k >= 0) {
+        if (vn->type != YAML_SCALAR_NODE) {
+            return at(L, vn->start_mark, path, "expected %s, got %s", type_word(&keys[k]),
+                      node_kind(vn));
+        }
+        bool quoted = vn->data.scalar.style != YAML_PLAIN_SCALAR_STYLE;
+        const char *text = (const char *)vn->data.scalar.value;
+        // a plain null (~ or null) is no value at all
+        if (!quoted && (strcmp(text, "~") == 0 || strcmp(text, "null") == 0)) {
+            text = "";
+        }
+        char what[400];
+        if (value_set(L->cfg, &keys[k], text, quoted, what, sizeof what) != 0) {
+            return at(L, vn->start_mark, path, "%s", what);
+        }
+        set_origin(L, k, vn->start_mark);
+    } else if (is_section(path)) {
+        if (vn->type != YAML_MAPPING_NODE) {
+            return at(L, vn->start_mark, path, "expected a mapping of keys, got %s", node_kind(vn));
+        }
+        return walk(L, vn, path);
+    } else {
+        char hint[128];
+        suggest(path, hint, sizeof hint);
+        return at(L, km, path, "unknown key%s", hint);
+    }
+    return 0;
+}
+
 static int walk(Loader *L, yaml_node_t *map, const char *prefix) {
     for (yaml_node_pair_t *pr = map->data.mapping.pairs.start; pr < map->data.mapping.pairs.top;
          pr++) {
@@ -735,71 +821,22 @@ static int walk(Loader *L, yaml_node_t *map, const char *prefix) {
         const char *name = (const char *)kn->data.scalar.value;
         char path[256];
         snprintf(path, sizeof path, "%s%s%s", prefix, prefix[0] ? "." : "", name);
-
-        if (dup_check(L, map, pr, path) != 0) {
+        if (dup_check(L, map, pr, path) != 0 || walk_value(L, path, kn->start_mark, vn) != 0) {
             return -1;
-        }
-
-        int k = key_find(path);
-        if (k >= 0 && (keys[k].type == KT_STEPS || keys[k].type == KT_GUSTS)) {
-            if (vn->type != YAML_SEQUENCE_NODE) {
-                return at(L, vn->start_mark, path, "expected a list, got %s", node_kind(vn));
-            }
-            int rc;
-            if (keys[k].type == KT_STEPS) {
-                Scenario *sc = &L->cfg->sim.scenario;
-                rc = parse_list(L, vn, path, SCN_STEPS_MAX, sc->steps, sizeof sc->steps[0],
-                                &sc->nsteps, step_item, step_done);
-            } else {
-                Disturb *d = &L->cfg->sim.disturb;
-                rc = parse_list(L, vn, path, GUSTS_MAX, d->gusts, sizeof d->gusts[0], &d->ngusts,
-                                gust_item, gust_done);
-            }
-            if (rc != 0) {
-                return -1;
-            }
-            L->cfg->origin[k] = (CfgOrigin){
-                .src = CFG_SRC_FILE,
-                .file = L->file_index,
-                .line = (int)vn->start_mark.line + 1,
-                .col = (int)vn->start_mark.column + 1,
-            };
-        } else if (k >= 0) {
-            if (vn->type != YAML_SCALAR_NODE) {
-                return at(L, vn->start_mark, path, "expected %s, got %s", type_word(&keys[k]),
-                          node_kind(vn));
-            }
-            bool quoted = vn->data.scalar.style != YAML_PLAIN_SCALAR_STYLE;
-            const char *text = (const char *)vn->data.scalar.value;
-            // a plain null (~ or null) is no value at all
-            if (!quoted && (strcmp(text, "~") == 0 || strcmp(text, "null") == 0)) {
-                text = "";
-            }
-            char what[400];
-            if (value_set(L->cfg, &keys[k], text, quoted, what, sizeof what) != 0) {
-                return at(L, vn->start_mark, path, "%s", what);
-            }
-            L->cfg->origin[k] = (CfgOrigin){
-                .src = CFG_SRC_FILE,
-                .file = L->file_index,
-                .line = (int)vn->start_mark.line + 1,
-                .col = (int)vn->start_mark.column + 1,
-            };
-        } else if (is_section(path)) {
-            if (vn->type != YAML_MAPPING_NODE) {
-                return at(L, vn->start_mark, path, "expected a mapping of keys, got %s",
-                          node_kind(vn));
-            }
-            if (walk(L, vn, path) != 0) {
-                return -1;
-            }
-        } else {
-            char hint[128];
-            suggest(path, hint, sizeof hint);
-            return at(L, kn->start_mark, path, "unknown key%s", hint);
         }
     }
     return 0;
+}
+
+// "FILE:LINE:COL" of mark m in the file name; for a --set value ("--set ..." as name),
+// "--set ASSIGN: the value at character N"
+static const char *mark_at(char *buf, size_t n, const char *name, yaml_mark_t m) {
+    if (strncmp(name, "--set ", 6) == 0) {
+        snprintf(buf, n, "%s: the value at character %zu", name, m.index + 1);
+    } else {
+        snprintf(buf, n, "%s:%zu:%zu", name, m.line + 1, m.column + 1);
+    }
+    return buf;
 }
 
 // libyaml's error as one line: where the construct began (its context mark), then where the
@@ -822,8 +859,9 @@ static int syntax_err(const char *path, const yaml_parser_t *p, const char *text
                 m.column++;
             }
         }
-        return cfg_errf(err, errsz, "%s:%zu:%zu: %s (byte 0x%02X)", path, m.line + 1, m.column + 1,
-                        problem, (unsigned)p->problem_value & 0xFF);
+        char w[CFG_PATH_MAX + 64];
+        return cfg_errf(err, errsz, "%s: %s (byte 0x%02X)", mark_at(w, sizeof w, path, m), problem,
+                        (unsigned)p->problem_value & 0xFF);
     }
     const char *ctx = p->context;
     yaml_mark_t c = p->context_mark;
@@ -839,10 +877,16 @@ static int syntax_err(const char *path, const yaml_parser_t *p, const char *text
         }
     }
     if (what) {
-        return cfg_errf(err, errsz, "%s:%zu:%zu: %s started here; %s:%zu:%zu: %s", path, c.line + 1,
-                        c.column + 1, what, path, m.line + 1, m.column + 1, problem);
+        char w1[CFG_PATH_MAX + 64], w2[CFG_PATH_MAX + 64];
+        return cfg_errf(err, errsz, "%s: %s started here; %s: %s", mark_at(w1, sizeof w1, path, c),
+                        what,
+                        strncmp(path, "--set ", 6) == 0
+                            ? (snprintf(w2, sizeof w2, "at character %zu", m.index + 1), w2)
+                            : mark_at(w2, sizeof w2, path, m),
+                        problem);
     }
-    return cfg_errf(err, errsz, "%s:%zu:%zu: %s%s%s", path, m.line + 1, m.column + 1, problem,
+    char w[CFG_PATH_MAX + 64];
+    return cfg_errf(err, errsz, "%s: %s%s%s", mark_at(w, sizeof w, path, m), problem,
                     ctx ? " " : "", ctx ? ctx : "");
 }
 
@@ -854,6 +898,7 @@ static int check_events(const char *path, const char *text, size_t len, char *er
     yaml_parser_initialize(&parser);
     yaml_parser_set_input_string(&parser, (const unsigned char *)text, len);
     int rc = 0, docs = 0;
+    char w[CFG_PATH_MAX + 64];
     yaml_mark_t second = {0}; // where a second document starts (reported after syntax errors)
     for (bool end = false; !end && rc == 0;) {
         yaml_event_t ev;
@@ -875,8 +920,8 @@ static int check_events(const char *path, const char *text, size_t len, char *er
         case YAML_SCALAR_EVENT:
             tag = ev.data.scalar.tag;
             if (strlen((const char *)ev.data.scalar.value) != ev.data.scalar.length) {
-                rc = cfg_errf(err, errsz, "%s:%zu:%zu: a NUL character (\\0) inside a value", path,
-                              m.line + 1, m.column + 1);
+                rc = cfg_errf(err, errsz, "%s: a NUL character (\\0) inside a value",
+                              mark_at(w, sizeof w, path, m));
             }
             break;
         case YAML_SEQUENCE_START_EVENT:
@@ -892,16 +937,15 @@ static int check_events(const char *path, const char *text, size_t len, char *er
             char shown[64];
             cfg_show((const char *)tag, strlen((const char *)tag), shown, sizeof shown);
             rc = cfg_errf(err, errsz,
-                          "%s:%zu:%zu: a YAML tag (%s): tags are not read, write the "
-                          "plain value",
-                          path, m.line + 1, m.column + 1, shown);
+                          "%s: a YAML tag (%s): tags are not read, write the plain value",
+                          mark_at(w, sizeof w, path, m), shown);
         }
         yaml_event_delete(&ev);
     }
     yaml_parser_delete(&parser);
     if (rc == 0 && docs > 1) {
-        rc = cfg_errf(err, errsz, "%s:%zu:%zu: a second YAML document: a config file holds one",
-                      path, second.line + 1, second.column + 1);
+        rc = cfg_errf(err, errsz, "%s: a second YAML document: a config file holds one",
+                      mark_at(w, sizeof w, path, second));
     }
     return rc;
 }
@@ -984,6 +1028,8 @@ int cfg_load(Config *cfg, const char *path, char *err, size_t errsz) {
         return cfg_errf(err, errsz, "%s: path too long", path);
     }
     snprintf(cfg->path, sizeof cfg->path, "%s", path);
+    snprintf(cfg->files[0], sizeof cfg->files[0], "%s", path);
+    cfg->nfiles = 1;
     return load_into(cfg, path, 0, err, errsz);
 }
 
@@ -991,8 +1037,16 @@ int cfg_load_scenario(Config *cfg, const char *path, char *err, size_t errsz) {
     if (strlen(path) >= sizeof cfg->scenario_path) {
         return cfg_errf(err, errsz, "%s: path too long", path);
     }
+    if (cfg->nfiles == CFG_FILES_MAX) {
+        return cfg_errf(err, errsz, "%s: too many scenario files (at most %d)", path,
+                        CFG_FILES_MAX - 1);
+    }
+    if (cfg->nfiles == 0) {
+        cfg->nfiles = 1; // no config file read: files[0] stays empty
+    }
     snprintf(cfg->scenario_path, sizeof cfg->scenario_path, "%s", path);
-    return load_into(cfg, path, 1, err, errsz);
+    snprintf(cfg->files[cfg->nfiles], sizeof cfg->files[0], "%s", path);
+    return load_into(cfg, path, cfg->nfiles++, err, errsz);
 }
 
 int cfg_find_scenario(const Config *cfg, const char *name, const char *const *dirs, char *out,
@@ -1022,6 +1076,91 @@ int cfg_find_scenario(const Config *cfg, const char *name, const char *const *di
     return cfg_errf(err, errsz, "--scenario %s: no %s.yaml in %s", name, name, tried);
 }
 
+// what a step's keys say it is so far: 1 move, 2 wait, 0 neither (see Loader.step_kw)
+static unsigned char step_kind(const ScnStep *st) {
+    if (!(st->duration > 0.0)) {
+        return 0;
+    }
+    return st->has[0] || st->has[1] || st->has[2] ? 1 : 2;
+}
+
+// --set LIST[index]=VALUE or LIST[index].name=VALUE: replace an item, or one key of it, or add
+// one item at the end (index == count); the item is checked whole, as in a file
+static int set_item(Loader *L, int k, const char *base, int index, const char *name,
+                    yaml_node_t *vn) {
+    ListKey lk = list_key(L, k);
+    char ipath[300];
+    snprintf(ipath, sizeof ipath, "%s[%d]", base, index);
+    if (index > *lk.count) {
+        return at(L, vn->start_mark, ipath, "no such item: the list has %d (%s[%d] adds one)",
+                  *lk.count, base, *lk.count);
+    }
+    if (index == lk.max) {
+        return at(L, vn->start_mark, ipath, "too many items (at most %d)", lk.max);
+    }
+    void *item = (char *)lk.items + (size_t)index * lk.item_size;
+    bool fresh = index == *lk.count || name[0] == '\0';
+    if (fresh) {
+        memset(item, 0, lk.item_size);
+    }
+    unsigned char *kw = keys[k].type == KT_STEPS ? &L->step_kw[index] : NULL;
+    if (kw) {
+        *kw = fresh ? 0 : step_kind(item);
+    }
+    int rc;
+    if (name[0] == '\0') {
+        if (vn->type != YAML_MAPPING_NODE) {
+            return at(L, vn->start_mark, ipath, "expected a mapping, got %s", node_kind(vn));
+        }
+        rc = read_item(L, vn, ipath, item, lk.fn);
+    } else {
+        char kpath[400];
+        snprintf(kpath, sizeof kpath, "%s.%s", ipath, name);
+        if (strchr(name, '.') != NULL) {
+            return at(L, vn->start_mark, kpath, "give one key of the item, e.g. %s.%s=VALUE", ipath,
+                      kw ? "set" : "x");
+        }
+        // the key given replaces what the item had for it
+        if (kw && (strcmp(name, "wait") == 0 || strcmp(name, "move") == 0)) {
+            *kw = 0;
+        }
+        if (kw && strcmp(name, "set") == 0) {
+            ((ScnStep *)item)->nset = 0;
+        }
+        L->key_mark = vn->start_mark;
+        rc = lk.fn(L, item, name, vn, kpath);
+    }
+    if (rc != 0 || lk.done(L, item, vn, ipath) != 0) {
+        return -1;
+    }
+    if (index == *lk.count) {
+        (*lk.count)++;
+    }
+    set_origin(L, k, vn->start_mark);
+    return 0;
+}
+
+int cfg_set_plain(Config *cfg, const char *assign, char *err, size_t errsz) {
+    const char *eq = strchr(assign, '=');
+    char path[256];
+    size_t pl = eq ? (size_t)(eq - assign) : 0;
+    if (eq == NULL || pl == 0 || pl >= sizeof path) {
+        return cfg_errf(err, errsz, "--set %s: expected key.path=value", assign);
+    }
+    memcpy(path, assign, pl);
+    path[pl] = '\0';
+    int k = key_find(path);
+    if (k < 0) {
+        return cfg_errf(err, errsz, "--set %s: %s: unknown key", assign, path);
+    }
+    char what[400];
+    if (value_set(cfg, &keys[k], eq + 1, false, what, sizeof what) != 0) {
+        return cfg_errf(err, errsz, "--set %s: %s: %s", assign, path, what);
+    }
+    cfg->origin[k] = (CfgOrigin){.src = CFG_SRC_SET, .assign = assign};
+    return 0;
+}
+
 int cfg_set(Config *cfg, const char *assign, char *err, size_t errsz) {
     const char *eq = strchr(assign, '=');
     if (eq == NULL || eq == assign) {
@@ -1034,19 +1173,67 @@ int cfg_set(Config *cfg, const char *assign, char *err, size_t errsz) {
     }
     memcpy(path, assign, pl);
     path[pl] = '\0';
+
+    // LIST[N] or LIST[N].name: an item of a list, named as the loader's messages name it
+    int index = -1;
+    const char *name = "";
+    char *br = strchr(path, '[');
+    if (br != NULL) {
+        char *end;
+        long n = strtol(br + 1, &end, 10);
+        if (end == br + 1 || *end != ']' || n < 0 || n > INT_MAX || (end[1] && end[1] != '.') ||
+            !isdigit((unsigned char)br[1])) {
+            return cfg_errf(err, errsz, "--set %s: %s: expected LIST[N] or LIST[N].key", assign,
+                            path);
+        }
+        index = (int)n;
+        name = end[1] ? end + 2 : "";
+        *br = '\0';
+    }
     int k = key_find(path);
-    if (k < 0) {
+    if (br != NULL && (k < 0 || (keys[k].type != KT_STEPS && keys[k].type != KT_GUSTS))) {
+        return cfg_errf(err, errsz, "--set %s: %s: not a list, so [N] does not apply", assign,
+                        path);
+    }
+    if (k < 0 && !is_section(path)) {
         char hint[128];
         suggest(path, hint, sizeof hint);
-        return cfg_errf(err, errsz, "--set %s: %s: %s%s", assign, path,
-                        is_section(path) ? "is a section, not a key" : "unknown key", hint);
+        return cfg_errf(err, errsz, "--set %s: %s: unknown key%s", assign, path, hint);
     }
-    char what[400];
-    if (value_set(cfg, &keys[k], eq + 1, false, what, sizeof what) != 0) {
-        return cfg_errf(err, errsz, "--set %s: %s: %s", assign, path, what);
+
+    // the value is YAML, as after "key: " in a file: a scalar, a [list] or a {mapping}
+    const char *value = eq + 1;
+    char where[CFG_PATH_MAX + 64];
+    snprintf(where, sizeof where, "--set %.*s", CFG_PATH_MAX, assign);
+    yaml_document_t doc;
+    if (parse_text(where, value, strlen(value), &doc, err, errsz) != 0) {
+        return -1;
     }
-    cfg->origin[k] = (CfgOrigin){.src = CFG_SRC_SET, .assign = assign};
-    return 0;
+    Loader L = {
+        .cfg = cfg, .doc = &doc, .file = where, .assign = assign, .err = err, .errsz = errsz};
+    yaml_node_t *root = yaml_document_get_root_node(&doc);
+    int rc;
+    if (root == NULL) {
+        // nothing after '=': an empty string, or a missing value
+        char what[400];
+        rc = k >= 0 && value_set(cfg, &keys[k], "", false, what, sizeof what) == 0
+                 ? 0
+                 : cfg_errf(err, errsz, "--set %s: %s: %s", assign, path,
+                            k >= 0 ? what : "missing value: expected a mapping of keys");
+        if (rc == 0) {
+            cfg->origin[k] = (CfgOrigin){.src = CFG_SRC_SET, .assign = assign};
+        }
+    } else if (k < 0 && root->type != YAML_MAPPING_NODE) {
+        char hint[128];
+        suggest(path, hint, sizeof hint);
+        rc = cfg_errf(err, errsz, "--set %s: %s: is a section, not a key%s", assign, path, hint);
+    } else if (br != NULL) {
+        rc = set_item(&L, k, path, index, name, root);
+    } else {
+        rc = walk_value(&L, path, root->start_mark, root);
+    }
+    yaml_document_delete(&doc);
+    return rc;
 }
 
 // --- checks across keys ------------------------------------------------------------------
@@ -1071,14 +1258,16 @@ static int resolve_inputs(Config *cfg, char *err, size_t errsz) {
         return key_err(cfg, K("controller.inputs"), err, errsz,
                        "controller.type is open_loop but no CSV of commands is given");
     }
-    // relative to the folder of the config file
-    const char *slash = strrchr(cfg->path, '/');
+    // relative to the folder of the file that set it; a --set path to the working folder
+    const CfgOrigin *o = &cfg->origin[K("controller.inputs")];
+    const char *file = o->src == CFG_SRC_FILE && o->file < cfg->nfiles ? cfg->files[o->file] : "";
+    const char *slash = strrchr(file, '/');
     int w;
     if (cfg->inputs[0] == '/' || slash == NULL) {
         w = snprintf(cfg->inputs_path, sizeof cfg->inputs_path, "%s", cfg->inputs);
     } else {
-        w = snprintf(cfg->inputs_path, sizeof cfg->inputs_path, "%.*s/%s", (int)(slash - cfg->path),
-                     cfg->path, cfg->inputs);
+        w = snprintf(cfg->inputs_path, sizeof cfg->inputs_path, "%.*s/%s", (int)(slash - file),
+                     file, cfg->inputs);
     }
     if (w < 0 || (size_t)w >= sizeof cfg->inputs_path) {
         return key_err(cfg, K("controller.inputs"), err, errsz, "path too long");

@@ -11,6 +11,7 @@
 #define CFG_PATH_MAX  1024
 #define CFG_KEYS_MAX  128
 #define CFG_STEPS_MAX 1e12 // most steps of sim.dt in sim.duration (and in sim.control_dt)
+#define CFG_FILES_MAX 9    // the config file and up to 8 scenario files laid over it
 
 typedef enum { CAM_FIXED, CAM_FOLLOW } CameraMode;
 
@@ -40,7 +41,7 @@ typedef enum { CFG_SRC_DEFAULT, CFG_SRC_FILE, CFG_SRC_SET } CfgSource;
 // where a value came from, for messages about it
 typedef struct {
     CfgSource src;
-    int file;           // 0: the config file, 1: the scenario file (CFG_SRC_FILE)
+    int file;           // index into Config.files: 0 the config file, 1.. each scenario file
     int line, col;      // 1-based position in the file (CFG_SRC_FILE)
     const char *assign; // the --set argument (CFG_SRC_SET); points into the caller's string
 } CfgOrigin;
@@ -50,13 +51,15 @@ typedef struct {
     RenderSettings render;
     DashSettings dash;
     char path[CFG_PATH_MAX];          // the config file ("" before cfg_load)
-    char scenario_path[CFG_PATH_MAX]; // the scenario file laid over it ("" for none)
+    char scenario_path[CFG_PATH_MAX]; // the last scenario file laid over it ("" for none)
     char scenario_name[64];           // scenario.name
     char scenario_text[256];          // scenario.description
     char inputs[CFG_PATH_MAX];        // controller.inputs as written
     char inputs_path[CFG_PATH_MAX];   // file actually read; set it before cfg_finish to override
     InputRow *rows;                   // open-loop commands, owned
     CfgOrigin origin[CFG_KEYS_MAX];   // per schema key
+    char files[CFG_FILES_MAX][CFG_PATH_MAX]; // files read: the config, then each scenario
+    int nfiles;
 } Config;
 
 // the built-in defaults (equal to the shipped config.yaml's physics); owns nothing yet.
@@ -66,7 +69,8 @@ void cfg_defaults(Config *cfg);
 int cfg_load(Config *cfg, const char *path, char *err, size_t errsz);
 
 // read a scenario file over cfg (after cfg_load): any keys of the config, usually a
-// scenario: section with the schedule plus what the scenario changes.
+// scenario: section with the schedule plus what the scenario changes. May be called again
+// for further scenario files (up to CFG_FILES_MAX - 1), each over the one before.
 int cfg_load_scenario(Config *cfg, const char *path, char *err, size_t errsz);
 
 // the scenario file for name: name itself when it holds a '/' or ends in .yaml, else
@@ -75,11 +79,19 @@ int cfg_load_scenario(Config *cfg, const char *path, char *err, size_t errsz);
 int cfg_find_scenario(const Config *cfg, const char *name, const char *const *dirs, char *out,
                       size_t outsz, char *err, size_t errsz);
 
-// apply one "key.path=value" with the same checks as the file. assign must outlive cfg.
+// apply one "key.path=value" with the same checks as the file. The value is YAML, as after
+// "key: " in a file: a scalar, a flow list ([a, b]) or a flow mapping ({t: 1, x: 2}).
+// key.path may name a list item as messages do: LIST[N] replaces item N (N = the count adds
+// one at the end), LIST[N].key replaces one key of it. assign must outlive cfg.
 int cfg_set(Config *cfg, const char *assign, char *err, size_t errsz);
 
+// apply one "key.path=value" whose value is taken literally as a plain scalar (not parsed as
+// YAML): for values a program fills in, such as a folder named by an option.
+int cfg_set_plain(Config *cfg, const char *assign, char *err, size_t errsz);
+
 // fill derived defaults (initial.l from reference.l), check the keys against each other and
-// load the open-loop CSV. Call once, after cfg_load and the cfg_set calls.
+// load the open-loop CSV (controller.inputs relative to the folder of the file that set it,
+// or to the working folder when --set gave it). Call once, after cfg_load and the cfg_set calls.
 int cfg_finish(Config *cfg, char *err, size_t errsz);
 
 // free what cfg owns.
