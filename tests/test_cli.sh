@@ -226,6 +226,24 @@ EOF
         has "no such item: the list has 1" "$T/err"
 }
 
+t_save_config() {
+    # what a run used, as one file: replayed alone it gives the same bytes
+    printf 't,T1,T2,T3,T4,u_l\n0,4.905,4.905,4.905,4.905,0\n' >"$T/eff.csv"
+    local a=(run --config "$CFG" --scenario heavy --scenario gust --set 'disturbances.gusts[0].x=8'
+        --set 'scenario.steps[1].move=5' --set sim.seed=7 --set disturbances.noise.phi=0.01 --quiet)
+    "$Q" "${a[@]}" --csv "$T/s1.csv" --save-config "$T/eff.yaml" || return 1
+    (cd / && "$Q" run --config "$T/eff.yaml" --csv "$T/s2.csv" --quiet) &&
+        cmp -s "$T/s1.csv" "$T/s2.csv" && cmp -s "$T/s1.events.csv" "$T/s2.events.csv" || return 1
+    # an open-loop run and its CSV path, from another folder
+    (cd "$T" && "$Q" run --config "$CFG" --set controller.type=open_loop \
+        --set controller.inputs=eff.csv --duration 1 --csv o1.csv --save-config o.yaml --quiet) &&
+        (cd / && "$Q" run --config "$T/o.yaml" --csv "$T/o2.csv" --quiet) &&
+        cmp -s "$T/o1.csv" "$T/o2.csv" || return 1
+    status 0 "$Q" run --config "$CFG" --duration 0.1 --quiet --save-config - && has "^  seed: 1$" "$T/out" &&
+        status 1 "$Q" run --config "$CFG" --save-config "$T/none/x.yaml" && one_line "$T/err" &&
+        has "save-config .*: cannot write" "$T/err"
+}
+
 check help t_help
 check run_shipped t_run_shipped
 check csv_header_and_time t_csv_header_and_time
@@ -245,5 +263,6 @@ check scenario_file_errors t_scenario_file_errors
 check config_strict t_config_strict
 check step_count t_step_count
 check overlays t_overlays
+check save_config t_save_config
 echo "$passed passed, $failed failed, 0 skipped" >&2
 [ "$failed" = 0 ]

@@ -427,6 +427,125 @@ static void test_overlays_and_paths(void) {
     cfg_fini(&cfg);
 }
 
+// the effective config of cfg as text (free() it)
+static char *effective_text(const Config *cfg) {
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&buf, &len);
+    if (f == NULL) {
+        return NULL;
+    }
+    char err[256];
+    int rc = cfg_write_effective(cfg, f, err, sizeof err);
+    fclose(f);
+    if (rc != 0) {
+        free(buf);
+        return NULL;
+    }
+    return buf;
+}
+
+// two loaded configs define the same run and the same outputs
+static int same_run(const Config *a, const Config *b) {
+    SimDef x = a->sim, y = b->sim;
+    int bad = 0;
+    if (x.nrows != y.nrows || (x.nrows && memcmp(x.rows, y.rows, x.nrows * sizeof *x.rows))) {
+        fprintf(stderr, "  open-loop rows differ\n");
+        bad++;
+    }
+    x.rows = y.rows = NULL;
+#define SAME(field)                                                                                \
+    if (memcmp(&x.field, &y.field, sizeof x.field) != 0) {                                         \
+        fprintf(stderr, "  SimDef." #field " differs\n");                                          \
+        bad++;                                                                                     \
+    }
+    SAME(params) SAME(initial) SAME(ref) SAME(dt) SAME(control_dt) SAME(duration) SAME(seed);
+    SAME(controller) SAME(gains) SAME(disturb) SAME(safety) SAME(scenario) SAME(pad_x);
+    SAME(target_x) SAME(hook_mass) SAME(tension_check);
+#undef SAME
+    if (memcmp(&x, &y, sizeof x) != 0) {
+        fprintf(stderr, "  SimDef differs\n");
+        bad++;
+    }
+    // the same render settings; out_dir is written absolute (checked by the caller)
+    RenderSettings ra = a->render, rb = b->render;
+    memset(ra.out_dir, 0, sizeof ra.out_dir);
+    memset(rb.out_dir, 0, sizeof rb.out_dir);
+    if (memcmp(&ra, &rb, sizeof ra) != 0 || memcmp(&a->dash, &b->dash, sizeof a->dash) != 0 ||
+        strcmp(a->scenario_name, b->scenario_name) != 0 ||
+        strcmp(a->scenario_text, b->scenario_text) != 0) {
+        fprintf(stderr, "  render, dashboard or scenario text differs\n");
+        bad++;
+    }
+    return bad;
+}
+
+// config + scenario + --set (a list item, a path) -> the effective file -> loaded alone over
+// the defaults: the same run, and writing it again gives the same text
+static void test_effective(void) {
+    char cwd[1024];
+    ENSURE(getcwd(cwd, sizeof cwd) != NULL);
+    write_file("eff.csv", "t,T1,T2,T3,T4,u_l\n0,4.905,4.905,4.905,4.905,0\n1,5,5,5,5,0.1\n");
+    static const char *const sets[][6] = {
+        {"disturbances.gusts[0].x=8", "scenario.steps[1].move=5", "model.m_p=0.6",
+         "render.out_dir=shots", "scenario.description=a \"quoted\" line\twith a tab", NULL},
+        {"controller.type=open_loop", "controller.inputs=eff.csv",
+         "disturbances.gusts[1]={t: 12, "
+         "duration: 1, z: -1}",
+         "sim.seed=18446744073709551615", NULL},
+    };
+    for (size_t v = 0; v < sizeof sets / sizeof sets[0]; v++) {
+        Config a, b;
+        char err[1024] = "";
+        // a --set path is relative to the working folder: work in the temporary folder
+        ENSURE(chdir(tmpdir) == 0);
+        cfg_defaults(&a);
+        int rc = cfg_load(&a, QT_SOURCE_DIR "/config.yaml", err, sizeof err);
+        rc = rc ? rc : cfg_load_scenario(&a, QT_SOURCE_DIR "/scenarios/gust.yaml", err, sizeof err);
+        for (int k = 0; rc == 0 && sets[v][k]; k++) {
+            rc = cfg_set(&a, sets[v][k], err, sizeof err);
+        }
+        rc = rc ? rc : cfg_finish(&a, err, sizeof err);
+        char *text = rc == 0 ? effective_text(&a) : NULL;
+        ENSURE(chdir(cwd) == 0);
+        if (rc != 0) {
+            fprintf(stderr, "  %s\n", err);
+        }
+        ENSURE(rc == 0 && text != NULL);
+        const char *path = write_file("effective.yaml", text);
+
+        // from another folder, alone over the defaults
+        cfg_defaults(&b);
+        rc = cfg_load(&b, path, err, sizeof err);
+        rc = rc ? rc : cfg_finish(&b, err, sizeof err);
+        if (rc != 0) {
+            fprintf(stderr, "  %s\n%s", err, text);
+        }
+        ENSURE(rc == 0);
+        ENSURE(same_run(&a, &b) == 0);
+        char *again = effective_text(&b);
+        ENSURE(again != NULL);
+        const char *body = strstr(text, "\nmodel:"), *body2 = strstr(again, "\nmodel:");
+        ENSURE(body != NULL && body2 != NULL);
+        ENSURE_STR(body, body2); // only the header's list of files differs
+        if (v == 0) {
+            ENSURE(a.sim.disturb.gusts[0].vx == 8.0 && a.sim.scenario.steps[1].duration == 5.0);
+            char want[1100];
+            snprintf(want, sizeof want, "out_dir: \"%s/shots\"", tmpdir);
+            ENSURE_CONTAINS(text, want);
+        } else {
+            ENSURE(b.sim.nrows == 2 && b.sim.disturb.ngusts == 2);
+            char want[1100];
+            snprintf(want, sizeof want, "inputs: \"%s/eff.csv\"", tmpdir);
+            ENSURE_CONTAINS(text, want);
+        }
+        free(text);
+        free(again);
+        cfg_fini(&a);
+        cfg_fini(&b);
+    }
+}
+
 static void test_inputs_csv(void) {
     InputRow *rows = NULL;
     size_t n = 0;
@@ -763,6 +882,7 @@ static const TestCase cases[] = {
     {"set", test_set},
     {"set_yaml", test_set_yaml},
     {"overlays_and_paths", test_overlays_and_paths},
+    {"effective", test_effective},
     {"inputs_csv", test_inputs_csv},
     {"open_loop_config", test_open_loop_config},
     {"save_gains", test_save_gains},

@@ -50,6 +50,13 @@ int cli_common(int argc, char **argv, int *i, CliCommon *c) {
         }
         return r;
     }
+    r = cli_value(argc, argv, i, "--save-config", &v);
+    if (r != 0) {
+        if (r > 0) {
+            c->save_config = v;
+        }
+        return r;
+    }
     r = cli_value(argc, argv, i, "--set", &v);
     if (r > 0) {
         if (c->nsets == CLI_SETS_MAX) {
@@ -153,6 +160,21 @@ int cli_load_config(const CliCommon *c, const char *const *extra, const char *in
         fprintf(stderr, "%s\n", err);
         cfg_fini(cfg);
         return 2;
+    }
+    if (c->save_config) {
+        // what this run uses, replayable alone with --config
+        bool out = strcmp(c->save_config, "-") == 0;
+        FILE *f = out ? stdout : fopen(c->save_config, "w");
+        int rc = f ? cfg_write_effective(cfg, f, err, sizeof err) : -1;
+        if (f && !out && fclose(f) != 0) {
+            rc = -1;
+        }
+        if (rc != 0) {
+            fprintf(stderr, PROG ": --save-config %s: cannot write: %s\n", c->save_config,
+                    strerror(errno));
+            cfg_fini(cfg);
+            return 1;
+        }
     }
     return 0;
 }

@@ -16,6 +16,7 @@ typedef struct {
     int nscenarios;
     const char *sets[CLI_SETS_MAX]; // --set k=v, in order
     int nsets;
+    const char *save_config; // --save-config FILE: the effective config, written once loaded
 } CliCommon;
 
 // does argv[*i] name option name, as "--name VALUE" or "--name=VALUE"? Returns 1 and sets
@@ -23,7 +24,8 @@ typedef struct {
 // on stderr) when the value is missing.
 int cli_value(int argc, char **argv, int *i, const char *name, const char **val);
 
-// take --config, --scenario and --set at argv[*i]: 1 taken, 0 not these, -1 error (message printed)
+// take --config, --scenario, --set and --save-config at argv[*i]: 1 taken, 0 not these, -1 error
+// (message printed)
 int cli_common(int argc, char **argv, int *i, CliCommon *c);
 
 // a command's own option: "--name VALUE" into *value, or a flag "--name" setting *flag
@@ -44,9 +46,10 @@ double cli_now(void);
 
 // load the config of c into cfg: defaults, the file, each scenario in order (later wins), the
 // --set overrides, extra assignments (NULL-terminated, may be NULL; plain values, not YAML),
-// then the checks. inputs, when not NULL, is an
-// open-loop CSV named on the command line (relative to the working folder). Prints the
-// one-line error and returns 2 on failure, 0 on success.
+// then the checks; then --save-config, when given, gets the effective config ('-': stdout). inputs,
+// when not NULL, is an open-loop CSV named on the command line (relative to the working folder).
+// Prints the one-line error and returns 2 on failure (1 when --save-config cannot be written), 0 on
+// success.
 int cli_load_config(const CliCommon *c, const char *const *extra, const char *inputs, Config *cfg);
 
 // parse a number option value; prints an error naming the option and returns -1 on failure

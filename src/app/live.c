@@ -85,6 +85,7 @@ static const char live_usage[] =
     "  --set KEY=VALUE    override a config key, e.g. --set dashboard.speed=0.5 (repeatable);\n"
     "                     VALUE is YAML ('[a, b]', '{t: 1, x: 2}'), KEY may name a list item:\n"
     "                     --set disturbances.gusts[0].x=8\n"
+    "  --save-config FILE write the effective config of the session to FILE as it starts\n"
     "  --help             this text\n"
     "\n"
     "It needs a terminal on stdin and stdout. Without one: '" PROG " run' for a headless run,\n"

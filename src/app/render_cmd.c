@@ -35,6 +35,7 @@ static const char render_usage[] =
     "  --set KEY=VALUE    override a config key, e.g. --set render.camera=follow (repeatable);\n"
     "                     VALUE is YAML ('[a, b]', '{t: 1, x: 2}'), KEY may name a list item:\n"
     "                     --set disturbances.gusts[0].x=8\n"
+    "  --save-config FILE write the effective config to FILE; --config FILE alone replays it\n"
     "  --data-dir DIR     folder with shaders/ and assets/ (default: $QUADTETHER_DATA, the\n"
     "                     source tree when run from the build tree, else the installed one)\n"
     "  --quiet            no progress line and no summary\n"

@@ -29,6 +29,8 @@ static const char run_usage[] =
     "  --set KEY=VALUE    override a config key, e.g. --set model.m_p=0.8 (repeatable); VALUE\n"
     "                     is YAML ('[a, b]', '{t: 1, x: 2}'), KEY may name a list item as\n"
     "                     messages do: --set disturbances.gusts[0].x=8\n"
+    "  --save-config FILE write the effective config (every key, lists in full, absolute paths)\n"
+    "                     to FILE ('-' for stdout); --config FILE alone replays the run\n"
     "  --summary FORMAT   text (default) or json\n"
     "  --quiet            no summary\n"
     "  --help             this text\n"

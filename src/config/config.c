@@ -1250,6 +1250,20 @@ static bool from_default(const Config *cfg, const char *path) {
     return k < 0 || cfg->origin[k].src == CFG_SRC_DEFAULT;
 }
 
+// controller.inputs relative to the folder of the file that set it; a --set path to the
+// working folder. Returns what snprintf returns.
+static int inputs_where(const Config *cfg, char *out, size_t n) {
+    int k = K("controller.inputs");
+    const CfgOrigin *o = k >= 0 ? &cfg->origin[k] : NULL;
+    const char *file =
+        o && o->src == CFG_SRC_FILE && o->file < cfg->nfiles ? cfg->files[o->file] : "";
+    const char *slash = strrchr(file, '/');
+    if (cfg->inputs[0] == '/' || slash == NULL) {
+        return snprintf(out, n, "%s", cfg->inputs);
+    }
+    return snprintf(out, n, "%.*s/%s", (int)(slash - file), file, cfg->inputs);
+}
+
 static int resolve_inputs(Config *cfg, char *err, size_t errsz) {
     if (cfg->inputs_path[0]) {
         return 0; // set by the caller (a command-line path)
@@ -1258,17 +1272,7 @@ static int resolve_inputs(Config *cfg, char *err, size_t errsz) {
         return key_err(cfg, K("controller.inputs"), err, errsz,
                        "controller.type is open_loop but no CSV of commands is given");
     }
-    // relative to the folder of the file that set it; a --set path to the working folder
-    const CfgOrigin *o = &cfg->origin[K("controller.inputs")];
-    const char *file = o->src == CFG_SRC_FILE && o->file < cfg->nfiles ? cfg->files[o->file] : "";
-    const char *slash = strrchr(file, '/');
-    int w;
-    if (cfg->inputs[0] == '/' || slash == NULL) {
-        w = snprintf(cfg->inputs_path, sizeof cfg->inputs_path, "%s", cfg->inputs);
-    } else {
-        w = snprintf(cfg->inputs_path, sizeof cfg->inputs_path, "%.*s/%s", (int)(slash - file),
-                     file, cfg->inputs);
-    }
+    int w = inputs_where(cfg, cfg->inputs_path, sizeof cfg->inputs_path);
     if (w < 0 || (size_t)w >= sizeof cfg->inputs_path) {
         return key_err(cfg, K("controller.inputs"), err, errsz, "path too long");
     }
@@ -1743,4 +1747,210 @@ int cfg_save_gains(const char *path, const PidGains gains[LOOP_COUNT], char *err
     free(out);
     free(text);
     return rc;
+}
+
+// --- the effective config -----------------------------------------------------------------
+
+// text as a YAML double-quoted scalar
+static void put_quoted(FILE *f, const char *text) {
+    fputc('"', f);
+    for (const unsigned char *c = (const unsigned char *)text; *c; c++) {
+        if (*c == '"' || *c == '\\') {
+            fprintf(f, "\\%c", *c);
+        } else if (*c == '\n') {
+            fputs("\\n", f);
+        } else if (*c == '\t') {
+            fputs("\\t", f);
+        } else if (*c < 0x20 || *c == 0x7f) {
+            fprintf(f, "\\x%02X", *c);
+        } else {
+            fputc(*c, f);
+        }
+    }
+    fputc('"', f);
+}
+
+static void put_double(FILE *f, double v) {
+    char b[40];
+    cfg_format_double(v, b, sizeof b);
+    fputs(b, f);
+}
+
+// path as an absolute path: joined to the working folder when relative
+static void put_path(FILE *f, const char *path) {
+    char abs[2 * CFG_PATH_MAX + 2], cwd[CFG_PATH_MAX];
+    if (path[0] != '\0' && path[0] != '/' && getcwd(cwd, sizeof cwd) != NULL) {
+        snprintf(abs, sizeof abs, "%s/%s", cwd, path);
+        put_quoted(f, abs);
+    } else {
+        put_quoted(f, path);
+    }
+}
+
+static void put_step(FILE *f, const ScnStep *st) {
+    const char *sep = "";
+    fputc('{', f);
+    if (st->duration > 0.0) {
+        fputs(step_kind(st) == 1 ? "move: " : "wait: ", f);
+        put_double(f, st->duration);
+        sep = ", ";
+    }
+    static const char *const axes[3] = {"x", "z", "l"};
+    for (int i = 0; i < 3; i++) {
+        if (st->has[i]) {
+            fprintf(f, "%s%s: ", sep, axes[i]);
+            put_double(f, st->target[i]);
+            sep = ", ";
+        }
+    }
+    if (st->until == SCN_UNTIL_TOUCHDOWN) {
+        fprintf(f, "%suntil: touchdown", sep);
+        sep = ", ";
+    }
+    if (st->release) {
+        fprintf(f, "%srelease: true", sep);
+        sep = ", ";
+    }
+    if (st->nset > 0) {
+        fprintf(f, "%sset: {", sep);
+        for (int j = 0; j < st->nset; j++) {
+            fprintf(f, "%s%s.%s: ", j ? ", " : "", loop_names[st->set[j].loop],
+                    pid_term_names[st->set[j].gain]);
+            put_double(f, st->set[j].value);
+        }
+        fputc('}', f);
+    }
+    fputc('}', f);
+}
+
+// the value of key k after "name:", at nesting depth
+static void put_value(FILE *f, const Config *cfg, const Key *k, int depth) {
+    const char *base = (const char *)cfg + k->off;
+    switch (k->type) {
+    case KT_DOUBLE:
+        fputc(' ', f);
+        put_double(f, *(const double *)(const void *)base);
+        break;
+    case KT_INT:
+        fprintf(f, " %d", *(const int *)(const void *)base);
+        break;
+    case KT_U64:
+        fprintf(f, " %llu", (unsigned long long)*(const uint64_t *)(const void *)base);
+        break;
+    case KT_BOOL:
+        fputs(*(const bool *)(const void *)base ? " true" : " false", f);
+        break;
+    case KT_ENUM: {
+        int i = k->size == sizeof(bool) ? *(const bool *)(const void *)base
+                                        : *(const int *)(const void *)base;
+        fprintf(f, " %s", k->names[i]);
+        break;
+    }
+    case KT_STRING:
+        fputc(' ', f);
+        if (strcmp(k->path, "controller.inputs") == 0) {
+            // where the run read it (or would read it), so the file replays from anywhere
+            char where[CFG_PATH_MAX];
+            if (cfg->inputs_path[0]) {
+                put_path(f, cfg->inputs_path);
+            } else if (cfg->inputs[0] && inputs_where(cfg, where, sizeof where) > 0) {
+                put_path(f, where);
+            } else {
+                put_quoted(f, "");
+            }
+        } else if (strcmp(k->path, "render.out_dir") == 0) {
+            put_path(f, base);
+        } else {
+            put_quoted(f, base);
+        }
+        break;
+    case KT_GROUND:
+        fputc(' ', f);
+        if (cfg->sim.params.ground) {
+            put_double(f, cfg->sim.params.ground_z);
+        } else {
+            fputs("none", f);
+        }
+        break;
+    case KT_STEPS:
+    case KT_GUSTS: {
+        int n = k->type == KT_STEPS ? cfg->sim.scenario.nsteps : cfg->sim.disturb.ngusts;
+        if (n == 0) {
+            fputs(" []", f);
+        }
+        for (int i = 0; i < n; i++) {
+            fprintf(f, "\n%*s- ", 2 * (depth + 1), "");
+            if (k->type == KT_STEPS) {
+                put_step(f, &cfg->sim.scenario.steps[i]);
+                continue;
+            }
+            const Gust *g = &cfg->sim.disturb.gusts[i];
+            fputs("{t: ", f);
+            put_double(f, g->t0);
+            fputs(", duration: ", f);
+            put_double(f, g->duration);
+            fputs(", x: ", f);
+            put_double(f, g->vx);
+            fputs(", z: ", f);
+            put_double(f, g->vz);
+            fputc('}', f);
+        }
+        break;
+    }
+    }
+    fputc('\n', f);
+}
+
+// the keys below prefix ("" for all) as nested mappings, in the order of the schema table
+static void put_level(FILE *f, const Config *cfg, const char *prefix, int depth) {
+    size_t pl = strlen(prefix);
+    for (int i = 0; i < KEY_COUNT; i++) {
+        const char *rest = keys[i].path + pl;
+        if (strncmp(keys[i].path, prefix, pl) != 0) {
+            continue;
+        }
+        // each name once, where the table first has it
+        size_t cl = strcspn(rest, ".");
+        bool seen = false;
+        for (int j = 0; j < i && !seen; j++) {
+            const char *r = keys[j].path + pl;
+            seen = strncmp(keys[j].path, prefix, pl) == 0 && strncmp(r, rest, cl) == 0 &&
+                   (r[cl] == '.' || r[cl] == '\0');
+        }
+        if (seen) {
+            continue;
+        }
+        fprintf(f, "%*s%.*s:", 2 * depth, "", (int)cl, rest);
+        if (rest[cl] == '\0') {
+            put_value(f, cfg, &keys[i], depth);
+        } else {
+            char sub[256];
+            snprintf(sub, sizeof sub, "%s%.*s.", prefix, (int)cl, rest);
+            fputc('\n', f);
+            put_level(f, cfg, sub, depth + 1);
+        }
+    }
+}
+
+int cfg_write_effective(const Config *cfg, FILE *f, char *err, size_t errsz) {
+    fputs("# quadtether: the effective config of a run, every key written out (lists in full,\n"
+          "# absolute paths, the seed). Replay it alone: quadtether run --config THIS_FILE\n",
+          f);
+    bool set = false;
+    for (int k = 0; k < KEY_COUNT; k++) {
+        set = set || cfg->origin[k].src == CFG_SRC_SET;
+    }
+    for (int i = 0; i < cfg->nfiles; i++) {
+        char shown[CFG_PATH_MAX];
+        cfg_show(cfg->files[i], strlen(cfg->files[i]), shown, sizeof shown);
+        fprintf(f, "# %s %s\n", i == 0 ? "from" : "   +", shown[0] ? shown : "(defaults)");
+    }
+    if (set) {
+        fputs("#    + --set overrides\n", f);
+    }
+    put_level(f, cfg, "", 0);
+    if (fflush(f) != 0 || ferror(f)) {
+        return cfg_errf(err, errsz, "cannot write the effective config: %s", strerror(errno));
+    }
+    return 0;
 }

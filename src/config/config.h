@@ -5,6 +5,7 @@
 
 #include <stdbool.h>
 #include <stddef.h>
+#include <stdio.h>
 
 #include "core/sim.h"
 
@@ -93,6 +94,11 @@ int cfg_set_plain(Config *cfg, const char *assign, char *err, size_t errsz);
 // load the open-loop CSV (controller.inputs relative to the folder of the file that set it,
 // or to the working folder when --set gave it). Call once, after cfg_load and the cfg_set calls.
 int cfg_finish(Config *cfg, char *err, size_t errsz);
+
+// write the effective config of cfg (after cfg_finish) to f as one self-contained YAML file:
+// every key of the schema with the value the run uses, lists in full, paths absolute, the
+// seed; loaded alone over the defaults it gives the same run. Returns 0, or -1 with err.
+int cfg_write_effective(const Config *cfg, FILE *f, char *err, size_t errsz);
 
 // free what cfg owns.
 void cfg_fini(Config *cfg);
