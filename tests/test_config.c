@@ -382,7 +382,7 @@ static void test_overlays_and_paths(void) {
     write_file("ov/other/cmds.csv", "t,T1,T2,T3,T4,u_l\n0,4.905,4.905,4.905,4.905,0\n");
     write_file("ov/two.yaml", "reference:\n  x: 2\n");
     write_file("ov/bad.yaml", "winch:\n  length_max: 0.1\n");
-    char one[700], two[700], badp[700];
+    char one[1500], two[1500], badp[1500];
     snprintf(one, sizeof one, "%s/one.yaml", sub);
     snprintf(two, sizeof two, "%s/two.yaml", dir);
     snprintf(badp, sizeof badp, "%s/bad.yaml", dir);
@@ -401,7 +401,7 @@ static void test_overlays_and_paths(void) {
     ENSURE_NEAR(cfg.sim.ref.x, 2, 0);
     ENSURE_NEAR(cfg.sim.params.m_p, 0.7, 0);
     // the CSV beside the scenario that names it, not beside the config
-    char want[800];
+    char want[1600];
     snprintf(want, sizeof want, "%s/cmds.csv", sub);
     ENSURE_STR(cfg.inputs_path, want);
     ENSURE(cfg.sim.nrows == 1);
