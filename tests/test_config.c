@@ -123,7 +123,7 @@ static void test_bad_files(void) {
          "3:24: scenario.steps[0].until: expected touchdown"},
         {"scenario:\n  steps: 3\n", "2:10: scenario.steps: expected a list, got a value"},
         {"scenario:\n  steps:\n    - {move: 2, l: 50}\n",
-         "scenario.steps: step 0: rope target 50 m is outside"},
+         "3:5: scenario.steps[0].l: rope target 50 m is outside"},
         {"disturbances:\n  gusts:\n    - {t: 1}\n",
          "3:7: disturbances.gusts[0]: a gust needs t >= 0 and duration > 0"},
         {"disturbances:\n  gusts:\n    - {t: 1, duration: 2, speed: 3}\n",

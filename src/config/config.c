@@ -234,7 +234,8 @@ void cfg_fini(Config *cfg) {
 // --- messages ------------------------------------------------------------------------
 
 // "where: key: " for key k according to where its value came from
-static void origin_prefix(const Config *cfg, int k, char *buf, size_t n) {
+// "where: name: " for key k, or a part of it (name: "scenario.steps[2].l")
+static void origin_prefix_named(const Config *cfg, int k, const char *name, char *buf, size_t n) {
     const CfgOrigin *o = &cfg->origin[k];
     const char *file = cfg->path[0] ? cfg->path : "config";
     if (o->src == CFG_SRC_FILE && o->file > 0 && o->file < cfg->nfiles) {
@@ -242,15 +243,19 @@ static void origin_prefix(const Config *cfg, int k, char *buf, size_t n) {
     }
     switch (o->src) {
     case CFG_SRC_FILE:
-        snprintf(buf, n, "%s:%d:%d: %s", file, o->line, o->col, keys[k].path);
+        snprintf(buf, n, "%s:%d:%d: %s", file, o->line, o->col, name);
         break;
     case CFG_SRC_SET:
-        snprintf(buf, n, "--set %s: %s", o->assign, keys[k].path);
+        snprintf(buf, n, "--set %s: %s", o->assign, name);
         break;
     default:
-        snprintf(buf, n, "%s: %s (built-in default)", file, keys[k].path);
+        snprintf(buf, n, "%s: %s (built-in default)", file, name);
         break;
     }
+}
+
+static void origin_prefix(const Config *cfg, int k, char *buf, size_t n) {
+    origin_prefix_named(cfg, k, keys[k].path, buf, n);
 }
 
 static int key_err(const Config *cfg, int k, char *err, size_t n, const char *fmt, ...) {
@@ -1392,10 +1397,14 @@ int cfg_finish(Config *cfg, char *err, size_t errsz) {
     for (int k = 0; k < d->scenario.nsteps; k++) {
         const ScnStep *st = &d->scenario.steps[k];
         if (st->has[2] && (st->target[2] < p->length_min || st->target[2] > p->length_max)) {
-            return key_err(cfg, K("scenario.steps"), err, errsz,
-                           "step %d: rope target %g m is outside [winch.length_min, "
-                           "winch.length_max] = [%g, %g] m",
-                           k, st->target[2], p->length_min, p->length_max);
+            // named as --set names it: scenario.steps[k].l
+            char item[64], where[CFG_PATH_MAX + 160];
+            snprintf(item, sizeof item, "scenario.steps[%d].l", k);
+            origin_prefix_named(cfg, K("scenario.steps"), item, where, sizeof where);
+            return cfg_errf(err, errsz,
+                            "%s: rope target %g m is outside [winch.length_min, "
+                            "winch.length_max] = [%g, %g] m",
+                            where, st->target[2], p->length_min, p->length_max);
         }
     }
     if (cfg->render.width % 2 || cfg->render.height % 2) {
