@@ -325,6 +325,11 @@ static void test_set_yaml(void) {
     ENSURE_NEAR(sc->steps[1].duration, 3, 0);
     ENSURE(sc->steps[1].has[0] && sc->steps[1].target[0] == 1.0);
     ENSURE(sc->steps[2].nset == 1 && sc->steps[2].set[0].loop == LOOP_Z);
+    // one gain change of a step, by the name messages give it: replaced, then one added
+    ENSURE(cfg_set(&cfg, "scenario.steps[2].set.z.ki=0.5", err, sizeof err) == 0);
+    ENSURE(sc->steps[2].nset == 1 && sc->steps[2].set[0].value == 0.5);
+    ENSURE(cfg_set(&cfg, "scenario.steps[2].set.phi.kd=0", err, sizeof err) == 0);
+    ENSURE(sc->steps[2].nset == 2 && sc->steps[2].set[1].loop == LOOP_PHI);
     ENSURE_NEAR(cfg.sim.params.m_q, 2, 0);
     ENSURE_NEAR(cfg.sim.params.m_p, 0.6, 0);
     ENSURE_STR(cfg.scenario_name, "two words");
@@ -351,6 +356,11 @@ static void test_set_yaml(void) {
         {"model={mq: 1}", "model.mq: unknown key (did you mean 'model.m_q'?)"},
         {"model=3", "model: is a section, not a key"},
         {"model.m_q=", "model.m_q: missing value"},
+        {"scenario.steps[2].set.phi.kx=1", "scenario.steps[2].set.phi.kx: expected LOOP.GAIN"},
+        {"scenario.steps[0].move.x=1", "give one key of the item"},
+        // an argument over several lines is shown on one
+        {"model.m_q=1\n---\n2", "--set model.m_q=1\\n---\\n2: the value at character 3: a "
+                                "second YAML document"},
     };
     int nbad = 0;
     for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {

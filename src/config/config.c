@@ -245,9 +245,12 @@ static void origin_prefix_named(const Config *cfg, int k, const char *name, char
     case CFG_SRC_FILE:
         snprintf(buf, n, "%s:%d:%d: %s", file, o->line, o->col, name);
         break;
-    case CFG_SRC_SET:
-        snprintf(buf, n, "--set %s: %s", o->assign, name);
+    case CFG_SRC_SET: {
+        char shown[400];
+        cfg_show(o->assign, strlen(o->assign), shown, sizeof shown);
+        snprintf(buf, n, "--set %s: %s", shown, name);
         break;
+    }
     default:
         snprintf(buf, n, "%s: %s (built-in default)", file, name);
         break;
@@ -502,7 +505,9 @@ static int at(Loader *L, yaml_mark_t m, const char *path, const char *fmt, ...) 
     vsnprintf(what, sizeof what, fmt, ap);
     va_end(ap);
     if (L->assign) {
-        return cfg_errf(L->err, L->errsz, "--set %s: %s: %s", L->assign, path, what);
+        char shown[400];
+        cfg_show(L->assign, strlen(L->assign), shown, sizeof shown);
+        return cfg_errf(L->err, L->errsz, "--set %s: %s: %s", shown, path, what);
     }
     return cfg_errf(L->err, L->errsz, "%s:%zu:%zu: %s: %s", L->file, m.line + 1, m.column + 1, path,
                     what);
@@ -625,6 +630,51 @@ static int gust_done(Loader *L, void *item, yaml_node_t *n, const char *path) {
 }
 
 // scenario.steps: [{wait: s} | {move: s, x, z, l, until}, release, set: {loop.gain: v}]
+// one gain change "LOOP.GAIN: value" of a step (name at mark km, its value vn); replace says
+// an earlier change of the same gain in the step gives way (--set ...set.phi.kd=V)
+static int step_gain(Loader *L, ScnStep *st, const char *name, yaml_mark_t km, yaml_node_t *vn,
+                     const char *kpath, bool replace) {
+    const char *dot = strchr(name, '.');
+    int loop = -1, gain = -1;
+    for (int l = 0; dot && l < LOOP_COUNT; l++) {
+        if (strlen(loop_names[l]) == (size_t)(dot - name) &&
+            strncmp(name, loop_names[l], (size_t)(dot - name)) == 0) {
+            loop = l;
+        }
+    }
+    for (int k = 0; dot && k < PID_TERM_COUNT; k++) {
+        if (strcmp(dot + 1, pid_term_names[k]) == 0) {
+            gain = k;
+        }
+    }
+    if (loop < 0 || gain < 0) {
+        return at(L, km, kpath,
+                  "expected LOOP.GAIN with LOOP x, z, theta, phi or l "
+                  "and GAIN kp, ki or kd");
+    }
+    int slot = st->nset;
+    for (int j = 0; replace && j < st->nset; j++) {
+        if (st->set[j].loop == (Loop)loop && st->set[j].gain == (PidTerm)gain) {
+            slot = j;
+        }
+    }
+    if (slot == SCN_SETS_MAX) {
+        return at(L, km, kpath, "too many gain changes in one step (at most %d)", SCN_SETS_MAX);
+    }
+    double val;
+    if (node_number(L, vn, kpath, &val) != 0) {
+        return -1;
+    }
+    if (val < 0.0) {
+        return at(L, vn->start_mark, kpath, "must be >= 0 (got %g)", val);
+    }
+    st->set[slot] = (ScnSet){.loop = (Loop)loop, .gain = (PidTerm)gain, .value = val};
+    if (slot == st->nset) {
+        st->nset++;
+    }
+    return 0;
+}
+
 static int step_set(Loader *L, ScnStep *st, yaml_node_t *v, const char *path) {
     if (v->type != YAML_MAPPING_NODE) {
         return at(L, v->start_mark, path, "expected a mapping of gains, e.g. {phi.kd: 0}");
@@ -634,40 +684,11 @@ static int step_set(Loader *L, ScnStep *st, yaml_node_t *v, const char *path) {
         const char *name = kn->type == YAML_SCALAR_NODE ? (const char *)kn->data.scalar.value : "";
         char kpath[400];
         snprintf(kpath, sizeof kpath, "%s.%s", path, name);
-        if (dup_check(L, v, pr, kpath) != 0) {
+        if (dup_check(L, v, pr, kpath) != 0 ||
+            step_gain(L, st, name, kn->start_mark, yaml_document_get_node(L->doc, pr->value), kpath,
+                      false) != 0) {
             return -1;
         }
-        const char *dot = strchr(name, '.');
-        int loop = -1, gain = -1;
-        for (int l = 0; dot && l < LOOP_COUNT; l++) {
-            if (strlen(loop_names[l]) == (size_t)(dot - name) &&
-                strncmp(name, loop_names[l], (size_t)(dot - name)) == 0) {
-                loop = l;
-            }
-        }
-        for (int k = 0; dot && k < PID_TERM_COUNT; k++) {
-            if (strcmp(dot + 1, pid_term_names[k]) == 0) {
-                gain = k;
-            }
-        }
-        if (loop < 0 || gain < 0) {
-            return at(L, kn->start_mark, kpath,
-                      "expected LOOP.GAIN with LOOP x, z, theta, phi or l "
-                      "and GAIN kp, ki or kd");
-        }
-        if (st->nset == SCN_SETS_MAX) {
-            return at(L, kn->start_mark, kpath, "too many gain changes in one step (at most %d)",
-                      SCN_SETS_MAX);
-        }
-        double val;
-        yaml_node_t *vn = yaml_document_get_node(L->doc, pr->value);
-        if (node_number(L, vn, kpath, &val) != 0) {
-            return -1;
-        }
-        if (val < 0.0) {
-            return at(L, vn->start_mark, kpath, "must be >= 0 (got %g)", val);
-        }
-        st->set[st->nset++] = (ScnSet){.loop = (Loop)loop, .gain = (PidTerm)gain, .value = val};
     }
     return 0;
 }
@@ -1121,19 +1142,23 @@ static int set_item(Loader *L, int k, const char *base, int index, const char *n
     } else {
         char kpath[400];
         snprintf(kpath, sizeof kpath, "%s.%s", ipath, name);
-        if (strchr(name, '.') != NULL) {
-            return at(L, vn->start_mark, kpath, "give one key of the item, e.g. %s.%s=VALUE", ipath,
-                      kw ? "set" : "x");
-        }
-        // the key given replaces what the item had for it
-        if (kw && (strcmp(name, "wait") == 0 || strcmp(name, "move") == 0)) {
-            *kw = 0;
-        }
-        if (kw && strcmp(name, "set") == 0) {
-            ((ScnStep *)item)->nset = 0;
-        }
         L->key_mark = vn->start_mark;
-        rc = lk.fn(L, item, name, vn, kpath);
+        if (kw && strncmp(name, "set.", 4) == 0) {
+            // one gain change of the step, as messages name it: scenario.steps[N].set.phi.kd
+            rc = step_gain(L, item, name + 4, vn->start_mark, vn, kpath, true);
+        } else if (strchr(name, '.') != NULL) {
+            return at(L, vn->start_mark, kpath, "give one key of the item, e.g. %s.%s=VALUE", ipath,
+                      kw ? "move" : "x");
+        } else {
+            // the key given replaces what the item had for it
+            if (kw && (strcmp(name, "wait") == 0 || strcmp(name, "move") == 0)) {
+                *kw = 0;
+            }
+            if (kw && strcmp(name, "set") == 0) {
+                ((ScnStep *)item)->nset = 0;
+            }
+            rc = lk.fn(L, item, name, vn, kpath);
+        }
     }
     if (rc != 0 || lk.done(L, item, vn, ipath) != 0) {
         return -1;
@@ -1146,35 +1171,39 @@ static int set_item(Loader *L, int k, const char *base, int index, const char *n
 }
 
 int cfg_set_plain(Config *cfg, const char *assign, char *err, size_t errsz) {
+    char shown[400]; // the argument on one line, for messages
+    cfg_show(assign, strlen(assign), shown, sizeof shown);
     const char *eq = strchr(assign, '=');
     char path[256];
     size_t pl = eq ? (size_t)(eq - assign) : 0;
     if (eq == NULL || pl == 0 || pl >= sizeof path) {
-        return cfg_errf(err, errsz, "--set %s: expected key.path=value", assign);
+        return cfg_errf(err, errsz, "--set %s: expected key.path=value", shown);
     }
     memcpy(path, assign, pl);
     path[pl] = '\0';
     int k = key_find(path);
     if (k < 0) {
-        return cfg_errf(err, errsz, "--set %s: %s: unknown key", assign, path);
+        return cfg_errf(err, errsz, "--set %s: %s: unknown key", shown, path);
     }
     char what[400];
     if (value_set(cfg, &keys[k], eq + 1, false, what, sizeof what) != 0) {
-        return cfg_errf(err, errsz, "--set %s: %s: %s", assign, path, what);
+        return cfg_errf(err, errsz, "--set %s: %s: %s", shown, path, what);
     }
     cfg->origin[k] = (CfgOrigin){.src = CFG_SRC_SET, .assign = assign};
     return 0;
 }
 
 int cfg_set(Config *cfg, const char *assign, char *err, size_t errsz) {
+    char shown[400]; // the argument on one line, for messages
+    cfg_show(assign, strlen(assign), shown, sizeof shown);
     const char *eq = strchr(assign, '=');
     if (eq == NULL || eq == assign) {
-        return cfg_errf(err, errsz, "--set %s: expected key.path=value", assign);
+        return cfg_errf(err, errsz, "--set %s: expected key.path=value", shown);
     }
     char path[256];
     size_t pl = (size_t)(eq - assign);
     if (pl >= sizeof path) {
-        return cfg_errf(err, errsz, "--set %s: key too long", assign);
+        return cfg_errf(err, errsz, "--set %s: key too long", shown);
     }
     memcpy(path, assign, pl);
     path[pl] = '\0';
@@ -1188,7 +1217,7 @@ int cfg_set(Config *cfg, const char *assign, char *err, size_t errsz) {
         long n = strtol(br + 1, &end, 10);
         if (end == br + 1 || *end != ']' || n < 0 || n > INT_MAX || (end[1] && end[1] != '.') ||
             !isdigit((unsigned char)br[1])) {
-            return cfg_errf(err, errsz, "--set %s: %s: expected LIST[N] or LIST[N].key", assign,
+            return cfg_errf(err, errsz, "--set %s: %s: expected LIST[N] or LIST[N].key", shown,
                             path);
         }
         index = (int)n;
@@ -1197,19 +1226,18 @@ int cfg_set(Config *cfg, const char *assign, char *err, size_t errsz) {
     }
     int k = key_find(path);
     if (br != NULL && (k < 0 || (keys[k].type != KT_STEPS && keys[k].type != KT_GUSTS))) {
-        return cfg_errf(err, errsz, "--set %s: %s: not a list, so [N] does not apply", assign,
-                        path);
+        return cfg_errf(err, errsz, "--set %s: %s: not a list, so [N] does not apply", shown, path);
     }
     if (k < 0 && !is_section(path)) {
         char hint[128];
         suggest(path, hint, sizeof hint);
-        return cfg_errf(err, errsz, "--set %s: %s: unknown key%s", assign, path, hint);
+        return cfg_errf(err, errsz, "--set %s: %s: unknown key%s", shown, path, hint);
     }
 
     // the value is YAML, as after "key: " in a file: a scalar, a [list] or a {mapping}
     const char *value = eq + 1;
     char where[CFG_PATH_MAX + 64];
-    snprintf(where, sizeof where, "--set %.*s", CFG_PATH_MAX, assign);
+    snprintf(where, sizeof where, "--set %s", shown);
     yaml_document_t doc;
     if (parse_text(where, value, strlen(value), &doc, err, errsz) != 0) {
         return -1;
@@ -1223,7 +1251,7 @@ int cfg_set(Config *cfg, const char *assign, char *err, size_t errsz) {
         char what[400];
         rc = k >= 0 && value_set(cfg, &keys[k], "", false, what, sizeof what) == 0
                  ? 0
-                 : cfg_errf(err, errsz, "--set %s: %s: %s", assign, path,
+                 : cfg_errf(err, errsz, "--set %s: %s: %s", shown, path,
                             k >= 0 ? what : "missing value: expected a mapping of keys");
         if (rc == 0) {
             cfg->origin[k] = (CfgOrigin){.src = CFG_SRC_SET, .assign = assign};
@@ -1231,7 +1259,7 @@ int cfg_set(Config *cfg, const char *assign, char *err, size_t errsz) {
     } else if (k < 0 && root->type != YAML_MAPPING_NODE) {
         char hint[128];
         suggest(path, hint, sizeof hint);
-        rc = cfg_errf(err, errsz, "--set %s: %s: is a section, not a key%s", assign, path, hint);
+        rc = cfg_errf(err, errsz, "--set %s: %s: is a section, not a key%s", shown, path, hint);
     } else if (br != NULL) {
         rc = set_item(&L, k, path, index, name, root);
     } else {
