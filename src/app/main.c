@@ -26,7 +26,8 @@ static const char usage[] =
 #endif
     "\n"
     "Every command reads ./config.yaml unless --config FILE is given, and takes\n"
-    "--scenario NAME (delivery, swing, heavy, gust, slack) and --set KEY=VALUE overrides.\n"
+    "--scenario NAME (delivery, swing, heavy, gust, slack; repeatable) and --set KEY=VALUE\n"
+    "overrides, and --save-config FILE writes the effective config, which replays the run.\n"
     "'" PROG " COMMAND --help' lists a command's options.\n"
     "  --help       this text\n"
     "  --version    the version\n";
