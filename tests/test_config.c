@@ -439,16 +439,9 @@ static void test_overlays_and_paths(void) {
 
 // the effective config of cfg as text (free() it)
 static char *effective_text(const Config *cfg) {
-    char *buf = NULL;
+    char *buf = NULL, err[256];
     size_t len = 0;
-    FILE *f = open_memstream(&buf, &len);
-    if (f == NULL) {
-        return NULL;
-    }
-    char err[256];
-    int rc = cfg_write_effective(cfg, f, err, sizeof err);
-    fclose(f);
-    if (rc != 0) {
+    if (cfg_effective_text(cfg, &buf, &len, err, sizeof err) != 0 || strlen(buf) != len) {
         free(buf);
         return NULL;
     }

@@ -1991,3 +1991,22 @@ int cfg_write_effective(const Config *cfg, FILE *f, char *err, size_t errsz) {
     }
     return 0;
 }
+
+int cfg_effective_text(const Config *cfg, char **text, size_t *len, char *err, size_t errsz) {
+    *text = NULL;
+    *len = 0;
+    FILE *f = open_memstream(text, len);
+    if (f == NULL) {
+        return cfg_errf(err, errsz, "the effective config: %s", strerror(errno));
+    }
+    int rc = cfg_write_effective(cfg, f, err, errsz);
+    if (fclose(f) != 0 && rc == 0) {
+        rc = cfg_errf(err, errsz, "the effective config: %s", strerror(errno));
+    }
+    if (rc != 0) {
+        free(*text);
+        *text = NULL;
+        *len = 0;
+    }
+    return rc;
+}

@@ -100,6 +100,9 @@ int cfg_finish(Config *cfg, char *err, size_t errsz);
 // seed; loaded alone over the defaults it gives the same run. Returns 0, or -1 with err.
 int cfg_write_effective(const Config *cfg, FILE *f, char *err, size_t errsz);
 
+// the same text in a new buffer *text of *len bytes, NUL-terminated (free() it).
+int cfg_effective_text(const Config *cfg, char **text, size_t *len, char *err, size_t errsz);
+
 // free what cfg owns.
 void cfg_fini(Config *cfg);
 
