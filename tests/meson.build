@@ -5,6 +5,7 @@ test_args = ['-DQT_SOURCE_DIR="' + meson.project_source_root() + '"']
 lsan_options = 'suppressions=' + (meson.current_source_dir() / 'lsan.supp') + ':print_suppressions=0'
 
 core_suites = {
+  'events': [core_dep],
   'dynamics': [core_dep],
   'pid': [core_dep],
   'control': [config_dep],

@@ -75,7 +75,7 @@ static Sim *fly(const char *name, const char *const *sets, double t_split, doubl
 static unsigned long violations(const Sim *sim) {
     unsigned long v = 0;
     for (int k = 0; k < EV_KIND_COUNT; k++) {
-        if (event_severity((EventKind)k) == SEV_VIOLATION) {
+        if (event_info[k].severity == SEV_VIOLATION) {
             v += sim->log.per_kind[k];
         }
     }

@@ -446,7 +446,7 @@ static void test_safety_rules(void) {
             ENSURE(sim_step(sim) == SIM_OK);
         }
         if (count(sim, rules[r]) == 0) {
-            fprintf(stderr, "  rule %s did not fire\n", event_names[rules[r]]);
+            fprintf(stderr, "  rule %s did not fire\n", event_info[rules[r]].name);
         }
         ENSURE(count(sim, rules[r]) >= 1);
         // the event has a start, an end (or is open) and a peak beyond the limit
@@ -469,10 +469,10 @@ static void test_safety_rules(void) {
         ENSURE(sim_step(sim) == SIM_OK);
     }
     for (int k = 0; k < EV_KIND_COUNT; k++) {
-        if (event_severity((EventKind)k) == SEV_VIOLATION && count(sim, (EventKind)k) != 0) {
-            fprintf(stderr, "  nominal flight: %s\n", event_names[k]);
+        if (event_info[k].severity == SEV_VIOLATION && count(sim, (EventKind)k) != 0) {
+            fprintf(stderr, "  nominal flight: %s\n", event_info[k].name);
         }
-        ENSURE(event_severity((EventKind)k) != SEV_VIOLATION || count(sim, (EventKind)k) == 0);
+        ENSURE(event_info[k].severity != SEV_VIOLATION || count(sim, (EventKind)k) == 0);
     }
     free(sim);
 }

@@ -43,16 +43,14 @@ void report_csv_row(FILE *f, const Sim *sim) {
     fprintf(f, ",%d\n", sim->saturated ? 1 : 0);
 }
 
-static const char *const severity_names[] = {"info", "violation", "fatal"};
-
 void report_events_csv(FILE *f, const Sim *sim) {
     fputs("kind,severity,start,end,peak,unit\n", f);
     unsigned long n = sim->log.count;
     for (unsigned long seq = n > SIM_EVENT_CAP ? n - SIM_EVENT_CAP : 0; seq < n; seq++) {
         const Event *e = sim_event(sim, seq);
-        fprintf(f, "%s,%s,%.17g,%.17g,%.17g,%s\n", event_names[e->kind],
-                severity_names[event_severity(e->kind)], e->t0, e->t1, e->peak,
-                event_units[e->kind]);
+        fprintf(f, "%s,%s,%.17g,%.17g,%.17g,%s\n", event_info[e->kind].name,
+                event_severity_names[event_info[e->kind].severity], e->t0, e->t1, e->peak,
+                event_info[e->kind].unit);
     }
 }
 
@@ -119,13 +117,13 @@ void report_summary_text(FILE *f, const Sim *sim, const ReportInfo *info) {
     fprintf(f, "slack       %lu event%s\n", st->slack_count, st->slack_count == 1 ? "" : "s");
     unsigned long nviol = 0;
     for (int k = 0; k < EV_KIND_COUNT; k++) {
-        nviol += event_severity((EventKind)k) == SEV_VIOLATION ? sim->log.per_kind[k] : 0;
+        nviol += event_info[k].severity == SEV_VIOLATION ? sim->log.per_kind[k] : 0;
     }
     fprintf(f, "safety      %lu violation%s", nviol, nviol == 1 ? "" : "s");
     for (int k = 0; k < EV_KIND_COUNT; k++) {
-        if (event_severity((EventKind)k) == SEV_VIOLATION && sim->log.per_kind[k] > 0) {
-            fprintf(f, "; %s x%lu, worst %.4g %s", event_names[k], sim->log.per_kind[k],
-                    sim->log.worst[k], event_units[k]);
+        if (event_info[k].severity == SEV_VIOLATION && sim->log.per_kind[k] > 0) {
+            fprintf(f, "; %s x%lu, worst %.4g %s", event_info[k].name, sim->log.per_kind[k],
+                    sim->log.worst[k], event_info[k].unit);
         }
     }
     fputc('\n', f);
@@ -136,9 +134,9 @@ void report_summary_text(FILE *f, const Sim *sim, const ReportInfo *info) {
     unsigned long shown = 0;
     for (unsigned long seq = first; seq < n && shown < 40; seq++, shown++) {
         const Event *e = sim_event(sim, seq);
-        fprintf(f, "  %-16s %10.4f - %-10.4f s  peak %.6g %s%s%s\n", event_names[e->kind], e->t0,
-                e->t1, e->peak, event_units[e->kind],
-                event_severity(e->kind) == SEV_VIOLATION ? "  [violation]" : "",
+        fprintf(f, "  %-16s %10.4f - %-10.4f s  peak %.6g %s%s%s\n", event_info[e->kind].name,
+                e->t0, e->t1, e->peak, event_info[e->kind].unit,
+                event_info[e->kind].severity == SEV_VIOLATION ? "  [violation]" : "",
                 e->open ? "  (still on at the end)" : "");
     }
     if (n - first > shown) {
@@ -236,11 +234,11 @@ void report_summary_json(FILE *f, const Sim *sim, const ReportInfo *info) {
     bool first = true;
     unsigned long nviol = 0;
     for (int k = 0; k < EV_KIND_COUNT; k++) {
-        if (event_severity((EventKind)k) != SEV_VIOLATION) {
+        if (event_info[k].severity != SEV_VIOLATION) {
             continue;
         }
         nviol += sim->log.per_kind[k];
-        fprintf(f, "%s\"%s\":{\"count\":%lu,\"worst\":", first ? "" : ",", event_names[k],
+        fprintf(f, "%s\"%s\":{\"count\":%lu,\"worst\":", first ? "" : ",", event_info[k].name,
                 sim->log.per_kind[k]);
         if (sim->log.per_kind[k] > 0) {
             json_num(f, sim->log.worst[k]);
@@ -258,14 +256,14 @@ void report_summary_json(FILE *f, const Sim *sim, const ReportInfo *info) {
     for (unsigned long seq = first_seq; seq < n; seq++) {
         const Event *e = sim_event(sim, seq);
         fprintf(f, "%s{\"kind\":\"%s\",\"start\":", seq > first_seq ? "," : "",
-                event_names[e->kind]);
+                event_info[e->kind].name);
         json_num(f, e->t0);
         fputs(",\"end\":", f);
         json_num(f, e->t1);
         fputs(",\"peak\":", f);
         json_num(f, e->peak);
-        fprintf(f, ",\"unit\":\"%s\",\"severity\":\"%s\",\"open\":%s}", event_units[e->kind],
-                severity_names[event_severity(e->kind)], e->open ? "true" : "false");
+        fprintf(f, ",\"unit\":\"%s\",\"severity\":\"%s\",\"open\":%s}", event_info[e->kind].unit,
+                event_severity_names[event_info[e->kind].severity], e->open ? "true" : "false");
     }
     fputs("]}\n", f);
 }

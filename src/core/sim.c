@@ -10,71 +10,6 @@ const char *const sim_status_names[] = {
     "ok", "diverged", "iteration_failed", "crashed", "aborted",
 };
 
-const char *const event_names[EV_KIND_COUNT] = {
-    [EV_SLACK] = "slack",
-    [EV_ROPE_PUSH] = "rope_push",
-    [EV_SATURATION] = "saturation",
-    [EV_LENGTH_LIMIT] = "length_limit",
-    [EV_SNAP] = "snap",
-    [EV_TOUCHDOWN] = "touchdown",
-    [EV_TOUCHDOWN_SEEN] = "touchdown_seen",
-    [EV_RELEASE] = "release",
-    [EV_LANDED] = "landed",
-    [EV_ITER_CHECK] = "iteration_check",
-    [EV_HOLD] = "hold",
-    [EV_SAFE_SWING] = "swing_limit",
-    [EV_SAFE_SLACK] = "tension_low",
-    [EV_SAFE_OVERLOAD] = "overload",
-    [EV_SAFE_TILT] = "tilt_limit",
-    [EV_SAFE_ALTITUDE] = "altitude_low",
-    [EV_SAFE_TOUCHDOWN] = "touchdown_fast",
-    [EV_SAFE_SATURATION] = "saturation_long",
-    [EV_CRASH] = "crash",
-    [EV_DIVERGED] = "diverged",
-    [EV_ITER_FAILED] = "iteration_failed",
-    [EV_ABORT] = "abort",
-};
-
-const char *const event_units[EV_KIND_COUNT] = {
-    [EV_SLACK] = "N",
-    [EV_ROPE_PUSH] = "N s",
-    [EV_SATURATION] = "N",
-    [EV_LENGTH_LIMIT] = "m",
-    [EV_SNAP] = "N s",
-    [EV_TOUCHDOWN] = "m/s",
-    [EV_TOUCHDOWN_SEEN] = "N",
-    [EV_RELEASE] = "m",
-    [EV_LANDED] = "m/s",
-    [EV_ITER_CHECK] = "",
-    [EV_HOLD] = "",
-    [EV_SAFE_SWING] = "rad",
-    [EV_SAFE_SLACK] = "N",
-    [EV_SAFE_OVERLOAD] = "N",
-    [EV_SAFE_TILT] = "rad",
-    [EV_SAFE_ALTITUDE] = "m",
-    [EV_SAFE_TOUCHDOWN] = "m/s",
-    [EV_SAFE_SATURATION] = "s",
-    [EV_CRASH] = "m/s",
-    [EV_DIVERGED] = "",
-    [EV_ITER_FAILED] = "",
-    [EV_ABORT] = "",
-};
-
-// kinds whose peak is the smallest value seen (the rest keep the largest)
-static const bool event_lower_worse[EV_KIND_COUNT] = {
-    [EV_SLACK] = true,
-    [EV_ROPE_PUSH] = true,
-    [EV_SAFE_SLACK] = true,
-    [EV_SAFE_ALTITUDE] = true,
-};
-
-Severity event_severity(EventKind k) {
-    if (k >= EV_CRASH) {
-        return SEV_FATAL;
-    }
-    return k >= EV_SAFE_SWING && k <= EV_SAFE_SATURATION ? SEV_VIOLATION : SEV_INFO;
-}
-
 const double sim_settle_band[LOOP_COUNT] = {
     [LOOP_X] = 0.05,
     [LOOP_Z] = 0.02,
@@ -171,108 +106,8 @@ void sim_payload(const Sim *sim, double pos[2], double vel[2]) {
 
 // --- events -------------------------------------------------------------------------------
 
-// events of one kind that come back within this long are one event (a chattering contact)
-#define EVENT_MERGE_S 0.05
-
 const Event *sim_event(const Sim *sim, unsigned long seq) {
-    const EventLog *log = &sim->log;
-    if (seq >= log->count || log->count - seq > SIM_EVENT_CAP) {
-        return NULL;
-    }
-    return &log->ev[seq % SIM_EVENT_CAP];
-}
-
-static Event *event_at(Sim *sim, unsigned long seq1) {
-    return seq1 == 0 ? NULL : (Event *)sim_event(sim, seq1 - 1);
-}
-
-// 1 + the sequence number of the latest event of kind k if it ended within the merge window
-// before t, else 0
-static unsigned long event_recent(Sim *sim, EventKind k, double t) {
-    for (unsigned long n = sim->log.count; n > 0 && sim->log.count - n < 8; n--) {
-        Event *e = event_at(sim, n);
-        if (e != NULL && e->kind == k) {
-            return t - e->t1 <= EVENT_MERGE_S ? n : 0;
-        }
-    }
-    return 0;
-}
-
-// keep the worse of the event's peak and v, and the worst of its kind
-static void peak_update(Sim *sim, Event *e, double v) {
-    bool low = event_lower_worse[e->kind];
-    if (low ? v < e->peak : v > e->peak) {
-        e->peak = v;
-    }
-    double *w = &sim->log.worst[e->kind];
-    if (low ? e->peak < *w : e->peak > *w) {
-        *w = e->peak;
-    }
-}
-
-static Event *event_push(Sim *sim, EventKind k, double t, double value, bool open) {
-    EventLog *log = &sim->log;
-    Event *e = &log->ev[log->count % SIM_EVENT_CAP];
-    *e = (Event){.kind = k, .t0 = t, .t1 = t, .peak = value, .open = open};
-    if (log->per_kind[k] == 0) {
-        log->worst[k] = value;
-    }
-    log->count++;
-    log->per_kind[k]++;
-    peak_update(sim, e, value);
-    log->open_seq[k] = open ? log->count : 0;
-    if (k == EV_SLACK) {
-        sim->stats.slack_count++;
-    }
-    return e;
-}
-
-// track an interval event of kind k: active now or not, with value v (the peak keeps the
-// worst). Returns true when it has just started.
-static bool event_change(Sim *sim, EventKind k, bool active, double t, double v) {
-    Event *e = event_at(sim, sim->log.open_seq[k]);
-    if (e == NULL) {
-        sim->log.open_seq[k] = 0; // none, or pushed out of the log while open
-    }
-    if (active) {
-        if (e == NULL) {
-            unsigned long back = event_recent(sim, k, t);
-            if (back == 0) {
-                event_push(sim, k, t, v, true);
-                return true;
-            }
-            // it stopped only a moment ago: the same event goes on
-            e = event_at(sim, back);
-            e->open = true;
-            sim->log.open_seq[k] = back;
-        }
-        e->t1 = t;
-        peak_update(sim, e, v);
-    } else if (e != NULL) {
-        e->t1 = t;
-        e->open = false;
-        sim->log.open_seq[k] = 0;
-    }
-    return false;
-}
-
-// event_change, with the common case (nothing on, nothing open) kept cheap
-static inline bool event_track(Sim *sim, EventKind k, bool active, double t, double v) {
-    if (!active && sim->log.open_seq[k] == 0) {
-        return false;
-    }
-    return event_change(sim, k, active, t, v);
-}
-
-// an instantaneous event; repeats within the merge window widen the last one
-static void event_pulse(Sim *sim, EventKind k, double t, double v) {
-    Event *back = event_at(sim, event_recent(sim, k, t));
-    if (back != NULL && !back->open) {
-        back->t1 = t;
-        peak_update(sim, back, v);
-        return;
-    }
-    event_push(sim, k, t, v, false);
+    return event_get(&sim->log, seq);
 }
 
 // --- stopping -------------------------------------------------------------------------------
@@ -293,7 +128,7 @@ static void sim_stop(Sim *sim, SimStatus status, EventKind k, double peak, const
     sim_format_state(s, st, sizeof st);
     snprintf(sim->reason, sizeof sim->reason, "%s at t=%.6g s; state: %s", what, sim_time(sim), st);
     sim->status = status;
-    event_push(sim, k, sim_time(sim), peak, false);
+    event_push(&sim->log, k, sim_time(sim), peak, false);
 }
 
 // --- pieces of a step ----------------------------------------------------------------------
@@ -340,7 +175,7 @@ static void release_package(Sim *sim, double t) {
     // the rope now carries the empty hook
     sim->p.m_p = sim->def.hook_mass;
     sim->dc = dyn_const(&sim->p);
-    event_push(sim, EV_RELEASE, t, fabs(sim->package[0] - sim->def.target_x), false);
+    event_push(&sim->log, EV_RELEASE, t, fabs(sim->package[0] - sim->def.target_x), false);
 }
 
 // the scenario's references and actions for time t
@@ -413,17 +248,18 @@ static void safety_check(Sim *sim, double t) {
     bool attached = !sim->released, airborne = sim->tether != TETHER_RESTING;
     double phi = fabs(s->s[ST_PHI]), th = fabs(s->s[ST_TH]);
     bool fired = false;
-    fired |= event_track(sim, EV_SAFE_SWING, attached && airborne && phi > lim->swing_max, t, phi);
-    fired |= event_track(sim, EV_SAFE_SLACK, attached && airborne && sim->q < lim->tension_min, t,
-                         sim->q);
-    fired |= event_track(sim, EV_SAFE_OVERLOAD, sim->q > lim->tension_max, t, sim->q);
-    fired |= event_track(sim, EV_SAFE_TILT, th > lim->tilt_max, t, th);
+    fired |=
+        event_track(&sim->log, EV_SAFE_SWING, attached && airborne && phi > lim->swing_max, t, phi);
+    fired |= event_track(&sim->log, EV_SAFE_SLACK,
+                         attached && airborne && sim->q < lim->tension_min, t, sim->q);
+    fired |= event_track(&sim->log, EV_SAFE_OVERLOAD, sim->q > lim->tension_max, t, sim->q);
+    fired |= event_track(&sim->log, EV_SAFE_TILT, th > lim->tilt_max, t, th);
     const Params *p = &sim->p;
     double h = s->s[ST_ZQ] - p->ground_z;
     bool low = p->ground && !sim->landed && fabs(s->s[ST_XQ] - sim->def.pad_x) > lim->pad_radius &&
                h < lim->altitude_min;
-    fired |= event_track(sim, EV_SAFE_ALTITUDE, low, t, h);
-    fired |= event_track(sim, EV_SAFE_SATURATION, sim->sat_run > lim->saturation_time_max, t,
+    fired |= event_track(&sim->log, EV_SAFE_ALTITUDE, low, t, h);
+    fired |= event_track(&sim->log, EV_SAFE_SATURATION, sim->sat_run > lim->saturation_time_max, t,
                          sim->sat_run);
     if (!fired || lim->action == SAFETY_WARN) {
         return;
@@ -432,7 +268,7 @@ static void safety_check(Sim *sim, double t) {
         // freeze the references where the drone is and hover
         sim->hold = true;
         sim->ref = (Reference){.x = s->s[ST_XQ], .z = s->s[ST_ZQ], .l = s->s[ST_L]};
-        event_push(sim, EV_HOLD, t, 0.0, false);
+        event_push(&sim->log, EV_HOLD, t, 0.0, false);
     } else if (lim->action == SAFETY_ABORT) {
         sim_stop(sim, SIM_ABORTED, EV_ABORT, 0.0, "safety limit violated (safety.action: abort)",
                  s);
@@ -453,7 +289,7 @@ static void touchdown_detect(Sim *sim, double t) {
     sim->low_q_time = low ? sim->low_q_time + sim->def.dt : 0.0;
     bool seen = sim->low_q_time >= sc->touchdown_time;
     if (seen && !sim->touchdown_seen) {
-        event_push(sim, EV_TOUCHDOWN_SEEN, t, sim->meas_q, false);
+        event_push(&sim->log, EV_TOUCHDOWN_SEEN, t, sim->meas_q, false);
     }
     sim->touchdown_seen = seen;
 }
@@ -493,7 +329,7 @@ static SimStatus sim_prepare(Sim *sim) {
         }
     }
     // the limit stopped the rope, or the winch command that would have gone past it
-    event_track(sim, EV_LENGTH_LIMIT, stopped || sim->winch_cut, t, s->s[ST_L]);
+    event_track(&sim->log, EV_LENGTH_LIMIT, stopped || sim->winch_cut, t, s->s[ST_L]);
 
     // the actuators act on the command actuator_delay ago
     if (sim->delay_u == 0) {
@@ -513,7 +349,7 @@ static SimStatus sim_prepare(Sim *sim) {
     if (p->winch == WINCH_ALGEBRAIC && s->s[ST_LD] != sim->u.u[IN_UL]) {
         double j = rope_rate_set(sim, sim->u.u[IN_UL]);
         if (j < 0.0) {
-            event_pulse(sim, EV_ROPE_PUSH, t, j);
+            event_pulse(&sim->log, EV_ROPE_PUSH, t, j);
         }
     }
 
@@ -558,7 +394,7 @@ static SimStatus sim_prepare(Sim *sim) {
         double q0 = sim->step == 0 ? q : sim->q_check;
         if (dyn_tension_iterate(p, s, &sim->u, q0, &sim->q_check) != 0) {
             sim->check_failed = true;
-            event_push(sim, EV_ITER_CHECK, t, p->m_p / p->m_q, false);
+            event_push(&sim->log, EV_ITER_CHECK, t, p->m_p / p->m_q, false);
         }
     }
 
@@ -566,10 +402,11 @@ static SimStatus sim_prepare(Sim *sim) {
     SimStats *st = &sim->stats;
     double phi = s->s[ST_PHI];
     bool slack = !sim->released && (sim->tether == TETHER_FREE || rope_pushes);
-    event_track(sim, EV_SLACK, slack, t, q);
+    event_track(&sim->log, EV_SLACK, slack, t, q);
+    st->slack_count = sim->log.per_kind[EV_SLACK];
     double tmax =
         fmax(fmax(sim->u.u[IN_T1], sim->u.u[IN_T2]), fmax(sim->u.u[IN_T3], sim->u.u[IN_T4]));
-    event_track(sim, EV_SATURATION, sim->saturated, t, tmax);
+    event_track(&sim->log, EV_SATURATION, sim->saturated, t, tmax);
     sim->sat_run = sim->saturated ? sim->sat_run + (sim->step > 0 ? sim->def.dt : 0.0) : 0.0;
     if (sim->step == 0 || sim->q < st->q_min) {
         st->q_min = sim->q;
@@ -612,7 +449,7 @@ static bool quad_ground(Sim *sim, double t) {
         return false;
     }
     if (!sim->landed && speed > 0.0) {
-        event_pulse(sim, EV_LANDED, t, speed);
+        event_pulse(&sim->log, EV_LANDED, t, speed);
     }
     // resting on its gear: level and still; lifting off needs thrust
     s->s[ST_ZQ] = floor_z;
@@ -646,13 +483,13 @@ static void payload_ground(Sim *sim, double t) {
     }
     double speed = sqrt(pay[2] * pay[2] + pay[3] * pay[3]);
     if (!sim->released) {
-        event_pulse(sim, EV_TOUCHDOWN, t, speed);
+        event_pulse(&sim->log, EV_TOUCHDOWN, t, speed);
         if (sim->stats.touchdown_speed < 0.0) {
             sim->stats.touchdown_speed = speed;
             sim->stats.touchdown_x = pay[0];
         }
         if (speed > sim->def.safety.touchdown_speed_max) {
-            event_pulse(sim, EV_SAFE_TOUCHDOWN, t, speed);
+            event_pulse(&sim->log, EV_SAFE_TOUCHDOWN, t, speed);
         }
     }
     pay[1] = p->ground_z;
@@ -715,7 +552,7 @@ SimStatus sim_step(Sim *sim) {
         bool taut;
         double j = dyn_snap(p, &sim->s, pay, &taut);
         if (j > 0.0) {
-            event_pulse(sim, EV_SNAP, t, j);
+            event_pulse(&sim->log, EV_SNAP, t, j);
         }
         sim->r = sim->s.s[ST_L];
         if (taut) {

@@ -11,6 +11,7 @@
 #include "control.h"
 #include "disturb.h"
 #include "dynamics.h"
+#include "events.h"
 #include "scenario.h"
 #include "types.h"
 
@@ -67,59 +68,6 @@ typedef enum {
 } SimStatus;
 
 extern const char *const sim_status_names[];
-
-typedef enum {
-    EV_SLACK,           // the rope went slack with the package in the air; peak = min Q [N]
-    EV_ROPE_PUSH,       // algebraic winch: a jump of u_l needed a pushing impulse; peak = J [N s]
-    EV_SATURATION,      // a rotor or the mixer at a limit; peak = largest rotor thrust [N]
-    EV_LENGTH_LIMIT,    // rope held at length_min or length_max; peak = l [m]
-    EV_SNAP,            // the slack rope came taut; peak = impulse [N s]
-    EV_TOUCHDOWN,       // the payload reached the ground; peak = its speed [m/s]
-    EV_TOUCHDOWN_SEEN,  // the tension drop said the package is down; peak = tension [N]
-    EV_RELEASE,         // the package was released; peak = its distance from the target [m]
-    EV_LANDED,          // the quad set down on the ground; peak = its speed [m/s]
-    EV_ITER_CHECK,      // the seed's iteration would diverge here; peak = m_p/m_q
-    EV_HOLD,            // safety hold: references frozen, hovering
-    EV_SAFE_SWING,      // |phi| above safety.swing_max; peak = |phi| [rad]
-    EV_SAFE_SLACK,      // tension below safety.tension_min; peak = min Q [N]
-    EV_SAFE_OVERLOAD,   // tension above safety.tension_max; peak = max Q [N]
-    EV_SAFE_TILT,       // |theta| above safety.tilt_max; peak = |theta| [rad]
-    EV_SAFE_ALTITUDE,   // quad below safety.altitude_min; peak = least height [m]
-    EV_SAFE_TOUCHDOWN,  // payload faster than safety.touchdown_speed_max; peak = speed [m/s]
-    EV_SAFE_SATURATION, // saturated longer than safety.saturation_time_max; peak = time [s]
-    EV_CRASH,           // the run stopped: the quad hit the ground; peak = speed [m/s]
-    EV_DIVERGED,        // the run stopped: NaN or Inf
-    EV_ITER_FAILED,     // the run stopped: tension iteration does not converge
-    EV_ABORT,           // the run stopped: a safety rule with action abort
-    EV_KIND_COUNT
-} EventKind;
-
-typedef enum { SEV_INFO, SEV_VIOLATION, SEV_FATAL } Severity;
-
-extern const char *const event_names[EV_KIND_COUNT];
-extern const char *const event_units[EV_KIND_COUNT];
-
-// how bad an event of kind k is
-Severity event_severity(EventKind k);
-
-// an interval during which something held; instantaneous events have t0 == t1
-typedef struct {
-    EventKind kind;
-    double t0, t1; // start, end (latest time seen while open) [s]
-    double peak;   // the extreme value over the interval (meaning per kind)
-    bool open;     // still going on
-} Event;
-
-#define SIM_EVENT_CAP 256
-
-// the last SIM_EVENT_CAP events; count is how many there have been in all
-typedef struct {
-    Event ev[SIM_EVENT_CAP];
-    unsigned long count;
-    unsigned long open_seq[EV_KIND_COUNT]; // 1 + sequence number of the open event, 0 = none
-    unsigned long per_kind[EV_KIND_COUNT]; // events of each kind, in all
-    double worst[EV_KIND_COUNT];           // the worst peak of each kind, in all
-} EventLog;
 
 // settling bands: |error| within these counts as settled (x, z, l in m; theta, phi in rad)
 extern const double sim_settle_band[LOOP_COUNT];

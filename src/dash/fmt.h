@@ -1,4 +1,4 @@
-// Text for the dashboard: numbers that fit a column, speeds, paths, events, parsing typed
+// Text for the dashboard: numbers that fit a column, speeds, paths, parsing typed
 // gains. Pure functions, no curses; unit-tested in tests/dash/test_fmt.c.
 #pragma once
 
@@ -29,10 +29,6 @@ void fmt_path_tail(char *buf, size_t n, const char *path, int width, bool unicod
 // parse a typed gain: a finite number >= 0 and <= 1e9, spaces around allowed. Returns 0 with
 // *out set, or -1 with the reason in err.
 int fmt_parse_gain(const char *text, double *out, char *err, size_t errsz);
-
-// an event of the core's log as one line without its time, e.g.
-// "slack rope: Q down to -0.52 N for 0.12 s"
-void fmt_event(char *buf, size_t n, const Event *e);
 
 // can braille and box-drawing characters be shown? codeset from nl_langinfo(CODESET),
 // term from $TERM (NULL = unset)

@@ -184,19 +184,11 @@ static void save_gains(Ui *ui) {
     ui_flash(ui, "gains saved to %s", ui->cfg->path);
 }
 
-// how an event of the core's log is shown: the rope and the run in trouble are bad, limits
-// are warnings
-static NoteLevel event_level(EventKind k) {
-    switch (k) {
-    case EV_SLACK:
-    case EV_ROPE_PUSH:
-    case EV_DIVERGED:
-    case EV_ITER_FAILED:
-        return NOTE_BAD;
-    default:
-        return NOTE_WARN;
-    }
-}
+// how an event of the core's log is shown (its row in event_info says how loud)
+static const NoteLevel event_note[EV_LEVEL_COUNT] = {
+    [EV_LEVEL_WARN] = NOTE_WARN,
+    [EV_LEVEL_BAD] = NOTE_BAD,
+};
 
 // the core's new events into the list; the open ones are kept up to date
 static void take_events(Ui *ui) {
@@ -218,7 +210,7 @@ static void take_events(Ui *ui) {
         e->seq = seq;
         e->ev = s->events[seq - first];
         e->t = e->ev.t0;
-        e->level = event_level(e->ev.kind);
+        e->level = event_note[event_info[e->ev.kind].level];
     }
     ui->ev_next = s->event_count;
     unsigned long n = ui->log_count < UI_LOG ? ui->log_count : UI_LOG;

@@ -701,12 +701,12 @@ static void draw_events(View *v, const Ui *ui, Grid *g) {
         int y = r.y + i;
         grid_text(g, r.x, y, t, STY_DIM, -1);
         grid_text(g, r.x + 9, y, " s ", STY_DIM, -1);
+        int room = r.w - 12;
         if (e->sim) {
-            fmt_event(text, sizeof text, &e->ev);
+            event_describe(&e->ev, text, sizeof text, room > 0 ? (size_t)room : 1);
         } else {
             snprintf(text, sizeof text, "%s", e->text);
         }
-        int room = r.w - 12;
         if (utf8_width(text) > room && room > 3) {
             size_t cut = utf8_prefix(text, room - utf8_width(gl->ell));
             snprintf(text + cut, sizeof text - cut, "%s", gl->ell);

@@ -650,44 +650,17 @@ static void draw_shadows(Ctx *c) {
 
 // --- HUD ---------------------------------------------------------------------------------------
 
-static void event_text(const Event *e, char *buf, size_t n) {
-    char t0[32], pk[32];
+// "t0 s  " and the event's longest wording that fits width px at size px
+static void event_text(const Font *font, const Event *e, float width, float px, char *buf,
+                       size_t n) {
+    char t0[32], what[160];
     fmt_num(t0, sizeof t0, e->t0, 2);
-    switch (e->kind) {
-    case EV_SLACK:
-        fmt_num(pk, sizeof pk, e->peak, 2);
-        snprintf(buf, n, "%s s  slack rope, min %s N", t0, pk);
-        break;
-    case EV_ROPE_PUSH:
-        fmt_num(pk, sizeof pk, e->peak, 3);
-        snprintf(buf, n, "%s s  rope push, J %s N s", t0, pk);
-        break;
-    case EV_SATURATION:
-        fmt_num(pk, sizeof pk, e->peak, 2);
-        snprintf(buf, n, "%s s  saturation, max %s N", t0, pk);
-        break;
-    case EV_LENGTH_LIMIT:
-        fmt_num(pk, sizeof pk, e->peak, 2);
-        snprintf(buf, n, "%s s  rope at limit, %s m", t0, pk);
-        break;
-    case EV_SAFE_SWING:
-    case EV_SAFE_TILT:
-        fmt_num(pk, sizeof pk, e->peak * 180.0 / QT_PI, 1);
-        snprintf(buf, n, "%s s  %s, %s\xC2\xB0", t0, event_names[e->kind], pk);
-        break;
-    default:
-        fmt_num(pk, sizeof pk, e->peak, 2);
-        if (event_units[e->kind][0]) {
-            snprintf(buf, n, "%s s  %s, %s %s", t0, event_names[e->kind], pk, event_units[e->kind]);
-        } else {
-            snprintf(buf, n, "%s s  %s", t0, event_names[e->kind]);
-        }
-        break;
-    }
-    if (e->open) {
-        size_t len = strlen(buf);
-        snprintf(buf + len, n - len, ", ongoing");
-    }
+    size_t budget = sizeof what - 1;
+    do {
+        size_t len = event_describe(e, what, sizeof what, budget);
+        snprintf(buf, n, "%s s  %s", t0, what);
+        budget = len > 1 ? len - 1 : 1;
+    } while (font_text_width(font, buf, px) > width && budget > 1);
 }
 
 // HUD geometry [design px]: position, width, line spacing
@@ -775,8 +748,8 @@ static void draw_hud(Ctx *c) {
     }
     for (int i = 0; i < f->nev; i++) {
         char line_txt[128];
-        event_text(&f->ev[i], line_txt, sizeof line_txt);
-        Severity sev = event_severity(f->ev[i].kind);
+        event_text(font, &f->ev[i], x + w - 14.0f * ui - lx, small, line_txt, sizeof line_txt);
+        Severity sev = event_info[f->ev[i].kind].severity;
         Rgba col = sev != SEV_INFO ? rgba(1.0f, 0.45f, 0.40f, 1)
                    : f->ev[i].open ? rgba(1.0f, 0.80f, 0.45f, 1)
                                    : rgba(1, 1, 1, 0.85f);

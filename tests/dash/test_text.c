@@ -138,24 +138,6 @@ static void test_parse_gain(void) {
     }
 }
 
-static void test_event_text(void) {
-    char b[160];
-    Event e = {.kind = EV_SLACK, .t0 = 1.0, .t1 = 1.12, .peak = -0.52, .open = false};
-    fmt_event(b, sizeof b, &e);
-    ENSURE_STR(b, "slack rope: Q down to -0.52 N for 0.12 s");
-    e = (Event){.kind = EV_SATURATION, .t0 = 2.0, .t1 = 2.5, .peak = 8.0, .open = true};
-    fmt_event(b, sizeof b, &e);
-    ENSURE_STR(b, "actuator saturation: rotor up to 8.00 N, going on");
-    e = (Event){.kind = EV_DIVERGED, .t0 = 3.0, .t1 = 3.0};
-    fmt_event(b, sizeof b, &e);
-    ENSURE_CONTAINS(b, "DIVERGED");
-    for (int k = 0; k < EV_KIND_COUNT; k++) {
-        e = (Event){.kind = (EventKind)k};
-        fmt_event(b, sizeof b, &e);
-        ENSURE(strlen(b) > 5);
-    }
-}
-
 static void test_unicode_choice(void) {
     ENSURE(fmt_unicode_ok("UTF-8", "xterm-256color"));
     ENSURE(fmt_unicode_ok("utf8", "tmux-256color"));
@@ -833,7 +815,6 @@ static const TestCase cases[] = {
     {"speed_text", test_speed_text},
     {"path_tail", test_path_tail},
     {"parse_gain", test_parse_gain},
-    {"event_text", test_event_text},
     {"unicode_choice", test_unicode_choice},
     {"key_table", test_key_table},
     {"speed_ladder", test_speed_ladder},
