@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "core/dynamics.h"
+#include "core/safety.h"
 #include "core/sim.h"
 #include "harness.h"
 
@@ -477,6 +478,92 @@ static void test_safety_rules(void) {
     free(sim);
 }
 
+// the margins against values worked out by hand
+static void test_safety_margins(void) {
+    SimDef d = rule_case(EV_KIND_COUNT);
+    d.params.ground = true;
+    d.initial.s[ST_XQ] = 5.0; // away from the pad
+    Sim *sim = new_sim(&d);
+    double m[SAFETY_RULE_COUNT], n[SAFETY_RULE_COUNT];
+    State s = d.initial;
+    s.s[ST_PHI] = 0.3; // swing_max 0.2618
+    s.s[ST_TH] = -0.7; // tilt_max 0.6109
+    s.s[ST_ZQ] = 0.4;  // altitude_min 0.5, above the gear (0.3)
+    s.s[ST_L] = 0.3;   // the payload hangs clear of the ground
+    sim_set_state(sim, &s);
+    safety_margins(sim, m, n);
+    ENSURE_NEAR(m[SAFETY_RULE_SWING], -0.0382, 1e-12);
+    ENSURE_NEAR(n[SAFETY_RULE_SWING], -0.0382 / 0.2618, 1e-12);
+    ENSURE_NEAR(n[SAFETY_RULE_SWING], -0.146, 5e-4);
+    ENSURE_NEAR(m[SAFETY_RULE_TILT], 0.6109 - 0.7, 1e-12);
+    ENSURE_NEAR(n[SAFETY_RULE_TILT], (0.6109 - 0.7) / 0.6109, 1e-12);
+    ENSURE_NEAR(m[SAFETY_RULE_ALTITUDE], -0.1, 1e-12);
+    ENSURE_NEAR(n[SAFETY_RULE_ALTITUDE], -0.2, 1e-12);
+    ENSURE_NEAR(m[SAFETY_RULE_TENSION], sim->q - 0.5, 1e-12);
+    ENSURE_NEAR(m[SAFETY_RULE_OVERLOAD], 15.0 - sim->q, 1e-12);
+    ENSURE_NEAR(n[SAFETY_RULE_OVERLOAD], (15.0 - sim->q) / 15.0, 1e-12);
+    // no touchdown in this step: not applicable, reported as the limit (normalised 1)
+    ENSURE_NEAR(m[SAFETY_RULE_TOUCHDOWN], 0.5, 0.0);
+    ENSURE_NEAR(n[SAFETY_RULE_TOUCHDOWN], 1.0, 0.0);
+    // the monitor saw the broken ones
+    ENSURE(sim->log.open_seq[EV_SAFE_SWING] != 0 && sim->log.open_seq[EV_SAFE_TILT] != 0);
+    ENSURE(sim->log.open_seq[EV_SAFE_ALTITUDE] != 0 && sim->log.open_seq[EV_SAFE_OVERLOAD] == 0);
+
+    // a touchdown at 0.8 m/s against 0.5 m/s; saturated for 1.5 s against 1 s
+    sim->touchdown_now = 0.8;
+    sim->sat_run = 1.5;
+    safety_margins(sim, m, n);
+    ENSURE_NEAR(m[SAFETY_RULE_TOUCHDOWN], -0.3, 1e-12);
+    ENSURE_NEAR(n[SAFETY_RULE_TOUCHDOWN], -0.6, 1e-12);
+    ENSURE_NEAR(m[SAFETY_RULE_SATURATION], -0.5, 1e-12);
+    ENSURE_NEAR(n[SAFETY_RULE_SATURATION], -0.5, 1e-12);
+
+    // rules that do not apply: the package released, the quad over its pad
+    sim->released = true;
+    sim->s.s[ST_XQ] = 0.5;
+    safety_margins(sim, m, NULL);
+    ENSURE_NEAR(m[SAFETY_RULE_SWING], 0.2618, 0.0);
+    ENSURE_NEAR(m[SAFETY_RULE_TENSION], 0.5, 0.0);
+    ENSURE_NEAR(m[SAFETY_RULE_TOUCHDOWN], 0.5, 0.0);
+    ENSURE_NEAR(m[SAFETY_RULE_ALTITUDE], 0.5, 0.0);
+    ENSURE_NEAR(m[SAFETY_RULE_TILT], 0.6109 - 0.7, 1e-12); // always applies
+    free(sim);
+
+    // every rule is a row: its event a violation, its key under safety.
+    for (int k = 0; k < SAFETY_RULE_COUNT; k++) {
+        ENSURE(event_info[safety_rules[k].kind].severity == SEV_VIOLATION);
+        ENSURE(strncmp(safety_rules[k].key, "safety.", 7) == 0);
+        ENSURE(safety_rules[k].value != NULL);
+    }
+}
+
+// the monitor fires exactly when a margin is negative, in every rule case
+static void test_monitor_is_margins(void) {
+    for (int c = 0; c <= SAFETY_RULE_COUNT; c++) {
+        EventKind kind = c < SAFETY_RULE_COUNT ? safety_rules[c].kind : EV_KIND_COUNT;
+        SimDef d = rule_case(kind);
+        Sim *sim = new_sim(&d);
+        long mismatch = 0, negative = 0, contact = 0;
+        for (long k = 0; k < sim_steps_total(sim) && sim_step(sim) == SIM_OK; k++) {
+            double m[SAFETY_RULE_COUNT];
+            safety_margins(sim, m, NULL);
+            for (int r = 0; r < SAFETY_RULE_COUNT; r++) {
+                bool broken = m[r] < 0.0;
+                negative += broken;
+                if (safety_rules[r].at_contact) {
+                    contact += broken;
+                } else {
+                    mismatch += broken != (sim->log.open_seq[safety_rules[r].kind] != 0);
+                }
+            }
+        }
+        ENSURE(mismatch == 0);
+        ENSURE(count(sim, EV_SAFE_TOUCHDOWN) == (unsigned long)contact);
+        ENSURE(kind == EV_KIND_COUNT ? negative == 0 : negative > 0);
+        free(sim);
+    }
+}
+
 // safety.action: hold freezes the references where the drone is; abort stops the run
 static void test_safety_actions(void) {
     SimDef d = rule_case(EV_SAFE_TILT);
@@ -569,6 +656,8 @@ static const TestCase cases[] = {
     {"sensor_and_actuator_effects", test_sensor_and_actuator_effects},
     {"safety_rules", test_safety_rules},
     {"safety_actions", test_safety_actions},
+    {"safety_margins", test_safety_margins},
+    {"monitor_is_margins", test_monitor_is_margins},
     {"manual_and_resume", test_manual_and_resume},
     {"determinism", test_determinism},
     {0},

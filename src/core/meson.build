@@ -1,7 +1,7 @@
 # the model, integrator and control: libc and libm only, no I/O
 core_lib = static_library('qtcore',
   'types.c', 'events.c', 'dynamics.c', 'pid.c', 'mixer.c', 'control.c', 'disturb.c', 'scenario.c',
-  'sim.c',
+  'contact.c', 'safety.c', 'sim.c',
   include_directories: inc,
   # errno from libm is never read here; without it sqrt inlines and sin/cos pair up
   c_args: cc.get_supported_arguments(['-fno-math-errno', '-O3']),

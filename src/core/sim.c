@@ -4,7 +4,10 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "contact.h"
 #include "rk4.h"
+#include "safety.h"
+#include "sim_internal.h"
 
 const char *const sim_status_names[] = {
     "ok", "diverged", "iteration_failed", "crashed", "aborted",
@@ -122,8 +125,8 @@ static bool finite_all(const double *v, int n) {
     return isfinite(sum);
 }
 
-static void sim_stop(Sim *sim, SimStatus status, EventKind k, double peak, const char *what,
-                     const State *s) {
+void sim_stop(Sim *sim, SimStatus status, EventKind k, double peak, const char *what,
+              const State *s) {
     char st[400];
     sim_format_state(s, st, sizeof st);
     snprintf(sim->reason, sizeof sim->reason, "%s at t=%.6g s; state: %s", what, sim_time(sim), st);
@@ -154,8 +157,7 @@ static bool apply_limits(const Params *p, const State *s, Input *u, bool *cut) {
     return limited;
 }
 
-// set the rope rate: with the rope's impulse when taut, freely when slack (no load)
-static double rope_rate_set(Sim *sim, double ldot) {
+double sim_rope_rate_set(Sim *sim, double ldot) {
     if (sim->tether == TETHER_TAUT) {
         double j = dyn_rope_rate_jump(&sim->p, &sim->s, ldot);
         dyn_payload_to_x(&sim->s, sim->x + X_XP);
@@ -241,67 +243,13 @@ static void control_update(Sim *sim, double t) {
     sim->saturated = limited;
 }
 
-// the safety rules of this state
-static void safety_check(Sim *sim, double t) {
-    const SafetyLimits *lim = &sim->def.safety;
-    const State *s = &sim->s;
-    bool attached = !sim->released, airborne = sim->tether != TETHER_RESTING;
-    double phi = fabs(s->s[ST_PHI]), th = fabs(s->s[ST_TH]);
-    bool fired = false;
-    fired |=
-        event_track(&sim->log, EV_SAFE_SWING, attached && airborne && phi > lim->swing_max, t, phi);
-    fired |= event_track(&sim->log, EV_SAFE_SLACK,
-                         attached && airborne && sim->q < lim->tension_min, t, sim->q);
-    fired |= event_track(&sim->log, EV_SAFE_OVERLOAD, sim->q > lim->tension_max, t, sim->q);
-    fired |= event_track(&sim->log, EV_SAFE_TILT, th > lim->tilt_max, t, th);
-    const Params *p = &sim->p;
-    double h = s->s[ST_ZQ] - p->ground_z;
-    bool low = p->ground && !sim->landed && fabs(s->s[ST_XQ] - sim->def.pad_x) > lim->pad_radius &&
-               h < lim->altitude_min;
-    fired |= event_track(&sim->log, EV_SAFE_ALTITUDE, low, t, h);
-    fired |= event_track(&sim->log, EV_SAFE_SATURATION, sim->sat_run > lim->saturation_time_max, t,
-                         sim->sat_run);
-    if (!fired || lim->action == SAFETY_WARN) {
-        return;
-    }
-    if (lim->action == SAFETY_HOLD && !sim->hold) {
-        // freeze the references where the drone is and hover
-        sim->hold = true;
-        sim->ref = (Reference){.x = s->s[ST_XQ], .z = s->s[ST_ZQ], .l = s->s[ST_L]};
-        event_push(&sim->log, EV_HOLD, t, 0.0, false);
-    } else if (lim->action == SAFETY_ABORT) {
-        sim_stop(sim, SIM_ABORTED, EV_ABORT, 0.0, "safety limit violated (safety.action: abort)",
-                 s);
-    }
-}
+// --- the stages between two steps ---------------------------------------------------------
 
-// the tension drop that says the package is on the ground, armed while a step waits for it
-static void touchdown_detect(Sim *sim, double t) {
-    const Scenario *sc = &sim->def.scenario;
-    bool armed = !sim->released && !sim->manual && sim->player.step < sc->nsteps &&
-                 sc->steps[sim->player.step].until == SCN_UNTIL_TOUCHDOWN;
-    if (!armed) {
-        sim->low_q_time = 0.0;
-        sim->touchdown_seen = false;
-        return;
-    }
-    bool low = sim->meas_q < sc->touchdown_fraction * sim->p.m_p * sim->p.g;
-    sim->low_q_time = low ? sim->low_q_time + sim->def.dt : 0.0;
-    bool seen = sim->low_q_time >= sc->touchdown_time;
-    if (seen && !sim->touchdown_seen) {
-        event_push(&sim->log, EV_TOUCHDOWN_SEEN, t, sim->meas_q, false);
-    }
-    sim->touchdown_seen = seen;
-}
-
-// everything between two steps: scenario, controller, winch, tension, checks.
-// On return (s, u, q, x, k1) describe the start of the next step.
-static SimStatus sim_prepare(Sim *sim) {
+// rope limits: a rope at a length limit is stopped there by the winch. Returns true when it
+// stopped a moving rope.
+static bool stage_rope_limits(Sim *sim) {
     const Params *p = &sim->p;
     State *s = &sim->s;
-    double t = sim_time(sim);
-
-    // rope at a length limit: the winch stops it there
     bool stopped = false;
     if (s->s[ST_L] >= p->length_max || s->s[ST_L] <= p->length_min) {
         double lim = s->s[ST_L] >= p->length_max ? p->length_max : p->length_min;
@@ -312,26 +260,17 @@ static SimStatus sim_prepare(Sim *sim) {
         }
         if (outward) {
             stopped = fabs(s->s[ST_LD]) > 1e-9;
-            rope_rate_set(sim, 0.0);
+            sim_rope_rate_set(sim, 0.0);
         }
     }
+    return stopped;
+}
 
-    if (sim->delay_s > 0) {
-        sim->hist_s[sim->step % SIM_DELAY_MAX] = *s;
-    }
-    touchdown_detect(sim, t);
-    scenario_update(sim, t);
-
-    if (sim->step % sim->ctrl_every == 0) {
-        control_update(sim, t);
-        if (sim->status != SIM_OK) {
-            return sim->status;
-        }
-    }
-    // the limit stopped the rope, or the winch command that would have gone past it
-    event_track(&sim->log, EV_LENGTH_LIMIT, stopped || sim->winch_cut, t, s->s[ST_L]);
-
-    // the actuators act on the command actuator_delay ago
+// actuation: the actuators act on the command actuator_delay ago; rotors start spinning at
+// the first command; the algebraic winch follows u_l with the rope impulse at each jump
+static void stage_actuation(Sim *sim, double t) {
+    const Params *p = &sim->p;
+    State *s = &sim->s;
     if (sim->delay_u == 0) {
         sim->u = sim->cmd;
     } else {
@@ -347,16 +286,20 @@ static SimStatus sim_prepare(Sim *sim) {
 
     // algebraic winch: l' = u_l, with the rope impulse at each jump of u_l
     if (p->winch == WINCH_ALGEBRAIC && s->s[ST_LD] != sim->u.u[IN_UL]) {
-        double j = rope_rate_set(sim, sim->u.u[IN_UL]);
+        double j = sim_rope_rate_set(sim, sim->u.u[IN_UL]);
         if (j < 0.0) {
             event_pulse(&sim->log, EV_ROPE_PUSH, t, j);
         }
     }
+}
 
-    // the wind of this step
+// tension: the wind of the step, then the closed form inside the derivative or the seed's
+// iteration frozen over the step; a rope that would push goes slack. Sets sim->q and k1;
+// *q_taut is what the taut rope would carry, *pushes whether that is a push.
+static SimStatus stage_tension(Sim *sim, double t, double *q_taut, bool *pushes) {
+    const Params *p = &sim->p;
+    State *s = &sim->s;
     wind_sample(&sim->def.disturb, &sim->turb, t, sim->def.dt, sim->wind);
-
-    // tension: closed form inside the derivative, or the seed's iteration frozen over the step
     DynCtx ctx = {.p = p,
                   .c = &sim->dc,
                   .u = &sim->u,
@@ -384,6 +327,8 @@ static SimStatus sim_prepare(Sim *sim) {
         dyn_derivs_x(&ctx, sim->x, sim->k1);
     }
     sim->q = sim->tether == TETHER_TAUT ? q : 0.0;
+    *q_taut = q;
+    *pushes = rope_pushes;
     if (!isfinite(q) || !finite_all(sim->k1, X_COUNT)) {
         sim_stop(sim, SIM_DIVERGED, EV_DIVERGED, 0.0, "state derivative is not finite", s);
         return sim->status;
@@ -397,9 +342,13 @@ static SimStatus sim_prepare(Sim *sim) {
             event_push(&sim->log, EV_ITER_CHECK, t, p->m_p / p->m_q, false);
         }
     }
+    return SIM_OK;
+}
 
-    // checks and statistics of this state
+// statistics of this state: slack and saturation events, the extremes and the settling
+static void stage_statistics(Sim *sim, double t, double q, bool rope_pushes) {
     SimStats *st = &sim->stats;
+    const State *s = &sim->s;
     double phi = s->s[ST_PHI];
     bool slack = !sim->released && (sim->tether == TETHER_FREE || rope_pushes);
     event_track(&sim->log, EV_SLACK, slack, t, q);
@@ -426,76 +375,39 @@ static SimStatus sim_prepare(Sim *sim) {
             st->settle[k] = t;
         }
     }
+}
+
+// everything between two steps, stage by stage: rope limits, sensors and scenario, the
+// controller, actuation, tension, statistics, the safety monitor.
+// On return (s, u, q, x, k1) describe the start of the next step.
+static SimStatus sim_prepare(Sim *sim) {
+    double t = sim_time(sim);
+    bool stopped = stage_rope_limits(sim);
+
+    if (sim->delay_s > 0) {
+        sim->hist_s[sim->step % SIM_DELAY_MAX] = sim->s;
+    }
+    safety_touchdown_detect(sim, t);
+    scenario_update(sim, t);
+
+    if (sim->step % sim->ctrl_every == 0) {
+        control_update(sim, t);
+        if (sim->status != SIM_OK) {
+            return sim->status;
+        }
+    }
+    // the limit stopped the rope, or the winch command that would have gone past it
+    event_track(&sim->log, EV_LENGTH_LIMIT, stopped || sim->winch_cut, t, sim->s.s[ST_L]);
+
+    stage_actuation(sim, t);
+    double q;
+    bool rope_pushes;
+    if (stage_tension(sim, t, &q, &rope_pushes) != SIM_OK) {
+        return sim->status;
+    }
+    stage_statistics(sim, t, q, rope_pushes);
     safety_check(sim, t);
     return sim->status;
-}
-
-// the quad at or below its landing height: a soft touch lands it, a hard one crashes it
-static bool quad_ground(Sim *sim, double t) {
-    const Params *p = &sim->p;
-    State *s = &sim->s;
-    double floor_z = p->ground_z + p->gear;
-    if (!p->ground || s->s[ST_ZQ] > floor_z) {
-        sim->landed = false;
-        return true;
-    }
-    double speed = -s->s[ST_ZQD];
-    if (speed > p->crash_speed) {
-        char what[128];
-        snprintf(what, sizeof what,
-                 "the drone hit the ground at %.3g m/s (world.crash_speed %.3g m/s)", speed,
-                 p->crash_speed);
-        sim_stop(sim, SIM_CRASHED, EV_CRASH, speed, what, s);
-        return false;
-    }
-    if (!sim->landed && speed > 0.0) {
-        event_pulse(&sim->log, EV_LANDED, t, speed);
-    }
-    // resting on its gear: level and still; lifting off needs thrust
-    s->s[ST_ZQ] = floor_z;
-    s->s[ST_TH] = 0.0;
-    s->s[ST_THD] = 0.0;
-    if (sim->tether == TETHER_TAUT) {
-        dyn_quad_velocity_set(s, 0.0, fmax(s->s[ST_ZQD], 0.0));
-        dyn_payload_to_x(s, sim->x + X_XP);
-    } else {
-        s->s[ST_XQD] = 0.0;
-        s->s[ST_ZQD] = fmax(s->s[ST_ZQD], 0.0);
-    }
-    sim->landed = true;
-    return true;
-}
-
-// the payload at the ground: it stops there (inelastic) and rests; the rope goes slack
-static void payload_ground(Sim *sim, double t) {
-    const Params *p = &sim->p;
-    double *pay = sim->x + X_XP;
-    if (!p->ground) {
-        return;
-    }
-    if (sim->tether == TETHER_RESTING) {
-        pay[1] = p->ground_z;
-        pay[3] = 0.0;
-        return;
-    }
-    if (pay[1] >= p->ground_z) {
-        return;
-    }
-    double speed = sqrt(pay[2] * pay[2] + pay[3] * pay[3]);
-    if (!sim->released) {
-        event_pulse(&sim->log, EV_TOUCHDOWN, t, speed);
-        if (sim->stats.touchdown_speed < 0.0) {
-            sim->stats.touchdown_speed = speed;
-            sim->stats.touchdown_x = pay[0];
-        }
-        if (speed > sim->def.safety.touchdown_speed_max) {
-            event_pulse(&sim->log, EV_SAFE_TOUCHDOWN, t, speed);
-        }
-    }
-    pay[1] = p->ground_z;
-    pay[3] = 0.0;
-    sim->tether = TETHER_RESTING;
-    sim->r = dyn_line_from_payload(&sim->s, pay, &sim->rdot);
 }
 
 SimStatus sim_step(Sim *sim) {
@@ -512,6 +424,7 @@ SimStatus sim_step(Sim *sim) {
     dyn_ctx_finish(&ctx);
     State before = sim->s;
     double vx_before = sim->x[X_VXP];
+    sim->touchdown_now = -1.0;
     int n = dyn_size(&ctx);
     rk4_step(dyn_derivs_x_rk4, &ctx, sim->x, sim->k1, n, sim->def.dt);
     if (sim->saturated) {
@@ -527,38 +440,8 @@ SimStatus sim_step(Sim *sim) {
         sim_stop(sim, SIM_DIVERGED, EV_DIVERGED, 0.0, what, &before);
         return sim->status;
     }
-    double *pay = sim->x + X_XP;
-    if (sim->tether == TETHER_TAUT) {
-        dyn_payload_to_x(&sim->s, pay);
-        sim->r = sim->s.s[ST_L];
-        sim->rdot = sim->s.s[ST_LD];
-    } else {
-        if (sim->tether == TETHER_RESTING && vx_before * pay[2] < 0.0) {
-            pay[2] = 0.0; // friction stops the slide; it does not reverse it
-        }
-        sim->r = dyn_line_from_payload(&sim->s, pay, &sim->rdot);
-    }
-
-    if (!quad_ground(sim, t)) {
+    if (!contact_resolve(sim, t, vx_before)) {
         return sim->status;
-    }
-    payload_ground(sim, t);
-    if (sim->tether != TETHER_TAUT) {
-        sim->r = dyn_line_from_payload(&sim->s, pay, &sim->rdot);
-    }
-
-    // slack rope straight again: it snaps taut
-    if (sim->tether != TETHER_TAUT && sim->r >= sim->s.s[ST_L]) {
-        bool taut;
-        double j = dyn_snap(p, &sim->s, pay, &taut);
-        if (j > 0.0) {
-            event_pulse(&sim->log, EV_SNAP, t, j);
-        }
-        sim->r = sim->s.s[ST_L];
-        if (taut) {
-            sim->tether = TETHER_TAUT;
-            dyn_payload_to_x(&sim->s, pay);
-        }
     }
     return sim_prepare(sim);
 }
@@ -625,6 +508,7 @@ void sim_reset(Sim *sim) {
     sim->wind[0] = sim->wind[1] = 0.0;
     sim->saturated = sim->winch_cut = sim->manual = sim->hold = sim->touchdown_seen = false;
     sim->low_q_time = sim->sat_run = sim->q_check = 0.0;
+    sim->touchdown_now = -1.0;
     sim->check_failed = false;
     sim->status = SIM_OK;
     sim->reason[0] = '\0';
@@ -638,7 +522,7 @@ void sim_reset(Sim *sim) {
         pid_set_gains(&sim->cascade.loop[l], &sim->def.gains[l]);
     }
     // the quad may start on the ground
-    quad_ground(sim, 0.0);
+    contact_quad_ground(sim, 0.0);
     sim_prepare(sim);
 }
 

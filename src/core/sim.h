@@ -116,6 +116,7 @@ typedef struct {
     bool manual;           // the references are a person's, not the scenario's
     bool hold;             // safety hold engaged
     bool touchdown_seen;   // the tension drop has said the package is down
+    double touchdown_now;  // payload speed at its touchdown in this step [m/s] (-1: none)
     double low_q_time;     // how long the tension has been low [s]
     double sat_run;        // how long the actuators have been at a limit without a break [s]
     double q_check;        // the seed iteration's tension beside the exact one [N]

@@ -1,0 +1,166 @@
+#include "safety.h"
+
+#include <math.h>
+
+#include "sim_internal.h"
+
+// --- what each rule measures --------------------------------------------------------------
+
+static double swing_value(const Sim *sim) {
+    return fabs(sim->s.s[ST_PHI]);
+}
+
+static double tension_value(const Sim *sim) {
+    return sim->q;
+}
+
+static double tilt_value(const Sim *sim) {
+    return fabs(sim->s.s[ST_TH]);
+}
+
+static double height_value(const Sim *sim) {
+    return sim->s.s[ST_ZQ] - sim->p.ground_z;
+}
+
+static double touchdown_value(const Sim *sim) {
+    return sim->touchdown_now;
+}
+
+static double saturation_value(const Sim *sim) {
+    return sim->sat_run;
+}
+
+#define LIMIT(field) offsetof(SafetyLimits, field)
+#define IN_AIR       (SAFETY_WHEN_ATTACHED | SAFETY_WHEN_AIRBORNE)
+#define AWAY         (SAFETY_WHEN_GROUND | SAFETY_WHEN_FLYING | SAFETY_WHEN_OFF_PAD)
+
+// clang-format off
+const SafetyRuleInfo safety_rules[SAFETY_RULE_COUNT] = {
+    [SAFETY_RULE_SWING] = {EV_SAFE_SWING, "safety.swing_max", LIMIT(swing_max), true,
+                           IN_AIR, false, swing_value},
+    [SAFETY_RULE_TENSION] = {EV_SAFE_SLACK, "safety.tension_min", LIMIT(tension_min), false,
+                             IN_AIR, false, tension_value},
+    [SAFETY_RULE_OVERLOAD] = {EV_SAFE_OVERLOAD, "safety.tension_max", LIMIT(tension_max), true,
+                              0, false, tension_value},
+    [SAFETY_RULE_TILT] = {EV_SAFE_TILT, "safety.tilt_max", LIMIT(tilt_max), true,
+                          0, false, tilt_value},
+    [SAFETY_RULE_ALTITUDE] = {EV_SAFE_ALTITUDE, "safety.altitude_min", LIMIT(altitude_min),
+                              false, AWAY, false, height_value},
+    [SAFETY_RULE_TOUCHDOWN] = {EV_SAFE_TOUCHDOWN, "safety.touchdown_speed_max",
+                               LIMIT(touchdown_speed_max), true,
+                               SAFETY_WHEN_ATTACHED | SAFETY_WHEN_TOUCHDOWN, true,
+                               touchdown_value},
+    [SAFETY_RULE_SATURATION] = {EV_SAFE_SATURATION, "safety.saturation_time_max",
+                                LIMIT(saturation_time_max), true, 0, false, saturation_value},
+};
+// clang-format on
+
+// --- margins -------------------------------------------------------------------------------
+
+// the SafetyWhen conditions that hold now
+static unsigned conditions(const Sim *sim) {
+    const SafetyLimits *lim = &sim->def.safety;
+    unsigned c = 0;
+    c |= !sim->released ? SAFETY_WHEN_ATTACHED : 0u;
+    c |= sim->tether != TETHER_RESTING ? SAFETY_WHEN_AIRBORNE : 0u;
+    c |= sim->p.ground ? SAFETY_WHEN_GROUND : 0u;
+    c |= !sim->landed ? SAFETY_WHEN_FLYING : 0u;
+    c |= fabs(sim->s.s[ST_XQ] - sim->def.pad_x) > lim->pad_radius ? SAFETY_WHEN_OFF_PAD : 0u;
+    c |= sim->touchdown_now >= 0.0 ? SAFETY_WHEN_TOUCHDOWN : 0u;
+    return c;
+}
+
+static double limit_of(const SafetyLimits *lim, SafetyRule k) {
+    return *(const double *)((const char *)lim + safety_rules[k].limit);
+}
+
+// every rule's margin now, and (when not NULL) its normalised margin and what it measured
+// (0 where it does not apply): the one place a rule is judged
+static inline void margins_fill(const Sim *sim, double margin[SAFETY_RULE_COUNT],
+                                double norm[SAFETY_RULE_COUNT], double value[SAFETY_RULE_COUNT]) {
+    const SafetyLimits *lims = &sim->def.safety;
+    unsigned cond = conditions(sim);
+    // unrolled, the rows are constants: the measures inline and the flags fold away
+#pragma GCC unroll 16
+    for (int k = 0; k < SAFETY_RULE_COUNT; k++) {
+        const SafetyRuleInfo *r = &safety_rules[k];
+        double lim = limit_of(lims, (SafetyRule)k), v = 0.0;
+        if ((cond & r->when) == r->when) {
+            v = r->value(sim);
+            margin[k] = r->upper ? lim - v : v - lim;
+        } else {
+            margin[k] = fabs(lim); // does not apply: as far from broken as the limit is large
+        }
+        if (value != NULL) {
+            value[k] = v;
+        }
+        if (norm != NULL) {
+            norm[k] = lim != 0.0 ? margin[k] / fabs(lim) : margin[k];
+        }
+    }
+}
+
+void safety_margins(const Sim *sim, double margin[SAFETY_RULE_COUNT],
+                    double norm[SAFETY_RULE_COUNT]) {
+    margins_fill(sim, margin, norm, NULL);
+}
+
+// --- the monitor ---------------------------------------------------------------------------
+
+void safety_check(Sim *sim, double t) {
+    const SafetyLimits *lim = &sim->def.safety;
+    const State *s = &sim->s;
+    double margin[SAFETY_RULE_COUNT], value[SAFETY_RULE_COUNT];
+    margins_fill(sim, margin, NULL, value);
+    bool fired = false;
+#pragma GCC unroll 16
+    for (int k = 0; k < SAFETY_RULE_COUNT; k++) {
+        const SafetyRuleInfo *r = &safety_rules[k];
+        if (!r->at_contact) {
+            // broken exactly when the margin is negative; the peak is what the rule measures
+            fired |= event_track(&sim->log, r->kind, margin[k] < 0.0, t, value[k]);
+        }
+    }
+    if (!fired || lim->action == SAFETY_WARN) {
+        return;
+    }
+    if (lim->action == SAFETY_HOLD && !sim->hold) {
+        // freeze the references where the drone is and hover
+        sim->hold = true;
+        sim->ref = (Reference){.x = s->s[ST_XQ], .z = s->s[ST_ZQ], .l = s->s[ST_L]};
+        event_push(&sim->log, EV_HOLD, t, 0.0, false);
+    } else if (lim->action == SAFETY_ABORT) {
+        sim_stop(sim, SIM_ABORTED, EV_ABORT, 0.0, "safety limit violated (safety.action: abort)",
+                 s);
+    }
+}
+
+void safety_check_contact(Sim *sim, double t) {
+    double margin[SAFETY_RULE_COUNT], value[SAFETY_RULE_COUNT];
+    margins_fill(sim, margin, NULL, value);
+    for (int k = 0; k < SAFETY_RULE_COUNT; k++) {
+        if (safety_rules[k].at_contact && margin[k] < 0.0) {
+            event_pulse(&sim->log, safety_rules[k].kind, t, value[k]);
+        }
+    }
+}
+
+// --- touchdown by the tension drop ---------------------------------------------------------
+
+void safety_touchdown_detect(Sim *sim, double t) {
+    const Scenario *sc = &sim->def.scenario;
+    bool armed = !sim->released && !sim->manual && sim->player.step < sc->nsteps &&
+                 sc->steps[sim->player.step].until == SCN_UNTIL_TOUCHDOWN;
+    if (!armed) {
+        sim->low_q_time = 0.0;
+        sim->touchdown_seen = false;
+        return;
+    }
+    bool low = sim->meas_q < sc->touchdown_fraction * sim->p.m_p * sim->p.g;
+    sim->low_q_time = low ? sim->low_q_time + sim->def.dt : 0.0;
+    bool seen = sim->low_q_time >= sc->touchdown_time;
+    if (seen && !sim->touchdown_seen) {
+        event_push(&sim->log, EV_TOUCHDOWN_SEEN, t, sim->meas_q, false);
+    }
+    sim->touchdown_seen = seen;
+}

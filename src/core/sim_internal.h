@@ -1,0 +1,13 @@
+// What the core's stages (sim.c, contact.c, safety.c) share inside a step; not for callers.
+#pragma once
+
+#include "sim.h"
+
+// stop the run with status, the fatal event k (its peak) and a reason: what, the time and
+// the state s
+void sim_stop(Sim *sim, SimStatus status, EventKind k, double peak, const char *what,
+              const State *s);
+
+// set the rope rate ldot [m/s]: with the rope's impulse when taut (returned [N s]), freely
+// when slack (no load, 0 returned)
+double sim_rope_rate_set(Sim *sim, double ldot);
