@@ -86,53 +86,75 @@ typedef struct {
 // longest delay a run can have, in steps
 #define SIM_DELAY_MAX 1024
 
+// A run, in groups: the model in force (the definition and what follows from it, changed
+// only at set-up and at a release, like MuJoCo's mjModel), then the data that changes as it
+// runs (like mjData): the state and what acts on it, the references, what the controller
+// sees, the controller, the monitor's memory, the event log and statistics, the delay rings.
 typedef struct {
-    SimDef def;  // the definition, as given
-    Params p;    // parameters in force (the payload mass drops at a release)
-    DynConst dc; // constants derived from p
-    union {
-        State s;           // state at time t: the first ST_COUNT entries of x
-        double x[X_COUNT]; // the integrated vector: s, rotor thrusts, the payload in the plane
+    // the model in force
+    struct {
+        SimDef def;            // the definition, as given
+        Params p;              // parameters in force (the payload mass drops at a release)
+        DynConst dc;           // constants derived from p
+        long ctrl_every;       // control_dt / dt
+        long delay_s, delay_u; // sensor and actuator delays [steps]
+        bool noisy;            // some sensor noise is set
     };
-    Input u;               // input applied over [t, t + dt), after the limits and the delay
-    Input cmd;             // the controller's latest command, after the limits
-    double q;              // rope tension at (s, u) [N]; 0 while slack
-    double k1[X_COUNT];    // its derivative at the start of the step
-    double r, rdot;        // distance quad-payload and its rate [m], [m/s] (= l, l' when taut)
-    Tether tether;         // how the payload hangs
-    bool landed;           // the quad rests on the ground
-    bool released;         // the package has been released
-    double package[2];     // where the released package lies [m]
-    double wind[2];        // wind over the current step [m/s]
-    State meas;            // what the controller saw at its last update
-    double meas_q;         // the tension it saw [N]
-    long step;             // t = step * dt
-    long ctrl_every;       // control_dt / dt
-    long delay_s, delay_u; // sensor and actuator delays [steps]
-    bool noisy;            // some sensor noise is set
-    Reference ref;         // references in force
-    bool saturated;        // an actuator limit is active for u
-    bool winch_cut;        // the rope-length limits stopped the winch command
-    bool manual;           // the references are a person's, not the scenario's
-    bool hold;             // safety hold engaged
-    bool touchdown_seen;   // the tension drop has said the package is down
-    double touchdown_now;  // payload speed at its touchdown in this step [m/s] (-1: none)
-    double low_q_time;     // how long the tension has been low [s]
-    double sat_run;        // how long the actuators have been at a limit without a break [s]
-    double q_check;        // the seed iteration's tension beside the exact one [N]
-    bool check_failed;     // the seed iteration has failed (reported once)
-    SimStatus status;
-    char reason[1024]; // what stopped the run, with the time and the state
-    ScnPlayer player;
-    Turbulence turb;
-    Rng noise;
+    // the state and what acts on it
+    struct {
+        union {
+            State s;           // state at time t: the first ST_COUNT entries of x
+            double x[X_COUNT]; // the integrated vector: s, rotor thrusts, the payload in the plane
+        };
+        long step;          // t = step * dt
+        Input u;            // input applied over [t, t + dt), after the limits and the delay
+        Input cmd;          // the controller's latest command, after the limits
+        bool saturated;     // an actuator limit is active for u
+        bool winch_cut;     // the rope-length limits stopped the winch command
+        double q;           // rope tension at (s, u) [N]; 0 while slack
+        double k1[X_COUNT]; // its derivative at the start of the step
+        double r, rdot;     // distance quad-payload and its rate [m], [m/s] (= l, l' when taut)
+        Tether tether;      // how the payload hangs
+        bool landed;        // the quad rests on the ground
+        bool released;      // the package has been released
+        double package[2];  // where the released package lies [m]
+        double wind[2];     // wind over the current step [m/s]
+        Turbulence turb;    // the wind's random part
+    };
+    // the references and who sets them
+    struct {
+        Reference ref;    // references in force
+        ScnPlayer player; // the scenario's progress
+        bool manual;      // the references are a person's, not the scenario's
+        bool hold;        // safety hold engaged
+    };
+    // what the controller sees
+    struct {
+        State meas;    // what the controller saw at its last update
+        double meas_q; // the tension it saw [N]
+        Rng noise;     // sensor noise
+    };
     Cascade cascade; // built-in controllers (ctrl points at one, or elsewhere)
     OpenLoop openloop;
     Controller ctrl;
+    // the monitor's memory and the run's end
+    struct {
+        bool touchdown_seen;  // the tension drop has said the package is down
+        double touchdown_now; // payload speed at its touchdown in this step [m/s] (-1: none)
+        double low_q_time;    // how long the tension has been low [s]
+        double sat_run;       // how long the actuators have been at a limit without a break [s]
+        double q_check;       // the seed iteration's tension beside the exact one [N]
+        bool check_failed;    // the seed iteration has failed (reported once)
+        SimStatus status;
+        char reason[1024]; // what stopped the run, with the time and the state
+    };
     EventLog log;
     SimStats stats;
-    State hist_s[SIM_DELAY_MAX]; // recent true states (sensor delay)
-    Input hist_u[SIM_DELAY_MAX]; // recent commands (actuator delay)
+    // the delay rings
+    struct {
+        State hist_s[SIM_DELAY_MAX]; // recent true states (sensor delay)
+        Input hist_u[SIM_DELAY_MAX]; // recent commands (actuator delay)
+    };
 } Sim;
 
 // set up a run from def and evaluate its t = 0 input and tension. Returns 0, or -1 with a
