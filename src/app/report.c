@@ -83,7 +83,7 @@ void report_summary_text(FILE *f, const Sim *sim, const ReportInfo *info) {
                 sim->hold ? ", safety hold" : "");
     }
     if (sim->status != SIM_OK) {
-        fprintf(f, "status      %s: %s\n", sim_status_names[sim->status], sim->reason);
+        fprintf(f, "status      %s: %s\n", sim_status_info[sim->status].name, sim->reason);
     }
     fputs("final      ", f);
     for (int i = 0; i < ST_COUNT; i++) {
@@ -177,7 +177,7 @@ void report_summary_json(FILE *f, const Sim *sim, const ReportInfo *info) {
     fputs(",\"scenario_file\":", f);
     json_string(f, info->scenario);
     fprintf(f, ",\"controller\":\"%s\",\"status\":\"%s\",\"reason\":", sim->ctrl.ops->name,
-            sim_status_names[sim->status]);
+            sim_status_info[sim->status].name);
     json_string(f, sim->reason);
     fputs(",\"t\":", f);
     json_num(f, sim_time(sim));

@@ -9,8 +9,12 @@
 #include "safety.h"
 #include "sim_internal.h"
 
-const char *const sim_status_names[] = {
-    "ok", "diverged", "iteration_failed", "crashed", "aborted",
+const SimStatusInfo sim_status_info[SIM_STATUS_COUNT] = {
+    [SIM_OK] = {"ok", "OK"},
+    [SIM_DIVERGED] = {"diverged", "DIVERGED"},
+    [SIM_ITER_FAILED] = {"iteration_failed", "ITERATION FAILED"},
+    [SIM_CRASHED] = {"crashed", "CRASHED"},
+    [SIM_ABORTED] = {"aborted", "ABORTED"},
 };
 
 const double sim_settle_band[LOOP_COUNT] = {

@@ -65,9 +65,16 @@ typedef enum {
     SIM_ITER_FAILED, // the quasi-static tension iteration does not converge
     SIM_CRASHED,     // the quad hit the ground too fast
     SIM_ABORTED,     // a safety rule with safety.action: abort
+    SIM_STATUS_COUNT
 } SimStatus;
 
-extern const char *const sim_status_names[];
+// how a status is named: in files and JSON ("crashed"), and on a screen ("CRASHED")
+typedef struct {
+    const char *name;    // machine name
+    const char *display; // for a header or banner
+} SimStatusInfo;
+
+extern const SimStatusInfo sim_status_info[SIM_STATUS_COUNT];
 
 // settling bands: |error| within these counts as settled (x, z, l in m; theta, phi in rad)
 extern const double sim_settle_band[LOOP_COUNT];

@@ -112,9 +112,8 @@ static void draw_header(View *v, const Ui *ui, Grid *g) {
     snprintf(b, sizeof b, "speed %s  rtf %s  ", sp, rtf);
     pen_put(&p, b, STY_BAR);
     if (s->status != SIM_OK) {
-        static const char *const stopped[] = {"", " DIVERGED ", " ITERATION FAILED ", " CRASHED ",
-                                              " ABORTED "};
-        pen_put(&p, stopped[s->status], STY_ALERT);
+        snprintf(b, sizeof b, " %s ", sim_status_info[s->status].display);
+        pen_put(&p, b, STY_ALERT);
     } else if (ui->paused) {
         pen_put(&p, " PAUSED ", STY_WARN);
     } else {
@@ -839,8 +838,9 @@ static void draw_diverged(View *v, const Ui *ui, Grid *g) {
         r.h = 4;
     }
     draw_box(v, g, r, STY_BAD);
-    grid_text(g, r.x + 2, r.y, s->status == SIM_DIVERGED ? " DIVERGED " : " ITERATION FAILED ",
-              STY_ALERT, -1);
+    char title[48];
+    snprintf(title, sizeof title, " %s ", sim_status_info[s->status].display);
+    grid_text(g, r.x + 2, r.y, title, STY_ALERT, -1);
     const char *t = s->reason;
     int w = r.w - 4;
     for (int y = r.y + 1; y < r.y + r.h - 2 && *t; y++) {

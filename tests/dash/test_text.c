@@ -456,6 +456,33 @@ static void test_screen_diverged(void) {
     grid_fini(&g);
 }
 
+static void crash(Snapshot *s) {
+    s->status = SIM_CRASHED;
+    snprintf(s->reason, sizeof s->reason, "the drone hit the ground at 2.1 m/s at t=3 s");
+}
+
+static void safety_abort(Snapshot *s) {
+    s->status = SIM_ABORTED;
+    snprintf(s->reason, sizeof s->reason, "safety limit violated (safety.action: abort)");
+}
+
+// a crash or a safety abort is named as such in the header and the banner, never as a
+// failed iteration
+static void test_screen_crashed_aborted(void) {
+    Grid g;
+    draw_screen(true, 80, 24, crash, &g, &the_ui);
+    ENSURE(screen_has(&g, " CRASHED  "));                                             // the header
+    ENSURE(screen_has(&g, "\u2500 CRASHED \u2500") || screen_has(&g, "- CRASHED -")); // banner
+    ENSURE(screen_has(&g, "hit the ground"));
+    ENSURE(!screen_has(&g, "ITERATION FAILED"));
+    grid_fini(&g);
+    draw_screen(false, 100, 30, safety_abort, &g, &the_ui);
+    ENSURE(screen_has(&g, " ABORTED  "));
+    ENSURE(screen_has(&g, "- ABORTED -"));
+    ENSURE(!screen_has(&g, "ITERATION FAILED"));
+    grid_fini(&g);
+}
+
 // a run far gone: huge and non-finite numbers everywhere must neither hang nor crash
 static void absurd(Snapshot *s) {
     s->s.s[ST_XQ] = 1e17;
@@ -827,6 +854,7 @@ static const TestCase cases[] = {
     {"screen_ascii", test_screen_ascii},
     {"screen_too_small", test_screen_too_small},
     {"screen_diverged", test_screen_diverged},
+    {"screen_crashed_aborted", test_screen_crashed_aborted},
     {"screen_slack", test_screen_slack},
     {"screen_absurd_values", test_screen_absurd_values},
     {"screen_help", test_screen_help},
