@@ -46,7 +46,8 @@ initial:                   # state at t = 0; any key left out starts at 0 (l at 
   thetadot: 0.0            # [rad/s]
   l: 1.0                   # rope length [m]
   phi: 0.0                 # swing from vertical, > 0 payload to +x [rad]
-  ldot: 0.0                # rope rate [m/s]
+  ldot: 0.0                # rope rate [m/s]; with winch.model: algebraic, equal to the
+                           # first u_l for a smooth start, else the rope impulse acts at t = 0
   phidot: 0.0              # [rad/s]
 
 reference:                 # what the controller holds

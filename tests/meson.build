@@ -6,7 +6,7 @@ lsan_options = 'suppressions=' + (meson.current_source_dir() / 'lsan.supp') + ':
 
 core_suites = {
   'events': [core_dep],
-  'dynamics': [core_dep],
+  'dynamics': [config_dep],
   'pid': [core_dep],
   'control': [config_dep],
   'config': [config_dep],

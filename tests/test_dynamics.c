@@ -2,6 +2,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "config/config.h"
 #include "core/dynamics.h"
 #include "core/rk4.h"
 #include "core/sim.h"
@@ -353,6 +354,98 @@ static void test_algebraic_winch_impulse(void) {
     free(sim);
 }
 
+// the shipped config with the algebraic winch paying out from t = 0 at initial.ldot: the
+// rope loop's first command is its rate limit (kp (l_ref - l) = 4.5 m/s, held to 0.5 m/s)
+static Sim *algebraic_start(const char *ldot, double phi, char *err, size_t errsz) {
+    static Config cfg;
+    char set[64];
+    snprintf(set, sizeof set, "initial.ldot=%s", ldot);
+    const char *sets[] = {"winch.model=algebraic", "initial.l=1.0", "reference.l=2.5",
+                          "initial.xdot_q=0.3", set};
+    cfg_defaults(&cfg);
+    if (cfg_load(&cfg, QT_SOURCE_DIR "/config.yaml", err, errsz) != 0) {
+        return NULL;
+    }
+    for (size_t i = 0; i < sizeof sets / sizeof sets[0]; i++) {
+        if (cfg_set(&cfg, sets[i], err, errsz) != 0) {
+            return NULL;
+        }
+    }
+    cfg.sim.initial.s[ST_PHI] = phi;
+    if (cfg_finish(&cfg, err, errsz) != 0) {
+        return NULL;
+    }
+    Sim *sim = malloc(sizeof *sim);
+    if (sim == NULL || sim_init(sim, &cfg.sim) != 0) {
+        free(sim);
+        snprintf(err, errsz, "sim_init failed");
+        return NULL;
+    }
+    return sim;
+}
+
+static unsigned long events_of(const Sim *sim, EventKind k) {
+    return sim->log.per_kind[k];
+}
+
+// a start with initial.ldot equal to the first command is consistent: no impulse at all
+static void test_algebraic_consistent_start(void) {
+    char err[512] = "";
+    Sim *sim = algebraic_start("0.5", 0.2, err, sizeof err);
+    if (sim == NULL) {
+        fprintf(stderr, "  %s\n", err);
+    }
+    ENSURE(sim != NULL);
+    if (sim == NULL) {
+        return;
+    }
+    ENSURE_NEAR(sim->u.u[IN_UL], 0.5, 0.0); // the first command
+    ENSURE(events_of(sim, EV_ROPE_PUSH) == 0);
+    // momentum continuous at t = 0: nothing changed the velocities
+    const State *s0 = &sim->def.initial;
+    for (int i = 0; i < ST_COUNT; i++) {
+        ENSURE_NEAR(sim->s.s[i], s0->s[i], 0.0);
+    }
+    ENSURE_NEAR(dyn_momentum_x(&sim->p, &sim->s), dyn_momentum_x(&sim->p, s0), 0.0);
+    // and it flies on paying out at the command
+    for (int k = 0; k < 200; k++) {
+        ENSURE(sim_step(sim) == SIM_OK);
+    }
+    ENSURE(events_of(sim, EV_ROPE_PUSH) == 0);
+    ENSURE_NEAR(sim->s.s[ST_L], 1.0 + 0.5 * 0.2, 1e-9);
+    free(sim);
+}
+
+// any other start takes the momentum-keeping rope impulse at t = 0
+static void test_algebraic_mismatched_start(void) {
+    char err[512] = "";
+    double phi = 0.2, ld0 = -0.2;
+    Sim *sim = algebraic_start("-0.2", phi, err, sizeof err);
+    if (sim == NULL) {
+        fprintf(stderr, "  %s\n", err);
+    }
+    ENSURE(sim != NULL);
+    if (sim == NULL) {
+        return;
+    }
+    const Params *p = &sim->p;
+    const State *s0 = &sim->def.initial;
+    // J = -mu du along the rope's unit vector u = (sin phi, -cos phi), mu = m_q m_p/(m_q + m_p)
+    double mu = p->m_q * p->m_p / (p->m_q + p->m_p);
+    double j = -mu * (0.5 - ld0);
+    ENSURE(events_of(sim, EV_ROPE_PUSH) == 1);
+    ENSURE_NEAR(sim_event(sim, 0)->peak, j, 1e-15);
+    ENSURE_NEAR(sim_event(sim, 0)->t0, 0.0, 0.0);
+    ENSURE_NEAR(sim->s.s[ST_LD], 0.5, 0.0);
+    ENSURE_NEAR(sim->s.s[ST_XQD], s0->s[ST_XQD] + j * sin(phi) / p->m_q, 1e-15);
+    ENSURE_NEAR(sim->s.s[ST_ZQD], s0->s[ST_ZQD] - j * cos(phi) / p->m_q, 1e-15);
+    // the horizontal momentum of quad and payload is kept across t = 0
+    double m0 = p->m_q * s0->s[ST_XQD] +
+                p->m_p * (s0->s[ST_XQD] + ld0 * sin(phi) + s0->s[ST_L] * s0->s[ST_PHID] * cos(phi));
+    ENSURE_NEAR(dyn_momentum_x(p, &sim->s), m0, 1e-14);
+    free(sim);
+}
+
 // the rope stays within its limits and the rotors within theirs, whatever is commanded
 static void test_actuator_limits(void) {
     SimDef d = simdef_defaults();
@@ -468,6 +561,8 @@ static const TestCase cases[] = {
     {"tension_iteration", test_tension_iteration},
     {"iteration_in_a_run", test_iteration_in_a_run},
     {"algebraic_winch_impulse", test_algebraic_winch_impulse},
+    {"algebraic_consistent_start", test_algebraic_consistent_start},
+    {"algebraic_mismatched_start", test_algebraic_mismatched_start},
     {"actuator_limits", test_actuator_limits},
     {"slack_event", test_slack_event},
     {"divergence_reported", test_divergence_reported},

@@ -984,10 +984,6 @@ int cfg_finish(Config *cfg, char *err, size_t errsz) {
                        "%g m is outside [winch.length_min, winch.length_max] = [%g, %g] m",
                        d->ref.l, p->length_min, p->length_max);
     }
-    if (d->initial.s[ST_LD] != 0.0 && p->winch == WINCH_ALGEBRAIC) {
-        return key_err(cfg, K("initial.ldot"), err, errsz,
-                       "the algebraic winch starts from u_l, so ldot must be 0 here");
-    }
 
     // RK4 with a step this large no longer resolves the fastest motions of the model
     if (d->dt * p->winch_omega > 1.0) {
