@@ -2,6 +2,8 @@
 
 #include <math.h>
 
+#include "mixer.h"
+
 // the forces of one evaluation besides gravity and the rope, and the trig they share
 typedef struct {
     double sth, cth;  // sin, cos of theta
@@ -12,11 +14,6 @@ typedef struct {
 
 double dyn_thrust_total(const Input *u) {
     return (u->u[IN_T1] + u->u[IN_T2]) + (u->u[IN_T3] + u->u[IN_T4]);
-}
-
-double dyn_torque(const Params *p, const Input *u) {
-    // rotors 1, 2 on the -x side, 3, 4 on the +x side (PHYSICS.md conventions)
-    return p->d * ((u->u[IN_T3] + u->u[IN_T4]) - (u->u[IN_T1] + u->u[IN_T2]));
 }
 
 DynConst dyn_const(const Params *p) {
@@ -40,8 +37,7 @@ double dyn_winch_accel(const Params *p, const State *s, double u_l) {
 static void forces_thrust(Forces *f, const Params *p, double th, const double *t) {
     f->sth = sin(th);
     f->cth = cos(th);
-    f->ttot = (t[0] + t[1]) + (t[2] + t[3]);
-    f->tau = p->d * ((t[2] + t[3]) - (t[0] + t[1]));
+    mixer_unmix(t, p->d, &f->ttot, &f->tau);
     f->fqx = -f->ttot * f->sth;
     f->fqz = f->ttot * f->cth;
     f->fpx = 0.0;

@@ -107,6 +107,5 @@ double dyn_momentum_x(const Params *p, const State *s);
 // centre of mass of quad and payload [m], taut rope
 void dyn_com(const Params *p, const State *s, double com[2]);
 
-// sum of the four rotor thrusts [N] and the pitch torque they make [N m]
+// sum of the four rotor thrusts [N] (their pitch torque: mixer_unmix)
 double dyn_thrust_total(const Input *u);
-double dyn_torque(const Params *p, const Input *u);

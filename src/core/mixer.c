@@ -25,8 +25,3 @@ bool mixer_mix(double ttot, double tau, double d, double tmax, double t[4]) {
     t[2] = t[3] = mean + diff;
     return limited;
 }
-
-void mixer_unmix(const double t[4], double d, double *ttot, double *tau) {
-    *ttot = (t[0] + t[1]) + (t[2] + t[3]);
-    *tau = d * ((t[2] + t[3]) - (t[0] + t[1]));
-}

@@ -12,5 +12,10 @@
 // thrust is clipped around it. Returns true when anything was limited.
 bool mixer_mix(double ttot, double tau, double d, double tmax, double t[4]);
 
-// inverse of the allocation: total thrust [N] and torque [N m] of four rotor thrusts.
-void mixer_unmix(const double t[4], double d, double *ttot, double *tau);
+// inverse of the allocation: total thrust [N] and torque [N m] of four rotor thrusts; the
+// one formula of the rotors' pitch torque (the model's forces use it too). Inline: it sits
+// in the derivative.
+static inline void mixer_unmix(const double t[4], double d, double *ttot, double *tau) {
+    *ttot = (t[0] + t[1]) + (t[2] + t[3]);
+    *tau = d * ((t[2] + t[3]) - (t[0] + t[1]));
+}
