@@ -4,55 +4,55 @@
 
 #include "sim_internal.h"
 
-// --- what each rule measures --------------------------------------------------------------
+// --- the rules ----------------------------------------------------------------------------
 
-static double swing_value(const Sim *sim) {
-    return fabs(sim->s.s[ST_PHI]);
-}
+#define IN_AIR (SAFETY_WHEN_ATTACHED | SAFETY_WHEN_AIRBORNE)
+#define AWAY   (SAFETY_WHEN_GROUND | SAFETY_WHEN_FLYING | SAFETY_WHEN_OFF_PAD)
+#define AT_TD  (SAFETY_WHEN_ATTACHED | SAFETY_WHEN_TOUCHDOWN)
 
-static double tension_value(const Sim *sim) {
-    return sim->q;
-}
-
-static double tilt_value(const Sim *sim) {
-    return fabs(sim->s.s[ST_TH]);
-}
-
-static double height_value(const Sim *sim) {
-    return sim->s.s[ST_ZQ] - sim->p.ground_z;
-}
-
-static double touchdown_value(const Sim *sim) {
-    return sim->touchdown_now;
-}
-
-static double saturation_value(const Sim *sim) {
-    return sim->sat_run;
-}
-
-#define LIMIT(field) offsetof(SafetyLimits, field)
-#define IN_AIR       (SAFETY_WHEN_ATTACHED | SAFETY_WHEN_AIRBORNE)
-#define AWAY         (SAFETY_WHEN_GROUND | SAFETY_WHEN_FLYING | SAFETY_WHEN_OFF_PAD)
-
+// one row per rule: its id, violation event, config key, SafetyLimits field of its limit,
+// whether that is a largest value, when the rule applies, whether it is judged at a ground
+// contact, and what it measures (an expression of sim, in the limit's unit)
 // clang-format off
-const SafetyRuleInfo safety_rules[SAFETY_RULE_COUNT] = {
-    [SAFETY_RULE_SWING] = {EV_SAFE_SWING, "safety.swing_max", LIMIT(swing_max), true,
-                           IN_AIR, false, swing_value},
-    [SAFETY_RULE_TENSION] = {EV_SAFE_SLACK, "safety.tension_min", LIMIT(tension_min), false,
-                             IN_AIR, false, tension_value},
-    [SAFETY_RULE_OVERLOAD] = {EV_SAFE_OVERLOAD, "safety.tension_max", LIMIT(tension_max), true,
-                              0, false, tension_value},
-    [SAFETY_RULE_TILT] = {EV_SAFE_TILT, "safety.tilt_max", LIMIT(tilt_max), true,
-                          0, false, tilt_value},
-    [SAFETY_RULE_ALTITUDE] = {EV_SAFE_ALTITUDE, "safety.altitude_min", LIMIT(altitude_min),
-                              false, AWAY, false, height_value},
-    [SAFETY_RULE_TOUCHDOWN] = {EV_SAFE_TOUCHDOWN, "safety.touchdown_speed_max",
-                               LIMIT(touchdown_speed_max), true,
-                               SAFETY_WHEN_ATTACHED | SAFETY_WHEN_TOUCHDOWN, true,
-                               touchdown_value},
-    [SAFETY_RULE_SATURATION] = {EV_SAFE_SATURATION, "safety.saturation_time_max",
-                                LIMIT(saturation_time_max), true, 0, false, saturation_value},
-};
+#define SAFETY_RULE_ROWS(X)                                                                       \
+    X(SWING, EV_SAFE_SWING, "safety.swing_max", swing_max, true, IN_AIR, false,                   \
+      fabs(sim->s.s[ST_PHI]))                                                                     \
+    X(TENSION, EV_SAFE_SLACK, "safety.tension_min", tension_min, false, IN_AIR, false, sim->q)    \
+    X(OVERLOAD, EV_SAFE_OVERLOAD, "safety.tension_max", tension_max, true, 0, false, sim->q)      \
+    X(TILT, EV_SAFE_TILT, "safety.tilt_max", tilt_max, true, 0, false, fabs(sim->s.s[ST_TH]))     \
+    X(ALTITUDE, EV_SAFE_ALTITUDE, "safety.altitude_min", altitude_min, false, AWAY, false,        \
+      sim->s.s[ST_ZQ] - sim->p.ground_z)                                                          \
+    X(TOUCHDOWN, EV_SAFE_TOUCHDOWN, "safety.touchdown_speed_max", touchdown_speed_max, true,      \
+      AT_TD, true, sim->touchdown_now)                                                            \
+    X(SATURATION, EV_SAFE_SATURATION, "safety.saturation_time_max", saturation_time_max, true,    \
+      0, false, sim->sat_run)
+
+// what each rule measures, as a function
+#define MEASURE_FN(id, kind, key, field, upper, when, contact, expr)                              \
+    static double measure_##id(const Sim *sim) {                                                  \
+        return (expr);                                                                            \
+    }
+SAFETY_RULE_ROWS(MEASURE_FN)
+
+#define RULE_ROW(id, kind, key, field, upper, when, contact, expr)                                \
+    [SAFETY_RULE_##id] = {kind, key, offsetof(SafetyLimits, field), upper, when, contact,         \
+                          measure_##id},
+const SafetyRuleInfo safety_rules[SAFETY_RULE_COUNT] = {SAFETY_RULE_ROWS(RULE_ROW)};
+
+#define RULE_ONE(...) +1
+_Static_assert(0 SAFETY_RULE_ROWS(RULE_ONE) == SAFETY_RULE_COUNT, "one row per SafetyRule");
+
+// rule k's measure called directly, so that it inlines in the unrolled loops below
+static inline double measure(const Sim *sim, SafetyRule k) {
+    switch (k) {
+#define MEASURE_CASE(id, kind, key, field, upper, when, contact, expr)                            \
+    case SAFETY_RULE_##id:                                                                        \
+        return measure_##id(sim);
+        SAFETY_RULE_ROWS(MEASURE_CASE)
+    default:
+        return 0.0;
+    }
+}
 // clang-format on
 
 // --- margins -------------------------------------------------------------------------------
@@ -86,7 +86,7 @@ static inline void margins_fill(const Sim *sim, double margin[SAFETY_RULE_COUNT]
         const SafetyRuleInfo *r = &safety_rules[k];
         double lim = limit_of(lims, (SafetyRule)k), v = 0.0;
         if ((cond & r->when) == r->when) {
-            v = r->value(sim);
+            v = measure(sim, (SafetyRule)k);
             margin[k] = r->upper ? lim - v : v - lim;
         } else {
             margin[k] = fabs(lim); // does not apply: as far from broken as the limit is large
