@@ -161,7 +161,9 @@ static bool apply_limits(const Params *p, const State *s, Input *u, bool *cut) {
     return limited;
 }
 
-double sim_rope_rate_set(Sim *sim, double ldot) {
+// set the rope rate ldot [m/s]: with the rope's impulse when taut (returned [N s]), freely
+// when slack (no load, 0 returned)
+static double rope_rate_set(Sim *sim, double ldot) {
     if (sim->tether == TETHER_TAUT) {
         double j = dyn_rope_rate_jump(&sim->p, &sim->s, ldot);
         dyn_payload_to_x(&sim->s, sim->x + X_XP);
@@ -264,7 +266,7 @@ static bool stage_rope_limits(Sim *sim) {
         }
         if (outward) {
             stopped = fabs(s->s[ST_LD]) > 1e-9;
-            sim_rope_rate_set(sim, 0.0);
+            rope_rate_set(sim, 0.0);
         }
     }
     return stopped;
@@ -290,7 +292,7 @@ static void stage_actuation(Sim *sim, double t) {
 
     // algebraic winch: l' = u_l, with the rope impulse at each jump of u_l
     if (p->winch == WINCH_ALGEBRAIC && s->s[ST_LD] != sim->u.u[IN_UL]) {
-        double j = sim_rope_rate_set(sim, sim->u.u[IN_UL]);
+        double j = rope_rate_set(sim, sim->u.u[IN_UL]);
         if (j < 0.0) {
             event_pulse(&sim->log, EV_ROPE_PUSH, t, j);
         }

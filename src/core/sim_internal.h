@@ -7,7 +7,3 @@
 // the state s
 void sim_stop(Sim *sim, SimStatus status, EventKind k, double peak, const char *what,
               const State *s);
-
-// set the rope rate ldot [m/s]: with the rope's impulse when taut (returned [N s]), freely
-// when slack (no load, 0 returned)
-double sim_rope_rate_set(Sim *sim, double ldot);
