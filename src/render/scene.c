@@ -747,7 +747,7 @@ static void draw_hud(Ctx *c) {
         batch_text(b, font, lx, by, small, "none", ALIGN_LEFT, rgba(1, 1, 1, 0.6f), 0, HALO);
     }
     for (int i = 0; i < f->nev; i++) {
-        char line_txt[128];
+        char line_txt[208];
         event_text(font, &f->ev[i], x + w - 14.0f * ui - lx, small, line_txt, sizeof line_txt);
         Severity sev = event_info[f->ev[i].kind].severity;
         Rgba col = sev != SEV_INFO ? rgba(1.0f, 0.45f, 0.40f, 1)
