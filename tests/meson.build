@@ -5,7 +5,8 @@ test_args = ['-DQT_SOURCE_DIR="' + meson.project_source_root() + '"']
 lsan_options = 'suppressions=' + (meson.current_source_dir() / 'lsan.supp') + ':print_suppressions=0'
 
 core_suites = {
-  'dynamics': [core_dep],
+  'events': [core_dep],
+  'dynamics': [config_dep],
   'pid': [core_dep],
   'control': [config_dep],
   'config': [config_dep],

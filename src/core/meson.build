@@ -2,8 +2,8 @@
 # the step is 10 % fewer instructions at -O3 than at -O2 (callgrind, BENCHMARKS.md)
 core_opt = get_option('optimization') in ['2', '3'] ? ['-O3'] : []
 core_lib = static_library('qtcore',
-  'types.c', 'dynamics.c', 'pid.c', 'mixer.c', 'control.c', 'disturb.c', 'scenario.c',
-  'sim.c',
+  'types.c', 'events.c', 'dynamics.c', 'pid.c', 'mixer.c', 'control.c', 'disturb.c', 'scenario.c',
+  'contact.c', 'safety.c', 'sim.c',
   include_directories: inc,
   # errno from libm is never read here; without it sqrt inlines and sin/cos pair up.
   # -O3 only where the build optimises anyway, so a debug build (-O0, -Og) stays debuggable

@@ -4,76 +4,18 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "contact.h"
 #include "rk4.h"
+#include "safety.h"
+#include "sim_internal.h"
 
-const char *const sim_status_names[] = {
-    "ok", "diverged", "iteration_failed", "crashed", "aborted",
+const SimStatusInfo sim_status_info[SIM_STATUS_COUNT] = {
+    [SIM_OK] = {"ok", "OK"},
+    [SIM_DIVERGED] = {"diverged", "DIVERGED"},
+    [SIM_ITER_FAILED] = {"iteration_failed", "ITERATION FAILED"},
+    [SIM_CRASHED] = {"crashed", "CRASHED"},
+    [SIM_ABORTED] = {"aborted", "ABORTED"},
 };
-
-const char *const event_names[EV_KIND_COUNT] = {
-    [EV_SLACK] = "slack",
-    [EV_ROPE_PUSH] = "rope_push",
-    [EV_SATURATION] = "saturation",
-    [EV_LENGTH_LIMIT] = "length_limit",
-    [EV_SNAP] = "snap",
-    [EV_TOUCHDOWN] = "touchdown",
-    [EV_TOUCHDOWN_SEEN] = "touchdown_seen",
-    [EV_RELEASE] = "release",
-    [EV_LANDED] = "landed",
-    [EV_ITER_CHECK] = "iteration_check",
-    [EV_HOLD] = "hold",
-    [EV_SAFE_SWING] = "swing_limit",
-    [EV_SAFE_SLACK] = "tension_low",
-    [EV_SAFE_OVERLOAD] = "overload",
-    [EV_SAFE_TILT] = "tilt_limit",
-    [EV_SAFE_ALTITUDE] = "altitude_low",
-    [EV_SAFE_TOUCHDOWN] = "touchdown_fast",
-    [EV_SAFE_SATURATION] = "saturation_long",
-    [EV_CRASH] = "crash",
-    [EV_DIVERGED] = "diverged",
-    [EV_ITER_FAILED] = "iteration_failed",
-    [EV_ABORT] = "abort",
-};
-
-const char *const event_units[EV_KIND_COUNT] = {
-    [EV_SLACK] = "N",
-    [EV_ROPE_PUSH] = "N s",
-    [EV_SATURATION] = "N",
-    [EV_LENGTH_LIMIT] = "m",
-    [EV_SNAP] = "N s",
-    [EV_TOUCHDOWN] = "m/s",
-    [EV_TOUCHDOWN_SEEN] = "N",
-    [EV_RELEASE] = "m",
-    [EV_LANDED] = "m/s",
-    [EV_ITER_CHECK] = "",
-    [EV_HOLD] = "",
-    [EV_SAFE_SWING] = "rad",
-    [EV_SAFE_SLACK] = "N",
-    [EV_SAFE_OVERLOAD] = "N",
-    [EV_SAFE_TILT] = "rad",
-    [EV_SAFE_ALTITUDE] = "m",
-    [EV_SAFE_TOUCHDOWN] = "m/s",
-    [EV_SAFE_SATURATION] = "s",
-    [EV_CRASH] = "m/s",
-    [EV_DIVERGED] = "",
-    [EV_ITER_FAILED] = "",
-    [EV_ABORT] = "",
-};
-
-// kinds whose peak is the smallest value seen (the rest keep the largest)
-static const bool event_lower_worse[EV_KIND_COUNT] = {
-    [EV_SLACK] = true,
-    [EV_ROPE_PUSH] = true,
-    [EV_SAFE_SLACK] = true,
-    [EV_SAFE_ALTITUDE] = true,
-};
-
-Severity event_severity(EventKind k) {
-    if (k >= EV_CRASH) {
-        return SEV_FATAL;
-    }
-    return k >= EV_SAFE_SWING && k <= EV_SAFE_SATURATION ? SEV_VIOLATION : SEV_INFO;
-}
 
 const double sim_settle_band[LOOP_COUNT] = {
     [LOOP_X] = 0.05,
@@ -171,108 +113,8 @@ void sim_payload(const Sim *sim, double pos[2], double vel[2]) {
 
 // --- events -------------------------------------------------------------------------------
 
-// events of one kind that come back within this long are one event (a chattering contact)
-#define EVENT_MERGE_S 0.05
-
 const Event *sim_event(const Sim *sim, unsigned long seq) {
-    const EventLog *log = &sim->log;
-    if (seq >= log->count || log->count - seq > SIM_EVENT_CAP) {
-        return NULL;
-    }
-    return &log->ev[seq % SIM_EVENT_CAP];
-}
-
-static Event *event_at(Sim *sim, unsigned long seq1) {
-    return seq1 == 0 ? NULL : (Event *)sim_event(sim, seq1 - 1);
-}
-
-// 1 + the sequence number of the latest event of kind k if it ended within the merge window
-// before t, else 0
-static unsigned long event_recent(Sim *sim, EventKind k, double t) {
-    for (unsigned long n = sim->log.count; n > 0 && sim->log.count - n < 8; n--) {
-        Event *e = event_at(sim, n);
-        if (e != NULL && e->kind == k) {
-            return t - e->t1 <= EVENT_MERGE_S ? n : 0;
-        }
-    }
-    return 0;
-}
-
-// keep the worse of the event's peak and v, and the worst of its kind
-static void peak_update(Sim *sim, Event *e, double v) {
-    bool low = event_lower_worse[e->kind];
-    if (low ? v < e->peak : v > e->peak) {
-        e->peak = v;
-    }
-    double *w = &sim->log.worst[e->kind];
-    if (low ? e->peak < *w : e->peak > *w) {
-        *w = e->peak;
-    }
-}
-
-static Event *event_push(Sim *sim, EventKind k, double t, double value, bool open) {
-    EventLog *log = &sim->log;
-    Event *e = &log->ev[log->count % SIM_EVENT_CAP];
-    *e = (Event){.kind = k, .t0 = t, .t1 = t, .peak = value, .open = open};
-    if (log->per_kind[k] == 0) {
-        log->worst[k] = value;
-    }
-    log->count++;
-    log->per_kind[k]++;
-    peak_update(sim, e, value);
-    log->open_seq[k] = open ? log->count : 0;
-    if (k == EV_SLACK) {
-        sim->stats.slack_count++;
-    }
-    return e;
-}
-
-// track an interval event of kind k: active now or not, with value v (the peak keeps the
-// worst). Returns true when it has just started.
-static bool event_change(Sim *sim, EventKind k, bool active, double t, double v) {
-    Event *e = event_at(sim, sim->log.open_seq[k]);
-    if (e == NULL) {
-        sim->log.open_seq[k] = 0; // none, or pushed out of the log while open
-    }
-    if (active) {
-        if (e == NULL) {
-            unsigned long back = event_recent(sim, k, t);
-            if (back == 0) {
-                event_push(sim, k, t, v, true);
-                return true;
-            }
-            // it stopped only a moment ago: the same event goes on
-            e = event_at(sim, back);
-            e->open = true;
-            sim->log.open_seq[k] = back;
-        }
-        e->t1 = t;
-        peak_update(sim, e, v);
-    } else if (e != NULL) {
-        e->t1 = t;
-        e->open = false;
-        sim->log.open_seq[k] = 0;
-    }
-    return false;
-}
-
-// event_change, with the common case (nothing on, nothing open) kept cheap
-static inline bool event_track(Sim *sim, EventKind k, bool active, double t, double v) {
-    if (!active && sim->log.open_seq[k] == 0) {
-        return false;
-    }
-    return event_change(sim, k, active, t, v);
-}
-
-// an instantaneous event; repeats within the merge window widen the last one
-static void event_pulse(Sim *sim, EventKind k, double t, double v) {
-    Event *back = event_at(sim, event_recent(sim, k, t));
-    if (back != NULL && !back->open) {
-        back->t1 = t;
-        peak_update(sim, back, v);
-        return;
-    }
-    event_push(sim, k, t, v, false);
+    return event_get(&sim->log, seq);
 }
 
 // --- stopping -------------------------------------------------------------------------------
@@ -287,13 +129,13 @@ static bool finite_all(const double *v, int n) {
     return isfinite(sum);
 }
 
-static void sim_stop(Sim *sim, SimStatus status, EventKind k, double peak, const char *what,
-                     const State *s) {
+void sim_stop(Sim *sim, SimStatus status, EventKind k, double peak, const char *what,
+              const State *s) {
     char st[400];
     sim_format_state(s, st, sizeof st);
     snprintf(sim->reason, sizeof sim->reason, "%s at t=%.6g s; state: %s", what, sim_time(sim), st);
     sim->status = status;
-    event_push(sim, k, sim_time(sim), peak, false);
+    event_push(&sim->log, k, sim_time(sim), peak, false);
 }
 
 // --- pieces of a step ----------------------------------------------------------------------
@@ -319,7 +161,8 @@ static bool apply_limits(const Params *p, const State *s, Input *u, bool *cut) {
     return limited;
 }
 
-// set the rope rate: with the rope's impulse when taut, freely when slack (no load)
+// set the rope rate ldot [m/s]: with the rope's impulse when taut (returned [N s]), freely
+// when slack (no load, 0 returned)
 static double rope_rate_set(Sim *sim, double ldot) {
     if (sim->tether == TETHER_TAUT) {
         double j = dyn_rope_rate_jump(&sim->p, &sim->s, ldot);
@@ -340,7 +183,7 @@ static void release_package(Sim *sim, double t) {
     // the rope now carries the empty hook
     sim->p.m_p = sim->def.hook_mass;
     sim->dc = dyn_const(&sim->p);
-    event_push(sim, EV_RELEASE, t, fabs(sim->package[0] - sim->def.target_x), false);
+    event_push(&sim->log, EV_RELEASE, t, fabs(sim->package[0] - sim->def.target_x), false);
 }
 
 // the scenario's references and actions for time t
@@ -406,66 +249,13 @@ static void control_update(Sim *sim, double t) {
     sim->saturated = limited;
 }
 
-// the safety rules of this state
-static void safety_check(Sim *sim, double t) {
-    const SafetyLimits *lim = &sim->def.safety;
-    const State *s = &sim->s;
-    bool attached = !sim->released, airborne = sim->tether != TETHER_RESTING;
-    double phi = fabs(s->s[ST_PHI]), th = fabs(s->s[ST_TH]);
-    bool fired = false;
-    fired |= event_track(sim, EV_SAFE_SWING, attached && airborne && phi > lim->swing_max, t, phi);
-    fired |= event_track(sim, EV_SAFE_SLACK, attached && airborne && sim->q < lim->tension_min, t,
-                         sim->q);
-    fired |= event_track(sim, EV_SAFE_OVERLOAD, sim->q > lim->tension_max, t, sim->q);
-    fired |= event_track(sim, EV_SAFE_TILT, th > lim->tilt_max, t, th);
-    const Params *p = &sim->p;
-    double h = s->s[ST_ZQ] - p->ground_z;
-    bool low = p->ground && !sim->landed && fabs(s->s[ST_XQ] - sim->def.pad_x) > lim->pad_radius &&
-               h < lim->altitude_min;
-    fired |= event_track(sim, EV_SAFE_ALTITUDE, low, t, h);
-    fired |= event_track(sim, EV_SAFE_SATURATION, sim->sat_run > lim->saturation_time_max, t,
-                         sim->sat_run);
-    if (!fired || lim->action == SAFETY_WARN) {
-        return;
-    }
-    if (lim->action == SAFETY_HOLD && !sim->hold) {
-        // freeze the references where the drone is and hover
-        sim->hold = true;
-        sim->ref = (Reference){.x = s->s[ST_XQ], .z = s->s[ST_ZQ], .l = s->s[ST_L]};
-        event_push(sim, EV_HOLD, t, 0.0, false);
-    } else if (lim->action == SAFETY_ABORT) {
-        sim_stop(sim, SIM_ABORTED, EV_ABORT, 0.0, "safety limit violated (safety.action: abort)",
-                 s);
-    }
-}
+// --- the stages between two steps ---------------------------------------------------------
 
-// the tension drop that says the package is on the ground, armed while a step waits for it
-static void touchdown_detect(Sim *sim, double t) {
-    const Scenario *sc = &sim->def.scenario;
-    bool armed = !sim->released && !sim->manual && sim->player.step < sc->nsteps &&
-                 sc->steps[sim->player.step].until == SCN_UNTIL_TOUCHDOWN;
-    if (!armed) {
-        sim->low_q_time = 0.0;
-        sim->touchdown_seen = false;
-        return;
-    }
-    bool low = sim->meas_q < sc->touchdown_fraction * sim->p.m_p * sim->p.g;
-    sim->low_q_time = low ? sim->low_q_time + sim->def.dt : 0.0;
-    bool seen = sim->low_q_time >= sc->touchdown_time;
-    if (seen && !sim->touchdown_seen) {
-        event_push(sim, EV_TOUCHDOWN_SEEN, t, sim->meas_q, false);
-    }
-    sim->touchdown_seen = seen;
-}
-
-// everything between two steps: scenario, controller, winch, tension, checks.
-// On return (s, u, q, x, k1) describe the start of the next step.
-static SimStatus sim_prepare(Sim *sim) {
+// rope limits: a rope at a length limit is stopped there by the winch. Returns true when it
+// stopped a moving rope.
+static bool stage_rope_limits(Sim *sim) {
     const Params *p = &sim->p;
     State *s = &sim->s;
-    double t = sim_time(sim);
-
-    // rope at a length limit: the winch stops it there
     bool stopped = false;
     if (s->s[ST_L] >= p->length_max || s->s[ST_L] <= p->length_min) {
         double lim = s->s[ST_L] >= p->length_max ? p->length_max : p->length_min;
@@ -479,23 +269,14 @@ static SimStatus sim_prepare(Sim *sim) {
             rope_rate_set(sim, 0.0);
         }
     }
+    return stopped;
+}
 
-    if (sim->delay_s > 0) {
-        sim->hist_s[sim->step % SIM_DELAY_MAX] = *s;
-    }
-    touchdown_detect(sim, t);
-    scenario_update(sim, t);
-
-    if (sim->step % sim->ctrl_every == 0) {
-        control_update(sim, t);
-        if (sim->status != SIM_OK) {
-            return sim->status;
-        }
-    }
-    // the limit stopped the rope, or the winch command that would have gone past it
-    event_track(sim, EV_LENGTH_LIMIT, stopped || sim->winch_cut, t, s->s[ST_L]);
-
-    // the actuators act on the command actuator_delay ago
+// actuation: the actuators act on the command actuator_delay ago; rotors start spinning at
+// the first command; the algebraic winch follows u_l with the rope impulse at each jump
+static void stage_actuation(Sim *sim, double t) {
+    const Params *p = &sim->p;
+    State *s = &sim->s;
     if (sim->delay_u == 0) {
         sim->u = sim->cmd;
     } else {
@@ -513,14 +294,18 @@ static SimStatus sim_prepare(Sim *sim) {
     if (p->winch == WINCH_ALGEBRAIC && s->s[ST_LD] != sim->u.u[IN_UL]) {
         double j = rope_rate_set(sim, sim->u.u[IN_UL]);
         if (j < 0.0) {
-            event_pulse(sim, EV_ROPE_PUSH, t, j);
+            event_pulse(&sim->log, EV_ROPE_PUSH, t, j);
         }
     }
+}
 
-    // the wind of this step
+// tension: the wind of the step, then the closed form inside the derivative or the seed's
+// iteration frozen over the step; a rope that would push goes slack. Sets sim->q and k1;
+// *q_taut is what the taut rope would carry, *pushes whether that is a push.
+static SimStatus stage_tension(Sim *sim, double t, double *q_taut, bool *pushes) {
+    const Params *p = &sim->p;
+    State *s = &sim->s;
     wind_sample(&sim->def.disturb, &sim->turb, t, sim->def.dt, sim->wind);
-
-    // tension: closed form inside the derivative, or the seed's iteration frozen over the step
     DynCtx ctx = {.p = p,
                   .c = &sim->dc,
                   .u = &sim->u,
@@ -548,6 +333,8 @@ static SimStatus sim_prepare(Sim *sim) {
         dyn_derivs_x(&ctx, sim->x, sim->k1);
     }
     sim->q = sim->tether == TETHER_TAUT ? q : 0.0;
+    *q_taut = q;
+    *pushes = rope_pushes;
     if (!isfinite(q) || !finite_all(sim->k1, X_COUNT)) {
         sim_stop(sim, SIM_DIVERGED, EV_DIVERGED, 0.0, "state derivative is not finite", s);
         return sim->status;
@@ -558,18 +345,23 @@ static SimStatus sim_prepare(Sim *sim) {
         double q0 = sim->step == 0 ? q : sim->q_check;
         if (dyn_tension_iterate(p, s, &sim->u, q0, &sim->q_check) != 0) {
             sim->check_failed = true;
-            event_push(sim, EV_ITER_CHECK, t, p->m_p / p->m_q, false);
+            event_push(&sim->log, EV_ITER_CHECK, t, p->m_p / p->m_q, false);
         }
     }
+    return SIM_OK;
+}
 
-    // checks and statistics of this state
+// statistics of this state: slack and saturation events, the extremes and the settling
+static void stage_statistics(Sim *sim, double t, double q, bool rope_pushes) {
     SimStats *st = &sim->stats;
+    const State *s = &sim->s;
     double phi = s->s[ST_PHI];
     bool slack = !sim->released && (sim->tether == TETHER_FREE || rope_pushes);
-    event_track(sim, EV_SLACK, slack, t, q);
+    event_track(&sim->log, EV_SLACK, slack, t, q);
+    st->slack_count = sim->log.per_kind[EV_SLACK];
     double tmax =
         fmax(fmax(sim->u.u[IN_T1], sim->u.u[IN_T2]), fmax(sim->u.u[IN_T3], sim->u.u[IN_T4]));
-    event_track(sim, EV_SATURATION, sim->saturated, t, tmax);
+    event_track(&sim->log, EV_SATURATION, sim->saturated, t, tmax);
     sim->sat_run = sim->saturated ? sim->sat_run + (sim->step > 0 ? sim->def.dt : 0.0) : 0.0;
     if (sim->step == 0 || sim->q < st->q_min) {
         st->q_min = sim->q;
@@ -589,76 +381,39 @@ static SimStatus sim_prepare(Sim *sim) {
             st->settle[k] = t;
         }
     }
+}
+
+// everything between two steps, stage by stage: rope limits, sensors and scenario, the
+// controller, actuation, tension, statistics, the safety monitor.
+// On return (s, u, q, x, k1) describe the start of the next step.
+static SimStatus sim_prepare(Sim *sim) {
+    double t = sim_time(sim);
+    bool stopped = stage_rope_limits(sim);
+
+    if (sim->delay_s > 0) {
+        sim->hist_s[sim->step % SIM_DELAY_MAX] = sim->s;
+    }
+    safety_touchdown_detect(sim, t);
+    scenario_update(sim, t);
+
+    if (sim->step % sim->ctrl_every == 0) {
+        control_update(sim, t);
+        if (sim->status != SIM_OK) {
+            return sim->status;
+        }
+    }
+    // the limit stopped the rope, or the winch command that would have gone past it
+    event_track(&sim->log, EV_LENGTH_LIMIT, stopped || sim->winch_cut, t, sim->s.s[ST_L]);
+
+    stage_actuation(sim, t);
+    double q;
+    bool rope_pushes;
+    if (stage_tension(sim, t, &q, &rope_pushes) != SIM_OK) {
+        return sim->status;
+    }
+    stage_statistics(sim, t, q, rope_pushes);
     safety_check(sim, t);
     return sim->status;
-}
-
-// the quad at or below its landing height: a soft touch lands it, a hard one crashes it
-static bool quad_ground(Sim *sim, double t) {
-    const Params *p = &sim->p;
-    State *s = &sim->s;
-    double floor_z = p->ground_z + p->gear;
-    if (!p->ground || s->s[ST_ZQ] > floor_z) {
-        sim->landed = false;
-        return true;
-    }
-    double speed = -s->s[ST_ZQD];
-    if (speed > p->crash_speed) {
-        char what[128];
-        snprintf(what, sizeof what,
-                 "the drone hit the ground at %.3g m/s (world.crash_speed %.3g m/s)", speed,
-                 p->crash_speed);
-        sim_stop(sim, SIM_CRASHED, EV_CRASH, speed, what, s);
-        return false;
-    }
-    if (!sim->landed && speed > 0.0) {
-        event_pulse(sim, EV_LANDED, t, speed);
-    }
-    // resting on its gear: level and still; lifting off needs thrust
-    s->s[ST_ZQ] = floor_z;
-    s->s[ST_TH] = 0.0;
-    s->s[ST_THD] = 0.0;
-    if (sim->tether == TETHER_TAUT) {
-        dyn_quad_velocity_set(s, 0.0, fmax(s->s[ST_ZQD], 0.0));
-        dyn_payload_to_x(s, sim->x + X_XP);
-    } else {
-        s->s[ST_XQD] = 0.0;
-        s->s[ST_ZQD] = fmax(s->s[ST_ZQD], 0.0);
-    }
-    sim->landed = true;
-    return true;
-}
-
-// the payload at the ground: it stops there (inelastic) and rests; the rope goes slack
-static void payload_ground(Sim *sim, double t) {
-    const Params *p = &sim->p;
-    double *pay = sim->x + X_XP;
-    if (!p->ground) {
-        return;
-    }
-    if (sim->tether == TETHER_RESTING) {
-        pay[1] = p->ground_z;
-        pay[3] = 0.0;
-        return;
-    }
-    if (pay[1] >= p->ground_z) {
-        return;
-    }
-    double speed = sqrt(pay[2] * pay[2] + pay[3] * pay[3]);
-    if (!sim->released) {
-        event_pulse(sim, EV_TOUCHDOWN, t, speed);
-        if (sim->stats.touchdown_speed < 0.0) {
-            sim->stats.touchdown_speed = speed;
-            sim->stats.touchdown_x = pay[0];
-        }
-        if (speed > sim->def.safety.touchdown_speed_max) {
-            event_pulse(sim, EV_SAFE_TOUCHDOWN, t, speed);
-        }
-    }
-    pay[1] = p->ground_z;
-    pay[3] = 0.0;
-    sim->tether = TETHER_RESTING;
-    sim->r = dyn_line_from_payload(&sim->s, pay, &sim->rdot);
 }
 
 SimStatus sim_step(Sim *sim) {
@@ -675,6 +430,7 @@ SimStatus sim_step(Sim *sim) {
     dyn_ctx_finish(&ctx);
     State before = sim->s;
     double vx_before = sim->x[X_VXP];
+    sim->touchdown_now = -1.0;
     int n = dyn_size(&ctx);
     rk4_step(dyn_derivs_x_rk4, &ctx, sim->x, sim->k1, n, sim->def.dt);
     if (sim->saturated) {
@@ -690,38 +446,8 @@ SimStatus sim_step(Sim *sim) {
         sim_stop(sim, SIM_DIVERGED, EV_DIVERGED, 0.0, what, &before);
         return sim->status;
     }
-    double *pay = sim->x + X_XP;
-    if (sim->tether == TETHER_TAUT) {
-        dyn_payload_to_x(&sim->s, pay);
-        sim->r = sim->s.s[ST_L];
-        sim->rdot = sim->s.s[ST_LD];
-    } else {
-        if (sim->tether == TETHER_RESTING && vx_before * pay[2] < 0.0) {
-            pay[2] = 0.0; // friction stops the slide; it does not reverse it
-        }
-        sim->r = dyn_line_from_payload(&sim->s, pay, &sim->rdot);
-    }
-
-    if (!quad_ground(sim, t)) {
+    if (!contact_resolve(sim, t, vx_before)) {
         return sim->status;
-    }
-    payload_ground(sim, t);
-    if (sim->tether != TETHER_TAUT) {
-        sim->r = dyn_line_from_payload(&sim->s, pay, &sim->rdot);
-    }
-
-    // slack rope straight again: it snaps taut
-    if (sim->tether != TETHER_TAUT && sim->r >= sim->s.s[ST_L]) {
-        bool taut;
-        double j = dyn_snap(p, &sim->s, pay, &taut);
-        if (j > 0.0) {
-            event_pulse(sim, EV_SNAP, t, j);
-        }
-        sim->r = sim->s.s[ST_L];
-        if (taut) {
-            sim->tether = TETHER_TAUT;
-            dyn_payload_to_x(&sim->s, pay);
-        }
     }
     return sim_prepare(sim);
 }
@@ -788,6 +514,7 @@ void sim_reset(Sim *sim) {
     sim->wind[0] = sim->wind[1] = 0.0;
     sim->saturated = sim->winch_cut = sim->manual = sim->hold = sim->touchdown_seen = false;
     sim->low_q_time = sim->sat_run = sim->q_check = 0.0;
+    sim->touchdown_now = -1.0;
     sim->check_failed = false;
     sim->status = SIM_OK;
     sim->reason[0] = '\0';
@@ -801,7 +528,7 @@ void sim_reset(Sim *sim) {
         pid_set_gains(&sim->cascade.loop[l], &sim->def.gains[l]);
     }
     // the quad may start on the ground
-    quad_ground(sim, 0.0);
+    contact_quad_ground(sim, 0.0);
     sim_prepare(sim);
 }
 

@@ -11,6 +11,7 @@
 #include "control.h"
 #include "disturb.h"
 #include "dynamics.h"
+#include "events.h"
 #include "scenario.h"
 #include "types.h"
 
@@ -64,62 +65,16 @@ typedef enum {
     SIM_ITER_FAILED, // the quasi-static tension iteration does not converge
     SIM_CRASHED,     // the quad hit the ground too fast
     SIM_ABORTED,     // a safety rule with safety.action: abort
+    SIM_STATUS_COUNT
 } SimStatus;
 
-extern const char *const sim_status_names[];
-
-typedef enum {
-    EV_SLACK,           // the rope went slack with the package in the air; peak = min Q [N]
-    EV_ROPE_PUSH,       // algebraic winch: a jump of u_l needed a pushing impulse; peak = J [N s]
-    EV_SATURATION,      // a rotor or the mixer at a limit; peak = largest rotor thrust [N]
-    EV_LENGTH_LIMIT,    // rope held at length_min or length_max; peak = l [m]
-    EV_SNAP,            // the slack rope came taut; peak = impulse [N s]
-    EV_TOUCHDOWN,       // the payload reached the ground; peak = its speed [m/s]
-    EV_TOUCHDOWN_SEEN,  // the tension drop said the package is down; peak = tension [N]
-    EV_RELEASE,         // the package was released; peak = its distance from the target [m]
-    EV_LANDED,          // the quad set down on the ground; peak = its speed [m/s]
-    EV_ITER_CHECK,      // the seed's iteration would diverge here; peak = m_p/m_q
-    EV_HOLD,            // safety hold: references frozen, hovering
-    EV_SAFE_SWING,      // |phi| above safety.swing_max; peak = |phi| [rad]
-    EV_SAFE_SLACK,      // tension below safety.tension_min; peak = min Q [N]
-    EV_SAFE_OVERLOAD,   // tension above safety.tension_max; peak = max Q [N]
-    EV_SAFE_TILT,       // |theta| above safety.tilt_max; peak = |theta| [rad]
-    EV_SAFE_ALTITUDE,   // quad below safety.altitude_min; peak = least height [m]
-    EV_SAFE_TOUCHDOWN,  // payload faster than safety.touchdown_speed_max; peak = speed [m/s]
-    EV_SAFE_SATURATION, // saturated longer than safety.saturation_time_max; peak = time [s]
-    EV_CRASH,           // the run stopped: the quad hit the ground; peak = speed [m/s]
-    EV_DIVERGED,        // the run stopped: NaN or Inf
-    EV_ITER_FAILED,     // the run stopped: tension iteration does not converge
-    EV_ABORT,           // the run stopped: a safety rule with action abort
-    EV_KIND_COUNT
-} EventKind;
-
-typedef enum { SEV_INFO, SEV_VIOLATION, SEV_FATAL } Severity;
-
-extern const char *const event_names[EV_KIND_COUNT];
-extern const char *const event_units[EV_KIND_COUNT];
-
-// how bad an event of kind k is
-Severity event_severity(EventKind k);
-
-// an interval during which something held; instantaneous events have t0 == t1
+// how a status is named: in files and JSON ("crashed"), and on a screen ("CRASHED")
 typedef struct {
-    EventKind kind;
-    double t0, t1; // start, end (latest time seen while open) [s]
-    double peak;   // the extreme value over the interval (meaning per kind)
-    bool open;     // still going on
-} Event;
+    const char *name;    // machine name
+    const char *display; // for a header or banner
+} SimStatusInfo;
 
-#define SIM_EVENT_CAP 256
-
-// the last SIM_EVENT_CAP events; count is how many there have been in all
-typedef struct {
-    Event ev[SIM_EVENT_CAP];
-    unsigned long count;
-    unsigned long open_seq[EV_KIND_COUNT]; // 1 + sequence number of the open event, 0 = none
-    unsigned long per_kind[EV_KIND_COUNT]; // events of each kind, in all
-    double worst[EV_KIND_COUNT];           // the worst peak of each kind, in all
-} EventLog;
+extern const SimStatusInfo sim_status_info[SIM_STATUS_COUNT];
 
 // settling bands: |error| within these counts as settled (x, z, l in m; theta, phi in rad)
 extern const double sim_settle_band[LOOP_COUNT];
@@ -138,52 +93,75 @@ typedef struct {
 // longest delay a run can have, in steps
 #define SIM_DELAY_MAX 1024
 
+// A run, in groups: the model in force (the definition and what follows from it, changed
+// only at set-up and at a release, like MuJoCo's mjModel), then the data that changes as it
+// runs (like mjData): the state and what acts on it, the references, what the controller
+// sees, the controller, the monitor's memory, the event log and statistics, the delay rings.
 typedef struct {
-    SimDef def;  // the definition, as given
-    Params p;    // parameters in force (the payload mass drops at a release)
-    DynConst dc; // constants derived from p
-    union {
-        State s;           // state at time t: the first ST_COUNT entries of x
-        double x[X_COUNT]; // the integrated vector: s, rotor thrusts, the payload in the plane
+    // the model in force
+    struct {
+        SimDef def;            // the definition, as given
+        Params p;              // parameters in force (the payload mass drops at a release)
+        DynConst dc;           // constants derived from p
+        long ctrl_every;       // control_dt / dt
+        long delay_s, delay_u; // sensor and actuator delays [steps]
+        bool noisy;            // some sensor noise is set
     };
-    Input u;               // input applied over [t, t + dt), after the limits and the delay
-    Input cmd;             // the controller's latest command, after the limits
-    double q;              // rope tension at (s, u) [N]; 0 while slack
-    double k1[X_COUNT];    // its derivative at the start of the step
-    double r, rdot;        // distance quad-payload and its rate [m], [m/s] (= l, l' when taut)
-    Tether tether;         // how the payload hangs
-    bool landed;           // the quad rests on the ground
-    bool released;         // the package has been released
-    double package[2];     // where the released package lies [m]
-    double wind[2];        // wind over the current step [m/s]
-    State meas;            // what the controller saw at its last update
-    double meas_q;         // the tension it saw [N]
-    long step;             // t = step * dt
-    long ctrl_every;       // control_dt / dt
-    long delay_s, delay_u; // sensor and actuator delays [steps]
-    bool noisy;            // some sensor noise is set
-    Reference ref;         // references in force
-    bool saturated;        // an actuator limit is active for u
-    bool winch_cut;        // the rope-length limits stopped the winch command
-    bool manual;           // the references are a person's, not the scenario's
-    bool hold;             // safety hold engaged
-    bool touchdown_seen;   // the tension drop has said the package is down
-    double low_q_time;     // how long the tension has been low [s]
-    double sat_run;        // how long the actuators have been at a limit without a break [s]
-    double q_check;        // the seed iteration's tension beside the exact one [N]
-    bool check_failed;     // the seed iteration has failed (reported once)
-    SimStatus status;
-    char reason[1024]; // what stopped the run, with the time and the state
-    ScnPlayer player;
-    Turbulence turb;
-    Rng noise;
+    // the state and what acts on it
+    struct {
+        union {
+            State s;           // state at time t: the first ST_COUNT entries of x
+            double x[X_COUNT]; // the integrated vector: s, rotor thrusts, the payload in the plane
+        };
+        long step;          // t = step * dt
+        Input u;            // input applied over [t, t + dt), after the limits and the delay
+        Input cmd;          // the controller's latest command, after the limits
+        bool saturated;     // an actuator limit is active for u
+        bool winch_cut;     // the rope-length limits stopped the winch command
+        double q;           // rope tension at (s, u) [N]; 0 while slack
+        double k1[X_COUNT]; // its derivative at the start of the step
+        double r, rdot;     // distance quad-payload and its rate [m], [m/s] (= l, l' when taut)
+        Tether tether;      // how the payload hangs
+        bool landed;        // the quad rests on the ground
+        bool released;      // the package has been released
+        double package[2];  // where the released package lies [m]
+        double wind[2];     // wind over the current step [m/s]
+        Turbulence turb;    // the wind's random part
+    };
+    // the references and who sets them
+    struct {
+        Reference ref;    // references in force
+        ScnPlayer player; // the scenario's progress
+        bool manual;      // the references are a person's, not the scenario's
+        bool hold;        // safety hold engaged
+    };
+    // what the controller sees
+    struct {
+        State meas;    // what the controller saw at its last update
+        double meas_q; // the tension it saw [N]
+        Rng noise;     // sensor noise
+    };
     Cascade cascade; // built-in controllers (ctrl points at one, or elsewhere)
     OpenLoop openloop;
     Controller ctrl;
+    // the monitor's memory and the run's end
+    struct {
+        bool touchdown_seen;  // the tension drop has said the package is down
+        double touchdown_now; // payload speed at its touchdown in this step [m/s] (-1: none)
+        double low_q_time;    // how long the tension has been low [s]
+        double sat_run;       // how long the actuators have been at a limit without a break [s]
+        double q_check;       // the seed iteration's tension beside the exact one [N]
+        bool check_failed;    // the seed iteration has failed (reported once)
+        SimStatus status;
+        char reason[1024]; // what stopped the run, with the time and the state
+    };
     EventLog log;
     SimStats stats;
-    State hist_s[SIM_DELAY_MAX]; // recent true states (sensor delay)
-    Input hist_u[SIM_DELAY_MAX]; // recent commands (actuator delay)
+    // the delay rings
+    struct {
+        State hist_s[SIM_DELAY_MAX]; // recent true states (sensor delay)
+        Input hist_u[SIM_DELAY_MAX]; // recent commands (actuator delay)
+    };
 } Sim;
 
 // set up a run from def and evaluate its t = 0 input and tension. Returns 0, or -1 with a

@@ -112,9 +112,8 @@ static void draw_header(View *v, const Ui *ui, Grid *g) {
     snprintf(b, sizeof b, "speed %s  rtf %s  ", sp, rtf);
     pen_put(&p, b, STY_BAR);
     if (s->status != SIM_OK) {
-        static const char *const stopped[] = {"", " DIVERGED ", " ITERATION FAILED ", " CRASHED ",
-                                              " ABORTED "};
-        pen_put(&p, stopped[s->status], STY_ALERT);
+        snprintf(b, sizeof b, " %s ", sim_status_info[s->status].display);
+        pen_put(&p, b, STY_ALERT);
     } else if (ui->paused) {
         pen_put(&p, " PAUSED ", STY_WARN);
     } else {
@@ -701,12 +700,12 @@ static void draw_events(View *v, const Ui *ui, Grid *g) {
         int y = r.y + i;
         grid_text(g, r.x, y, t, STY_DIM, -1);
         grid_text(g, r.x + 9, y, " s ", STY_DIM, -1);
+        int room = r.w - 12;
         if (e->sim) {
-            fmt_event(text, sizeof text, &e->ev);
+            event_describe(&e->ev, text, sizeof text, room > 0 ? (size_t)room : 1);
         } else {
             snprintf(text, sizeof text, "%s", e->text);
         }
-        int room = r.w - 12;
         if (utf8_width(text) > room && room > 3) {
             size_t cut = utf8_prefix(text, room - utf8_width(gl->ell));
             snprintf(text + cut, sizeof text - cut, "%s", gl->ell);
@@ -839,8 +838,9 @@ static void draw_diverged(View *v, const Ui *ui, Grid *g) {
         r.h = 4;
     }
     draw_box(v, g, r, STY_BAD);
-    grid_text(g, r.x + 2, r.y, s->status == SIM_DIVERGED ? " DIVERGED " : " ITERATION FAILED ",
-              STY_ALERT, -1);
+    char title[48];
+    snprintf(title, sizeof title, " %s ", sim_status_info[s->status].display);
+    grid_text(g, r.x + 2, r.y, title, STY_ALERT, -1);
     const char *t = s->reason;
     int w = r.w - 4;
     for (int y = r.y + 1; y < r.y + r.h - 2 && *t; y++) {

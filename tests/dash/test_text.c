@@ -138,24 +138,6 @@ static void test_parse_gain(void) {
     }
 }
 
-static void test_event_text(void) {
-    char b[160];
-    Event e = {.kind = EV_SLACK, .t0 = 1.0, .t1 = 1.12, .peak = -0.52, .open = false};
-    fmt_event(b, sizeof b, &e);
-    ENSURE_STR(b, "slack rope: Q down to -0.52 N for 0.12 s");
-    e = (Event){.kind = EV_SATURATION, .t0 = 2.0, .t1 = 2.5, .peak = 8.0, .open = true};
-    fmt_event(b, sizeof b, &e);
-    ENSURE_STR(b, "actuator saturation: rotor up to 8.00 N, going on");
-    e = (Event){.kind = EV_DIVERGED, .t0 = 3.0, .t1 = 3.0};
-    fmt_event(b, sizeof b, &e);
-    ENSURE_CONTAINS(b, "DIVERGED");
-    for (int k = 0; k < EV_KIND_COUNT; k++) {
-        e = (Event){.kind = (EventKind)k};
-        fmt_event(b, sizeof b, &e);
-        ENSURE(strlen(b) > 5);
-    }
-}
-
 static void test_unicode_choice(void) {
     ENSURE(fmt_unicode_ok("UTF-8", "xterm-256color"));
     ENSURE(fmt_unicode_ok("utf8", "tmux-256color"));
@@ -471,6 +453,33 @@ static void test_screen_diverged(void) {
     ENSURE(screen_has(&g, "DIVERGED"));
     ENSURE(screen_has(&g, "state became NaN or Inf"));
     ENSURE(screen_has(&g, "r resets"));
+    grid_fini(&g);
+}
+
+static void crash(Snapshot *s) {
+    s->status = SIM_CRASHED;
+    snprintf(s->reason, sizeof s->reason, "the drone hit the ground at 2.1 m/s at t=3 s");
+}
+
+static void safety_abort(Snapshot *s) {
+    s->status = SIM_ABORTED;
+    snprintf(s->reason, sizeof s->reason, "safety limit violated (safety.action: abort)");
+}
+
+// a crash or a safety abort is named as such in the header and the banner, never as a
+// failed iteration
+static void test_screen_crashed_aborted(void) {
+    Grid g;
+    draw_screen(true, 80, 24, crash, &g, &the_ui);
+    ENSURE(screen_has(&g, " CRASHED  "));                                             // the header
+    ENSURE(screen_has(&g, "\u2500 CRASHED \u2500") || screen_has(&g, "- CRASHED -")); // banner
+    ENSURE(screen_has(&g, "hit the ground"));
+    ENSURE(!screen_has(&g, "ITERATION FAILED"));
+    grid_fini(&g);
+    draw_screen(false, 100, 30, safety_abort, &g, &the_ui);
+    ENSURE(screen_has(&g, " ABORTED  "));
+    ENSURE(screen_has(&g, "- ABORTED -"));
+    ENSURE(!screen_has(&g, "ITERATION FAILED"));
     grid_fini(&g);
 }
 
@@ -833,7 +842,6 @@ static const TestCase cases[] = {
     {"speed_text", test_speed_text},
     {"path_tail", test_path_tail},
     {"parse_gain", test_parse_gain},
-    {"event_text", test_event_text},
     {"unicode_choice", test_unicode_choice},
     {"key_table", test_key_table},
     {"speed_ladder", test_speed_ladder},
@@ -846,6 +854,7 @@ static const TestCase cases[] = {
     {"screen_ascii", test_screen_ascii},
     {"screen_too_small", test_screen_too_small},
     {"screen_diverged", test_screen_diverged},
+    {"screen_crashed_aborted", test_screen_crashed_aborted},
     {"screen_slack", test_screen_slack},
     {"screen_absurd_values", test_screen_absurd_values},
     {"screen_help", test_screen_help},
