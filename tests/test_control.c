@@ -2,6 +2,7 @@
 // and the controller plumbing (period, open-loop hold, a swapped-in controller).
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "config/config.h"
 #include "harness.h"
@@ -181,6 +182,178 @@ static void test_open_loop_hold(void) {
     free(sim);
 }
 
+// --- the controller interface: registry, observe, copy, gains ------------------------------
+
+// every registered controller has its name, its ops and a set-up, in registry order
+static void test_registry_rows_filled(void) {
+    for (int k = 0; k < CTRL_TYPE_COUNT; k++) {
+        const CtrlKind *c = &ctrl_kinds[k];
+        ENSURE(c->name != NULL && c->ops != NULL && c->init != NULL);
+        ENSURE_STR(c->ops->name, c->name);
+        ENSURE_STR(ctrl_type_names[k], c->name);
+        ENSURE(c->ops->reset != NULL && c->ops->update != NULL && c->ops->copy != NULL);
+    }
+    ENSURE(ctrl_type_names[CTRL_TYPE_COUNT] == NULL);
+    // a type outside the registry is refused, by the Sim too
+    SimDef d = shipped_hover();
+    CtrlStore store;
+    Controller c;
+    ENSURE(ctrl_make(CTRL_TYPE_COUNT, &store, &d, &c) == -1);
+    d.controller = CTRL_TYPE_COUNT;
+    Sim *sim = malloc(sizeof *sim);
+    ENSURE(sim_init(sim, &d) == -1);
+    ENSURE_CONTAINS(sim->reason, "controller");
+    free(sim);
+}
+
+// the cascade shows its pitch reference and each loop's last terms, and the mixer limit
+static void test_observe_cascade(void) {
+    SimDef d = shipped_hover();
+    d.ref = (Reference){.x = 2.0, .z = 6.0, .l = 1.5}; // steps: loops saturate, the mixer limits
+    Sim *sim = malloc(sizeof *sim);
+    ENSURE(sim_init(sim, &d) == 0);
+    for (int k = 0; k < 200; k++) {
+        ENSURE(sim_step(sim) == SIM_OK);
+    }
+    const Cascade *c = &sim->store.cascade;
+    CtrlView v;
+    ctrl_observe(&sim->ctrl, &v);
+    ENSURE_STR(v.name, "pid");
+    ENSURE(v.tunable && v.has_pitch_ref);
+    ENSURE(v.pitch_ref == c->theta_ref && v.pitch_ref != 0.0);
+    ENSURE(v.limited == c->mixer_limited);
+    ENSURE(v.nrows == LOOP_COUNT);
+    bool any_sat = false;
+    for (int k = 0; k < LOOP_COUNT; k++) {
+        const PidTerms *t = &c->loop[k].last;
+        ENSURE_STR(v.row[k].label, loop_names[k]);
+        ENSURE(v.row[k].unit != NULL);
+        ENSURE(v.row[k].p == t->p && v.row[k].i == t->i && v.row[k].d == t->d);
+        ENSURE(v.row[k].out == t->out);
+        ENSURE(v.row[k].saturated == t->saturated && v.row[k].frozen == t->frozen);
+        any_sat |= t->saturated;
+    }
+    ENSURE(any_sat);
+    ENSURE(v.row[LOOP_Z].p != 0.0);
+    free(sim);
+}
+
+// open loop has no loops to show and takes no gains; sim_set_gains keeps them in def only
+static void test_observe_open_loop_and_gains(void) {
+    SimDef d = shipped_hover();
+    InputRow rows[1] = {{.t = 0.0, .u = {{5, 5, 5, 5, 0}}}};
+    d.controller = CTRL_OPEN_LOOP;
+    d.rows = rows;
+    d.nrows = 1;
+    Sim *sim = malloc(sizeof *sim);
+    ENSURE(sim_init(sim, &d) == 0);
+    CtrlView v;
+    ctrl_observe(&sim->ctrl, &v);
+    ENSURE_STR(v.name, "open_loop");
+    ENSURE(!v.tunable && !v.has_pitch_ref && !v.limited && v.nrows == 0);
+    ENSURE(v.pitch_ref == 0.0);
+    PidGains g = d.gains[LOOP_X];
+    g.kp = 0.5;
+    sim_set_gains(sim, LOOP_X, &g);
+    ENSURE(sim->def.gains[LOOP_X].kp == 0.5);
+    ENSURE(sim->store.openloop.n == 1); // the open loop's data untouched
+    // the cascade gets the gains through the controller, kept across a reset
+    d = shipped_hover();
+    ENSURE(sim_init(sim, &d) == 0);
+    sim_set_gains(sim, LOOP_X, &g);
+    ENSURE(sim->store.cascade.loop[LOOP_X].g.kp == 0.5);
+    sim_reset(sim);
+    ENSURE(sim->store.cascade.loop[LOOP_X].g.kp == 0.5);
+    free(sim);
+}
+
+// the k-th of a made-up sequence of measurements around hover, with references away from it
+static void made_up_input(int k, State *s, Reference *ref, double *t) {
+    *s = (State){{0}};
+    s->s[ST_XQ] = 0.3 * sin(0.05 * k);
+    s->s[ST_ZQ] = 5.0 + 0.2 * cos(0.07 * k);
+    s->s[ST_TH] = 0.1 * sin(0.11 * k);
+    s->s[ST_XQD] = 0.2 * cos(0.05 * k);
+    s->s[ST_THD] = 0.3 * cos(0.11 * k);
+    s->s[ST_L] = 1.0 + 0.1 * sin(0.03 * k);
+    s->s[ST_PHI] = 0.2 * sin(0.13 * k);
+    s->s[ST_PHID] = 0.1 * cos(0.13 * k);
+    *ref = (Reference){.x = 1.0, .z = 5.5, .l = 1.2};
+    *t = 0.001 * k;
+}
+
+static void update_at(const Controller *c, const Params *p, int k, Input *out) {
+    State s;
+    Reference ref;
+    double t;
+    made_up_input(k, &s, &ref, &t);
+    CtrlIn in = {.t = t, .dt = 0.001, .p = p, .meas = &s, .ref = &ref};
+    c->ops->update(c->self, &in, out);
+}
+
+static bool same_input(const Input *a, const Input *b) {
+    return memcmp(a, b, sizeof *a) == 0;
+}
+
+// a copy flown elsewhere leaves the original alone, and a copy goes on exactly as it would
+static void test_copy_flies_apart(void) {
+    InputRow rows[3] = {
+        {.t = 0.0, .u = {{5, 5, 5, 5, 0}}},
+        {.t = 0.2, .u = {{4, 6, 4, 6, 0.1}}},
+        {.t = 0.4, .u = {{6, 4, 6, 4, -0.1}}},
+    };
+    for (int type = 0; type < CTRL_TYPE_COUNT; type++) {
+        SimDef d = shipped_hover();
+        d.controller = (ControllerType)type;
+        d.rows = rows;
+        d.nrows = 3;
+        static CtrlStore s_orig, s_twin, s_copy;
+        Controller orig, twin, copy;
+        ENSURE(ctrl_make(d.controller, &s_orig, &d, &orig) == 0);
+        ENSURE(ctrl_make(d.controller, &s_twin, &d, &twin) == 0);
+        ENSURE(ctrl_make(d.controller, &s_copy, &d, &copy) == 0);
+        // the original and its twin fly the same 300 updates: they hold the same state
+        Input uo, ut, uc;
+        for (int k = 0; k < 300; k++) {
+            update_at(&orig, &d.params, k, &uo);
+            update_at(&twin, &d.params, k, &ut);
+        }
+        // a copy flies 200 updates of other inputs (a look-ahead)
+        ENSURE(ctrl_copy(&copy, &orig) == 0);
+        for (int k = 1000; k < 1200; k++) {
+            update_at(&copy, &d.params, k, &uc);
+        }
+        // the original's next outputs are those of the twin that was never copied
+        for (int k = 300; k < 400; k++) {
+            update_at(&orig, &d.params, k, &uo);
+            update_at(&twin, &d.params, k, &ut);
+            ENSURE(same_input(&uo, &ut));
+        }
+        // a fresh copy goes on exactly as the original does
+        ENSURE(ctrl_copy(&copy, &orig) == 0);
+        bool all_same = true;
+        for (int k = 400; k < 700; k++) {
+            update_at(&orig, &d.params, k, &uo);
+            update_at(&copy, &d.params, k, &uc);
+            all_same &= same_input(&uo, &uc);
+        }
+        ENSURE(all_same);
+        // and the look-ahead did move the copy away from the original (the test can fail)
+        if (type == CTRL_PID) {
+            ENSURE(ctrl_copy(&copy, &orig) == 0);
+            update_at(&copy, &d.params, 5000, &uc);
+            update_at(&orig, &d.params, 700, &uo);
+            ENSURE(!same_input(&uo, &uc));
+        }
+        // copying between different controllers is refused
+        Controller other;
+        static CtrlStore s_other;
+        ENSURE(ctrl_make((ControllerType)((type + 1) % CTRL_TYPE_COUNT), &s_other, &d, &other) ==
+               0);
+        ENSURE(ctrl_copy(&other, &orig) == -1);
+    }
+}
+
 static const TestCase cases[] = {
     {"x_step", test_x_step},
     {"z_step", test_z_step},
@@ -188,6 +361,10 @@ static const TestCase cases[] = {
     {"hover_holds", test_hover_holds},
     {"swapped_controller_and_period", test_swapped_controller_and_period},
     {"open_loop_hold", test_open_loop_hold},
+    {"registry_rows_filled", test_registry_rows_filled},
+    {"observe_cascade", test_observe_cascade},
+    {"observe_open_loop_and_gains", test_observe_open_loop_and_gains},
+    {"copy_flies_apart", test_copy_flies_apart},
     {0},
 };
 

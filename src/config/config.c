@@ -44,7 +44,6 @@ typedef struct {
 
 static const char *const tension_names[] = {"exact", "iterate", NULL};
 static const char *const winch_names[] = {"first_order", "algebraic", NULL};
-static const char *const ctrl_names[] = {"pid", "open_loop", NULL};
 static const char *const camera_names[] = {"fixed", "follow", NULL};
 static const char *const tether_names[] = {"taut", "slack", NULL};
 static const char *const action_names[] = {"warn", "hold", "abort", NULL};
@@ -104,7 +103,7 @@ static const Key keys[] = {
     DBL("sim.dt", sim.dt, R_GT | R_LE, 0, 0.05),
     DBL("sim.duration", sim.duration, R_GT | R_LE, 0, 1e7),
     DBL("sim.control_dt", sim.control_dt, R_GT | R_LE, 0, 1.0),
-    ENUM("controller.type", sim.controller, ctrl_names),
+    ENUM("controller.type", sim.controller, ctrl_type_names),
     STR("controller.inputs", inputs),
     PID("x", LOOP_X),
     PID("z", LOOP_Z),
@@ -198,10 +197,6 @@ static bool is_section(const char *path) {
         }
     }
     return false;
-}
-
-const char *cfg_controller_name(ControllerType t) {
-    return ctrl_names[t];
 }
 
 void cfg_defaults(Config *cfg) {

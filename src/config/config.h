@@ -90,6 +90,3 @@ int cfg_save_gains(const char *path, const PidGains gains[LOOP_COUNT], char *err
 
 // shortest text of v that reads back as the same double
 void cfg_format_double(double v, char *buf, size_t n);
-
-// the name of a controller type as written in the file
-const char *cfg_controller_name(ControllerType t);

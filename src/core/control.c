@@ -55,10 +55,51 @@ static void cascade_update(void *self, const CtrlIn *in, Input *out) {
     }
 }
 
+static bool cascade_limited(const void *self) {
+    const Cascade *c = self;
+    return c->mixer_limited;
+}
+
+// units of each loop's output
+static const char *const cascade_units[LOOP_COUNT] = {"rad", "N", "N m", "rad", "m/s"};
+
+static void cascade_observe(const void *self, CtrlView *v) {
+    const Cascade *c = self;
+    v->has_pitch_ref = true;
+    v->pitch_ref = c->theta_ref;
+    v->nrows = LOOP_COUNT;
+    for (int k = 0; k < LOOP_COUNT; k++) {
+        const PidTerms *t = &c->loop[k].last;
+        v->row[k] = (CtrlViewRow){
+            .label = loop_names[k],
+            .unit = cascade_units[k],
+            .p = t->p,
+            .i = t->i,
+            .d = t->d,
+            .out = t->out,
+            .saturated = t->saturated,
+            .frozen = t->frozen,
+        };
+    }
+}
+
+static void cascade_copy(void *dst, const void *src) {
+    *(Cascade *)dst = *(const Cascade *)src;
+}
+
+static void cascade_set_gains(void *self, Loop loop, const PidGains *g) {
+    Cascade *c = self;
+    pid_set_gains(&c->loop[loop], g);
+}
+
 const ControllerOps cascade_ops = {
     .name = "pid",
     .reset = cascade_reset,
     .update = cascade_update,
+    .limited = cascade_limited,
+    .observe = cascade_observe,
+    .copy = cascade_copy,
+    .set_gains = cascade_set_gains,
 };
 
 void openloop_init(OpenLoop *o, const InputRow *rows, size_t n) {
@@ -93,8 +134,36 @@ static void openloop_update(void *self, const CtrlIn *in, Input *out) {
     *out = o->rows[o->cursor].u;
 }
 
+// the rows are the caller's and shared: only the cursor is state
+static void openloop_copy(void *dst, const void *src) {
+    *(OpenLoop *)dst = *(const OpenLoop *)src;
+}
+
 const ControllerOps openloop_ops = {
     .name = "open_loop",
     .reset = openloop_reset,
     .update = openloop_update,
+    .copy = openloop_copy,
 };
+
+// --- any controller ------------------------------------------------------------------------
+
+void ctrl_observe(const Controller *c, CtrlView *v) {
+    const ControllerOps *ops = c->ops;
+    *v = (CtrlView){
+        .name = ops->name,
+        .limited = ops->limited != NULL && ops->limited(c->self),
+        .tunable = ops->set_gains != NULL,
+    };
+    if (ops->observe != NULL) {
+        ops->observe(c->self, v);
+    }
+}
+
+int ctrl_copy(const Controller *dst, const Controller *src) {
+    if (dst->ops != src->ops || src->ops->copy == NULL) {
+        return -1;
+    }
+    src->ops->copy(dst->self, src->self);
+    return 0;
+}

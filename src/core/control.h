@@ -16,19 +16,61 @@ typedef struct {
     const Reference *ref; // references to hold
 } CtrlIn;
 
+// one row of what a controller shows: a loop of the cascade, or a stage of another controller
+typedef struct {
+    const char *label; // short name ("x", "theta"); static storage
+    const char *unit;  // unit of out ("rad", "N m"); static storage, NULL when none
+    double p, i, d;    // contributions to out
+    double out;        // output after the limits
+    bool saturated;    // the unlimited output was outside its limits
+    bool frozen;       // the integrator did not integrate (seed §3.3)
+} CtrlViewRow;
+
+#define CTRL_VIEW_ROWS LOOP_COUNT
+
+// what a controller exposes to viewers (dashboard, HUD), the same for every controller;
+// plain data with static strings, so it copies by assignment and crosses threads
+typedef struct {
+    const char *name;   // the controller's name (ops->name)
+    bool has_pitch_ref; // the controller works through a pitch reference ...
+    double pitch_ref;   // ... this one, at its last update [rad] (0 when it has none)
+    int nrows;          // rows in use: row[0..nrows)
+    CtrlViewRow row[CTRL_VIEW_ROWS];
+    bool limited; // the last update could not give all it asked (the cascade's mixer)
+    bool tunable; // takes PID gains per loop (sim_set_gains reaches it)
+} CtrlView;
+
 // a controller is a table of functions and its own data; any other controller (a trained
 // network, say) plugs in by providing these. update writes all five inputs; the simulation
-// clamps them to the actuator limits afterwards, whatever the controller.
+// clamps them to the actuator limits afterwards, whatever the controller. The ops marked
+// optional may be NULL.
 typedef struct {
     const char *name;
     void (*reset)(void *self);
     void (*update)(void *self, const CtrlIn *in, Input *out);
+    // optional: the last update could not give all it asked (read after every update)
+    bool (*limited)(const void *self);
+    // optional: fill rows and pitch reference of v (zeroed, with name, limited and tunable
+    // already set by ctrl_observe)
+    void (*observe)(const void *self, CtrlView *v);
+    // optional: copy src's whole state (integrators, filters, buffers) into dst, an instance
+    // set up from the same definition; afterwards both give the same outputs
+    void (*copy)(void *dst, const void *src);
+    // optional: new gains for one loop, applied from the next update
+    void (*set_gains)(void *self, Loop loop, const PidGains *g);
 } ControllerOps;
 
 typedef struct {
     const ControllerOps *ops;
     void *self;
 } Controller;
+
+// what c shows to viewers, into v (every field written). Any thread that owns c.
+void ctrl_observe(const Controller *c, CtrlView *v);
+
+// copy src's state into dst, which runs the same ops on data set up from the same definition.
+// Returns 0, or -1 (nothing copied) when the ops differ or cannot copy.
+int ctrl_copy(const Controller *dst, const Controller *src);
 
 // the cascade of seed §3.2, in PHYSICS.md's sign convention:
 //   x loop     x_ref - x_q  -> tilt toward +x [rad]          (gains in rad/m, rad/(m s), rad s/m)

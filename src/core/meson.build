@@ -1,6 +1,7 @@
 # the model, integrator and control: libc and libm only, no I/O
 core_lib = static_library('qtcore',
-  'types.c', 'dynamics.c', 'pid.c', 'mixer.c', 'control.c', 'disturb.c', 'scenario.c',
+  'types.c', 'dynamics.c', 'pid.c', 'mixer.c', 'control.c', 'ctrlreg.c', 'disturb.c',
+  'scenario.c',
   'sim.c',
   include_directories: inc,
   # errno from libm is never read here; without it sqrt inlines and sin/cos pair up

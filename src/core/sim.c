@@ -399,8 +399,8 @@ static void control_update(Sim *sim, double t) {
         return;
     }
     bool limited = apply_limits(p, &sim->s, &cmd, &sim->winch_cut);
-    if (sim->ctrl.self == &sim->cascade) {
-        limited |= sim->cascade.mixer_limited;
+    if (sim->ctrl.ops->limited != NULL) {
+        limited |= sim->ctrl.ops->limited(sim->ctrl.self);
     }
     sim->cmd = cmd;
     sim->saturated = limited;
@@ -730,11 +730,7 @@ SimStatus sim_step(Sim *sim) {
 
 void sim_set_controller(Sim *sim, Controller ctrl) {
     if (ctrl.ops == NULL) {
-        if (sim->def.controller == CTRL_OPEN_LOOP) {
-            ctrl = (Controller){.ops = &openloop_ops, .self = &sim->openloop};
-        } else {
-            ctrl = (Controller){.ops = &cascade_ops, .self = &sim->cascade};
-        }
+        ctrl = (Controller){.ops = ctrl_kinds[sim->def.controller].ops, .self = &sim->store};
     }
     sim->ctrl = ctrl;
 }
@@ -767,7 +763,9 @@ void sim_set_state(Sim *sim, const State *s) {
 
 void sim_set_gains(Sim *sim, Loop loop, const PidGains *g) {
     sim->def.gains[loop] = *g;
-    pid_set_gains(&sim->cascade.loop[loop], g);
+    if (sim->ctrl.ops->set_gains != NULL) {
+        sim->ctrl.ops->set_gains(sim->ctrl.self, loop, g);
+    }
 }
 
 void sim_reset(Sim *sim) {
@@ -797,8 +795,8 @@ void sim_reset(Sim *sim) {
     rng_seed(&sim->noise, sim->def.seed, 2);
     scn_start(&sim->player, 0.0, &sim->ref);
     sim->ctrl.ops->reset(sim->ctrl.self);
-    for (int l = 0; l < LOOP_COUNT; l++) {
-        pid_set_gains(&sim->cascade.loop[l], &sim->def.gains[l]);
+    for (int l = 0; sim->ctrl.ops->set_gains != NULL && l < LOOP_COUNT; l++) {
+        sim->ctrl.ops->set_gains(sim->ctrl.self, (Loop)l, &sim->def.gains[l]);
     }
     // the quad may start on the ground
     quad_ground(sim, 0.0);
@@ -829,9 +827,13 @@ int sim_init(Sim *sim, const SimDef *def) {
         snprintf(sim->reason, sizeof sim->reason, "delays must be under %d steps", SIM_DELAY_MAX);
         return -1;
     }
-    cascade_init(&sim->cascade, def->gains);
-    openloop_init(&sim->openloop, def->rows, def->nrows);
-    sim_set_controller(sim, (Controller){0});
+    Controller ctrl;
+    if (ctrl_make(def->controller, &sim->store, &sim->def, &ctrl) != 0) {
+        snprintf(sim->reason, sizeof sim->reason, "unknown controller type %d",
+                 (int)def->controller);
+        return -1;
+    }
+    sim_set_controller(sim, ctrl);
     sim_reset(sim);
     return 0;
 }

@@ -9,14 +9,13 @@
 #include <stdint.h>
 
 #include "control.h"
+#include "ctrlreg.h"
 #include "disturb.h"
 #include "dynamics.h"
 #include "scenario.h"
 #include "types.h"
 
 _Static_assert(sizeof(State) == ST_COUNT * sizeof(double), "State is its array, unpadded");
-
-typedef enum { CTRL_PID, CTRL_OPEN_LOOP } ControllerType;
 
 typedef enum { SAFETY_WARN, SAFETY_HOLD, SAFETY_ABORT } SafetyAction;
 
@@ -34,7 +33,7 @@ typedef struct {
 } SafetyLimits;
 
 // everything that defines a run; start from simdef_defaults()
-typedef struct {
+typedef struct SimDef {
     Params params;
     State initial;     // state at t = 0
     Reference ref;     // references at t = 0
@@ -177,9 +176,8 @@ typedef struct {
     ScnPlayer player;
     Turbulence turb;
     Rng noise;
-    Cascade cascade; // built-in controllers (ctrl points at one, or elsewhere)
-    OpenLoop openloop;
-    Controller ctrl;
+    CtrlStore store; // data of the controller def.controller names
+    Controller ctrl; // in use: that one (self = &store), or one from sim_set_controller
     EventLog log;
     SimStats stats;
     State hist_s[SIM_DELAY_MAX]; // recent true states (sensor delay)
@@ -208,7 +206,7 @@ double sim_time(const Sim *sim);
 // number of steps in def.duration (the last state is at steps * dt <= duration)
 long sim_steps_total(const Sim *sim);
 
-// replace the controller; the built-in ones are used when ctrl.ops is NULL.
+// replace the controller; the one def.controller names is used when ctrl.ops is NULL.
 void sim_set_controller(Sim *sim, Controller ctrl);
 
 // new references, applied from the next controller update. With a scenario playing, this
@@ -218,7 +216,8 @@ void sim_set_reference(Sim *sim, const Reference *ref);
 // hand the references back to the scenario: the current step goes on from where they are.
 void sim_resume_scenario(Sim *sim);
 
-// new gains for one loop of the cascade, applied from the next update
+// new gains for one loop, kept in def.gains and handed to the controller when it takes gains
+// (ops->set_gains), applied from the next update
 void sim_set_gains(Sim *sim, Loop loop, const PidGains *g);
 
 // payload position and velocity [m], [m/s] in any tether mode

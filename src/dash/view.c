@@ -120,7 +120,7 @@ static void draw_header(View *v, const Ui *ui, Grid *g) {
     } else {
         pen_put(&p, " RUNNING ", STY_GOOD);
     }
-    snprintf(b, sizeof b, "  %s  ", s->controller);
+    snprintf(b, sizeof b, "  %s  ", s->ctrl.name ? s->ctrl.name : "");
     pen_put(&p, b, STY_BAR);
     // who has the references: the scenario, a person, or the safety hold
     if (s->hold) {
@@ -174,7 +174,7 @@ static void draw_state(View *v, const Ui *ui, Grid *g) {
     } rows[5] = {
         {"x_q", ST_XQ, ST_XQD, ui->ref.x, 1.0, true, LOOP_X},
         {"z_q", ST_ZQ, ST_ZQD, ui->ref.z, 1.0, true, LOOP_Z},
-        {"theta", ST_TH, ST_THD, s->theta_ref, DEG, false, LOOP_THETA},
+        {"theta", ST_TH, ST_THD, s->ctrl.pitch_ref, DEG, false, LOOP_THETA},
         {"phi", ST_PHI, ST_PHID, 0.0, DEG, false, LOOP_PHI},
         {"l", ST_L, ST_LD, ui->ref.l, 1.0, true, LOOP_L},
     };
@@ -338,6 +338,8 @@ static void draw_tension(View *v, const Ui *ui, Grid *g) {
 
 // --- gains ----------------------------------------------------------------------------------
 
+// what the gain rows tune: the loops of the cascade (config controller.pid), with the unit
+// of their output, shown when the controller has no row of its own there
 static const char *const loop_out_unit[LOOP_COUNT] = {"rad", "N", "N m", "rad", "m/s"};
 static const char *const loop_what[LOOP_COUNT] = {
     "x error [m] -> tilt toward +x [rad]", "z error [m] -> thrust above hover [N]",
@@ -348,9 +350,8 @@ static const char *const loop_what[LOOP_COUNT] = {
 static void draw_gains(View *v, const Ui *ui, Grid *g) {
     const Glyphs *gl = glyphs(v);
     Rect r = v->lay.gains;
-    const Snapshot *s = &ui->snap;
+    const CtrlView *cv = &ui->snap.ctrl;
     int x = r.x, y = r.y;
-    bool used = strcmp(s->controller, "pid") == 0;
     bool unsaved = false;
     grid_text(g, x, y, "GAINS", STY_TITLE, -1);
     for (int j = 0; j < PID_TERM_COUNT; j++) {
@@ -362,8 +363,11 @@ static void draw_gains(View *v, const Ui *ui, Grid *g) {
     grid_text_right(g, x + 65, y, "out", STY_TITLE);
     for (int k = 0; k < LOOP_COUNT; k++) {
         char b[32];
+        // the controller's row beside the loop's gains; zeros where it has none
+        const CtrlViewRow none = {0};
+        const CtrlViewRow *t = k < cv->nrows ? &cv->row[k] : &none;
         y = r.y + 1 + k;
-        grid_text(g, x, y, loop_names[k], STY_BOLD, 7);
+        grid_text(g, x, y, t->label ? t->label : loop_names[k], STY_BOLD, 7);
         for (int j = 0; j < 3; j++) {
             double val = pid_gain_get(&ui->gains[k], (PidTerm)j);
             fmt_compact(b, sizeof b, val, 7);
@@ -377,17 +381,16 @@ static void draw_gains(View *v, const Ui *ui, Grid *g) {
             }
         }
         grid_text(g, x + 32, y, gl->vline, STY_DIM, 1);
-        const PidTerms *t = &s->terms[k];
         const double terms[4] = {t->p, t->i, t->d, t->out};
         for (int j = 0; j < 4; j++) {
             fmt_fixed(b, sizeof b, terms[j], 8, 3, true);
             grid_text(g, x + 34 + 8 * j, y, b, j == 3 ? STY_BOLD : STY_NORMAL, 8);
         }
-        grid_text(g, x + 67, y, loop_out_unit[k], STY_DIM, 3);
-        if (used && t->saturated) {
+        grid_text(g, x + 67, y, t->unit ? t->unit : loop_out_unit[k], STY_DIM, 3);
+        if (t->saturated) {
             grid_text(g, x + 71, y, "SAT", STY_WARN, 3);
         }
-        if (used && t->frozen) {
+        if (t->frozen) {
             grid_text(g, x + 75, y, "FRZ", STY_WARN, 3);
         }
         if (r.w >= 80 + 12) {
@@ -396,9 +399,9 @@ static void draw_gains(View *v, const Ui *ui, Grid *g) {
     }
     // the header line's right end: whether the gains are in use and saved
     y = r.y;
-    if (!used) {
+    if (!cv->tunable) {
         char b[64];
-        snprintf(b, sizeof b, "%s controller: gains unused", s->controller);
+        snprintf(b, sizeof b, "%s controller: gains unused", cv->name ? cv->name : "");
         grid_text_right(g, r.x + r.w, y, b, STY_WARN);
     } else if (ui->save_pending) {
         grid_text_right(g, r.x + r.w, y, "saving...", STY_WARN);

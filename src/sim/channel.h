@@ -25,7 +25,7 @@ typedef struct {
     double t;               // sim time [s]
     float x, x_ref;         // quad x and its reference [m]
     float z, z_ref;         // quad z and its reference [m]
-    float theta, theta_ref; // pitch and the cascade's pitch reference [rad]
+    float theta, theta_ref; // pitch and the controller's pitch reference [rad]
     float phi;              // swing [rad]
     float q;                // tension [N]
     float l, l_ref;         // rope length and its reference [m]
@@ -40,18 +40,15 @@ typedef struct {
     long step;             // steps since the last reset
     double dt;             // integration step [s]
     State s;
-    Input u;          // input applied over the next step, after the actuator limits
-    double q;         // rope tension [N]
-    Reference ref;    // references in force
-    Reference ref0;   // references a reset returns to
-    double theta_ref; // pitch reference of the cascade [rad]
-    PidGains gains[LOOP_COUNT];
-    PidTerms terms[LOOP_COUNT]; // what each loop's last update did
+    Input u;                    // input applied over the next step, after the actuator limits
+    double q;                   // rope tension [N]
+    Reference ref;              // references in force
+    Reference ref0;             // references a reset returns to
+    PidGains gains[LOOP_COUNT]; // gains in force (def.gains)
+    CtrlView ctrl;              // what the controller shows (ctrl_observe)
     bool saturated;             // an actuator limit is active
-    bool mixer_limited;         // the mixer could not give both thrust and torque
     SimStatus status;
-    char reason[1024];   // why the run stopped (status != SIM_OK)
-    char controller[24]; // controller name
+    char reason[1024]; // why the run stopped (status != SIM_OK)
     bool paused;
     double speed;              // requested real-time factor, or SPEED_MAX
     double rtf;                // measured real-time factor (sim s per wall s; 0 while stopped)

@@ -83,7 +83,8 @@ static float to_float(double v) {
 
 static void hist_push(SimThread *st) {
     const Sim *sim = &st->sim;
-    const Cascade *c = &sim->cascade;
+    CtrlView cv;
+    ctrl_observe(&sim->ctrl, &cv);
     st->hist[st->hist_count % SNAP_HISTORY] = (HistSample){
         .t = sim_time(sim),
         .x = to_float(sim->s.s[ST_XQ]),
@@ -91,7 +92,7 @@ static void hist_push(SimThread *st) {
         .z = to_float(sim->s.s[ST_ZQ]),
         .z_ref = to_float(sim->ref.z),
         .theta = to_float(sim->s.s[ST_TH]),
-        .theta_ref = to_float(c->theta_ref),
+        .theta_ref = to_float(cv.pitch_ref),
         .phi = to_float(sim->s.s[ST_PHI]),
         .q = to_float(sim->q),
         .l = to_float(sim->s.s[ST_L]),
@@ -274,16 +275,13 @@ static void publish(SimThread *st) {
     sn->q = sim->q;
     sn->ref = sim->ref;
     sn->ref0 = sim->def.ref;
-    sn->theta_ref = sim->cascade.theta_ref;
     for (int k = 0; k < LOOP_COUNT; k++) {
         sn->gains[k] = sim->def.gains[k];
-        sn->terms[k] = sim->cascade.loop[k].last;
     }
+    ctrl_observe(&sim->ctrl, &sn->ctrl);
     sn->saturated = sim->saturated;
-    sn->mixer_limited = sim->cascade.mixer_limited;
     sn->status = sim->status;
     snprintf(sn->reason, sizeof sn->reason, "%s", sim->reason);
-    snprintf(sn->controller, sizeof sn->controller, "%s", sim->ctrl.ops->name);
     sn->paused = st->paused;
     sn->speed = st->speed;
     sn->rtf = st->rtf;

@@ -367,9 +367,8 @@ static void publish_sim(Channel *ch, const Config *cfg, void (*tweak)(Snapshot *
     s->ref = s->ref0 = sim.ref;
     for (int k = 0; k < LOOP_COUNT; k++) {
         s->gains[k] = sim.def.gains[k];
-        s->terms[k] = sim.cascade.loop[k].last;
     }
-    snprintf(s->controller, sizeof s->controller, "%s", sim.ctrl.ops->name);
+    ctrl_observe(&sim.ctrl, &s->ctrl);
     s->speed = 1.0;
     s->rtf = 1.0;
     for (int k = 0; k < 300; k++) {
@@ -482,7 +481,7 @@ static void absurd(Snapshot *s) {
     s->s.s[ST_L] = INFINITY;
     s->q = -1e308;
     s->u.u[IN_T1] = NAN;
-    s->terms[LOOP_Z].p = 1e200;
+    s->ctrl.row[LOOP_Z].p = 1e200;
     s->hist[3].x = NAN;
     s->hist[4].x = INFINITY;
     s->hist[5].q = 1e30f;

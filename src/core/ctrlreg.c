@@ -1,0 +1,31 @@
+#include "ctrlreg.h"
+
+#include "sim.h"
+
+static void cascade_init_def(void *self, const SimDef *def) {
+    cascade_init(self, def->gains);
+}
+
+static void openloop_init_def(void *self, const SimDef *def) {
+    openloop_init(self, def->rows, def->nrows);
+}
+
+const CtrlKind ctrl_kinds[CTRL_TYPE_COUNT] = {
+    [CTRL_PID] = {"pid", &cascade_ops, cascade_init_def},
+    [CTRL_OPEN_LOOP] = {"open_loop", &openloop_ops, openloop_init_def},
+};
+
+const char *const ctrl_type_names[CTRL_TYPE_COUNT + 1] = {
+    [CTRL_PID] = "pid",
+    [CTRL_OPEN_LOOP] = "open_loop",
+    [CTRL_TYPE_COUNT] = NULL,
+};
+
+int ctrl_make(ControllerType t, CtrlStore *store, const SimDef *def, Controller *out) {
+    if ((int)t < 0 || t >= CTRL_TYPE_COUNT) {
+        return -1;
+    }
+    ctrl_kinds[t].init(store, def);
+    *out = (Controller){.ops = ctrl_kinds[t].ops, .self = store};
+    return 0;
+}
