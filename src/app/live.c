@@ -16,7 +16,7 @@
 #include "render/recorder.h"
 
 // live recording: the dashboard's f starts a recorder, and the simulation thread's frame hook
-// hands it the Sim at every 1 / render.fps of simulation time
+// hands it a snapshot at every 1 / render.fps of simulation time
 typedef struct {
     SimThread *st;
     const Config *cfg;
@@ -25,9 +25,9 @@ typedef struct {
 } LiveRec;
 
 // on the simulation thread: copy and queue, never wait (a full queue drops and counts)
-static void rec_hook(const Sim *sim, void *user) {
+static void rec_hook(const Snapshot *snap, void *user) {
     LiveRec *lr = user;
-    recorder_push(lr->rec, sim);
+    recorder_push(lr->rec, snap);
 }
 
 static int rec_start(void *user, char *err, size_t errsz) {

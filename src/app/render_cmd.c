@@ -122,11 +122,13 @@ static int render_frames(Config *cfg, const RenderOpts *o, const char *data_dir,
     long total = frames_count(cfg->sim.duration, rs->fps);
 
     Sim *sim = malloc(sizeof *sim);
+    Snapshot *snap = calloc(1, sizeof *snap);
     SceneFrame *frame = malloc(sizeof *frame);
     History *hist = malloc(sizeof *hist);
-    if (sim == NULL || frame == NULL || hist == NULL) {
+    if (sim == NULL || snap == NULL || frame == NULL || hist == NULL) {
         fprintf(stderr, PROG ": out of memory\n");
         free(sim);
+        free(snap);
         free(frame);
         free(hist);
         return 1;
@@ -180,8 +182,9 @@ static int render_frames(Config *cfg, const RenderOpts *o, const char *data_dir,
             stopped = true;
             break;
         }
-        history_add(hist, sim);
-        scene_capture(frame, sim, hist);
+        snap_capture(snap, sim, NULL);
+        history_add(hist, snap);
+        scene_capture(frame, snap, hist);
         int slot;
         uint8_t *px = enc_acquire(enc, &slot);
         if (px == NULL) {
@@ -283,6 +286,7 @@ out:
     enc_destroy(enc);
     renderer_destroy(r);
     free(sim);
+    free(snap);
     free(frame);
     free(hist);
     return rc;

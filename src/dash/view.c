@@ -6,7 +6,6 @@
 
 #include "core/dynamics.h"
 #include "fmt.h"
-#include "sim/simthread.h"
 
 #define DEG       (180.0 / QT_PI)
 #define PLOT_SPAN 10.0 // seconds of history in the plots
@@ -499,7 +498,7 @@ static void draw_plot(View *v, const Ui *ui, Grid *g, int i) {
 
     int W = canvas_width(c), H = canvas_height(c);
     double sx = (W - 1) / PLOT_SPAN, sy = (H - 1) / (hi - lo);
-    double gap = 5.0 * fmax(SIMTHREAD_HIST_DT, s->dt);
+    double gap = 5.0 * fmax(s->hist_dt, s->dt);
     for (int j = 1; j >= 0; j--) {
         Field f = j ? pd->ref : pd->val;
         if (f == F_NONE) {

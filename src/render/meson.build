@@ -9,11 +9,11 @@ render_lib = static_library('qtrender',
     '-DQT_SOURCE_DIR="' + meson.project_source_root() + '"',
     '-DQT_BUILD_DIR="' + meson.project_build_root() + '"',
   ],
-  dependencies: [config_dep, osmesa_dep, png_dep, thread_dep, m_dep],
+  dependencies: [config_dep, snap_dep, osmesa_dep, png_dep, thread_dep, m_dep],
 )
 # users link OSMesa and libpng but do not see their headers
 render_dep = declare_dependency(link_with: render_lib,
-  dependencies: [config_dep, thread_dep, m_dep,
+  dependencies: [config_dep, snap_dep, thread_dep, m_dep,
                  osmesa_dep.partial_dependency(links: true),
                  png_dep.partial_dependency(links: true)])
 

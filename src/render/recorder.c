@@ -253,12 +253,12 @@ Recorder *recorder_create(const Config *cfg, const char *data_dir, char *err, si
     return recorder_create_with(cfg, &gl_drawer, &arg, err, errsz);
 }
 
-RecPush recorder_push(Recorder *r, const Sim *sim) {
-    if (sim->status != SIM_OK) {
+RecPush recorder_push(Recorder *r, const Snapshot *snap) {
+    if (snap->status != SIM_OK) {
         return REC_NOT_DUE;
     }
-    double t = sim_time(sim);
-    double t_next = (double)(sim->step + 1) * sim->def.dt; // the step after this one
+    double t = snap->t;
+    double t_next = (double)(snap->step + 1) * snap->dt; // the step after this one
     double fps = r->desc.fps;
     // the grid starts at the first frame time not before the first offer, and again after a
     // reset (time going back)
@@ -285,7 +285,7 @@ RecPush recorder_push(Recorder *r, const Sim *sim) {
     while (t_next > frames_time(r->next_k, fps) + FRAMES_EPS) {
         r->next_k++; // every frame this state serves (several when fps > 1/dt)
     }
-    history_add(&r->hist, sim);
+    history_add(&r->hist, snap);
 
     // reserve the slot at the tail, fill it outside the lock, then publish it
     pthread_mutex_lock(&r->lock);
@@ -303,7 +303,7 @@ RecPush recorder_push(Recorder *r, const Sim *sim) {
     pthread_mutex_unlock(&r->lock);
 
     // the render thread never touches a slot past head + count
-    scene_capture(&r->queue[tail], sim, &r->hist);
+    scene_capture(&r->queue[tail], snap, &r->hist);
 
     pthread_mutex_lock(&r->lock);
     r->count++;

@@ -5,8 +5,8 @@
 // frame is dropped and counted.
 //
 //   Recorder *r = recorder_create(&cfg, NULL, err, sizeof err);  // UI or sim thread
-//   ... on the sim thread, after every sim_step:
-//   recorder_push(r, sim);
+//   ... on the sim thread, with a snapshot after a sim_step (every step, or each frame time):
+//   snap_capture(&snap, sim, NULL); recorder_push(r, &snap);
 //   ... anywhere: recorder_stats(r, &written, &dropped); recorder_error(r, msg, sizeof msg);
 //   recorder_destroy(r);                                         // drains, joins
 //
@@ -17,7 +17,7 @@
 #include <stddef.h>
 
 #include "config/config.h"
-#include "core/sim.h"
+#include "sim/snapshot.h"
 
 typedef struct Recorder Recorder;
 
@@ -34,14 +34,15 @@ typedef enum {
 // and font are ready. Returns NULL with a reason in err (may span lines for a shader error).
 Recorder *recorder_create(const Config *cfg, const char *data_dir, char *err, size_t errsz);
 
-// offer the Sim's current state; call it after every sim_step. Frames are on the grid
+// offer the Sim's current state as captured in snap (snap_capture; the plot history is not
+// used); call it after every sim_step, or at least at every frame time. Frames are on the grid
 // t = k / fps of simulation time, and as in a batch render frame k shows the last step with
 // t <= k / fps: when the next step would be past the next frame's time, the frame's data is
 // copied and queued and the call returns at once (an offer that comes late, after a frame's
 // time, takes that frame). The grid starts at the first call and again when time goes back.
 // Simulation thread only (one producer); never waits for the render thread beyond a short
 // lock.
-RecPush recorder_push(Recorder *r, const Sim *sim);
+RecPush recorder_push(Recorder *r, const Snapshot *snap);
 
 // frames written to disk so far and frames dropped (queue full, or lost to a failure).
 // Any thread.

@@ -60,24 +60,14 @@ void history_init(History *h, const SceneDesc *desc) {
     h->stride = per_frame > RING_CAP - 2 ? (long)ceil(per_frame / (RING_CAP - 2)) : 1;
 }
 
-static HistSample sample_of(const Sim *sim) {
-    double p[2], v[2];
-    sim_payload(sim, p, v);
-    return (HistSample){.t = sim_time(sim),
-                        .xp = (float)p[0],
-                        .zp = (float)p[1],
-                        .q = (float)sim->q,
-                        .phi = (float)sim->s.s[ST_PHI]};
-}
-
-void history_add(History *h, const Sim *sim) {
-    double t = sim_time(sim);
+void history_add(History *h, const Snapshot *snap) {
+    double t = snap->t;
     if (h->frames > 0 && t < h->last_t) {
         h->n = h->head = 0;
         h->frames = 0;
     }
     if (h->frames % h->stride == 0) {
-        HistSample now = sample_of(sim);
+        HistSample now = snap->now;
         if (h->n < RING_CAP) {
             h->ring[(h->head + h->n) % RING_CAP] = now;
             h->n++;
@@ -90,29 +80,26 @@ void history_add(History *h, const Sim *sim) {
     h->last_t = t;
 }
 
-void scene_capture(SceneFrame *f, const Sim *sim, const History *h) {
-    double t = sim_time(sim);
+void scene_capture(SceneFrame *f, const Snapshot *snap, const History *h) {
+    double t = snap->t;
     f->t = t;
-    f->s = sim->s;
-    f->u = sim->u;
-    f->q = sim->q;
-    f->ref = sim->ref;
-    double v[2];
-    sim_payload(sim, f->pay, v);
-    f->tether = sim->tether;
-    f->released = sim->released;
-    f->package[0] = sim->package[0];
-    f->package[1] = sim->package[1];
+    f->s = snap->s;
+    f->u = snap->u;
+    f->q = snap->q;
+    f->ref = snap->ref;
+    f->ctrl = snap->ctrl;
+    f->pay[0] = snap->pay[0];
+    f->pay[1] = snap->pay[1];
+    f->tether = snap->tether;
+    f->released = snap->released;
+    f->package[0] = snap->package[0];
+    f->package[1] = snap->package[1];
 
     // the latest events, newest first
-    f->nevents = sim->log.count;
+    f->nevents = snap->event_count;
     f->nev = 0;
-    for (unsigned long k = 0; k < SCENE_EVENTS && k < sim->log.count; k++) {
-        const Event *e = sim_event(sim, sim->log.count - 1 - k);
-        if (e == NULL) {
-            break;
-        }
-        f->ev[f->nev++] = *e;
+    for (int k = 0; k < SCENE_EVENTS && k < snap->nevents; k++) {
+        f->ev[f->nev++] = snap->events[snap->nevents - 1 - k];
     }
 
     // the samples inside the window (and one older, so the trail reaches its far end)
@@ -136,7 +123,7 @@ void scene_capture(SceneFrame *f, const Sim *sim, const History *h) {
     }
     // and the present, when it was not sampled
     if (f->nhist == 0 || f->hist[f->nhist - 1].t != t) {
-        f->hist[f->nhist++] = sample_of(sim);
+        f->hist[f->nhist++] = snap->now;
     }
 }
 

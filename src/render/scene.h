@@ -1,4 +1,4 @@
-// What a frame shows and how: the data copied from the Sim for one frame (SceneFrame), the
+// What a frame shows and how: the data taken from a Snapshot for one frame (SceneFrame), the
 // history behind the trail and the strip plot, the camera, and the scene drawn as a Batch
 // of shapes (side view, metres; PHYSICS.md conventions). CPU only, no GL.
 #pragma once
@@ -7,8 +7,8 @@
 
 #include "batch.h"
 #include "config/config.h"
-#include "core/sim.h"
 #include "font.h"
+#include "sim/snapshot.h"
 
 #define SCENE_HIST_MAX    1024 // history samples a frame carries
 #define SCENE_EVENTS      3    // latest events the HUD lists
@@ -34,15 +34,7 @@ typedef struct {
 // the scene settings of a config: render section, model, initial state, references, safety
 SceneDesc scene_desc(const Config *cfg);
 
-// one sample of the history [s, m, m, N, rad]
-typedef struct {
-    double t;
-    float xp, zp; // payload position
-    float q;      // tension
-    float phi;    // swing angle
-} HistSample;
-
-// everything one frame shows, copied out of the Sim (no pointers into it)
+// everything one frame shows, copied out of a Snapshot (no pointers into it)
 typedef struct {
     double t;                        // simulation time [s]
     State s;                         // state at t
@@ -53,6 +45,7 @@ typedef struct {
     bool released;                   // the package lies at package; pay is the empty hook
     double package[2];               // [m]
     Reference ref;                   // references in force
+    CtrlView ctrl;                   // what the controller shows (name, loops)
     unsigned long nevents;           // events so far
     int nev;                         // entries in ev
     Event ev[SCENE_EVENTS];          // the latest events, newest first
@@ -74,13 +67,13 @@ typedef struct {
 // an empty history for the trail and plot spans of desc
 void history_init(History *h, const SceneDesc *desc);
 
-// add the Sim's current time to h (a sample every stride calls). The history restarts when
-// time goes backwards (the Sim was reset). Call once per frame, on the thread owning sim.
-void history_add(History *h, const Sim *sim);
+// add the snapshot's present (snap->now) to h (a sample every stride calls). The history
+// restarts when time goes backwards (the Sim was reset). Call once per frame.
+void history_add(History *h, const Snapshot *snap);
 
-// copy the frame at the Sim's current time into f, with the samples of h inside the trail
-// and plot window and the current one last. On the thread owning sim.
-void scene_capture(SceneFrame *f, const Sim *sim, const History *h);
+// copy the frame at the snapshot's time into f, with the samples of h inside the trail and
+// plot window and the present one last.
+void scene_capture(SceneFrame *f, const Snapshot *snap, const History *h);
 
 // a view: pixel = ((x - cx) s + w/2, h/2 - (z - cz) s)
 typedef struct {

@@ -12,65 +12,16 @@
 #include <time.h>
 
 #include "core/sim.h"
+#include "snapshot.h"
 
-#define SNAP_EVENTS  24  // latest events carried in a snapshot
-#define SNAP_HISTORY 512 // plot samples carried in a snapshot (a ring)
-#define CHAN_QUEUE   64  // commands waiting at most
+#define CHAN_QUEUE 64 // commands waiting at most
 
 // requested speed meaning "as fast as possible"
 #define SPEED_MAX 0.0
 
-// one plot sample (angles in rad)
-typedef struct {
-    double t;               // sim time [s]
-    float x, x_ref;         // quad x and its reference [m]
-    float z, z_ref;         // quad z and its reference [m]
-    float theta, theta_ref; // pitch and the controller's pitch reference [rad]
-    float phi;              // swing [rad]
-    float q;                // tension [N]
-    float l, l_ref;         // rope length and its reference [m]
-} HistSample;
-
-// everything the UI draws, copied out of the Sim between two steps
-typedef struct {
-    unsigned long seq;     // publish count (1 for the first snapshot)
-    unsigned long epoch;   // resets so far; events and history restart when it changes
-    unsigned long cmd_seq; // sequence number of the last command applied (0 = none)
-    double t;              // sim time [s]
-    long step;             // steps since the last reset
-    double dt;             // integration step [s]
-    State s;
-    Input u;                    // input applied over the next step, after the actuator limits
-    double q;                   // rope tension [N]
-    Reference ref;              // references in force
-    Reference ref0;             // references a reset returns to
-    PidGains gains[LOOP_COUNT]; // gains in force (def.gains)
-    CtrlView ctrl;              // what the controller shows (ctrl_observe)
-    bool saturated;             // an actuator limit is active
-    SimStatus status;
-    char reason[1024]; // why the run stopped (status != SIM_OK)
-    bool paused;
-    double speed;              // requested real-time factor, or SPEED_MAX
-    double rtf;                // measured real-time factor (sim s per wall s; 0 while stopped)
-    double pay[4];             // payload x, z, vx, vz [m], [m/s] (any tether mode)
-    Tether tether;             // taut, slack in the air, or resting on the ground
-    bool landed;               // the drone sits on the ground
-    bool released;             // the package has been released ...
-    double package[2];         // ... and lies here [m]
-    int scn_step, scn_steps;   // scenario step in progress and how many (0: no scenario)
-    bool manual;               // a person has the references, not the scenario
-    bool hold;                 // safety hold engaged
-    bool hook_on;              // the frame hook is enabled
-    long hook_frames;          // frames handed to the hook since it was enabled
-    unsigned long event_count; // events since the last reset
-    int nevents;               // events[0..nevents) are the latest, oldest first
-    Event events[SNAP_EVENTS]; // events[i] has sequence number event_count - nevents + i
-    unsigned long hist_count;  // samples since the last reset; sample k at hist[k % SNAP_HISTORY]
-    HistSample hist[SNAP_HISTORY];
-} Snapshot;
-
-// called on the sim thread at each frame time; must be quick (copy and enqueue, never block)
-typedef void (*FrameHookFn)(const Sim *sim, void *user);
+// called on the sim thread at each frame time with the Sim's snapshot of that moment (without
+// the plot history); must be quick (copy and enqueue, never block)
+typedef void (*FrameHookFn)(const Snapshot *snap, void *user);
 
 typedef enum {
     CMD_REFERENCE, // set the references (sim_set_reference)

@@ -1,7 +1,6 @@
 #include "simthread.h"
 
 #include <errno.h>
-#include <float.h>
 #include <math.h>
 #include <signal.h>
 #include <stdint.h>
@@ -43,11 +42,9 @@ struct SimThread {
     long hook_steps;
     long hook_next;
     long hook_frames;
+    Snapshot hook_snap; // what the hook is handed
 
-    // plot history: a sample every hist_every steps
-    long hist_every;
-    unsigned long hist_count;
-    HistSample hist[SNAP_HISTORY];
+    SnapHistory hist; // the plots' samples
 };
 
 static int64_t mono_ns(void) {
@@ -70,42 +67,12 @@ static double clamp_speed(double speed) {
 
 // --- what a step leaves behind --------------------------------------------------------------
 
-// v as a float; beyond float's range it becomes an infinity (a plain cast would be undefined)
-static float to_float(double v) {
-    if (v > FLT_MAX) {
-        return INFINITY;
-    }
-    if (v < -FLT_MAX) {
-        return -INFINITY;
-    }
-    return (float)v;
-}
-
-static void hist_push(SimThread *st) {
-    const Sim *sim = &st->sim;
-    CtrlView cv;
-    ctrl_observe(&sim->ctrl, &cv);
-    st->hist[st->hist_count % SNAP_HISTORY] = (HistSample){
-        .t = sim_time(sim),
-        .x = to_float(sim->s.s[ST_XQ]),
-        .x_ref = to_float(sim->ref.x),
-        .z = to_float(sim->s.s[ST_ZQ]),
-        .z_ref = to_float(sim->ref.z),
-        .theta = to_float(sim->s.s[ST_TH]),
-        .theta_ref = to_float(cv.pitch_ref),
-        .phi = to_float(sim->s.s[ST_PHI]),
-        .q = to_float(sim->q),
-        .l = to_float(sim->s.s[ST_L]),
-        .l_ref = to_float(sim->ref.l),
-    };
-    st->hist_count++;
-}
-
 // call the hook for every frame time the latest state reached
 static void hook_frames(SimThread *st) {
     double t = (double)st->hook_steps * st->sim.def.dt * st->hook_fps;
     while (st->hook != NULL && t >= (double)st->hook_next - 1e-9) {
-        st->hook(&st->sim, st->hook_user);
+        snap_capture(&st->hook_snap, &st->sim, NULL);
+        st->hook(&st->hook_snap, st->hook_user);
         st->hook_next++;
         st->hook_frames++;
     }
@@ -117,9 +84,7 @@ static SimStatus step_once(SimThread *st) {
         return status;
     }
     st->steps_run++;
-    if (st->sim.step % st->hist_every == 0) {
-        hist_push(st);
-    }
+    snap_history_step(&st->hist, &st->sim);
     if (st->hook != NULL) {
         st->hook_steps++;
         hook_frames(st);
@@ -222,8 +187,8 @@ static void apply(SimThread *st, const SimCmd *c) {
     case CMD_RESET:
         sim_reset(sim);
         st->epoch++;
-        st->hist_count = 0;
-        hist_push(st);
+        snap_history_clear(&st->hist);
+        snap_history_push(&st->hist, sim);
         break;
     case CMD_SPEED:
         st->speed = clamp_speed(c->speed);
@@ -262,56 +227,16 @@ static void apply_commands(SimThread *st) {
 }
 
 static void publish(SimThread *st) {
-    const Sim *sim = &st->sim;
     Snapshot *sn = chan_back(st->chan);
+    snap_capture(sn, &st->sim, &st->hist);
     sn->seq = ++st->pub_seq;
     sn->epoch = st->epoch;
     sn->cmd_seq = st->cmd_seq;
-    sn->t = sim_time(sim);
-    sn->step = sim->step;
-    sn->dt = sim->def.dt;
-    sn->s = sim->s;
-    sn->u = sim->u;
-    sn->q = sim->q;
-    sn->ref = sim->ref;
-    sn->ref0 = sim->def.ref;
-    for (int k = 0; k < LOOP_COUNT; k++) {
-        sn->gains[k] = sim->def.gains[k];
-    }
-    ctrl_observe(&sim->ctrl, &sn->ctrl);
-    sn->saturated = sim->saturated;
-    sn->status = sim->status;
-    snprintf(sn->reason, sizeof sn->reason, "%s", sim->reason);
     sn->paused = st->paused;
     sn->speed = st->speed;
     sn->rtf = st->rtf;
-    double vel[2];
-    sim_payload(sim, sn->pay, vel);
-    sn->pay[2] = vel[0];
-    sn->pay[3] = vel[1];
-    sn->tether = sim->tether;
-    sn->landed = sim->landed;
-    sn->released = sim->released;
-    sn->package[0] = sim->package[0];
-    sn->package[1] = sim->package[1];
-    sn->scn_step = sim->player.step;
-    sn->scn_steps = sim->def.scenario.nsteps;
-    sn->manual = sim->manual;
-    sn->hold = sim->hold;
     sn->hook_on = st->hook != NULL;
     sn->hook_frames = st->hook_frames;
-
-    // the latest events, oldest first
-    unsigned long count = sim->log.count;
-    int n = count < SNAP_EVENTS ? (int)count : SNAP_EVENTS;
-    sn->event_count = count;
-    sn->nevents = n;
-    for (int i = 0; i < n; i++) {
-        sn->events[i] = *sim_event(sim, count - (unsigned long)n + (unsigned long)i);
-    }
-
-    sn->hist_count = st->hist_count;
-    memcpy(sn->hist, st->hist, sizeof sn->hist);
     chan_publish(st->chan);
 }
 
@@ -383,8 +308,8 @@ SimThread *simthread_create(const SimDef *def, double speed, bool paused, char *
     }
     st->paused = paused;
     st->speed = clamp_speed(speed);
-    st->hist_every = (long)fmax(1.0, round(SIMTHREAD_HIST_DT / def->dt));
-    hist_push(st);
+    snap_history_init(&st->hist, SIMTHREAD_HIST_DT, def->dt);
+    snap_history_push(&st->hist, &st->sim);
     publish(st);
     return st;
 }

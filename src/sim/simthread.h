@@ -10,8 +10,8 @@
 #include "channel.h"
 #include "core/sim.h"
 
-#define SIMTHREAD_PUBLISH_HZ 60.0 // snapshots per wall second while running
-#define SIMTHREAD_HIST_DT    0.02 // plot sample interval [s of sim time]
+#define SIMTHREAD_PUBLISH_HZ 60.0         // snapshots per wall second while running
+#define SIMTHREAD_HIST_DT    SNAP_HIST_DT // plot sample interval [s of sim time]
 
 typedef struct SimThread SimThread;
 

@@ -229,6 +229,9 @@ static void test_pause_step_reset(void) {
     ENSURE(snap.s.s[ST_XQ] > 0.3);
     ENSURE(snap.rtf > 1.0);
     ENSURE(snap.hist_count > 50);
+    ENSURE(snap.hist_dt == SIMTHREAD_HIST_DT);
+    ENSURE_STR(snap.ctrl.name, "pid");
+    ENSURE(snap.ctrl.nrows == LOOP_COUNT);
 
     // reset: t = 0, the config's references, the gains kept, a new epoch
     send_sync(st, (SimCmd){.kind = CMD_PAUSE, .paused = true});
@@ -291,13 +294,17 @@ static void test_real_time_pacing(void) {
 typedef struct {
     atomic_int calls;
     double t[16];
+    long step[16];
+    const char *ctrl[16];
 } HookLog;
 
-static void hook(const Sim *sim, void *user) {
+static void hook(const Snapshot *sn, void *user) {
     HookLog *h = user;
     int n = atomic_load(&h->calls);
     if (n < 16) {
-        h->t[n] = sim_time(sim);
+        h->t[n] = sn->t;
+        h->step[n] = sn->step;
+        h->ctrl[n] = sn->ctrl.name;
     }
     atomic_store(&h->calls, n + 1);
 }
@@ -321,6 +328,8 @@ static void test_frame_hook(void) {
     ENSURE_NEAR(h.t[0], 0.001, 1e-12);
     ENSURE_NEAR(h.t[1], 0.011, 1e-12);
     ENSURE_NEAR(h.t[2], 0.021, 1e-12);
+    ENSURE(h.step[2] == 21);
+    ENSURE_STR(h.ctrl[2], "pid");
     chan_latest(simthread_channel(st), &snap);
     ENSURE(snap.hook_on && snap.hook_frames == 3);
 

@@ -371,6 +371,7 @@ static void publish_sim(Channel *ch, const Config *cfg, void (*tweak)(Snapshot *
     ctrl_observe(&sim.ctrl, &s->ctrl);
     s->speed = 1.0;
     s->rtf = 1.0;
+    s->hist_dt = SNAP_HIST_DT;
     for (int k = 0; k < 300; k++) {
         s->hist[k] = (HistSample){.t = 0.02 * k,
                                   .x = (float)(0.001 * k),

@@ -112,6 +112,13 @@ static void fake_close(void *self) {
 
 static const RecorderDrawer fake_drawer = {fake_open, fake_draw, fake_close};
 
+// offer sim's current state as the simulation thread does: a snapshot of it
+static RecPush push_sim(Recorder *rec, const Sim *sim) {
+    static _Thread_local Snapshot snap;
+    snap_capture(&snap, sim, NULL);
+    return recorder_push(rec, &snap);
+}
+
 // --- the simulation thread -----------------------------------------------------------------------
 
 typedef struct {
@@ -132,7 +139,7 @@ static void *sim_main(void *arg) {
         if (k > 0 && sim_step(sim) != SIM_OK) {
             break;
         }
-        switch (recorder_push(st->rec, sim)) {
+        switch (push_sim(st->rec, sim)) {
         case REC_QUEUED:
             st->queued++;
             st->due++;
@@ -237,7 +244,7 @@ static void test_keeps_up_and_numbers_on(void) {
         if (k > 0) {
             sim_step(sim);
         }
-        RecPush r = recorder_push(rec, sim);
+        RecPush r = push_sim(rec, sim);
         if (r == REC_QUEUED) {
             queued++;
             // give the render thread time, as a real-time simulation would
@@ -287,7 +294,7 @@ static void test_failure_is_reported(void) {
         if (k > 0) {
             sim_step(sim);
         }
-        if (recorder_push(rec, sim) == REC_FAILED) {
+        if (push_sim(rec, sim) == REC_FAILED) {
             failed = true;
         }
         if (k % 10 == 0) {
@@ -405,7 +412,7 @@ static void test_gl_matches_batch(void) {
         if (k > 0) {
             sim_step(sim);
         }
-        RecPush r = recorder_push(rec, sim);
+        RecPush r = push_sim(rec, sim);
         ENSURE(r == REC_QUEUED || r == REC_NOT_DUE);
         if (r == REC_QUEUED) {
             queued++;
@@ -426,16 +433,18 @@ static void test_gl_matches_batch(void) {
     ENSURE(rd != NULL);
     History *h = malloc(sizeof *h);
     SceneFrame *f = malloc(sizeof *f);
+    Snapshot *snap = calloc(1, sizeof *snap);
     uint8_t *px = malloc((size_t)320 * 180 * 4);
-    ENSURE(h && f && px);
+    ENSURE(h && f && snap && px);
     history_init(h, &desc);
     sim_reset(sim);
     bool ok = true;
     for (long k = 0; k < frames && ok; k++) {
         char path[700];
         ok = frames_advance(sim, frames_time(k, cfg.render.fps)) == SIM_OK;
-        history_add(h, sim);
-        scene_capture(f, sim, h);
+        snap_capture(snap, sim, NULL);
+        history_add(h, snap);
+        scene_capture(f, snap, h);
         frames_name(path, sizeof path, batch, k);
         ok = ok && renderer_draw(rd, f, px, err, sizeof err) == 0 &&
              pngout_write(path, px, 320, 180, cfg.render.png_level, err, sizeof err) == 0;
@@ -443,6 +452,7 @@ static void test_gl_matches_batch(void) {
     renderer_destroy(rd);
     free(h);
     free(f);
+    free(snap);
     free(px);
     free(sim);
     ENSURE(ok);

@@ -145,8 +145,13 @@ static int draw_known(const SceneDesc *desc, const State *s, uint8_t *rgba, char
     if (sim && h && f && sim_init(sim, &cfg.sim) == 0) {
         sim_set_state(sim, s);
         history_init(h, desc);
-        history_add(h, sim);
-        scene_capture(f, sim, h);
+        Snapshot *snap = calloc(1, sizeof *snap);
+        if (snap != NULL) {
+            snap_capture(snap, sim, NULL);
+            history_add(h, snap);
+            scene_capture(f, snap, h);
+        }
+        free(snap);
         Renderer *r = renderer_create(desc, 0, QT_SOURCE_DIR, err, errsz);
         if (r) {
             rc = renderer_draw(r, f, rgba, err, errsz);

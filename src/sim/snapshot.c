@@ -1,0 +1,106 @@
+#include "snapshot.h"
+
+#include <float.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+// v as a float; beyond float's range it becomes an infinity (a plain cast would be undefined)
+static float to_float(double v) {
+    if (v > FLT_MAX) {
+        return INFINITY;
+    }
+    if (v < -FLT_MAX) {
+        return -INFINITY;
+    }
+    return (float)v;
+}
+
+HistSample snap_sample(const Sim *sim) {
+    CtrlView cv;
+    ctrl_observe(&sim->ctrl, &cv);
+    double p[2], v[2];
+    sim_payload(sim, p, v);
+    const double *s = sim->s.s;
+    return (HistSample){
+        .t = sim_time(sim),
+        .x = to_float(s[ST_XQ]),
+        .x_ref = to_float(sim->ref.x),
+        .z = to_float(s[ST_ZQ]),
+        .z_ref = to_float(sim->ref.z),
+        .theta = to_float(s[ST_TH]),
+        .theta_ref = to_float(cv.pitch_ref),
+        .phi = to_float(s[ST_PHI]),
+        .q = to_float(sim->q),
+        .l = to_float(s[ST_L]),
+        .l_ref = to_float(sim->ref.l),
+        .xp = to_float(p[0]),
+        .zp = to_float(p[1]),
+    };
+}
+
+void snap_history_init(SnapHistory *h, double interval, double dt) {
+    h->interval = interval;
+    h->every = (long)fmax(1.0, round(interval / dt));
+    h->count = 0;
+}
+
+void snap_history_clear(SnapHistory *h) {
+    h->count = 0;
+}
+
+void snap_history_push(SnapHistory *h, const Sim *sim) {
+    h->ring[h->count % SNAP_HISTORY] = snap_sample(sim);
+    h->count++;
+}
+
+void snap_history_step(SnapHistory *h, const Sim *sim) {
+    if (sim->step % h->every == 0) {
+        snap_history_push(h, sim);
+    }
+}
+
+void snap_capture(Snapshot *out, const Sim *sim, const SnapHistory *h) {
+    out->t = sim_time(sim);
+    out->step = sim->step;
+    out->dt = sim->def.dt;
+    out->s = sim->s;
+    out->u = sim->u;
+    out->q = sim->q;
+    out->ref = sim->ref;
+    out->ref0 = sim->def.ref;
+    memcpy(out->gains, sim->def.gains, sizeof out->gains);
+    ctrl_observe(&sim->ctrl, &out->ctrl);
+    out->saturated = sim->saturated;
+    out->status = sim->status;
+    snprintf(out->reason, sizeof out->reason, "%s", sim->reason);
+    double vel[2];
+    sim_payload(sim, out->pay, vel);
+    out->pay[2] = vel[0];
+    out->pay[3] = vel[1];
+    out->tether = sim->tether;
+    out->landed = sim->landed;
+    out->released = sim->released;
+    out->package[0] = sim->package[0];
+    out->package[1] = sim->package[1];
+    out->scn_step = sim->player.step;
+    out->scn_steps = sim->def.scenario.nsteps;
+    out->manual = sim->manual;
+    out->hold = sim->hold;
+    out->now = snap_sample(sim);
+
+    // the latest events, oldest first
+    unsigned long count = sim->log.count;
+    int n = count < SNAP_EVENTS ? (int)count : SNAP_EVENTS;
+    out->event_count = count;
+    out->nevents = n;
+    for (int i = 0; i < n; i++) {
+        out->events[i] = *sim_event(sim, count - (unsigned long)n + (unsigned long)i);
+    }
+
+    out->hist_dt = h != NULL ? h->interval : 0.0;
+    out->hist_count = h != NULL ? h->count : 0;
+    if (h != NULL) {
+        memcpy(out->hist, h->ring, sizeof out->hist);
+    }
+}
