@@ -28,6 +28,8 @@ test('cli', find_program('test_cli.sh'),
   timeout: 120,
 )
 
+subdir('sim')
+
 if ncurses_dep.found()
   subdir('dash')
 endif

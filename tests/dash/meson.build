@@ -1,13 +1,5 @@
-# the live dashboard: the channel and the simulation thread with real threads (suite
-# 'threads', run under ThreadSanitizer in CI), the text and screens without a terminal, and
-# the real binary driven through tmux
-
-test_channel = executable('test_channel', 'test_channel.c',
-  include_directories: inc,
-  dependencies: [sim_dep],
-)
-# timing checks (real-time pacing) want the machine to themselves
-test('channel', test_channel, suite: 'threads', timeout: 120, is_parallel: false)
+# the live dashboard: the text and screens without a terminal, and the real binary driven
+# through tmux (the channel it reads is tested in tests/sim)
 
 test_text = executable('test_dash_text', 'test_text.c',
   include_directories: inc,
