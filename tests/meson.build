@@ -38,6 +38,8 @@ test('outputs_cli', find_program('test_outputs.sh'),
   timeout: 120,
 )
 
+subdir('sim')
+
 if ncurses_dep.found()
   subdir('dash')
 endif

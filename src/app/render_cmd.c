@@ -131,9 +131,10 @@ static int render_frames(Config *cfg, const RenderOpts *o, const char *data_dir,
     Encoder *enc = NULL;
     VideoOut *vid = NULL;
     Sim *sim = malloc(sizeof *sim);
+    Snapshot *snap = calloc(1, sizeof *snap);
     SceneFrame *frame = malloc(sizeof *frame);
     History *hist = malloc(sizeof *hist);
-    if (sim == NULL || frame == NULL || hist == NULL) {
+    if (sim == NULL || snap == NULL || frame == NULL || hist == NULL) {
         fprintf(stderr, PROG ": out of memory\n");
         goto out;
     }
@@ -182,8 +183,9 @@ static int render_frames(Config *cfg, const RenderOpts *o, const char *data_dir,
             stopped = true;
             break;
         }
-        history_add(hist, sim);
-        scene_capture(frame, sim, hist);
+        snap_capture(snap, sim, NULL);
+        history_add(hist, snap);
+        scene_capture(frame, snap, hist);
         int slot;
         uint8_t *px = enc_acquire(enc, &slot);
         if (px == NULL) {
@@ -285,6 +287,7 @@ out:
     enc_destroy(enc);
     renderer_destroy(r);
     free(sim);
+    free(snap);
     free(frame);
     free(hist);
     return rc;
