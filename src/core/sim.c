@@ -406,8 +406,8 @@ static SimStatus sim_prepare(Sim *sim) {
     event_track(&sim->log, EV_LENGTH_LIMIT, stopped || sim->winch_cut, t, sim->s.s[ST_L]);
 
     stage_actuation(sim, t);
-    double q;
-    bool rope_pushes;
+    double q = 0.0;
+    bool rope_pushes = false;
     if (stage_tension(sim, t, &q, &rope_pushes) != SIM_OK) {
         return sim->status;
     }
