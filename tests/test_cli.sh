@@ -5,38 +5,9 @@ set -u
 Q=$1
 SRC=$2
 CFG=$SRC/config.yaml
-T=$(mktemp -d /tmp/qt-cli-XXXXXX)
-trap 'chmod -R u+w "$T"; rm -rf "$T"' EXIT
-passed=0
-failed=0
-
-check() { # name, then a command that must succeed
-    local name=$1
-    shift
-    if "$@"; then
-        passed=$((passed + 1))
-        echo "ok   $name" >&2
-    else
-        failed=$((failed + 1))
-        echo "FAIL $name" >&2
-    fi
-}
-
-# status CODE CMD...: CMD exits with CODE (its stderr in $T/err, stdout in $T/out)
-status() {
-    local want=$1
-    shift
-    "$@" >"$T/out" 2>"$T/err"
-    local got=$?
-    if [ "$got" != "$want" ]; then
-        echo "  exit $got, wanted $want: $*" >&2
-        sed 's/^/  | /' "$T/err" >&2
-        return 1
-    fi
-}
-
-has() { grep -q -- "$1" "$2" || { echo "  '$1' not in $2:" >&2; sed 's/^/  | /' "$2" | head -20 >&2; return 1; }; }
-one_line() { [ "$(wc -l <"$1")" = 1 ] || { echo "  not one line:" >&2; cat "$1" >&2; return 1; }; }
+QT_TEST_NAME=cli
+# shellcheck source=cli_lib.sh
+. "$(dirname "$0")/cli_lib.sh"
 
 t_help() {
     status 0 "$Q" --help && has "run" "$T/out" &&
@@ -264,5 +235,4 @@ check config_strict t_config_strict
 check step_count t_step_count
 check overlays t_overlays
 check save_config t_save_config
-echo "$passed passed, $failed failed, 0 skipped" >&2
-[ "$failed" = 0 ]
+finish

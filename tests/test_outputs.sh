@@ -8,43 +8,10 @@ Q=$1
 SRC=$2
 RENDER=${3:-}
 CFG=$SRC/config.yaml
-T=$(mktemp -d /tmp/qt-outputs-XXXXXX)
-trap 'chmod -R u+w "$T"; rm -rf "$T"' EXIT
-passed=0
-failed=0
-skipped=0
+QT_TEST_NAME=outputs
+# shellcheck source=cli_lib.sh
+. "$(dirname "$0")/cli_lib.sh"
 
-check() { # name, then a command that must succeed (or return 77 to skip)
-    local name=$1
-    shift
-    "$@"
-    local rc=$?
-    if [ "$rc" = 0 ]; then
-        passed=$((passed + 1))
-        echo "ok   $name" >&2
-    elif [ "$rc" = 77 ]; then
-        skipped=$((skipped + 1))
-        echo "skip $name" >&2
-    else
-        failed=$((failed + 1))
-        echo "FAIL $name" >&2
-    fi
-}
-
-# status CODE CMD...: CMD exits with CODE (its stderr in $T/err, stdout in $T/out)
-status() {
-    local want=$1
-    shift
-    "$@" >"$T/out" 2>"$T/err"
-    local got=$?
-    if [ "$got" != "$want" ]; then
-        echo "  exit $got, wanted $want: $*" >&2
-        sed 's/^/  | /' "$T/err" >&2
-        return 1
-    fi
-}
-
-has() { grep -q -- "$1" "$2" || { echo "  '$1' not in $2:" >&2; sed 's/^/  | /' "$2" | head -20 >&2; return 1; }; }
 # no temporary file of an output in folder $1 (.NAME.XXXXXX.tmp, or an older NAME.XXXXXX)
 no_temps() {
     local left
@@ -283,5 +250,4 @@ check render_unwritable t_render_unwritable
 check render_sigterm t_render_sigterm
 check video_sigterm t_video_sigterm
 check render_modes t_render_modes
-echo "$passed passed, $failed failed, $skipped skipped" >&2
-[ "$failed" = 0 ]
+finish
