@@ -28,6 +28,9 @@ test('cli', find_program('test_cli.sh'),
   timeout: 120,
 )
 
+# fuzz harnesses: the corpus replay, and the libFuzzer builds with -Dfuzz=enabled
+subdir('fuzz')
+
 if ncurses_dep.found()
   subdir('dash')
 endif

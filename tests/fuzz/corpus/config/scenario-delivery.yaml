@@ -1,0 +1,221 @@
+# quadtether: the default scenario.
+# The drone hovers at 5 m with the package on 1 m of rope, then flies 2 m to the
+# right, climbs 1 m and pays the rope out to 1.5 m, all at once.
+# Units are SI; angles are in radians. Every key is optional: a key left out takes
+# the built-in value shown here. An unknown or misspelt key is an error.
+
+model:
+  m_q: 1.5                 # quad mass [kg]
+  I_q: 0.03                # quad pitch inertia [kg m^2]
+  m_p: 0.5                 # payload mass [kg]
+  g: 9.81                  # gravitational acceleration [m/s^2]
+  d: 0.2                   # arm, centre of mass to rotor thrust line [m]
+  tension: exact           # rope tension: exact (closed form) | iterate (the seed's iteration)
+  tension_iterations: 2    # passes per step when tension is iterate [-], 2..1000
+  tension_check: false     # also run the seed's iteration beside the exact tension and
+                           # report where it would diverge (an event; the run goes on)
+
+winch:
+  model: first_order       # first_order (l'' = omega (u_l - l')) | algebraic (l' = u_l)
+  omega: 10.0              # first-order winch bandwidth [1/s]
+  rate_max: 0.5            # largest |u_l| [m/s]
+  length_min: 0.2          # shortest rope [m]
+  length_max: 10.0         # longest rope [m]
+
+rotors:
+  thrust_max: 8.0          # per-rotor thrust limit [N]; hover needs 4.9 N each
+
+world:
+  tether: slack            # slack: a rope that goes slack and snaps taut | taut: always
+                           # taut, as the seed assumes (Q < 0 is only reported)
+  ground: none             # ground height [m], or none; the delivery scenarios use 0
+  gear: 0.3                # drone centre of mass above the ground when landed [m]
+  crash_speed: 1.5         # touching the ground faster than this is a crash [m/s]
+  friction: 0.6            # payload-ground friction coefficient [-]
+  restitution: 0.0         # rope snapping taut: 0 inelastic .. 1 elastic [-]
+  pad_x: 0.0               # take-off and landing pad [m]
+  target_x: 0.0            # delivery target on the ground [m]
+  hook_mass: 0.05          # what the rope carries after the package is released [kg]
+
+initial:                   # state at t = 0; any key left out starts at 0 (l at reference.l)
+  x_q: 0.0                 # quad x [m]
+  z_q: 5.0                 # quad z, up [m]
+  theta: 0.0               # pitch, counter-clockwise [rad]
+  xdot_q: 0.0              # [m/s]
+  zdot_q: 0.0              # [m/s]
+  thetadot: 0.0            # [rad/s]
+  l: 1.0                   # rope length [m]
+  phi: 0.0                 # swing from vertical, > 0 payload to +x [rad]
+  ldot: 0.0                # rope rate [m/s]
+  phidot: 0.0              # [rad/s]
+
+reference:                 # what the controller holds
+  x: 2.0                   # quad x [m]
+  z: 6.0                   # quad z [m]
+  l: 1.5                   # rope length [m]
+
+sim:
+  dt: 0.001                # RK4 step [s]
+  duration: 10.0           # run length [s]
+  control_dt: 0.001        # controller period [s], a whole multiple of dt
+  seed: 1                  # random turbulence and sensor noise: same seed, same run [-]
+
+controller:
+  type: pid                # pid | open_loop
+  inputs: ""               # open_loop: CSV t,T1,T2,T3,T4,u_l, relative to this file
+  pid:
+    # kp, ki, kd >= 0: the signs live in the cascade. out_min/out_max limit the
+    # output; tf [s] low-passes the derivative term (0 = off).
+    x:                     # x error [m] -> tilt toward +x [rad]
+      kp: 0.2
+      ki: 0.0
+      kd: 0.35
+      out_min: -0.35
+      out_max: 0.35
+      tf: 0.0
+    z:                     # z error [m] -> thrust above hover [N]
+      kp: 25.0
+      ki: 1.0
+      kd: 12.0
+      out_min: -10.0
+      out_max: 10.0
+      tf: 0.0
+    theta:                 # pitch error [rad] -> torque [N m]
+      kp: 18.0
+      ki: 0.0
+      kd: 1.2
+      out_min: -3.0
+      out_max: 3.0
+      tf: 0.0
+    phi:                   # swing [rad] -> tilt toward the payload [rad]
+      kp: 1.0
+      ki: 0.0
+      kd: 0.4
+      out_min: -0.3
+      out_max: 0.3
+      tf: 0.0
+    l:                     # rope length error [m] -> winch command [m/s]
+      kp: 3.0
+      ki: 0.0
+      kd: 0.0
+      out_min: -1.0
+      out_max: 1.0
+      tf: 0.0
+
+disturbances:              # all off here; the gust scenario turns some on
+  wind:
+    x: 0.0                 # mean wind [m/s]
+    z: 0.0                 # [m/s]
+  gusts: []                # [{t: start [s], duration: [s], x: peak [m/s], z: peak [m/s]}],
+                           # each a 1 - cos bump
+  turbulence:
+    sigma: 0.0             # random wind, standard deviation per axis [m/s]
+    tau: 1.0               # its correlation time [s]
+  drag:                    # force = -(linear + quadratic |v - wind|) (v - wind)
+    quad_linear: 0.0       # [N s/m]
+    quad_quadratic: 0.0    # [N s^2/m^2]
+    payload_linear: 0.0    # [N s/m]
+    payload_quadratic: 0.0 # [N s^2/m^2]
+  rope_damping: 0.0        # damps the swing between drone and payload [N s/m]
+  noise:                   # Gaussian sensor noise, standard deviation per measurement
+    x_q: 0.0               # [m]
+    z_q: 0.0               # [m]
+    theta: 0.0             # [rad]
+    xdot_q: 0.0            # [m/s]
+    zdot_q: 0.0            # [m/s]
+    thetadot: 0.0          # [rad/s]
+    l: 0.0                 # [m]
+    phi: 0.0               # [rad]
+    ldot: 0.0              # [m/s]
+    phidot: 0.0            # [rad/s]
+    Q: 0.0                 # tension [N]
+  sensor_delay: 0.0        # the controller sees the state this late [s]
+  actuator_delay: 0.0      # commands act this late [s]
+  rotor_tau: 0.0           # first-order rotor thrust lag [s], 0 = instant
+
+safety:                    # each violation is an event with start, end and peak
+  swing_max: 0.2618        # largest |phi| with a package in the air [rad] (15 deg)
+  tension_min: 0.5         # least tension with a package in the air [N] (slack)
+  tension_max: 15.0        # winch overload limit [N]
+  tilt_max: 0.6109         # largest |theta| [rad] (35 deg)
+  altitude_min: 0.5        # least drone height above the ground, off the pad [m]
+  pad_radius: 1.0          # around world.pad_x, where altitude_min does not apply [m]
+  touchdown_speed_max: 0.5 # fastest payload speed reaching the ground [m/s]
+  saturation_time_max: 1.0 # longest stretch with an actuator at a limit [s]
+  action: warn             # on a violation: warn | hold (freeze the references, hover) |
+                           # abort (stop the run, exit 1)
+
+scenario:                  # a schedule of references; none here (see scenarios/)
+  name: default
+  description: fly 2 m right, climb 1 m and pay the rope out to 1.5 m, all at once
+  touchdown_fraction: 0.5  # the package is down when the tension stays below this
+  touchdown_time: 0.2      # share of m_p g for this long [s]
+  touchdown_slack: 0.3     # rope paid out beyond where the lowering stopped [m]
+  steps: []                # [{wait: s} | {move: s, x: m, z: m, l: m, until: touchdown},
+                           #  release: true, set: {phi.kd: 0.4}]
+
+dashboard:
+  ref_step: 0.5            # x / z reference step per arrow key [m]
+  rope_step: 0.1           # rope reference step per [ or ] [m]
+  refresh_hz: 30           # screen refresh [Hz]
+  speed: 1.0               # initial real-time factor, 0.1..10
+
+render:
+  width: 1280              # frame width [px], even
+  height: 720              # frame height [px], even
+  fps: 30                  # frames per second of simulated time [1/s]
+  out_dir: frames          # folder for frame_000000.png ...
+  png_compression: 1       # zlib level 0 (none) .. 9 (smallest, slowest)
+  antialias: 0             # multisamples on top of the analytic edges: 0 (none, fastest), 2, 4,
+                           # 8, 16 [-]; llvmpipe allows at most 4, and 4 costs about 3x the time
+  camera: fixed            # fixed (fitted to the scenario) | follow (the drone)
+  hud: true                # time, tension, swing, rope and events overlay
+  plot: true               # strip plot of tension and swing
+  trail: 3.0               # payload trail length [s]
+%%
+# delivery: take off from the pad with the package reeled in, fly 10 m at 8 m altitude,
+# stop the swing, lower the package to the ground, see the touchdown in the tension drop,
+# hold, release, reel in, fly back and land.
+#   quadtether run --scenario delivery
+# Laid over config.yaml: only what differs is here.
+
+scenario:
+  name: delivery
+  description: fly 10 m, lower the package 8 m, set it down, release, reel in, fly back, land
+  steps:
+    - {wait: 1}                              # on the pad, rotors at hover
+    - {move: 4, z: 8}                        # take off
+    - {move: 6, x: 10}                       # fly to the target
+    - {wait: 3}                              # let the swing die out
+    - {move: 16, l: 8.3, until: touchdown}   # lower; stops when the tension drops
+    - {wait: 2}                              # package down: hold
+    - {release: true, wait: 1}               # release it
+    - {move: 10, l: 0.2}                     # reel the hook in
+    - {move: 8, x: 0}                        # fly back
+    - {move: 5, z: 1.5}                      # descend
+    - {move: 4, z: 0.2}                      # land (the reference goes just below the gear)
+    - {wait: 3}
+
+world:
+  ground: 0.0
+  pad_x: 0.0
+  target_x: 10.0
+
+winch:
+  rate_max: 1.0            # a delivery winch pays out faster [m/s]
+
+initial:                   # on the pad: gear on the ground, package reeled in
+  x_q: 0.0
+  z_q: 0.3
+  l: 0.2
+
+reference:
+  x: 0.0
+  z: 0.3
+  l: 0.2
+
+sim:
+  duration: 64.0
+
+render:
+  camera: fixed

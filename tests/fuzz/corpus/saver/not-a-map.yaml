@@ -1,0 +1,3 @@
+controller:
+  pid:
+    x: [1, 2]
