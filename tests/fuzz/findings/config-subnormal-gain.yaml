@@ -1,0 +1,4 @@
+controller:
+  pid:
+    x:
+      kp: 5e-324
