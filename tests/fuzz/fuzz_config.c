@@ -30,7 +30,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     text[size] = '\0';
 
     // split at "%%" lines; a later separator belongs to the last part
-    const char *part[PARTS] = {text, NULL, NULL, NULL};
+    const char *part[PARTS] = {text, text + size, text + size, text + size};
     size_t plen[PARTS] = {size, 0, 0, 0};
     int nparts = 1;
     for (size_t i = 0; i < size && nparts < PARTS;) {
