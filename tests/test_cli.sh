@@ -183,6 +183,67 @@ t_scenario_file_errors() {
         has "bad.yaml:4:17: scenario.steps\[1\].y: unknown key 'y'" "$T/err"
 }
 
+t_config_strict() {
+    # a folder, an empty output folder, a syntax error, a tag, a second document: one line, exit 2
+    status 2 "$Q" run --config "$T" && one_line "$T/err" && has ": is a directory" "$T/err" &&
+        status 2 "$Q" run --config "$CFG" --set render.out_dir= && one_line "$T/err" &&
+        has "render.out_dir: missing value" "$T/err" || return 1
+    printf 'model:\n  m_q: [1,\n    2\n\n  x: 3\n' >"$T/flow.yaml"
+    status 2 "$Q" run --config "$T/flow.yaml" && one_line "$T/err" &&
+        has "flow.yaml:2:8: flow sequence started here; .*flow.yaml:5:4: expected ',' or ']'" \
+            "$T/err" || return 1
+    printf 'model:\n  m_q: !!str 7\n' >"$T/tag.yaml"
+    status 2 "$Q" run --config "$T/tag.yaml" && one_line "$T/err" && has "tag.yaml:2:8: a YAML tag" "$T/err" ||
+        return 1
+    { cat "$CFG"; printf -- '---\nmodel: {m_q: 2}\n'; } >"$T/two.yaml"
+    status 2 "$Q" run --config "$T/two.yaml" && one_line "$T/err" &&
+        has "two.yaml:[0-9]*:1: a second YAML document" "$T/err"
+}
+
+t_step_count() {
+    # more steps than a run can count: a config error, not a run of 0 steps
+    status 2 "$Q" run --config "$CFG" --set sim.dt=1e-300 && one_line "$T/err" &&
+        has "sim.dt: .* steps; a run takes at most 1e+12" "$T/err" &&
+        status 2 "$Q" run --config "$CFG" --set sim.dt=1e-12 --set sim.duration=1e7 &&
+        one_line "$T/err" && has "steps; a run takes at most" "$T/err"
+}
+
+t_overlays() {
+    # --scenario twice: laid over in order, the later wins
+    status 0 "$Q" run --config "$CFG" --scenario heavy --scenario gust --summary json || return 1
+    python3 - "$T/out" <<'EOF'
+import json, sys
+j = json.load(open(sys.argv[1]))
+assert j['scenario'] == 'gust' and j['status'] == 'ok' and j['t'] == 22, (j['scenario'], j['t'])
+EOF
+    # a list item by its message name, or the whole list as YAML: the same run
+    local g=(run --config "$CFG" --scenario gust --quiet)
+    "$Q" "${g[@]}" --set 'disturbances.gusts[0].x=8' --csv "$T/e1.csv" &&
+        "$Q" "${g[@]}" --set 'disturbances.gusts=[{t: 10, duration: 3, x: 8}]' --csv "$T/e2.csv" &&
+        "$Q" "${g[@]}" --csv "$T/e0.csv" && cmp -s "$T/e1.csv" "$T/e2.csv" &&
+        ! cmp -s "$T/e0.csv" "$T/e1.csv" || return 1
+    status 2 "$Q" "${g[@]}" --set 'disturbances.gusts[2].x=1' && one_line "$T/err" &&
+        has "no such item: the list has 1" "$T/err"
+}
+
+t_save_config() {
+    # what a run used, as one file: replayed alone it gives the same bytes
+    printf 't,T1,T2,T3,T4,u_l\n0,4.905,4.905,4.905,4.905,0\n' >"$T/eff.csv"
+    local a=(run --config "$CFG" --scenario heavy --scenario gust --set 'disturbances.gusts[0].x=8'
+        --set 'scenario.steps[1].move=5' --set sim.seed=7 --set disturbances.noise.phi=0.01 --quiet)
+    "$Q" "${a[@]}" --csv "$T/s1.csv" --save-config "$T/eff.yaml" || return 1
+    (cd / && "$Q" run --config "$T/eff.yaml" --csv "$T/s2.csv" --quiet) &&
+        cmp -s "$T/s1.csv" "$T/s2.csv" && cmp -s "$T/s1.events.csv" "$T/s2.events.csv" || return 1
+    # an open-loop run and its CSV path, from another folder
+    (cd "$T" && "$Q" run --config "$CFG" --set controller.type=open_loop \
+        --set controller.inputs=eff.csv --duration 1 --csv o1.csv --save-config o.yaml --quiet) &&
+        (cd / && "$Q" run --config "$T/o.yaml" --csv "$T/o2.csv" --quiet) &&
+        cmp -s "$T/o1.csv" "$T/o2.csv" || return 1
+    status 0 "$Q" run --config "$CFG" --duration 0.1 --quiet --save-config - && has "^  seed: 1$" "$T/out" &&
+        status 1 "$Q" run --config "$CFG" --save-config "$T/none/x.yaml" && one_line "$T/err" &&
+        has "save-config .*: cannot write" "$T/err"
+}
+
 check help t_help
 check run_shipped t_run_shipped
 check csv_header_and_time t_csv_header_and_time
@@ -199,5 +260,9 @@ check scenarios t_scenarios
 check events_file t_events_file
 check same_seed_same_bytes t_same_seed_same_bytes
 check scenario_file_errors t_scenario_file_errors
+check config_strict t_config_strict
+check step_count t_step_count
+check overlays t_overlays
+check save_config t_save_config
 echo "$passed passed, $failed failed, 0 skipped" >&2
 [ "$failed" = 0 ]

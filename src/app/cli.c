@@ -40,7 +40,20 @@ int cli_common(int argc, char **argv, int *i, CliCommon *c) {
     r = cli_value(argc, argv, i, "--scenario", &v);
     if (r != 0) {
         if (r > 0) {
+            if (c->nscenarios == CLI_SCENARIOS_MAX) {
+                fprintf(stderr, PROG ": too many --scenario options (at most %d)\n",
+                        CLI_SCENARIOS_MAX);
+                return -1;
+            }
+            c->scenarios[c->nscenarios++] = v;
             c->scenario = v;
+        }
+        return r;
+    }
+    r = cli_value(argc, argv, i, "--save-config", &v);
+    if (r != 0) {
+        if (r > 0) {
+            c->save_config = v;
         }
         return r;
     }
@@ -105,18 +118,20 @@ int cli_load_config(const CliCommon *c, const char *const *extra, const char *in
         fprintf(stderr, "%s\n", err);
         return 2;
     }
-    if (c->scenario) {
-        // beside the config, then $QUADTETHER_DATA, the installed data, the source tree
-        const char *env = getenv("QUADTETHER_DATA");
-        const char *dirs[4] = {0};
-        int nd = 0;
-        if (env && env[0]) {
-            dirs[nd++] = env;
-        }
-        dirs[nd++] = QT_DATA_DIR;
-        dirs[nd++] = QT_SOURCE_DIR;
+    // each scenario over the one before: beside the config, then $QUADTETHER_DATA, the
+    // installed data, the source tree
+    const char *env = getenv("QUADTETHER_DATA");
+    const char *dirs[4] = {0};
+    int nd = 0;
+    if (env && env[0]) {
+        dirs[nd++] = env;
+    }
+    dirs[nd++] = QT_DATA_DIR;
+    dirs[nd++] = QT_SOURCE_DIR;
+    for (int k = 0; k < c->nscenarios; k++) {
         char spath[CFG_PATH_MAX];
-        if (cfg_find_scenario(cfg, c->scenario, dirs, spath, sizeof spath, err, sizeof err) != 0 ||
+        if (cfg_find_scenario(cfg, c->scenarios[k], dirs, spath, sizeof spath, err, sizeof err) !=
+                0 ||
             cfg_load_scenario(cfg, spath, err, sizeof err) != 0) {
             fprintf(stderr, "%s\n", err);
             return 2;
@@ -129,7 +144,7 @@ int cli_load_config(const CliCommon *c, const char *const *extra, const char *in
         }
     }
     for (int k = 0; extra && extra[k]; k++) {
-        if (cfg_set(cfg, extra[k], err, sizeof err) != 0) {
+        if (cfg_set_plain(cfg, extra[k], err, sizeof err) != 0) {
             fprintf(stderr, "%s\n", err);
             return 2;
         }
@@ -145,6 +160,21 @@ int cli_load_config(const CliCommon *c, const char *const *extra, const char *in
         fprintf(stderr, "%s\n", err);
         cfg_fini(cfg);
         return 2;
+    }
+    if (c->save_config) {
+        // what this run uses, replayable alone with --config
+        bool out = strcmp(c->save_config, "-") == 0;
+        FILE *f = out ? stdout : fopen(c->save_config, "w");
+        int rc = f ? cfg_write_effective(cfg, f, err, sizeof err) : -1;
+        if (f && !out && fclose(f) != 0) {
+            rc = -1;
+        }
+        if (rc != 0) {
+            fprintf(stderr, PROG ": --save-config %s: cannot write: %s\n", c->save_config,
+                    strerror(errno));
+            cfg_fini(cfg);
+            return 1;
+        }
     }
     return 0;
 }

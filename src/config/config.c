@@ -1,5 +1,6 @@
 #include "config.h"
 
+#include <ctype.h>
 #include <errno.h>
 #include <limits.h>
 #include <math.h>
@@ -14,6 +15,7 @@
 #include <yaml.h>
 
 #include "inputs.h"
+#include "util.h"
 
 // --- the schema ------------------------------------------------------------------------
 
@@ -231,32 +233,32 @@ void cfg_fini(Config *cfg) {
 
 // --- messages ------------------------------------------------------------------------
 
-static int errf(char *err, size_t n, const char *fmt, ...) {
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(err, n, fmt, ap);
-    va_end(ap);
-    return -1;
-}
-
 // "where: key: " for key k according to where its value came from
-static void origin_prefix(const Config *cfg, int k, char *buf, size_t n) {
+// "where: name: " for key k, or a part of it (name: "scenario.steps[2].l")
+static void origin_prefix_named(const Config *cfg, int k, const char *name, char *buf, size_t n) {
     const CfgOrigin *o = &cfg->origin[k];
     const char *file = cfg->path[0] ? cfg->path : "config";
-    if (o->src == CFG_SRC_FILE && o->file == 1) {
-        file = cfg->scenario_path;
+    if (o->src == CFG_SRC_FILE && o->file > 0 && o->file < cfg->nfiles) {
+        file = cfg->files[o->file];
     }
     switch (o->src) {
     case CFG_SRC_FILE:
-        snprintf(buf, n, "%s:%d:%d: %s", file, o->line, o->col, keys[k].path);
+        snprintf(buf, n, "%s:%d:%d: %s", file, o->line, o->col, name);
         break;
-    case CFG_SRC_SET:
-        snprintf(buf, n, "--set %s: %s", o->assign, keys[k].path);
-        break;
-    default:
-        snprintf(buf, n, "%s: %s (built-in default)", file, keys[k].path);
+    case CFG_SRC_SET: {
+        char shown[400];
+        cfg_show(o->assign, strlen(o->assign), shown, sizeof shown);
+        snprintf(buf, n, "--set %s: %s", shown, name);
         break;
     }
+    default:
+        snprintf(buf, n, "%s: %s (built-in default)", file, name);
+        break;
+    }
+}
+
+static void origin_prefix(const Config *cfg, int k, char *buf, size_t n) {
+    origin_prefix_named(cfg, k, keys[k].path, buf, n);
 }
 
 static int key_err(const Config *cfg, int k, char *err, size_t n, const char *fmt, ...) {
@@ -265,8 +267,11 @@ static int key_err(const Config *cfg, int k, char *err, size_t n, const char *fm
     va_start(ap, fmt);
     vsnprintf(what, sizeof what, fmt, ap);
     va_end(ap);
+    if (k < 0) {
+        return cfg_errf(err, n, "%s: %s", cfg->path[0] ? cfg->path : "config", what);
+    }
     origin_prefix(cfg, k, where, sizeof where);
-    return errf(err, n, "%s: %s", where, what);
+    return cfg_errf(err, n, "%s: %s", where, what);
 }
 
 static size_t edit_distance(const char *a, const char *b) {
@@ -346,17 +351,22 @@ static const char *type_word(const Key *k) {
 }
 
 static int check_range(const Key *k, double v, char *what, size_t n) {
+    // the shortest text that reads back: 1000.0000001 is not shown as 1000
+    char got[40], lo[40], hi[40];
+    cfg_format_double(v, got, sizeof got);
+    cfg_format_double(k->lo, lo, sizeof lo);
+    cfg_format_double(k->hi, hi, sizeof hi);
     if ((k->range & R_GT) && !(v > k->lo)) {
-        return errf(what, n, "must be > %g (got %g)", k->lo, v);
+        return cfg_errf(what, n, "must be > %s (got %s)", lo, got);
     }
     if ((k->range & R_GE) && !(v >= k->lo)) {
-        return errf(what, n, "must be >= %g (got %g)", k->lo, v);
+        return cfg_errf(what, n, "must be >= %s (got %s)", lo, got);
     }
     if ((k->range & R_LT) && !(v < k->hi)) {
-        return errf(what, n, "must be < %g (got %g)", k->hi, v);
+        return cfg_errf(what, n, "must be < %s (got %s)", hi, got);
     }
     if ((k->range & R_LE) && !(v <= k->hi)) {
-        return errf(what, n, "must be <= %g (got %g)", k->hi, v);
+        return cfg_errf(what, n, "must be <= %s (got %s)", hi, got);
     }
     return 0;
 }
@@ -366,8 +376,10 @@ static int check_range(const Key *k, double v, char *what, size_t n) {
 static int value_set(Config *cfg, const Key *k, const char *text, bool quoted, char *what,
                      size_t n) {
     char *base = (char *)cfg + k->off;
+    char shown[96]; // the value as a message shows it: one line, a block scalar's \n escaped
+    cfg_show(text, strlen(text), shown, sizeof shown);
     if (text[0] == '\0' && k->type != KT_STRING) {
-        return errf(what, n, "missing value: expected %s", type_word(k));
+        return cfg_errf(what, n, "missing value: expected %s", type_word(k));
     }
     switch (k->type) {
     case KT_DOUBLE: {
@@ -377,13 +389,13 @@ static int value_set(Config *cfg, const Key *k, const char *text, bool quoted, c
         // YAML spells infinity and NaN .inf and .nan
         const char *bare = text + (text[0] == '-' || text[0] == '+');
         if (!quoted && (strcasecmp(bare, ".inf") == 0 || strcasecmp(bare, ".nan") == 0)) {
-            return errf(what, n, "must be a finite number (got '%s')", text);
+            return cfg_errf(what, n, "must be a finite number (got '%s')", shown);
         }
         if (quoted || end == text || *end != '\0') {
-            return errf(what, n, "expected a number, got '%s'", text);
+            return cfg_errf(what, n, "expected a number, got '%s'", shown);
         }
         if (!isfinite(v) || errno == ERANGE) {
-            return errf(what, n, "must be a finite number (got '%s')", text);
+            return cfg_errf(what, n, "must be a finite number (got '%s')", shown);
         }
         if (check_range(k, v, what, n) != 0) {
             return -1;
@@ -396,10 +408,10 @@ static int value_set(Config *cfg, const Key *k, const char *text, bool quoted, c
         errno = 0;
         long v = strtol(text, &end, 10);
         if (quoted || end == text || *end != '\0') {
-            return errf(what, n, "expected a whole number, got '%s'", text);
+            return cfg_errf(what, n, "expected a whole number, got '%s'", shown);
         }
         if (errno == ERANGE || v < INT_MIN || v > INT_MAX) {
-            return errf(what, n, "out of range (got '%s')", text);
+            return cfg_errf(what, n, "out of range (got '%s')", shown);
         }
         if (check_range(k, (double)v, what, n) != 0) {
             return -1;
@@ -416,7 +428,7 @@ static int value_set(Config *cfg, const Key *k, const char *text, bool quoted, c
                 return 0;
             }
         }
-        return errf(what, n, "expected true or false, got '%s'", text);
+        return cfg_errf(what, n, "expected true or false, got '%s'", shown);
     }
     case KT_ENUM: {
         char list[160] = "";
@@ -432,14 +444,14 @@ static int value_set(Config *cfg, const Key *k, const char *text, bool quoted, c
             size_t l = strlen(list);
             snprintf(list + l, sizeof list - l, "%s%s", i ? " | " : "", k->names[i]);
         }
-        return errf(what, n, "expected %s, got '%s'", list, text);
+        return cfg_errf(what, n, "expected %s, got '%s'", list, shown);
     }
     case KT_U64: {
         char *end;
         errno = 0;
         unsigned long long v = strtoull(text, &end, 10);
         if (quoted || end == text || *end != '\0' || text[0] == '-' || errno == ERANGE) {
-            return errf(what, n, "expected a whole number >= 0, got '%s'", text);
+            return cfg_errf(what, n, "expected a whole number >= 0, got '%s'", shown);
         }
         *(uint64_t *)(void *)base = (uint64_t)v;
         return 0;
@@ -453,7 +465,7 @@ static int value_set(Config *cfg, const Key *k, const char *text, bool quoted, c
         char *end;
         double v = strtod(text, &end);
         if (quoted || end == text || *end != '\0' || !isfinite(v)) {
-            return errf(what, n, "expected a height [m] or none, got '%s'", text);
+            return cfg_errf(what, n, "expected a height [m] or none, got '%s'", shown);
         }
         cfg->sim.params.ground = true;
         cfg->sim.params.ground_z = v;
@@ -461,10 +473,10 @@ static int value_set(Config *cfg, const Key *k, const char *text, bool quoted, c
     }
     case KT_STEPS:
     case KT_GUSTS:
-        return errf(what, n, "is a list: give it in a file");
+        return cfg_errf(what, n, "is a list: give it in a file");
     case KT_STRING:
         if (strlen(text) >= k->size) {
-            return errf(what, n, "too long (at most %zu characters)", k->size - 1);
+            return cfg_errf(what, n, "too long (at most %zu characters)", k->size - 1);
         }
         memcpy(base, text, strlen(text) + 1);
         return 0;
@@ -478,7 +490,8 @@ typedef struct {
     Config *cfg;
     yaml_document_t *doc;
     const char *file;
-    int file_index; // 0 the config file, 1 a scenario file
+    int file_index;     // index into cfg->files
+    const char *assign; // a --set argument being applied (NULL for a file)
     char *err;
     size_t errsz;
     unsigned char step_kw[SCN_STEPS_MAX]; // per scenario step: 1 move, 2 wait, 0 neither
@@ -491,8 +504,13 @@ static int at(Loader *L, yaml_mark_t m, const char *path, const char *fmt, ...) 
     va_start(ap, fmt);
     vsnprintf(what, sizeof what, fmt, ap);
     va_end(ap);
-    return errf(L->err, L->errsz, "%s:%zu:%zu: %s: %s", L->file, m.line + 1, m.column + 1, path,
-                what);
+    if (L->assign) {
+        char shown[400];
+        cfg_show(L->assign, strlen(L->assign), shown, sizeof shown);
+        return cfg_errf(L->err, L->errsz, "--set %s: %s: %s", shown, path, what);
+    }
+    return cfg_errf(L->err, L->errsz, "%s:%zu:%zu: %s: %s", L->file, m.line + 1, m.column + 1, path,
+                    what);
 }
 
 static const char *node_kind(const yaml_node_t *n) {
@@ -530,13 +548,34 @@ static int node_number(Loader *L, yaml_node_t *n, const char *path, double *v) {
     char *end;
     *v = strtod(text, &end);
     if (end == text || *end != '\0' || !isfinite(*v)) {
-        return at(L, n->start_mark, path, "expected a finite number, got '%s'", text);
+        char shown[96];
+        cfg_show(text, strlen(text), shown, sizeof shown);
+        return at(L, n->start_mark, path, "expected a finite number, got '%s'", shown);
     }
     return 0;
 }
 
 // the items of a list of mappings; each visits its pairs through fn
 typedef int (*ItemFn)(Loader *L, void *item, const char *name, yaml_node_t *v, const char *path);
+
+// the pairs of the list item n (a mapping) at ipath into item, each through fn
+static int read_item(Loader *L, yaml_node_t *n, const char *ipath, void *item, ItemFn fn) {
+    for (yaml_node_pair_t *pr = n->data.mapping.pairs.start; pr < n->data.mapping.pairs.top; pr++) {
+        yaml_node_t *kn = yaml_document_get_node(L->doc, pr->key);
+        if (kn->type != YAML_SCALAR_NODE) {
+            return at(L, kn->start_mark, ipath, "keys must be plain names");
+        }
+        char kpath[400];
+        snprintf(kpath, sizeof kpath, "%s.%s", ipath, (const char *)kn->data.scalar.value);
+        L->key_mark = kn->start_mark;
+        if (dup_check(L, n, pr, kpath) != 0 ||
+            fn(L, item, (const char *)kn->data.scalar.value,
+               yaml_document_get_node(L->doc, pr->value), kpath) != 0) {
+            return -1;
+        }
+    }
+    return 0;
+}
 
 static int parse_list(Loader *L, yaml_node_t *seq, const char *path, int max, void *items,
                       size_t item_size, int *count, ItemFn fn,
@@ -555,22 +594,7 @@ static int parse_list(Loader *L, yaml_node_t *seq, const char *path, int max, vo
         }
         void *item = (char *)items + (size_t)*count * item_size;
         memset(item, 0, item_size);
-        for (yaml_node_pair_t *pr = n->data.mapping.pairs.start; pr < n->data.mapping.pairs.top;
-             pr++) {
-            yaml_node_t *kn = yaml_document_get_node(L->doc, pr->key);
-            if (kn->type != YAML_SCALAR_NODE) {
-                return at(L, kn->start_mark, ipath, "keys must be plain names");
-            }
-            char kpath[400];
-            snprintf(kpath, sizeof kpath, "%s.%s", ipath, (const char *)kn->data.scalar.value);
-            L->key_mark = kn->start_mark;
-            if (dup_check(L, n, pr, kpath) != 0 ||
-                fn(L, item, (const char *)kn->data.scalar.value,
-                   yaml_document_get_node(L->doc, pr->value), kpath) != 0) {
-                return -1;
-            }
-        }
-        if (done(L, item, n, ipath) != 0) {
+        if (read_item(L, n, ipath, item, fn) != 0 || done(L, item, n, ipath) != 0) {
             return -1;
         }
         (*count)++;
@@ -606,6 +630,51 @@ static int gust_done(Loader *L, void *item, yaml_node_t *n, const char *path) {
 }
 
 // scenario.steps: [{wait: s} | {move: s, x, z, l, until}, release, set: {loop.gain: v}]
+// one gain change "LOOP.GAIN: value" of a step (name at mark km, its value vn); replace says
+// an earlier change of the same gain in the step gives way (--set ...set.phi.kd=V)
+static int step_gain(Loader *L, ScnStep *st, const char *name, yaml_mark_t km, yaml_node_t *vn,
+                     const char *kpath, bool replace) {
+    const char *dot = strchr(name, '.');
+    int loop = -1, gain = -1;
+    for (int l = 0; dot && l < LOOP_COUNT; l++) {
+        if (strlen(loop_names[l]) == (size_t)(dot - name) &&
+            strncmp(name, loop_names[l], (size_t)(dot - name)) == 0) {
+            loop = l;
+        }
+    }
+    for (int k = 0; dot && k < PID_TERM_COUNT; k++) {
+        if (strcmp(dot + 1, pid_term_names[k]) == 0) {
+            gain = k;
+        }
+    }
+    if (loop < 0 || gain < 0) {
+        return at(L, km, kpath,
+                  "expected LOOP.GAIN with LOOP x, z, theta, phi or l "
+                  "and GAIN kp, ki or kd");
+    }
+    int slot = st->nset;
+    for (int j = 0; replace && j < st->nset; j++) {
+        if (st->set[j].loop == (Loop)loop && st->set[j].gain == (PidTerm)gain) {
+            slot = j;
+        }
+    }
+    if (slot == SCN_SETS_MAX) {
+        return at(L, km, kpath, "too many gain changes in one step (at most %d)", SCN_SETS_MAX);
+    }
+    double val;
+    if (node_number(L, vn, kpath, &val) != 0) {
+        return -1;
+    }
+    if (val < 0.0) {
+        return at(L, vn->start_mark, kpath, "must be >= 0 (got %g)", val);
+    }
+    st->set[slot] = (ScnSet){.loop = (Loop)loop, .gain = (PidTerm)gain, .value = val};
+    if (slot == st->nset) {
+        st->nset++;
+    }
+    return 0;
+}
+
 static int step_set(Loader *L, ScnStep *st, yaml_node_t *v, const char *path) {
     if (v->type != YAML_MAPPING_NODE) {
         return at(L, v->start_mark, path, "expected a mapping of gains, e.g. {phi.kd: 0}");
@@ -615,37 +684,11 @@ static int step_set(Loader *L, ScnStep *st, yaml_node_t *v, const char *path) {
         const char *name = kn->type == YAML_SCALAR_NODE ? (const char *)kn->data.scalar.value : "";
         char kpath[400];
         snprintf(kpath, sizeof kpath, "%s.%s", path, name);
-        const char *dot = strchr(name, '.');
-        int loop = -1, gain = -1;
-        for (int l = 0; dot && l < LOOP_COUNT; l++) {
-            if (strlen(loop_names[l]) == (size_t)(dot - name) &&
-                strncmp(name, loop_names[l], (size_t)(dot - name)) == 0) {
-                loop = l;
-            }
-        }
-        for (int k = 0; dot && k < PID_TERM_COUNT; k++) {
-            if (strcmp(dot + 1, pid_term_names[k]) == 0) {
-                gain = k;
-            }
-        }
-        if (loop < 0 || gain < 0) {
-            return at(L, kn->start_mark, kpath,
-                      "expected LOOP.GAIN with LOOP x, z, theta, phi or l "
-                      "and GAIN kp, ki or kd");
-        }
-        if (st->nset == SCN_SETS_MAX) {
-            return at(L, kn->start_mark, kpath, "too many gain changes in one step (at most %d)",
-                      SCN_SETS_MAX);
-        }
-        double val;
-        yaml_node_t *vn = yaml_document_get_node(L->doc, pr->value);
-        if (node_number(L, vn, kpath, &val) != 0) {
+        if (dup_check(L, v, pr, kpath) != 0 ||
+            step_gain(L, st, name, kn->start_mark, yaml_document_get_node(L->doc, pr->value), kpath,
+                      false) != 0) {
             return -1;
         }
-        if (val < 0.0) {
-            return at(L, vn->start_mark, kpath, "must be >= 0 (got %g)", val);
-        }
-        st->set[st->nset++] = (ScnSet){.loop = (Loop)loop, .gain = (PidTerm)gain, .value = val};
     }
     return 0;
 }
@@ -716,6 +759,83 @@ static int step_done(Loader *L, void *item, yaml_node_t *n, const char *path) {
     return 0;
 }
 
+// where key k's value came from: this file's node at m, or the --set being applied
+static void set_origin(Loader *L, int k, yaml_mark_t m) {
+    if (L->assign) {
+        L->cfg->origin[k] = (CfgOrigin){.src = CFG_SRC_SET, .assign = L->assign};
+    } else {
+        L->cfg->origin[k] = (CfgOrigin){
+            .src = CFG_SRC_FILE,
+            .file = L->file_index,
+            .line = (int)m.line + 1,
+            .col = (int)m.column + 1,
+        };
+    }
+}
+
+// the list key k: its items, its size and the functions that read one
+typedef struct {
+    void *items;
+    size_t item_size;
+    int *count, max;
+    ItemFn fn;
+    int (*done)(Loader *, void *, yaml_node_t *, const char *);
+} ListKey;
+
+static ListKey list_key(Loader *L, int k) {
+    if (keys[k].type == KT_STEPS) {
+        Scenario *sc = &L->cfg->sim.scenario;
+        return (ListKey){sc->steps,     sizeof sc->steps[0], &sc->nsteps,
+                         SCN_STEPS_MAX, step_item,           step_done};
+    }
+    Disturb *d = &L->cfg->sim.disturb;
+    return (ListKey){d->gusts, sizeof d->gusts[0], &d->ngusts, GUSTS_MAX, gust_item, gust_done};
+}
+
+static int walk(Loader *L, yaml_node_t *map, const char *prefix);
+
+// the value vn of the key at path (its key's mark km, for an unknown key)
+static int walk_value(Loader *L, const char *path, yaml_mark_t km, yaml_node_t *vn) {
+    int k = key_find(path);
+    if (k >= 0 && (keys[k].type == KT_STEPS || keys[k].type == KT_GUSTS)) {
+        if (vn->type != YAML_SEQUENCE_NODE) {
+            return at(L, vn->start_mark, path, "expected a list, got %s", node_kind(vn));
+        }
+        ListKey lk = list_key(L, k);
+        if (parse_list(L, vn, path, lk.max, lk.items, lk.item_size, lk.count, lk.fn, lk.done) !=
+            0) {
+            return -1;
+        }
+        set_origin(L, k, vn->start_mark);
+    } else if (k >= 0) {
+        if (vn->type != YAML_SCALAR_NODE) {
+            return at(L, vn->start_mark, path, "expected %s, got %s", type_word(&keys[k]),
+                      node_kind(vn));
+        }
+        bool quoted = vn->data.scalar.style != YAML_PLAIN_SCALAR_STYLE;
+        const char *text = (const char *)vn->data.scalar.value;
+        // a plain null (~ or null) is no value at all
+        if (!quoted && (strcmp(text, "~") == 0 || strcmp(text, "null") == 0)) {
+            text = "";
+        }
+        char what[400];
+        if (value_set(L->cfg, &keys[k], text, quoted, what, sizeof what) != 0) {
+            return at(L, vn->start_mark, path, "%s", what);
+        }
+        set_origin(L, k, vn->start_mark);
+    } else if (is_section(path)) {
+        if (vn->type != YAML_MAPPING_NODE) {
+            return at(L, vn->start_mark, path, "expected a mapping of keys, got %s", node_kind(vn));
+        }
+        return walk(L, vn, path);
+    } else {
+        char hint[128];
+        suggest(path, hint, sizeof hint);
+        return at(L, km, path, "unknown key%s", hint);
+    }
+    return 0;
+}
+
 static int walk(Loader *L, yaml_node_t *map, const char *prefix) {
     for (yaml_node_pair_t *pr = map->data.mapping.pairs.start; pr < map->data.mapping.pairs.top;
          pr++) {
@@ -727,118 +847,187 @@ static int walk(Loader *L, yaml_node_t *map, const char *prefix) {
         const char *name = (const char *)kn->data.scalar.value;
         char path[256];
         snprintf(path, sizeof path, "%s%s%s", prefix, prefix[0] ? "." : "", name);
-
-        // a key given twice in one mapping
-        for (yaml_node_pair_t *q = map->data.mapping.pairs.start; q < pr; q++) {
-            yaml_node_t *qk = yaml_document_get_node(L->doc, q->key);
-            if (qk->type == YAML_SCALAR_NODE &&
-                strcmp((const char *)qk->data.scalar.value, name) == 0) {
-                return at(L, kn->start_mark, path, "duplicate key (first given on line %zu)",
-                          qk->start_mark.line + 1);
-            }
-        }
-
-        int k = key_find(path);
-        if (k >= 0 && (keys[k].type == KT_STEPS || keys[k].type == KT_GUSTS)) {
-            if (vn->type != YAML_SEQUENCE_NODE) {
-                return at(L, vn->start_mark, path, "expected a list, got %s", node_kind(vn));
-            }
-            int rc;
-            if (keys[k].type == KT_STEPS) {
-                Scenario *sc = &L->cfg->sim.scenario;
-                rc = parse_list(L, vn, path, SCN_STEPS_MAX, sc->steps, sizeof sc->steps[0],
-                                &sc->nsteps, step_item, step_done);
-            } else {
-                Disturb *d = &L->cfg->sim.disturb;
-                rc = parse_list(L, vn, path, GUSTS_MAX, d->gusts, sizeof d->gusts[0], &d->ngusts,
-                                gust_item, gust_done);
-            }
-            if (rc != 0) {
-                return -1;
-            }
-            L->cfg->origin[k] = (CfgOrigin){
-                .src = CFG_SRC_FILE,
-                .file = L->file_index,
-                .line = (int)vn->start_mark.line + 1,
-                .col = (int)vn->start_mark.column + 1,
-            };
-        } else if (k >= 0) {
-            if (vn->type != YAML_SCALAR_NODE) {
-                return at(L, vn->start_mark, path, "expected %s, got %s", type_word(&keys[k]),
-                          node_kind(vn));
-            }
-            bool quoted = vn->data.scalar.style != YAML_PLAIN_SCALAR_STYLE;
-            const char *text = (const char *)vn->data.scalar.value;
-            // a plain null (~ or null) is no value at all
-            if (!quoted && (strcmp(text, "~") == 0 || strcmp(text, "null") == 0)) {
-                text = "";
-            }
-            char what[400];
-            if (value_set(L->cfg, &keys[k], text, quoted, what, sizeof what) != 0) {
-                return at(L, vn->start_mark, path, "%s", what);
-            }
-            L->cfg->origin[k] = (CfgOrigin){
-                .src = CFG_SRC_FILE,
-                .file = L->file_index,
-                .line = (int)vn->start_mark.line + 1,
-                .col = (int)vn->start_mark.column + 1,
-            };
-        } else if (is_section(path)) {
-            if (vn->type != YAML_MAPPING_NODE) {
-                return at(L, vn->start_mark, path, "expected a mapping of keys, got %s",
-                          node_kind(vn));
-            }
-            if (walk(L, vn, path) != 0) {
-                return -1;
-            }
-        } else {
-            char hint[128];
-            suggest(path, hint, sizeof hint);
-            return at(L, kn->start_mark, path, "unknown key%s", hint);
+        if (dup_check(L, map, pr, path) != 0 || walk_value(L, path, kn->start_mark, vn) != 0) {
+            return -1;
         }
     }
     return 0;
 }
 
-// parse a whole YAML file into doc; on a syntax error writes FILE:LINE:COL
-static int parse_file(const char *path, yaml_document_t *doc, char *err, size_t errsz) {
-    FILE *f = fopen(path, "rb");
-    if (f == NULL) {
-        return errf(err, errsz, "%s: cannot open: %s", path, strerror(errno));
+// "FILE:LINE:COL" of mark m in the file name; for a --set value ("--set ..." as name),
+// "--set ASSIGN: the value at character N"
+static const char *mark_at(char *buf, size_t n, const char *name, yaml_mark_t m) {
+    if (strncmp(name, "--set ", 6) == 0) {
+        snprintf(buf, n, "%s: the value at character %zu", name, m.index + 1);
+    } else {
+        snprintf(buf, n, "%s:%zu:%zu", name, m.line + 1, m.column + 1);
     }
+    return buf;
+}
+
+// libyaml's error as one line: where the construct began (its context mark), then where the
+// problem was noticed, e.g. "f:10:8: flow sequence started here; f:12:3: expected ']'"
+static int syntax_err(const char *path, const yaml_parser_t *p, const char *text, char *err,
+                      size_t errsz) {
+    const char *problem = p->problem ? p->problem : "malformed YAML";
+    if (strncmp(problem, "did not find expected ", 22) == 0) {
+        problem += 13; // "expected ..."
+    }
+    yaml_mark_t m = p->problem_mark;
+    if (p->error == YAML_READER_ERROR) {
+        // the reader reports a byte offset: count lines and characters up to it
+        m = (yaml_mark_t){0};
+        for (size_t i = 0; i < p->problem_offset && text[i]; i++) {
+            if (text[i] == '\n') {
+                m.line++;
+                m.column = 0;
+            } else if (((unsigned char)text[i] & 0xC0) != 0x80) {
+                m.column++;
+            }
+        }
+        char w[CFG_PATH_MAX + 64];
+        return cfg_errf(err, errsz, "%s: %s (byte 0x%02X)", mark_at(w, sizeof w, path, m), problem,
+                        (unsigned)p->problem_value & 0xFF);
+    }
+    const char *ctx = p->context;
+    yaml_mark_t c = p->context_mark;
+    bool elsewhere = ctx && (c.line != m.line || c.column != m.column);
+    const char *what = NULL;
+    if (elsewhere) {
+        static const char *const lead[] = {"while parsing an ", "while parsing a ",
+                                           "while scanning an ", "while scanning a "};
+        for (size_t i = 0; i < sizeof lead / sizeof lead[0] && what == NULL; i++) {
+            if (strncmp(ctx, lead[i], strlen(lead[i])) == 0) {
+                what = ctx + strlen(lead[i]);
+            }
+        }
+    }
+    if (what) {
+        char w1[CFG_PATH_MAX + 64], w2[CFG_PATH_MAX + 64];
+        return cfg_errf(err, errsz, "%s: %s started here; %s: %s", mark_at(w1, sizeof w1, path, c),
+                        what,
+                        strncmp(path, "--set ", 6) == 0
+                            ? (snprintf(w2, sizeof w2, "at character %zu", m.index + 1), w2)
+                            : mark_at(w2, sizeof w2, path, m),
+                        problem);
+    }
+    char w[CFG_PATH_MAX + 64];
+    return cfg_errf(err, errsz, "%s: %s%s%s", mark_at(w, sizeof w, path, m), problem,
+                    ctx ? " " : "", ctx ? ctx : "");
+}
+
+// what the document loader does not show: a tag (!!str 7 would read as the number 7), a
+// NUL inside a scalar (the loader's strings would end there) and a second document. Walks
+// the events of the whole stream, so a syntax error anywhere is reported too.
+static int check_events(const char *path, const char *text, size_t len, char *err, size_t errsz) {
     yaml_parser_t parser;
     yaml_parser_initialize(&parser);
-    yaml_parser_set_input_file(&parser, f);
-    int rc = 0;
-    if (!yaml_parser_load(&parser, doc)) {
-        yaml_mark_t m = parser.problem_mark;
-        rc = errf(err, errsz, "%s:%zu:%zu: (yaml): %s%s%s", path, m.line + 1, m.column + 1,
-                  parser.problem ? parser.problem : "malformed YAML", parser.context ? " " : "",
-                  parser.context ? parser.context : "");
-    } else if (ferror(f)) {
-        yaml_document_delete(doc);
-        rc = errf(err, errsz, "%s: read error", path);
+    yaml_parser_set_input_string(&parser, (const unsigned char *)text, len);
+    int rc = 0, docs = 0;
+    char w[CFG_PATH_MAX + 64];
+    yaml_mark_t second = {0}; // where a second document starts (reported after syntax errors)
+    for (bool end = false; !end && rc == 0;) {
+        yaml_event_t ev;
+        if (!yaml_parser_parse(&parser, &ev)) {
+            rc = syntax_err(path, &parser, text, err, errsz);
+            break;
+        }
+        yaml_mark_t m = ev.start_mark;
+        const yaml_char_t *tag = NULL;
+        switch (ev.type) {
+        case YAML_STREAM_END_EVENT:
+            end = true;
+            break;
+        case YAML_DOCUMENT_START_EVENT:
+            if (++docs == 2) {
+                second = m;
+            }
+            break;
+        case YAML_SCALAR_EVENT:
+            tag = ev.data.scalar.tag;
+            if (strlen((const char *)ev.data.scalar.value) != ev.data.scalar.length) {
+                rc = cfg_errf(err, errsz, "%s: a NUL character (\\0) inside a value",
+                              mark_at(w, sizeof w, path, m));
+            }
+            break;
+        case YAML_SEQUENCE_START_EVENT:
+            tag = ev.data.sequence_start.tag;
+            break;
+        case YAML_MAPPING_START_EVENT:
+            tag = ev.data.mapping_start.tag;
+            break;
+        default:
+            break;
+        }
+        if (rc == 0 && tag != NULL) {
+            char shown[64];
+            cfg_show((const char *)tag, strlen((const char *)tag), shown, sizeof shown);
+            rc = cfg_errf(err, errsz,
+                          "%s: a YAML tag (%s): tags are not read, write the plain value",
+                          mark_at(w, sizeof w, path, m), shown);
+        }
+        yaml_event_delete(&ev);
     }
     yaml_parser_delete(&parser);
-    fclose(f);
+    if (rc == 0 && docs > 1) {
+        rc = cfg_errf(err, errsz, "%s: a second YAML document: a config file holds one",
+                      mark_at(w, sizeof w, path, second));
+    }
     return rc;
 }
 
-static int load_into(Config *cfg, const char *path, int file_index, char *err, size_t errsz) {
+// parse text, the bytes of the file name, into doc; on a syntax error writes FILE:LINE:COL
+static int parse_text(const char *name, const char *text, size_t len, yaml_document_t *doc,
+                      char *err, size_t errsz) {
+    int rc = check_events(name, text, len, err, errsz);
+    if (rc == 0) {
+        yaml_parser_t parser;
+        yaml_parser_initialize(&parser);
+        yaml_parser_set_input_string(&parser, (const unsigned char *)text, len);
+        if (!yaml_parser_load(&parser, doc)) {
+            rc = syntax_err(name, &parser, text, err, errsz);
+        }
+        yaml_parser_delete(&parser);
+    }
+    return rc;
+}
+
+// parse a whole YAML file into doc. The file's bytes are left in *textp (free() them) when
+// textp is not NULL.
+static int parse_file(const char *path, yaml_document_t *doc, char **textp, size_t *lenp, char *err,
+                      size_t errsz) {
+    size_t len = 0;
+    char *text = cfg_read_all(path, &len, err, errsz);
+    if (text == NULL) {
+        return -1;
+    }
+    int rc = parse_text(path, text, len, doc, err, errsz);
+    if (rc == 0 && textp) {
+        *textp = text;
+        *lenp = len;
+    } else {
+        free(text);
+    }
+    return rc;
+}
+
+// read the text of file name over cfg
+static int load_text(Config *cfg, const char *name, const char *text, size_t len, int file_index,
+                     char *err, size_t errsz) {
     yaml_document_t doc;
-    if (parse_file(path, &doc, err, errsz) != 0) {
+    if (parse_text(name, text, len, &doc, err, errsz) != 0) {
         return -1;
     }
     Loader L = {.cfg = cfg,
                 .doc = &doc,
-                .file = path,
+                .file = name,
                 .file_index = file_index,
                 .err = err,
                 .errsz = errsz};
     yaml_node_t *root = yaml_document_get_root_node(&doc);
     int rc = 0;
     if (root == NULL) {
-        rc = errf(err, errsz, "%s:1:1: (top): the file is empty", path);
+        rc = cfg_errf(err, errsz, "%s:1:1: (top): the file is empty", name);
     } else if (root->type != YAML_MAPPING_NODE) {
         rc = at(&L, root->start_mark, "(top)", "expected a mapping of sections, got %s",
                 node_kind(root));
@@ -849,20 +1038,41 @@ static int load_into(Config *cfg, const char *path, int file_index, char *err, s
     return rc;
 }
 
+static int load_into(Config *cfg, const char *path, int file_index, char *err, size_t errsz) {
+    size_t len = 0;
+    char *text = cfg_read_all(path, &len, err, errsz);
+    if (text == NULL) {
+        return -1;
+    }
+    int rc = load_text(cfg, path, text, len, file_index, err, errsz);
+    free(text);
+    return rc;
+}
+
 int cfg_load(Config *cfg, const char *path, char *err, size_t errsz) {
     if (strlen(path) >= sizeof cfg->path) {
-        return errf(err, errsz, "%s: path too long", path);
+        return cfg_errf(err, errsz, "%s: path too long", path);
     }
     snprintf(cfg->path, sizeof cfg->path, "%s", path);
+    snprintf(cfg->files[0], sizeof cfg->files[0], "%s", path);
+    cfg->nfiles = 1;
     return load_into(cfg, path, 0, err, errsz);
 }
 
 int cfg_load_scenario(Config *cfg, const char *path, char *err, size_t errsz) {
     if (strlen(path) >= sizeof cfg->scenario_path) {
-        return errf(err, errsz, "%s: path too long", path);
+        return cfg_errf(err, errsz, "%s: path too long", path);
+    }
+    if (cfg->nfiles == CFG_FILES_MAX) {
+        return cfg_errf(err, errsz, "%s: too many scenario files (at most %d)", path,
+                        CFG_FILES_MAX - 1);
+    }
+    if (cfg->nfiles == 0) {
+        cfg->nfiles = 1; // no config file read: files[0] stays empty
     }
     snprintf(cfg->scenario_path, sizeof cfg->scenario_path, "%s", path);
-    return load_into(cfg, path, 1, err, errsz);
+    snprintf(cfg->files[cfg->nfiles], sizeof cfg->files[0], "%s", path);
+    return load_into(cfg, path, cfg->nfiles++, err, errsz);
 }
 
 int cfg_find_scenario(const Config *cfg, const char *name, const char *const *dirs, char *out,
@@ -889,45 +1099,202 @@ int cfg_find_scenario(const Config *cfg, const char *name, const char *const *di
             snprintf(tried + tl, sizeof tried - tl, "%s%.400s/scenarios", tl ? ", " : "", dir);
         }
     }
-    return errf(err, errsz, "--scenario %s: no %s.yaml in %s", name, name, tried);
+    return cfg_errf(err, errsz, "--scenario %s: no %s.yaml in %s", name, name, tried);
 }
 
-int cfg_set(Config *cfg, const char *assign, char *err, size_t errsz) {
-    const char *eq = strchr(assign, '=');
-    if (eq == NULL || eq == assign) {
-        return errf(err, errsz, "--set %s: expected key.path=value", assign);
+// what a step's keys say it is so far: 1 move, 2 wait, 0 neither (see Loader.step_kw)
+static unsigned char step_kind(const ScnStep *st) {
+    if (!(st->duration > 0.0)) {
+        return 0;
     }
+    return st->has[0] || st->has[1] || st->has[2] ? 1 : 2;
+}
+
+// --set LIST[index]=VALUE or LIST[index].name=VALUE: replace an item, or one key of it, or add
+// one item at the end (index == count); the item is checked whole, as in a file
+static int set_item(Loader *L, int k, const char *base, int index, const char *name,
+                    yaml_node_t *vn) {
+    ListKey lk = list_key(L, k);
+    char ipath[300];
+    snprintf(ipath, sizeof ipath, "%s[%d]", base, index);
+    if (index > *lk.count) {
+        return at(L, vn->start_mark, ipath, "no such item: the list has %d (%s[%d] adds one)",
+                  *lk.count, base, *lk.count);
+    }
+    if (index == lk.max) {
+        return at(L, vn->start_mark, ipath, "too many items (at most %d)", lk.max);
+    }
+    void *item = (char *)lk.items + (size_t)index * lk.item_size;
+    bool fresh = index == *lk.count || name[0] == '\0';
+    if (fresh) {
+        memset(item, 0, lk.item_size);
+    }
+    unsigned char *kw = keys[k].type == KT_STEPS ? &L->step_kw[index] : NULL;
+    if (kw) {
+        *kw = fresh ? 0 : step_kind(item);
+    }
+    int rc;
+    if (name[0] == '\0') {
+        if (vn->type != YAML_MAPPING_NODE) {
+            return at(L, vn->start_mark, ipath, "expected a mapping, got %s", node_kind(vn));
+        }
+        rc = read_item(L, vn, ipath, item, lk.fn);
+    } else {
+        char kpath[400];
+        snprintf(kpath, sizeof kpath, "%s.%s", ipath, name);
+        L->key_mark = vn->start_mark;
+        if (kw && strncmp(name, "set.", 4) == 0) {
+            // one gain change of the step, as messages name it: scenario.steps[N].set.phi.kd
+            rc = step_gain(L, item, name + 4, vn->start_mark, vn, kpath, true);
+        } else if (strchr(name, '.') != NULL) {
+            return at(L, vn->start_mark, kpath, "give one key of the item, e.g. %s.%s=VALUE", ipath,
+                      kw ? "move" : "x");
+        } else {
+            // the key given replaces what the item had for it
+            if (kw && (strcmp(name, "wait") == 0 || strcmp(name, "move") == 0)) {
+                *kw = 0;
+            }
+            if (kw && strcmp(name, "set") == 0) {
+                ((ScnStep *)item)->nset = 0;
+            }
+            rc = lk.fn(L, item, name, vn, kpath);
+        }
+    }
+    if (rc != 0 || lk.done(L, item, vn, ipath) != 0) {
+        return -1;
+    }
+    if (index == *lk.count) {
+        (*lk.count)++;
+    }
+    set_origin(L, k, vn->start_mark);
+    return 0;
+}
+
+int cfg_set_plain(Config *cfg, const char *assign, char *err, size_t errsz) {
+    char shown[400]; // the argument on one line, for messages
+    cfg_show(assign, strlen(assign), shown, sizeof shown);
+    const char *eq = strchr(assign, '=');
     char path[256];
-    size_t pl = (size_t)(eq - assign);
-    if (pl >= sizeof path) {
-        return errf(err, errsz, "--set %s: key too long", assign);
+    size_t pl = eq ? (size_t)(eq - assign) : 0;
+    if (eq == NULL || pl == 0 || pl >= sizeof path) {
+        return cfg_errf(err, errsz, "--set %s: expected key.path=value", shown);
     }
     memcpy(path, assign, pl);
     path[pl] = '\0';
     int k = key_find(path);
     if (k < 0) {
-        char hint[128];
-        suggest(path, hint, sizeof hint);
-        return errf(err, errsz, "--set %s: %s: %s%s", assign, path,
-                    is_section(path) ? "is a section, not a key" : "unknown key", hint);
+        return cfg_errf(err, errsz, "--set %s: %s: unknown key", shown, path);
     }
     char what[400];
     if (value_set(cfg, &keys[k], eq + 1, false, what, sizeof what) != 0) {
-        return errf(err, errsz, "--set %s: %s: %s", assign, path, what);
+        return cfg_errf(err, errsz, "--set %s: %s: %s", shown, path, what);
     }
     cfg->origin[k] = (CfgOrigin){.src = CFG_SRC_SET, .assign = assign};
     return 0;
 }
 
+int cfg_set(Config *cfg, const char *assign, char *err, size_t errsz) {
+    char shown[400]; // the argument on one line, for messages
+    cfg_show(assign, strlen(assign), shown, sizeof shown);
+    const char *eq = strchr(assign, '=');
+    if (eq == NULL || eq == assign) {
+        return cfg_errf(err, errsz, "--set %s: expected key.path=value", shown);
+    }
+    char path[256];
+    size_t pl = (size_t)(eq - assign);
+    if (pl >= sizeof path) {
+        return cfg_errf(err, errsz, "--set %s: key too long", shown);
+    }
+    memcpy(path, assign, pl);
+    path[pl] = '\0';
+
+    // LIST[N] or LIST[N].name: an item of a list, named as the loader's messages name it
+    int index = -1;
+    const char *name = "";
+    char *br = strchr(path, '[');
+    if (br != NULL) {
+        char *end;
+        long n = strtol(br + 1, &end, 10);
+        if (end == br + 1 || *end != ']' || n < 0 || n > INT_MAX || (end[1] && end[1] != '.') ||
+            !isdigit((unsigned char)br[1])) {
+            return cfg_errf(err, errsz, "--set %s: %s: expected LIST[N] or LIST[N].key", shown,
+                            path);
+        }
+        index = (int)n;
+        name = end[1] ? end + 2 : "";
+        *br = '\0';
+    }
+    int k = key_find(path);
+    if (br != NULL && (k < 0 || (keys[k].type != KT_STEPS && keys[k].type != KT_GUSTS))) {
+        return cfg_errf(err, errsz, "--set %s: %s: not a list, so [N] does not apply", shown, path);
+    }
+    if (k < 0 && !is_section(path)) {
+        char hint[128];
+        suggest(path, hint, sizeof hint);
+        return cfg_errf(err, errsz, "--set %s: %s: unknown key%s", shown, path, hint);
+    }
+
+    // the value is YAML, as after "key: " in a file: a scalar, a [list] or a {mapping}
+    const char *value = eq + 1;
+    char where[CFG_PATH_MAX + 64];
+    snprintf(where, sizeof where, "--set %s", shown);
+    yaml_document_t doc;
+    if (parse_text(where, value, strlen(value), &doc, err, errsz) != 0) {
+        return -1;
+    }
+    Loader L = {
+        .cfg = cfg, .doc = &doc, .file = where, .assign = assign, .err = err, .errsz = errsz};
+    yaml_node_t *root = yaml_document_get_root_node(&doc);
+    int rc;
+    if (root == NULL) {
+        // nothing after '=': an empty string, or a missing value
+        char what[400];
+        rc = k >= 0 && value_set(cfg, &keys[k], "", false, what, sizeof what) == 0
+                 ? 0
+                 : cfg_errf(err, errsz, "--set %s: %s: %s", shown, path,
+                            k >= 0 ? what : "missing value: expected a mapping of keys");
+        if (rc == 0) {
+            cfg->origin[k] = (CfgOrigin){.src = CFG_SRC_SET, .assign = assign};
+        }
+    } else if (k < 0 && root->type != YAML_MAPPING_NODE) {
+        char hint[128];
+        suggest(path, hint, sizeof hint);
+        rc = cfg_errf(err, errsz, "--set %s: %s: is a section, not a key%s", shown, path, hint);
+    } else if (br != NULL) {
+        rc = set_item(&L, k, path, index, name, root);
+    } else {
+        rc = walk_value(&L, path, root->start_mark, root);
+    }
+    yaml_document_delete(&doc);
+    return rc;
+}
+
 // --- checks across keys ------------------------------------------------------------------
 
+// the schema index of a key named in the checks below; -1 (reported by key_err as a message
+// without a location, never a crash) if a name here ever drifts from the table
 static int K(const char *path) {
+    return key_find(path);
+}
+
+// the key still holds its built-in default
+static bool from_default(const Config *cfg, const char *path) {
     int k = key_find(path);
-    // every name used here is in the table
-    if (k < 0) {
-        abort();
+    return k < 0 || cfg->origin[k].src == CFG_SRC_DEFAULT;
+}
+
+// controller.inputs relative to the folder of the file that set it; a --set path to the
+// working folder. Returns what snprintf returns.
+static int inputs_where(const Config *cfg, char *out, size_t n) {
+    int k = K("controller.inputs");
+    const CfgOrigin *o = k >= 0 ? &cfg->origin[k] : NULL;
+    const char *file =
+        o && o->src == CFG_SRC_FILE && o->file < cfg->nfiles ? cfg->files[o->file] : "";
+    const char *slash = strrchr(file, '/');
+    if (cfg->inputs[0] == '/' || slash == NULL) {
+        return snprintf(out, n, "%s", cfg->inputs);
     }
-    return k;
+    return snprintf(out, n, "%.*s/%s", (int)(slash - file), file, cfg->inputs);
 }
 
 static int resolve_inputs(Config *cfg, char *err, size_t errsz) {
@@ -938,15 +1305,7 @@ static int resolve_inputs(Config *cfg, char *err, size_t errsz) {
         return key_err(cfg, K("controller.inputs"), err, errsz,
                        "controller.type is open_loop but no CSV of commands is given");
     }
-    // relative to the folder of the config file
-    const char *slash = strrchr(cfg->path, '/');
-    int w;
-    if (cfg->inputs[0] == '/' || slash == NULL) {
-        w = snprintf(cfg->inputs_path, sizeof cfg->inputs_path, "%s", cfg->inputs);
-    } else {
-        w = snprintf(cfg->inputs_path, sizeof cfg->inputs_path, "%.*s/%s", (int)(slash - cfg->path),
-                     cfg->path, cfg->inputs);
-    }
+    int w = inputs_where(cfg, cfg->inputs_path, sizeof cfg->inputs_path);
     if (w < 0 || (size_t)w >= sizeof cfg->inputs_path) {
         return key_err(cfg, K("controller.inputs"), err, errsz, "path too long");
     }
@@ -959,10 +1318,10 @@ int cfg_finish(Config *cfg, char *err, size_t errsz) {
 
     // the rope starts at its reference length, and the controller runs every step, unless
     // the file says otherwise
-    if (cfg->origin[K("initial.l")].src == CFG_SRC_DEFAULT) {
+    if (from_default(cfg, "initial.l")) {
         d->initial.s[ST_L] = d->ref.l;
     }
-    if (cfg->origin[K("sim.control_dt")].src == CFG_SRC_DEFAULT) {
+    if (from_default(cfg, "sim.control_dt")) {
         d->control_dt = d->dt;
     }
     if (!(p->length_min < p->length_max)) {
@@ -972,8 +1331,7 @@ int cfg_finish(Config *cfg, char *err, size_t errsz) {
     }
     double l0 = d->initial.s[ST_L];
     if (l0 < p->length_min || l0 > p->length_max) {
-        int k =
-            cfg->origin[K("initial.l")].src == CFG_SRC_DEFAULT ? K("reference.l") : K("initial.l");
+        int k = from_default(cfg, "initial.l") ? K("reference.l") : K("initial.l");
         return key_err(cfg, k, err, errsz,
                        "initial rope length %g m is outside [winch.length_min, winch.length_max] "
                        "= [%g, %g] m",
@@ -1011,6 +1369,23 @@ int cfg_finish(Config *cfg, char *err, size_t errsz) {
     if (d->duration < d->dt) {
         return key_err(cfg, K("sim.duration"), err, errsz, "shorter than one step (sim.dt = %g s)",
                        d->dt);
+    }
+    // step counts a run can hold: beyond CFG_STEPS_MAX (far below what a long counts) the
+    // run would silently do nothing
+    double steps = d->duration / d->dt;
+    if (!(steps <= CFG_STEPS_MAX)) {
+        char a[40], b[40];
+        cfg_format_double(d->duration, a, sizeof a);
+        cfg_format_double(d->dt, b, sizeof b);
+        return key_err(cfg, from_default(cfg, "sim.dt") ? K("sim.duration") : K("sim.dt"), err,
+                       errsz,
+                       "sim.duration / sim.dt = %s s / %s s is %.3g steps; a run takes at most "
+                       "%.0e",
+                       a, b, steps, CFG_STEPS_MAX);
+    }
+    if (!(ratio <= CFG_STEPS_MAX)) {
+        return key_err(cfg, K("sim.control_dt"), err, errsz,
+                       "is %.3g steps of sim.dt; at most %.0e", ratio, CFG_STEPS_MAX);
     }
     for (int l = 0; l < LOOP_COUNT; l++) {
         if (!(d->gains[l].out_min < d->gains[l].out_max)) {
@@ -1050,10 +1425,14 @@ int cfg_finish(Config *cfg, char *err, size_t errsz) {
     for (int k = 0; k < d->scenario.nsteps; k++) {
         const ScnStep *st = &d->scenario.steps[k];
         if (st->has[2] && (st->target[2] < p->length_min || st->target[2] > p->length_max)) {
-            return key_err(cfg, K("scenario.steps"), err, errsz,
-                           "step %d: rope target %g m is outside [winch.length_min, "
-                           "winch.length_max] = [%g, %g] m",
-                           k, st->target[2], p->length_min, p->length_max);
+            // named as --set names it: scenario.steps[k].l
+            char item[64], where[CFG_PATH_MAX + 160];
+            snprintf(item, sizeof item, "scenario.steps[%d].l", k);
+            origin_prefix_named(cfg, K("scenario.steps"), item, where, sizeof where);
+            return cfg_errf(err, errsz,
+                            "%s: rope target %g m is outside [winch.length_min, "
+                            "winch.length_max] = [%g, %g] m",
+                            where, st->target[2], p->length_min, p->length_max);
         }
     }
     if (cfg->render.width % 2 || cfg->render.height % 2) {
@@ -1065,6 +1444,10 @@ int cfg_finish(Config *cfg, char *err, size_t errsz) {
         return key_err(cfg, K("render.antialias"), err, errsz,
                        "expected 0 (analytic edges only), 2, 4, 8 or 16 samples, got %d",
                        cfg->render.msaa);
+    }
+    if (cfg->render.out_dir[0] == '\0') {
+        return key_err(cfg, K("render.out_dir"), err, errsz,
+                       "missing value: expected a folder for the frames");
     }
 
     // open loop: read the commands
@@ -1085,30 +1468,62 @@ int cfg_finish(Config *cfg, char *err, size_t errsz) {
 // --- saving gains in place -------------------------------------------------------------
 
 void cfg_format_double(double v, char *buf, size_t n) {
-    for (int prec = 1; prec <= 17; prec++) {
+    int prec = 1;
+    for (; prec <= 17; prec++) {
         snprintf(buf, n, "%.*g", prec, v);
         if (strtod(buf, NULL) == v) {
             break;
         }
     }
-    // keep it a number to a YAML reader: "1e+02" and "3" both read back as numbers
+    // a whole part written out rather than an exponent: 1000, not 1e+03 (both read back)
+    double a = fabs(v);
+    if (strchr(buf, 'e') != NULL && a >= 1.0 && a < 1e17) {
+        int digits = (int)floor(log10(a)) + 1;
+        snprintf(buf, n, "%.*g", digits > prec ? digits : prec, v);
+    }
+    // keep it a number to a YAML reader: "1e-07" and "3" both read back as numbers
 }
 
-// byte offset of (0-based) line and character column in text; libyaml counts characters
-static size_t byte_offset(const char *text, size_t len, size_t line, size_t col) {
-    size_t i = 0;
-    for (size_t l = 0; l < line && i < len; i++) {
-        if (text[i] == '\n') {
-            l++;
-        }
-    }
-    for (size_t c = 0; c < col && i < len; c++) {
+// byte offset of libyaml's character index in UTF-8 text: every break (LF, CR, CRLF, NEL, LS,
+// PS) and every other character counts one per character, a leading BOM not at all
+static size_t byte_offset(const char *text, size_t len, size_t index) {
+    size_t i = len >= 3 && memcmp(text, "\xEF\xBB\xBF", 3) == 0 ? 3 : 0;
+    for (size_t c = 0; c < index && i < len; c++) {
         i++;
         while (i < len && ((unsigned char)text[i] & 0xC0) == 0x80) {
             i++; // continuation bytes of a UTF-8 character
         }
     }
     return i;
+}
+
+// how many times each node of doc is used: more than once means an alias shares it
+static int *node_uses(yaml_document_t *doc) {
+    size_t count = (size_t)(doc->nodes.top - doc->nodes.start);
+    int *uses = calloc(count + 1, sizeof *uses);
+    if (uses == NULL) {
+        return NULL;
+    }
+    for (yaml_node_t *n = doc->nodes.start; n < doc->nodes.top; n++) {
+        if (n->type == YAML_MAPPING_NODE) {
+            for (yaml_node_pair_t *pr = n->data.mapping.pairs.start; pr < n->data.mapping.pairs.top;
+                 pr++) {
+                uses[pr->key]++;
+                uses[pr->value]++;
+            }
+        } else if (n->type == YAML_SEQUENCE_NODE) {
+            for (yaml_node_item_t *it = n->data.sequence.items.start;
+                 it < n->data.sequence.items.top; it++) {
+                uses[*it]++;
+            }
+        }
+    }
+    return uses;
+}
+
+// the document's node id of n
+static int node_id(yaml_document_t *doc, const yaml_node_t *n) {
+    return (int)(n - doc->nodes.start) + 1;
 }
 
 static yaml_node_t *map_get(yaml_document_t *doc, yaml_node_t *map, const char *name) {
@@ -1136,39 +1551,6 @@ static int patch_cmp(const void *a, const void *b) {
     return x->start < y->start ? -1 : x->start > y->start;
 }
 
-static char *read_all(const char *path, size_t *len, char *err, size_t errsz) {
-    FILE *f = fopen(path, "rb");
-    if (f == NULL) {
-        errf(err, errsz, "%s: cannot open: %s", path, strerror(errno));
-        return NULL;
-    }
-    size_t cap = 4096, n = 0;
-    char *buf = malloc(cap);
-    while (buf != NULL) {
-        n += fread(buf + n, 1, cap - n, f);
-        if (n < cap) {
-            break;
-        }
-        char *nb = realloc(buf, cap * 2);
-        if (nb == NULL) {
-            free(buf);
-            buf = NULL;
-            break;
-        }
-        buf = nb;
-        cap *= 2;
-    }
-    bool bad = buf == NULL || ferror(f);
-    fclose(f);
-    if (bad) {
-        free(buf);
-        errf(err, errsz, "%s: read error", path);
-        return NULL;
-    }
-    *len = n;
-    return buf;
-}
-
 // write data to path through a temporary file in the same folder and a rename
 static int write_atomic(const char *path, const char *data, size_t len, mode_t mode, char *err,
                         size_t errsz) {
@@ -1176,14 +1558,14 @@ static int write_atomic(const char *path, const char *data, size_t len, mode_t m
     snprintf(tmp, sizeof tmp, "%s.XXXXXX", path);
     int fd = mkstemp(tmp);
     if (fd < 0) {
-        return errf(err, errsz, "%s: cannot create a temporary file beside it: %s", path,
-                    strerror(errno));
+        return cfg_errf(err, errsz, "%s: cannot create a temporary file beside it: %s", path,
+                        strerror(errno));
     }
     FILE *f = fdopen(fd, "wb");
     if (f == NULL) {
         close(fd);
         unlink(tmp);
-        return errf(err, errsz, "%s: %s", tmp, strerror(errno));
+        return cfg_errf(err, errsz, "%s: %s", tmp, strerror(errno));
     }
     bool ok = fwrite(data, 1, len, f) == len;
     ok = fflush(f) == 0 && ok;
@@ -1194,36 +1576,128 @@ static int write_atomic(const char *path, const char *data, size_t len, mode_t m
     if (!ok || rename(tmp, path) != 0) {
         saved = ok ? errno : saved;
         unlink(tmp);
-        return errf(err, errsz, "%s: cannot write: %s", path, strerror(saved));
+        return cfg_errf(err, errsz, "%s: cannot write: %s", path, strerror(saved));
     }
     return 0;
 }
 
+// true when a and b hold the same value for schema key k
+static bool key_equal(const Config *a, const Config *b, const Key *k) {
+    const char *x = (const char *)a + k->off, *y = (const char *)b + k->off;
+    switch (k->type) {
+    case KT_DOUBLE:
+        return memcmp(x, y, sizeof(double)) == 0;
+    case KT_INT:
+        return *(const int *)(const void *)x == *(const int *)(const void *)y;
+    case KT_U64:
+        return *(const uint64_t *)(const void *)x == *(const uint64_t *)(const void *)y;
+    case KT_BOOL:
+        return *(const bool *)(const void *)x == *(const bool *)(const void *)y;
+    case KT_ENUM:
+        return k->size == sizeof(bool)
+                   ? *(const bool *)(const void *)x == *(const bool *)(const void *)y
+                   : *(const int *)(const void *)x == *(const int *)(const void *)y;
+    case KT_STRING:
+        return strcmp(x, y) == 0;
+    case KT_GROUND:
+        return a->sim.params.ground == b->sim.params.ground &&
+               (!a->sim.params.ground || a->sim.params.ground_z == b->sim.params.ground_z);
+    case KT_STEPS:
+        return a->sim.scenario.nsteps == b->sim.scenario.nsteps &&
+               memcmp(a->sim.scenario.steps, b->sim.scenario.steps,
+                      (size_t)a->sim.scenario.nsteps * sizeof a->sim.scenario.steps[0]) == 0;
+    case KT_GUSTS:
+        return a->sim.disturb.ngusts == b->sim.disturb.ngusts &&
+               memcmp(a->sim.disturb.gusts, b->sim.disturb.gusts,
+                      (size_t)a->sim.disturb.ngusts * sizeof a->sim.disturb.gusts[0]) == 0;
+    }
+    return false;
+}
+
+// load the old and the new text of path and compare every key: the gains must read as
+// wanted, every other value as before. On a difference writes which key into err.
+static int saved_text_check(const char *path, const char *old, size_t oldlen, const char *now,
+                            size_t nowlen, const PidGains gains[LOOP_COUNT], char *err,
+                            size_t errsz) {
+    Config *a = malloc(sizeof *a), *b = malloc(sizeof *b);
+    int rc = 0;
+    char why[600] = "";
+    if (a == NULL || b == NULL) {
+        rc = cfg_errf(err, errsz, "%s: out of memory", path);
+    }
+    if (rc == 0) {
+        cfg_defaults(a);
+        if (load_text(a, path, old, oldlen, 0, why, sizeof why) != 0) {
+            rc = cfg_errf(err, errsz, "%s: not saved: the file does not load as it is: %s", path,
+                          why);
+        }
+    }
+    if (rc == 0) {
+        cfg_defaults(b);
+        if (load_text(b, path, now, nowlen, 0, why, sizeof why) != 0) {
+            rc = cfg_errf(err, errsz, "%s: not saved: the edited text would not load (%s)", path,
+                          why);
+        }
+    }
+    if (rc == 0) {
+        // kp, ki, kd are compared with what was wanted below; every other key with before
+        for (int l = 0; l < LOOP_COUNT; l++) {
+            for (int j = 0; j < PID_TERM_COUNT; j++) {
+                *pid_gain(&a->sim.gains[l], (PidTerm)j) =
+                    pid_gain_get(&b->sim.gains[l], (PidTerm)j);
+            }
+        }
+        for (int k = 0; k < KEY_COUNT && rc == 0; k++) {
+            if (!key_equal(a, b, &keys[k])) {
+                rc = cfg_errf(err, errsz,
+                              "%s: not saved: editing the gains in place would "
+                              "change %s",
+                              path, keys[k].path);
+            }
+        }
+        for (int l = 0; l < LOOP_COUNT && rc == 0; l++) {
+            for (int j = 0; j < PID_TERM_COUNT && rc == 0; j++) {
+                double want = pid_gain_get(&gains[l], (PidTerm)j);
+                if (pid_gain_get(&b->sim.gains[l], (PidTerm)j) != want) {
+                    rc = cfg_errf(err, errsz,
+                                  "%s: not saved: controller.pid.%s.%s would read "
+                                  "back as %.17g, not %.17g",
+                                  path, loop_names[l], pid_term_names[j],
+                                  pid_gain_get(&b->sim.gains[l], (PidTerm)j), want);
+                }
+            }
+        }
+    }
+    free(a);
+    free(b);
+    return rc;
+}
+
 int cfg_save_gains(const char *path, const PidGains gains[LOOP_COUNT], char *err, size_t errsz) {
     size_t len = 0;
-    char *text = read_all(path, &len, err, errsz);
-    if (text == NULL) {
-        return -1;
-    }
+    char *text = NULL;
     yaml_document_t doc;
-    if (parse_file(path, &doc, err, errsz) != 0) {
-        free(text);
+    if (parse_file(path, &doc, &text, &len, err, errsz) != 0) {
         return -1;
     }
     Patch patches[LOOP_COUNT * 3];
     int np = 0, rc = 0;
-    yaml_node_t *pid =
-        map_get(&doc, map_get(&doc, yaml_document_get_root_node(&doc), "controller"), "pid");
+    int *uses = node_uses(&doc);
+    if (uses == NULL) {
+        rc = cfg_errf(err, errsz, "%s: out of memory", path);
+    }
+    yaml_node_t *ctrl = map_get(&doc, yaml_document_get_root_node(&doc), "controller");
+    yaml_node_t *pid = map_get(&doc, ctrl, "pid");
     for (int l = 0; l < LOOP_COUNT && rc == 0; l++) {
         yaml_node_t *loop = map_get(&doc, pid, loop_names[l]);
         for (int j = 0; j < PID_TERM_COUNT; j++) {
             double v = pid_gain_get(&gains[l], (PidTerm)j);
             yaml_node_t *n = map_get(&doc, loop, pid_term_names[j]);
             if (n == NULL || n->type != YAML_SCALAR_NODE) {
-                rc = errf(err, errsz,
-                          "%s: controller.pid.%s.%s: not in the file, so it cannot be "
-                          "saved in place; add the key and save again",
-                          path, loop_names[l], pid_term_names[j]);
+                rc = cfg_errf(err, errsz,
+                              "%s: controller.pid.%s.%s: not in the file, so it cannot be "
+                              "saved in place; add the key and save again",
+                              path, loop_names[l], pid_term_names[j]);
                 break;
             }
             // a value that did not change keeps its spelling ("0.0" stays "0.0")
@@ -1232,25 +1706,58 @@ int cfg_save_gains(const char *path, const PidGains gains[LOOP_COUNT], char *err
             if (*end == '\0' && end != (char *)n->data.scalar.value && was == v) {
                 continue;
             }
+            // a value reached through an alias is also the value of its anchor's key
+            const yaml_node_t *chain[] = {ctrl, pid, loop, n};
+            for (int c = 0; c < 4 && rc == 0; c++) {
+                if (uses[node_id(&doc, chain[c])] > 1) {
+                    rc =
+                        cfg_errf(err, errsz,
+                                 "%s:%zu:%zu: controller.pid.%s.%s: shared through a YAML anchor "
+                                 "and alias, so it cannot be saved in place; write the values "
+                                 "out in full and save again",
+                                 path, chain[c]->start_mark.line + 1,
+                                 chain[c]->start_mark.column + 1, loop_names[l], pid_term_names[j]);
+                }
+            }
+            if (rc != 0) {
+                break;
+            }
             Patch *p = &patches[np++];
-            p->start = byte_offset(text, len, n->start_mark.line, n->start_mark.column);
-            p->end = byte_offset(text, len, n->end_mark.line, n->end_mark.column);
+            p->start = byte_offset(text, len, n->start_mark.index);
+            p->end = byte_offset(text, len, n->end_mark.index);
+            // an anchor of its own (&name) stays in front of the new value
+            if (p->start < p->end && text[p->start] == '&') {
+                while (p->start < p->end && !strchr(" \t\r\n", text[p->start])) {
+                    p->start++;
+                }
+                while (p->start < p->end && strchr(" \t", text[p->start])) {
+                    p->start++;
+                }
+            }
             cfg_format_double(v, p->text, sizeof p->text);
         }
     }
+    free(uses);
     yaml_document_delete(&doc);
+    // patches never overlap (no node is used twice); say so rather than splice wrongly
+    qsort(patches, (size_t)np, sizeof patches[0], patch_cmp);
+    for (int i = 0; i < np && rc == 0; i++) {
+        if (patches[i].end < patches[i].start || patches[i].end > len ||
+            (i > 0 && patches[i].start < patches[i - 1].end)) {
+            rc = cfg_errf(err, errsz, "%s: the gains' places in the file overlap; not saved", path);
+        }
+    }
     if (rc != 0) {
         free(text);
         return rc;
     }
 
     // splice the new scalars into the old bytes
-    qsort(patches, (size_t)np, sizeof patches[0], patch_cmp);
     size_t cap = len + (size_t)np * sizeof patches[0].text + 1;
     char *out = malloc(cap);
     if (out == NULL) {
         free(text);
-        return errf(err, errsz, "%s: out of memory", path);
+        return cfg_errf(err, errsz, "%s: out of memory", path);
     }
     size_t o = 0, from = 0;
     for (int i = 0; i < np; i++) {
@@ -1264,10 +1771,242 @@ int cfg_save_gains(const char *path, const PidGains gains[LOOP_COUNT], char *err
     memcpy(out + o, text + from, len - from);
     o += len - from;
 
+    // the new text must load back to the same values with only the gains changed
+    if (saved_text_check(path, text, len, out, o, gains, err, errsz) != 0) {
+        free(out);
+        free(text);
+        return -1;
+    }
+
     struct stat st;
     mode_t mode = stat(path, &st) == 0 ? (st.st_mode & 07777) : 0644;
     rc = write_atomic(path, out, o, mode, err, errsz);
     free(out);
     free(text);
+    return rc;
+}
+
+// --- the effective config -----------------------------------------------------------------
+
+// text as a YAML double-quoted scalar
+static void put_quoted(FILE *f, const char *text) {
+    fputc('"', f);
+    for (const unsigned char *c = (const unsigned char *)text; *c; c++) {
+        if (*c == '"' || *c == '\\') {
+            fprintf(f, "\\%c", *c);
+        } else if (*c == '\n') {
+            fputs("\\n", f);
+        } else if (*c == '\t') {
+            fputs("\\t", f);
+        } else if (*c < 0x20 || *c == 0x7f) {
+            fprintf(f, "\\x%02X", *c);
+        } else {
+            fputc(*c, f);
+        }
+    }
+    fputc('"', f);
+}
+
+static void put_double(FILE *f, double v) {
+    char b[40];
+    cfg_format_double(v, b, sizeof b);
+    fputs(b, f);
+}
+
+// path as an absolute path: joined to the working folder when relative
+static void put_path(FILE *f, const char *path) {
+    char abs[2 * CFG_PATH_MAX + 2], cwd[CFG_PATH_MAX];
+    if (path[0] != '\0' && path[0] != '/' && getcwd(cwd, sizeof cwd) != NULL) {
+        snprintf(abs, sizeof abs, "%s/%s", cwd, path);
+        put_quoted(f, abs);
+    } else {
+        put_quoted(f, path);
+    }
+}
+
+static void put_step(FILE *f, const ScnStep *st) {
+    const char *sep = "";
+    fputc('{', f);
+    if (st->duration > 0.0) {
+        fputs(step_kind(st) == 1 ? "move: " : "wait: ", f);
+        put_double(f, st->duration);
+        sep = ", ";
+    }
+    static const char *const axes[3] = {"x", "z", "l"};
+    for (int i = 0; i < 3; i++) {
+        if (st->has[i]) {
+            fprintf(f, "%s%s: ", sep, axes[i]);
+            put_double(f, st->target[i]);
+            sep = ", ";
+        }
+    }
+    if (st->until == SCN_UNTIL_TOUCHDOWN) {
+        fprintf(f, "%suntil: touchdown", sep);
+        sep = ", ";
+    }
+    if (st->release) {
+        fprintf(f, "%srelease: true", sep);
+        sep = ", ";
+    }
+    if (st->nset > 0) {
+        fprintf(f, "%sset: {", sep);
+        for (int j = 0; j < st->nset; j++) {
+            fprintf(f, "%s%s.%s: ", j ? ", " : "", loop_names[st->set[j].loop],
+                    pid_term_names[st->set[j].gain]);
+            put_double(f, st->set[j].value);
+        }
+        fputc('}', f);
+    }
+    fputc('}', f);
+}
+
+// the value of key k after "name:", at nesting depth
+static void put_value(FILE *f, const Config *cfg, const Key *k, int depth) {
+    const char *base = (const char *)cfg + k->off;
+    switch (k->type) {
+    case KT_DOUBLE:
+        fputc(' ', f);
+        put_double(f, *(const double *)(const void *)base);
+        break;
+    case KT_INT:
+        fprintf(f, " %d", *(const int *)(const void *)base);
+        break;
+    case KT_U64:
+        fprintf(f, " %llu", (unsigned long long)*(const uint64_t *)(const void *)base);
+        break;
+    case KT_BOOL:
+        fputs(*(const bool *)(const void *)base ? " true" : " false", f);
+        break;
+    case KT_ENUM: {
+        int i = k->size == sizeof(bool) ? *(const bool *)(const void *)base
+                                        : *(const int *)(const void *)base;
+        fprintf(f, " %s", k->names[i]);
+        break;
+    }
+    case KT_STRING:
+        fputc(' ', f);
+        if (strcmp(k->path, "controller.inputs") == 0) {
+            // where the run read it (or would read it), so the file replays from anywhere
+            char where[CFG_PATH_MAX];
+            if (cfg->inputs_path[0]) {
+                put_path(f, cfg->inputs_path);
+            } else if (cfg->inputs[0] && inputs_where(cfg, where, sizeof where) > 0) {
+                put_path(f, where);
+            } else {
+                put_quoted(f, "");
+            }
+        } else if (strcmp(k->path, "render.out_dir") == 0) {
+            put_path(f, base);
+        } else {
+            put_quoted(f, base);
+        }
+        break;
+    case KT_GROUND:
+        fputc(' ', f);
+        if (cfg->sim.params.ground) {
+            put_double(f, cfg->sim.params.ground_z);
+        } else {
+            fputs("none", f);
+        }
+        break;
+    case KT_STEPS:
+    case KT_GUSTS: {
+        int n = k->type == KT_STEPS ? cfg->sim.scenario.nsteps : cfg->sim.disturb.ngusts;
+        if (n == 0) {
+            fputs(" []", f);
+        }
+        for (int i = 0; i < n; i++) {
+            fprintf(f, "\n%*s- ", 2 * (depth + 1), "");
+            if (k->type == KT_STEPS) {
+                put_step(f, &cfg->sim.scenario.steps[i]);
+                continue;
+            }
+            const Gust *g = &cfg->sim.disturb.gusts[i];
+            fputs("{t: ", f);
+            put_double(f, g->t0);
+            fputs(", duration: ", f);
+            put_double(f, g->duration);
+            fputs(", x: ", f);
+            put_double(f, g->vx);
+            fputs(", z: ", f);
+            put_double(f, g->vz);
+            fputc('}', f);
+        }
+        break;
+    }
+    }
+    fputc('\n', f);
+}
+
+// the keys below prefix ("" for all) as nested mappings, in the order of the schema table
+static void put_level(FILE *f, const Config *cfg, const char *prefix, int depth) {
+    size_t pl = strlen(prefix);
+    for (int i = 0; i < KEY_COUNT; i++) {
+        const char *rest = keys[i].path + pl;
+        if (strncmp(keys[i].path, prefix, pl) != 0) {
+            continue;
+        }
+        // each name once, where the table first has it
+        size_t cl = strcspn(rest, ".");
+        bool seen = false;
+        for (int j = 0; j < i && !seen; j++) {
+            const char *r = keys[j].path + pl;
+            seen = strncmp(keys[j].path, prefix, pl) == 0 && strncmp(r, rest, cl) == 0 &&
+                   (r[cl] == '.' || r[cl] == '\0');
+        }
+        if (seen) {
+            continue;
+        }
+        fprintf(f, "%*s%.*s:", 2 * depth, "", (int)cl, rest);
+        if (rest[cl] == '\0') {
+            put_value(f, cfg, &keys[i], depth);
+        } else {
+            char sub[256];
+            snprintf(sub, sizeof sub, "%s%.*s.", prefix, (int)cl, rest);
+            fputc('\n', f);
+            put_level(f, cfg, sub, depth + 1);
+        }
+    }
+}
+
+int cfg_write_effective(const Config *cfg, FILE *f, char *err, size_t errsz) {
+    fputs("# quadtether: the effective config of a run, every key written out (lists in full,\n"
+          "# absolute paths, the seed). Replay it alone: quadtether run --config THIS_FILE\n",
+          f);
+    bool set = false;
+    for (int k = 0; k < KEY_COUNT; k++) {
+        set = set || cfg->origin[k].src == CFG_SRC_SET;
+    }
+    for (int i = 0; i < cfg->nfiles; i++) {
+        char shown[CFG_PATH_MAX];
+        cfg_show(cfg->files[i], strlen(cfg->files[i]), shown, sizeof shown);
+        fprintf(f, "# %s %s\n", i == 0 ? "from" : "   +", shown[0] ? shown : "(defaults)");
+    }
+    if (set) {
+        fputs("#    + --set overrides\n", f);
+    }
+    put_level(f, cfg, "", 0);
+    if (fflush(f) != 0 || ferror(f)) {
+        return cfg_errf(err, errsz, "cannot write the effective config: %s", strerror(errno));
+    }
+    return 0;
+}
+
+int cfg_effective_text(const Config *cfg, char **text, size_t *len, char *err, size_t errsz) {
+    *text = NULL;
+    *len = 0;
+    FILE *f = open_memstream(text, len);
+    if (f == NULL) {
+        return cfg_errf(err, errsz, "the effective config: %s", strerror(errno));
+    }
+    int rc = cfg_write_effective(cfg, f, err, errsz);
+    if (fclose(f) != 0 && rc == 0) {
+        rc = cfg_errf(err, errsz, "the effective config: %s", strerror(errno));
+    }
+    if (rc != 0) {
+        free(*text);
+        *text = NULL;
+        *len = 0;
+    }
     return rc;
 }
