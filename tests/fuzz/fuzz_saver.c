@@ -11,34 +11,12 @@
 #include "core/types.h"
 #include "fuzz_common.h"
 
-// gains that are awkward to write back: long digits, exponents, zero
+// gains that are awkward to write back: long digits, exponents, zero (not a subnormal: the
+// loader refuses those, see findings/README.md, and the saver then refuses every save)
 static const double pick[] = {
     0.0, 1.0, 0.1, 0.30000000000000004, 2.5e-7, 123456.789, 1e300, 1e-300, 7.0, 1e22, 0.35,
 };
 enum { NPICK = sizeof pick / sizeof pick[0] };
-
-// the kind of input that meets a saver defect already reported (see findings/README.md), or
-// NULL. With FUZZ_SAVER_SKIP_KNOWN set such inputs are skipped, so a run can find new ones.
-static const char *known_defect(const uint8_t *d, size_t n) {
-    for (size_t i = 0; i < n; i++) {
-        if (d[i] == 0 || (i + 1 < n && ((d[i] == 0xFF && d[i + 1] == 0xFE) ||
-                                        (d[i] == 0xFE && d[i + 1] == 0xFF)))) {
-            return "UTF-16 text";
-        }
-        if ((d[i] == '\r' && (i + 1 == n || d[i + 1] != '\n')) ||
-            (i + 1 < n && d[i] == 0xC2 && d[i + 1] == 0x85) ||
-            (i + 2 < n && d[i] == 0xE2 && d[i + 1] == 0x80 && (d[i + 2] & 0xFE) == 0xA8)) {
-            return "a line break other than LF or CRLF";
-        }
-        if (d[i] == '&' || d[i] == '*') {
-            return "an anchor or alias";
-        }
-        if (i + 4 <= n && memcmp(d + i, "pid.", 4) == 0) {
-            return "a dotted key over controller.pid";
-        }
-    }
-    return NULL;
-}
 
 static uint64_t fnv1a(const uint8_t *data, size_t size) {
     uint64_t h = 1469598103934665603u;
@@ -58,13 +36,8 @@ static void comparable(const Config *in, Config *out) {
     out->rows = NULL;
 }
 
-static const char *known; // known_defect() of the input being run
-
 static void fail(const char *what, const char *err, const char *saved, size_t saved_len) {
     fprintf(stderr, "fuzz_saver: %s%s%s\n", what, err[0] ? ": " : "", err);
-    if (known != NULL) {
-        fprintf(stderr, "fuzz_saver: the input has %s (a known defect)\n", known);
-    }
     if (saved != NULL) {
         fprintf(stderr, "--- the saved file (%zu bytes) ---\n%.*s\n---\n", saved_len,
                 (int)saved_len, saved);
@@ -73,10 +46,6 @@ static void fail(const char *what, const char *err, const char *saved, size_t sa
 }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
-    known = known_defect(data, size);
-    if (known != NULL && getenv("FUZZ_SAVER_SKIP_KNOWN") != NULL) {
-        return 0;
-    }
     const char *path = fuzz_file(0, "config.yaml", data, size);
     static Config before, after, a, b; // large: kept off the stack
     char err[2048] = "";

@@ -1,7 +1,8 @@
 # the fuzz harnesses: a replay of the committed corpus in every build (any compiler), and
 # with -Dfuzz=enabled the libFuzzer executables, built with clang
 fuzz_targets = ['config', 'inputs', 'saver']
-config_src = files('../../src/config/config.c', '../../src/config/inputs.c')
+config_src = files('../../src/config/config.c', '../../src/config/inputs.c',
+  '../../src/config/util.c')
 
 foreach t : fuzz_targets
   exe = executable('replay_' + t, 'fuzz_' + t + '.c', 'fuzz_common.c', 'replay.c',
