@@ -40,6 +40,9 @@ test('outputs_cli', find_program('test_outputs.sh'),
 
 subdir('sim')
 
+# fuzz harnesses: the corpus replay, and the libFuzzer builds with -Dfuzz=enabled
+subdir('fuzz')
+
 if ncurses_dep.found()
   subdir('dash')
 endif
