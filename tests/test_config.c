@@ -876,6 +876,41 @@ static void test_format_double(void) {
     ENSURE_STR(buf, "1e-07");
 }
 
+// numbers below the smallest normal double are numbers (strtod's ERANGE marks underflow too);
+// beyond the largest they are not
+static void test_tiny_numbers(void) {
+    Config cfg;
+    char err[512] = "";
+    ENSURE(load_text("controller:\n  pid:\n    x: {kp: 5e-324, kd: 1e-400}\n", &cfg, err,
+                     sizeof err) == 0);
+    ENSURE(cfg.sim.gains[LOOP_X].kp == 5e-324);
+    ENSURE(cfg.sim.gains[LOOP_X].kd == 0.0);
+    cfg_fini(&cfg);
+    ENSURE(load_text("controller:\n  pid:\n    x: {kp: 1e999}\n", &cfg, err, sizeof err) != 0);
+    ENSURE_CONTAINS(err, "must be a finite number (got '1e999')");
+
+    InputRow *rows = NULL;
+    size_t n = 0;
+    const char *p = write_file("tiny.csv", "t,T1,T2,T3,T4,u_l\n0,1e-310,1,1,1,0\n");
+    ENSURE(inputs_load(p, &rows, &n, err, sizeof err) == 0);
+    ENSURE(n == 1 && rows[0].u.u[IN_T1] == 1e-310);
+    free(rows);
+}
+
+// a value --set takes literally must still be text a YAML file can hold (the effective config
+// writes it back), and the message shows the bad byte escaped
+static void test_set_plain_utf8(void) {
+    Config cfg;
+    char err[512] = "";
+    cfg_defaults(&cfg);
+    ENSURE(cfg_set_plain(&cfg, "render.out_dir=frames/\xc3\xa9t\xc3\xa9", err, sizeof err) == 0);
+    ENSURE(cfg_set_plain(&cfg, "render.out_dir=frames\x8c", err, sizeof err) != 0);
+    ENSURE_CONTAINS(err, "--set render.out_dir=frames\\x8C: render.out_dir: not valid UTF-8");
+    ENSURE(cfg_set_plain(&cfg, "render.out_dir=\xed\xa0\x80", err, sizeof err) != 0); // surrogate
+    ENSURE(cfg_set_plain(&cfg, "render.out_dir=\xc0\xaf", err, sizeof err) != 0);     // overlong
+    cfg_fini(&cfg);
+}
+
 static const TestCase cases[] = {
     {"shipped_config", test_shipped_config},
     {"bad_files", test_bad_files},
@@ -884,6 +919,8 @@ static const TestCase cases[] = {
     {"world_and_scenario", test_world_and_scenario},
     {"set", test_set},
     {"set_yaml", test_set_yaml},
+    {"set_plain_utf8", test_set_plain_utf8},
+    {"tiny_numbers", test_tiny_numbers},
     {"overlays_and_paths", test_overlays_and_paths},
     {"effective", test_effective},
     {"inputs_csv", test_inputs_csv},

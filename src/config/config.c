@@ -379,18 +379,19 @@ static int value_set(Config *cfg, const Key *k, const char *text, bool quoted, c
     }
     switch (k->type) {
     case KT_DOUBLE: {
-        char *end;
-        errno = 0;
-        double v = strtod(text, &end);
-        // YAML spells infinity and NaN .inf and .nan
+        double v;
+        bool number = cfg_parse_double(text, &v);
+        // YAML spells infinity and NaN .inf and .nan; strtod reads inf, nan and 1e999
         const char *bare = text + (text[0] == '-' || text[0] == '+');
         if (!quoted && (strcasecmp(bare, ".inf") == 0 || strcasecmp(bare, ".nan") == 0)) {
             return cfg_errf(what, n, "must be a finite number (got '%s')", shown);
         }
+        char *end;
+        strtod(text, &end);
         if (quoted || end == text || *end != '\0') {
             return cfg_errf(what, n, "expected a number, got '%s'", shown);
         }
-        if (!isfinite(v) || errno == ERANGE) {
+        if (!number) {
             return cfg_errf(what, n, "must be a finite number (got '%s')", shown);
         }
         if (check_range(k, v, what, n) != 0) {
@@ -1180,6 +1181,11 @@ int cfg_set_plain(Config *cfg, const char *assign, char *err, size_t errsz) {
     int k = key_find(path);
     if (k < 0) {
         return cfg_errf(err, errsz, "--set %s: %s: unknown key", shown, path);
+    }
+    // the value is taken literally, but it must be text a YAML file can hold, so that the
+    // effective config (cfg_write_effective) loads back
+    if (!cfg_utf8_valid(eq + 1, strlen(eq + 1))) {
+        return cfg_errf(err, errsz, "--set %s: %s: not valid UTF-8", shown, path);
     }
     char what[400];
     if (value_set(cfg, &keys[k], eq + 1, false, what, sizeof what) != 0) {

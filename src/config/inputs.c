@@ -88,10 +88,8 @@ int inputs_load(const char *path, InputRow **rows, size_t *n, char *err, size_t 
         }
         double v[1 + IN_COUNT];
         for (int i = 0; i < nf && rc == 0; i++) {
-            char *t = trim(fld[i]), *end;
-            errno = 0;
-            v[i] = strtod(t, &end);
-            if (end == t || *end != '\0' || !isfinite(v[i]) || errno == ERANGE) {
+            char *t = trim(fld[i]);
+            if (!cfg_parse_double(t, &v[i])) {
                 rc = cfg_errf(err, errsz, "%s:%ld: %s: expected a finite number, got '%s'", path,
                               lineno, columns[i], t);
             }

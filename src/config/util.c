@@ -1,6 +1,7 @@
 #include "util.h"
 
 #include <errno.h>
+#include <math.h>
 #include <stdarg.h>
 #include <stdbool.h>
 #include <stdlib.h>
@@ -63,6 +64,8 @@ char *cfg_read_all(const char *path, size_t *len, char *err, size_t n) {
 }
 
 void cfg_show(const char *text, size_t len, char *buf, size_t n) {
+    // text that is not UTF-8 shows its high bytes escaped too, so the message stays readable
+    bool utf8 = cfg_utf8_valid(text, len);
     size_t o = 0;
     for (size_t i = 0; i < len; i++) {
         unsigned char c = (unsigned char)text[i];
@@ -73,7 +76,7 @@ void cfg_show(const char *text, size_t len, char *buf, size_t n) {
             snprintf(esc, sizeof esc, "\\t");
         } else if (c == '\0') {
             snprintf(esc, sizeof esc, "\\0");
-        } else if (c < 0x20 || c == 0x7f) {
+        } else if (c < 0x20 || c == 0x7f || (!utf8 && c >= 0x80)) {
             snprintf(esc, sizeof esc, "\\x%02X", c);
         } else {
             esc[0] = (char)c;
@@ -88,4 +91,40 @@ void cfg_show(const char *text, size_t len, char *buf, size_t n) {
         o += el;
     }
     buf[o] = '\0';
+}
+
+bool cfg_parse_double(const char *text, double *v) {
+    char *end;
+    *v = strtod(text, &end);
+    // strtod's ERANGE also marks underflow, which still gives the nearest double
+    return end != text && *end == '\0' && isfinite(*v);
+}
+
+bool cfg_utf8_valid(const char *text, size_t len) {
+    const unsigned char *s = (const unsigned char *)text;
+    for (size_t i = 0; i < len;) {
+        unsigned c = s[i];
+        size_t n = c < 0x80             ? 1
+                   : (c & 0xE0) == 0xC0 ? 2
+                   : (c & 0xF0) == 0xE0 ? 3
+                   : (c & 0xF8) == 0xF0 ? 4
+                                        : 0;
+        if (n == 0 || i + n > len) {
+            return false;
+        }
+        unsigned cp = n == 1 ? c : c & (0x7Fu >> n);
+        for (size_t j = 1; j < n; j++) {
+            if ((s[i + j] & 0xC0) != 0x80) {
+                return false;
+            }
+            cp = cp << 6 | (s[i + j] & 0x3Fu);
+        }
+        // no overlong forms, no surrogates, nothing past U+10FFFF
+        static const unsigned least[5] = {0, 0, 0x80, 0x800, 0x10000};
+        if (cp < least[n] || (cp >= 0xD800 && cp <= 0xDFFF) || cp > 0x10FFFF) {
+            return false;
+        }
+        i += n;
+    }
+    return true;
 }

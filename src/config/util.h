@@ -2,8 +2,9 @@
 // one clear message, and showing a value's text on one line.
 #pragma once
 
-#include <stdio.h>
+#include <stdbool.h>
 #include <stddef.h>
+#include <stdio.h>
 
 // format into err (n bytes) and return -1, so `return cfg_errf(...)` reports and fails.
 int cfg_errf(char *err, size_t n, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
@@ -15,6 +16,15 @@ FILE *cfg_open_read(const char *path, char *err, size_t n);
 // with "PATH: what" in err.
 char *cfg_read_all(const char *path, size_t *len, char *err, size_t n);
 
+// parse text as a whole finite number into *v: true when all of text is one. Underflow is a
+// number (a subnormal, or 0 below the smallest: the nearest double, as any YAML reader takes
+// it); overflow to an infinity is not.
+bool cfg_parse_double(const char *text, double *v);
+
+// true when text (len bytes) is well-formed UTF-8, as every YAML file must be
+bool cfg_utf8_valid(const char *text, size_t len);
+
 // text as it may appear inside one line of a message: control characters escaped (\n, \t,
-// \xNN), a NUL shown as \0 up to len bytes, cut with "..." when longer than buf.
+// \xNN, and every byte from 0x80 when text is not UTF-8), a NUL shown as \0 up to len bytes, cut
+// with "..." when longer than buf.
 void cfg_show(const char *text, size_t len, char *buf, size_t n);
