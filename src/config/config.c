@@ -257,7 +257,8 @@ static void origin_prefix(const Config *cfg, int k, char *buf, size_t n) {
     origin_prefix_named(cfg, k, keys[k].path, buf, n);
 }
 
-static int key_err(const Config *cfg, int k, char *err, size_t n, const char *fmt, ...) {
+__attribute__((format(printf, 5, 6))) static int key_err(const Config *cfg, int k, char *err,
+                                                         size_t n, const char *fmt, ...) {
     char where[CFG_PATH_MAX + 160], what[400];
     va_list ap;
     va_start(ap, fmt);
@@ -495,7 +496,8 @@ typedef struct {
     yaml_mark_t key_mark;                 // the key of the list item's pair being read
 } Loader;
 
-static int at(Loader *L, yaml_mark_t m, const char *path, const char *fmt, ...) {
+__attribute__((format(printf, 4, 5))) static int at(Loader *L, yaml_mark_t m, const char *path,
+                                                    const char *fmt, ...) {
     char what[400];
     va_list ap;
     va_start(ap, fmt);
