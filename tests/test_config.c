@@ -354,7 +354,7 @@ static void test_set_yaml(void) {
         {"model.m_q=\"7\"", "model.m_q: expected a number, got '7'"},
         {"model={m_q: -1}", "--set model={m_q: -1}: model.m_q: must be > 0 (got -1)"},
         {"model={mq: 1}", "model.mq: unknown key (did you mean 'model.m_q'?)"},
-        {"model=3", "model: is a section, not a key"},
+        {"model=3", "model: is a section, not a key (set one of its keys, such as model.m_q)"},
         {"model.m_q=", "model.m_q: missing value"},
         {"scenario.steps[2].set.phi.kx=1", "scenario.steps[2].set.phi.kx: expected LOOP.GAIN"},
         {"scenario.steps[0].move.x=1", "give one key of the item"},

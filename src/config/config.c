@@ -1261,8 +1261,20 @@ int cfg_set(Config *cfg, const char *assign, char *err, size_t errsz) {
             cfg->origin[k] = (CfgOrigin){.src = CFG_SRC_SET, .assign = assign};
         }
     } else if (k < 0 && root->type != YAML_MAPPING_NODE) {
-        char hint[128];
-        suggest(path, hint, sizeof hint);
+        // name one of its keys rather than the section itself
+        const char *first = NULL;
+        size_t pl2 = strlen(path);
+        for (int i = 0; i < KEY_COUNT && first == NULL; i++) {
+            if (strncmp(keys[i].path, path, pl2) == 0 && keys[i].path[pl2] == '.') {
+                first = keys[i].path;
+            }
+        }
+        char hint[128] = "";
+        if (first != NULL) {
+            snprintf(hint, sizeof hint, " (set one of its keys, such as %s)", first);
+        } else {
+            suggest(path, hint, sizeof hint);
+        }
         rc = cfg_errf(err, errsz, "--set %s: %s: is a section, not a key%s", shown, path, hint);
     } else if (br != NULL) {
         rc = set_item(&L, k, path, index, name, root);
