@@ -29,7 +29,7 @@ if fuzz_opt.allowed() and cc.get_id() == 'clang'
       include_directories: inc,
       c_args: fuzz_flags,
       link_args: fuzz_flags,
-      dependencies: [core_dep, yaml_dep, m_dep],
+      dependencies: [core_dep, io_dep, yaml_dep, m_dep],
     )
   endforeach
 endif
