@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include "config/config.h"
+#include "core/numfmt.h"
 #include "config/inputs.h"
 #include "harness.h"
 
@@ -862,17 +863,17 @@ static void test_format_double(void) {
     static const double v[] = {0.1,       1.0, 2.5,   0.123456789, 1e-7,  123456789.0,
                                1.0 / 3.0, 1e3, 1.5e3, 1e16,        1e300, -0.0};
     for (size_t k = 0; k < sizeof v / sizeof v[0]; k++) {
-        cfg_format_double(v[k], buf, sizeof buf);
+        numfmt_double(v[k], buf, sizeof buf);
         ENSURE_NEAR(strtod(buf, NULL), v[k], 0);
     }
-    cfg_format_double(0.1, buf, sizeof buf);
+    numfmt_double(0.1, buf, sizeof buf);
     ENSURE_STR(buf, "0.1");
     // a whole part in digits, not an exponent
-    cfg_format_double(1000.0, buf, sizeof buf);
+    numfmt_double(1000.0, buf, sizeof buf);
     ENSURE_STR(buf, "1000");
-    cfg_format_double(-1500.0, buf, sizeof buf);
+    numfmt_double(-1500.0, buf, sizeof buf);
     ENSURE_STR(buf, "-1500");
-    cfg_format_double(1e-7, buf, sizeof buf);
+    numfmt_double(1e-7, buf, sizeof buf);
     ENSURE_STR(buf, "1e-07");
 }
 

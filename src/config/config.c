@@ -14,6 +14,7 @@
 
 #include <yaml.h>
 
+#include "core/numfmt.h"
 #include "inputs.h"
 #include "io/outfile.h"
 #include "util.h"
@@ -349,9 +350,9 @@ static const char *type_word(const Key *k) {
 static int check_range(const Key *k, double v, char *what, size_t n) {
     // the shortest text that reads back: 1000.0000001 is not shown as 1000
     char got[40], lo[40], hi[40];
-    cfg_format_double(v, got, sizeof got);
-    cfg_format_double(k->lo, lo, sizeof lo);
-    cfg_format_double(k->hi, hi, sizeof hi);
+    numfmt_double(v, got, sizeof got);
+    numfmt_double(k->lo, lo, sizeof lo);
+    numfmt_double(k->hi, hi, sizeof hi);
     if ((k->range & R_GT) && !(v > k->lo)) {
         return cfg_errf(what, n, "must be > %s (got %s)", lo, got);
     }
@@ -1367,8 +1368,8 @@ int cfg_finish(Config *cfg, char *err, size_t errsz) {
     double steps = d->duration / d->dt;
     if (!(steps <= CFG_STEPS_MAX)) {
         char a[40], b[40];
-        cfg_format_double(d->duration, a, sizeof a);
-        cfg_format_double(d->dt, b, sizeof b);
+        numfmt_double(d->duration, a, sizeof a);
+        numfmt_double(d->dt, b, sizeof b);
         return key_err(cfg, from_default(cfg, "sim.dt") ? K("sim.duration") : K("sim.dt"), err,
                        errsz,
                        "sim.duration / sim.dt = %s s / %s s is %.3g steps; a run takes at most "
@@ -1458,23 +1459,6 @@ int cfg_finish(Config *cfg, char *err, size_t errsz) {
 }
 
 // --- saving gains in place -------------------------------------------------------------
-
-void cfg_format_double(double v, char *buf, size_t n) {
-    int prec = 1;
-    for (; prec <= 17; prec++) {
-        snprintf(buf, n, "%.*g", prec, v);
-        if (strtod(buf, NULL) == v) {
-            break;
-        }
-    }
-    // a whole part written out rather than an exponent: 1000, not 1e+03 (both read back)
-    double a = fabs(v);
-    if (strchr(buf, 'e') != NULL && a >= 1.0 && a < 1e17) {
-        int digits = (int)floor(log10(a)) + 1;
-        snprintf(buf, n, "%.*g", digits > prec ? digits : prec, v);
-    }
-    // keep it a number to a YAML reader: "1e-07" and "3" both read back as numbers
-}
 
 // byte offset of libyaml's character index in UTF-8 text: every break (LF, CR, CRLF, NEL, LS,
 // PS) and every other character counts one per character, a leading BOM not at all
@@ -1712,7 +1696,7 @@ int cfg_save_gains(const char *path, const PidGains gains[LOOP_COUNT], char *err
                     p->start++;
                 }
             }
-            cfg_format_double(v, p->text, sizeof p->text);
+            numfmt_double(v, p->text, sizeof p->text);
         }
     }
     free(uses);
@@ -1785,7 +1769,7 @@ static void put_quoted(FILE *f, const char *text) {
 
 static void put_double(FILE *f, double v) {
     char b[40];
-    cfg_format_double(v, b, sizeof b);
+    numfmt_double(v, b, sizeof b);
     fputs(b, f);
 }
 

@@ -110,5 +110,3 @@ void cfg_fini(Config *cfg);
 // controller.pid.<loop> change, every other byte stays. Through a temporary file and a rename.
 int cfg_save_gains(const char *path, const PidGains gains[LOOP_COUNT], char *err, size_t errsz);
 
-// shortest text of v that reads back as the same double
-void cfg_format_double(double v, char *buf, size_t n);

@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "core/dynamics.h"
+#include "core/numfmt.h"
 #include "fmt.h"
 
 #define DEG       (180.0 / QT_PI)
@@ -724,7 +725,7 @@ static void draw_footer(View *v, const Ui *ui, Grid *g) {
     if (ui->editing) {
         int loop = ui->sel / 3, which = ui->sel % 3;
         char cur[40];
-        cfg_format_double(pid_gain_get(&ui->gains[loop], (PidTerm)which), cur, sizeof cur);
+        numfmt_double(pid_gain_get(&ui->gains[loop], (PidTerm)which), cur, sizeof cur);
         snprintf(b, sizeof b, " set %s.%s = ", loop_names[loop], pid_term_names[which]);
         pen_put(&p, b, STY_TITLE);
         pen_put(&p, ui->edit, STY_SEL);

@@ -9,6 +9,7 @@
 
 #include "../harness.h"
 #include "config/config.h"
+#include "core/numfmt.h"
 #include "dash/canvas.h"
 #include "dash/fmt.h"
 #include "dash/grid.h"
@@ -69,7 +70,7 @@ static void test_round_sig(void) {
     ENSURE_NEAR(fmt_round_sig(0.123456, 4), 0.1235, 0.0);
     ENSURE_NEAR(fmt_round_sig(0.0, 4), 0.0, 0.0);
     char b[32];
-    cfg_format_double(fmt_round_sig(0.2 * 1.2 * 1.2, 4), b, sizeof b);
+    numfmt_double(fmt_round_sig(0.2 * 1.2 * 1.2, 4), b, sizeof b);
     ENSURE_STR(b, "0.288"); // what s writes into the file stays short
 }
 
