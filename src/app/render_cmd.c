@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "sim/capture.h"
 #include "render/datadir.h"
 #include "render/encoder.h"
 #include "render/frames.h"

@@ -4,6 +4,7 @@
 
 #include <stdbool.h>
 
+#include "status.h"
 #include "types.h"
 
 // constants of the model derived once from Params
@@ -15,13 +16,6 @@ typedef struct {
 
 // derive the constants of p.
 DynConst dyn_const(const Params *p);
-
-// how the payload hangs
-typedef enum {
-    TETHER_TAUT,    // on a taut rope: the seed's model, payload given by (l, phi)
-    TETHER_FREE,    // airborne on a slack rope: a free body until the rope is straight again
-    TETHER_RESTING, // on the ground, rope slack
-} Tether;
 
 // the vector a run integrates: the ten seed states, the four actual rotor thrusts (used when
 // rotor_tau > 0) and the payload in the plane (the truth while slack, derived from l and phi

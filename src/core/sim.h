@@ -14,6 +14,7 @@
 #include "dynamics.h"
 #include "events.h"
 #include "scenario.h"
+#include "status.h"
 #include "types.h"
 
 _Static_assert(sizeof(State) == ST_COUNT * sizeof(double), "State is its array, unpadded");
@@ -57,26 +58,6 @@ typedef struct SimDef {
 
 // the default model, gains and step of PHYSICS.md and the shipped config.yaml
 SimDef simdef_defaults(void);
-
-typedef enum {
-    SIM_OK = 0,
-    SIM_DIVERGED,    // a state became NaN or Inf
-    SIM_ITER_FAILED, // the quasi-static tension iteration does not converge
-    SIM_CRASHED,     // the quad hit the ground too fast
-    SIM_ABORTED,     // a safety rule with safety.action: abort
-    SIM_STATUS_COUNT
-} SimStatus;
-
-// how a status is named: in files and JSON ("crashed"), and on a screen ("CRASHED")
-typedef struct {
-    const char *name;    // machine name
-    const char *display; // for a header or banner
-} SimStatusInfo;
-
-extern const SimStatusInfo sim_status_info[SIM_STATUS_COUNT];
-
-// settling bands: |error| within these counts as settled (x, z, l in m; theta, phi in rad)
-extern const double sim_settle_band[LOOP_COUNT];
 
 typedef struct {
     double q_min, q_max;       // tension extremes [N]
@@ -203,6 +184,3 @@ void sim_payload(const Sim *sim, double pos[2], double vel[2]);
 
 // the event with sequence number seq (0 = the first ever), or NULL when it has left the log
 const Event *sim_event(const Sim *sim, unsigned long seq);
-
-// "name=value" for every state into buf, for messages
-void sim_format_state(const State *s, char *buf, size_t n);

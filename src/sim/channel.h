@@ -11,7 +11,7 @@
 #include <stddef.h>
 #include <time.h>
 
-#include "core/sim.h"
+#include "core/types.h"
 #include "snapshot.h"
 
 #define CHAN_QUEUE 64 // commands waiting at most

@@ -1,5 +1,7 @@
 #include "simthread.h"
 
+#include "capture.h"
+
 #include <errno.h>
 #include <math.h>
 #include <signal.h>

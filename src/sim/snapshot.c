@@ -1,4 +1,4 @@
-#include "snapshot.h"
+#include "capture.h"
 
 #include <float.h>
 #include <math.h>

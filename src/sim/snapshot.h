@@ -1,13 +1,17 @@
 // One capture of a Sim for everything that shows it: the dashboard (through the channel), the
 // live recorder (through the simulation thread's frame hook) and the batch render all read a
-// Snapshot filled by snap_capture, and one HistSample type for their plots and trails.
-// Plain data, no pointers into the Sim (the strings in ctrl are static), so a Snapshot copies
-// by assignment and crosses threads.
+// Snapshot filled by snap_capture (sim/capture.h), and one HistSample type for their plots and
+// trails. Plain data, no pointers into the Sim (the strings in ctrl are static), so a Snapshot
+// copies by assignment and crosses threads. This header sees only core's plain types, so a
+// viewer that includes it cannot reach the Sim.
 #pragma once
 
 #include <stdbool.h>
 
-#include "core/sim.h"
+#include "core/ctrlview.h"
+#include "core/events.h"
+#include "core/status.h"
+#include "core/types.h"
 
 #define SNAP_EVENTS  24   // latest events carried in a snapshot
 #define SNAP_HISTORY 512  // plot samples carried in a snapshot (a ring)
@@ -78,22 +82,8 @@ typedef struct {
     HistSample hist[SNAP_HISTORY];
 } Snapshot;
 
-// the sample of sim's current state. On the thread owning sim.
-HistSample snap_sample(const Sim *sim);
-
 // an empty history sampling every interval [s] of a run stepped by dt [s] (at least every step)
 void snap_history_init(SnapHistory *h, double interval, double dt);
 
 // forget every sample (after a reset)
 void snap_history_clear(SnapHistory *h);
-
-// add the sample of sim's current state when its step is due (a multiple of h->every).
-// On the thread owning sim.
-void snap_history_step(SnapHistory *h, const Sim *sim);
-
-// add the sample of sim's current state, due or not. On the thread owning sim.
-void snap_history_push(SnapHistory *h, const Sim *sim);
-
-// copy sim's current state into out, with the samples of h (NULL: none). The fields the
-// simulation thread sets (seq .. hook_frames) are left as they are. On the thread owning sim.
-void snap_capture(Snapshot *out, const Sim *sim, const SnapHistory *h);

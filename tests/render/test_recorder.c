@@ -21,6 +21,7 @@
 #include "render/recorder.h"
 #include "render/renderer.h"
 #include "render/scene.h"
+#include "sim/capture.h"
 
 #ifndef QT_SOURCE_DIR
 #error "QT_SOURCE_DIR must point at the source tree"

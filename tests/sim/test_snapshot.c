@@ -5,7 +5,7 @@
 #include <string.h>
 
 #include "../harness.h"
-#include "sim/snapshot.h"
+#include "sim/capture.h"
 
 // a step of x and rope length from hover: the loops work, the payload swings
 static SimDef moving_def(void) {
