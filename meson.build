@@ -61,7 +61,7 @@ png_dep = dependency('libpng', required: get_option('render'))
 have_render = osmesa_dep.found() and png_dep.found()
 if have_render
   subdir('src/render')
-  app_src += files('src/app/render_cmd.c')
+  app_src += files('src/app/render_cmd.c') + scenecfg_src
   app_deps += render_dep
   app_args += '-DQT_HAVE_RENDER=1'
 endif

@@ -14,6 +14,7 @@
 #endif
 #if defined(QT_HAVE_DASH) && defined(QT_HAVE_RENDER)
 #include "render/recorder.h"
+#include "scenecfg.h"
 
 // live recording: the dashboard's f starts a recorder, and the simulation thread's frame hook
 // hands it a snapshot at every 1 / render.fps of simulation time
@@ -33,7 +34,8 @@ static void rec_hook(const Snapshot *snap, void *user) {
 static int rec_start(void *user, char *err, size_t errsz) {
     LiveRec *lr = user;
     lr->frames = lr->dropped = 0;
-    lr->rec = recorder_create(lr->cfg, NULL, err, errsz);
+    SceneDesc desc = scenecfg_desc(lr->cfg);
+    lr->rec = recorder_create(&lr->cfg->render, &desc, NULL, err, errsz);
     if (lr->rec == NULL) {
         // a shader's log can span lines: the event list shows the first
         char *nl = strchr(err, '\n');
@@ -70,6 +72,28 @@ static void rec_stop(void *user) {
     recorder_stats(lr->rec, &lr->frames, &lr->dropped);
     recorder_destroy(lr->rec);
     lr->rec = NULL;
+}
+#endif
+
+#ifdef QT_HAVE_DASH
+// the dashboard's s: the gains into the config file, every other byte of it kept
+static int save_gains(void *user, const PidGains gains[LOOP_COUNT], char *err, size_t errsz) {
+    const Config *cfg = user;
+    return cfg_save_gains(cfg->path, gains, err, errsz);
+}
+
+// what the dashboard shows of cfg and how it saves gains into cfg's file
+static void dash_setup_of(DashSetup *ds, const Config *cfg) {
+    *ds = (DashSetup){
+        .settings = cfg->dash,
+        .params = cfg->sim.params,
+        .tension_max = cfg->sim.safety.tension_max,
+        .config_path = cfg->path,
+        .scenario_name = cfg->scenario_name,
+        .save_gains = save_gains,
+        .save_user = (void *)cfg,
+    };
+    memcpy(ds->gains, cfg->sim.gains, sizeof ds->gains);
 }
 #endif
 
@@ -129,7 +153,9 @@ int cmd_live(int argc, char **argv, volatile sig_atomic_t *stop) {
         return 1;
     }
 
-    DashArgs args = {.cfg = &cfg, .chan = simthread_channel(st), .rec = NULL, .quit = stop};
+    DashSetup setup;
+    dash_setup_of(&setup, &cfg);
+    DashArgs args = {.setup = &setup, .chan = simthread_channel(st), .rec = NULL, .quit = stop};
 #ifdef QT_HAVE_RENDER
     LiveRec lr = {.st = st, .cfg = &cfg};
     const DashRecorder rec = {

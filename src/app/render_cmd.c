@@ -12,13 +12,14 @@
 #include <unistd.h>
 
 #include "cli.h"
-#include "sim/capture.h"
 #include "render/datadir.h"
 #include "render/encoder.h"
 #include "render/frames.h"
 #include "render/renderer.h"
 #include "render/scene.h"
 #include "render/video.h"
+#include "scenecfg.h"
+#include "sim/capture.h"
 
 static const char render_usage[] =
     "usage: " PROG " render [options]\n"
@@ -144,7 +145,7 @@ static int render_frames(Config *cfg, const RenderOpts *o, const char *data_dir,
         rc = 2;
         goto out;
     }
-    SceneDesc desc = scene_desc(cfg);
+    SceneDesc desc = scenecfg_desc(cfg);
     history_init(hist, &desc);
 
     // GL context, shaders and font before any frame
@@ -180,7 +181,7 @@ static int render_frames(Config *cfg, const RenderOpts *o, const char *data_dir,
     bool stopped = false, failed = false;
     for (; k < total; k++) {
         // the simulation at the frame's time: the last step with t <= k / fps
-        if (frames_advance(sim, frames_time(k, rs->fps)) != SIM_OK) {
+        if (snap_advance(sim, frames_time(k, rs->fps) + FRAMES_EPS) != SIM_OK) {
             stopped = true;
             break;
         }

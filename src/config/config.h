@@ -8,34 +8,11 @@
 #include <stdio.h>
 
 #include "core/sim.h"
+#include "settings.h"
 
-#define CFG_PATH_MAX  1024
 #define CFG_KEYS_MAX  128
 #define CFG_STEPS_MAX 1e12 // most steps of sim.dt in sim.duration (and in sim.control_dt)
 #define CFG_FILES_MAX 9    // the config file and up to 8 scenario files laid over it
-
-typedef enum { CAM_FIXED, CAM_FOLLOW } CameraMode;
-
-// render: headless frames (see the renderer)
-typedef struct {
-    int width, height;          // frame size [px]
-    double fps;                 // frames per second of simulation time
-    char out_dir[CFG_PATH_MAX]; // folder for frame_NNNNNN.png, relative to the working folder
-    int png_level;              // zlib level 0..9
-    int msaa;                   // multisample count: 0 (analytic edges only), 2, 4, 8
-    CameraMode camera;          // fixed window or following the drone
-    bool hud;                   // text overlay
-    bool plot;                  // tension / swing strip plot
-    double trail;               // payload trail length [s]
-} RenderSettings;
-
-// dashboard: the live terminal UI
-typedef struct {
-    double ref_step;   // x / z reference step per key press [m]
-    double rope_step;  // rope-length reference step per key press [m]
-    double refresh_hz; // screen refresh [Hz]
-    double speed;      // initial real-time factor
-} DashSettings;
 
 typedef enum { CFG_SRC_DEFAULT, CFG_SRC_FILE, CFG_SRC_SET } CfgSource;
 
@@ -109,4 +86,3 @@ void cfg_fini(Config *cfg);
 // write gains into the config file at path: only the kp, ki, kd scalars of
 // controller.pid.<loop> change, every other byte stays. Through a temporary file and a rename.
 int cfg_save_gains(const char *path, const PidGains gains[LOOP_COUNT], char *err, size_t errsz);
-

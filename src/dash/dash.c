@@ -38,7 +38,7 @@ int dash_run(const DashArgs *a, char *err, size_t errsz) {
         free(ui);
         return DASH_ERR_TERMINAL;
     }
-    ui_init(ui, a->cfg, a->chan, a->rec);
+    ui_init(ui, a->setup, a->chan, a->rec);
     View view;
     view_init(&view, unicode);
     Grid grid = {0};
@@ -49,7 +49,7 @@ int dash_run(const DashArgs *a, char *err, size_t errsz) {
     }
 
     // the screen is drawn every period, and at once after keys
-    double period = 1.0 / a->cfg->dash.refresh_hz;
+    double period = 1.0 / a->setup->settings.refresh_hz;
     double next = now_s();
     bool full = true;
     while (rc == 0 && *a->quit == 0) {

@@ -5,7 +5,8 @@
 #include <signal.h>
 #include <stddef.h>
 
-#include "config/config.h"
+#include "config/settings.h"
+#include "core/types.h"
 #include "sim/channel.h"
 
 // how the dashboard starts and stops a live PNG recording; the app wires it to the renderer.
@@ -22,8 +23,23 @@ typedef struct {
 
 enum { DASH_ERR_RUNTIME = -1, DASH_ERR_TERMINAL = -2 };
 
+// what the dashboard shows of the run besides the snapshots, and how it saves gains; the app
+// fills it from the config. The strings are the caller's and outlive the dashboard.
 typedef struct {
-    const Config *cfg;           // the loaded config (gains are saved into cfg->path)
+    DashSettings settings;      // the dashboard section of the config
+    Params params;              // the model (m_p g for the tension bar, the rotor limits)
+    double tension_max;         // overload limit [N] (safety.tension_max)
+    PidGains gains[LOOP_COUNT]; // gains as loaded: what the config file holds
+    const char *config_path;    // shown in the header; where save_gains writes
+    const char *scenario_name;  // scenario.name ("" for none)
+    // write gains into the config file (the app: cfg_save_gains into config_path). Returns 0,
+    // or -1 with a message in err. On the UI thread.
+    int (*save_gains)(void *user, const PidGains gains[LOOP_COUNT], char *err, size_t errsz);
+    void *save_user;
+} DashSetup;
+
+typedef struct {
+    const DashSetup *setup;      // what to show and how gains are saved
     Channel *chan;               // to the running simulation thread
     const DashRecorder *rec;     // NULL: the renderer is not built
     volatile sig_atomic_t *quit; // set by the app's signal handlers: the loop ends when != 0

@@ -5,8 +5,6 @@
 #include <stdbool.h>
 #include <stddef.h>
 
-#include "core/sim.h"
-
 // v right-aligned in exactly width columns with at most decimals digits after the point
 // (fewer when it does not fit, then an exponent, then '#'s); plus adds '+' to v >= 0.
 void fmt_fixed(char *buf, size_t n, double v, int width, int decimals, bool plus);

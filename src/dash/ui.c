@@ -159,29 +159,29 @@ static void adopt(Ui *ui) {
     ui->speed = s->speed;
 }
 
-void ui_init(Ui *ui, const Config *cfg, Channel *chan, const DashRecorder *rec) {
+void ui_init(Ui *ui, const DashSetup *setup, Channel *chan, const DashRecorder *rec) {
     memset(ui, 0, sizeof *ui);
-    ui->cfg = cfg;
+    ui->setup = setup;
     ui->chan = chan;
     ui->rec = rec;
     chan_latest(chan, &ui->snap);
     adopt(ui);
     ui->sent = ui->snap.cmd_seq;
-    memcpy(ui->saved, cfg->sim.gains, sizeof ui->saved);
+    memcpy(ui->saved, setup->gains, sizeof ui->saved);
     ui->epoch = ui->snap.epoch;
 }
 
 static void save_gains(Ui *ui) {
     char err[600];
     const Snapshot *s = &ui->snap;
-    if (cfg_save_gains(ui->cfg->path, s->gains, err, sizeof err) != 0) {
+    if (ui->setup->save_gains(ui->setup->save_user, s->gains, err, sizeof err) != 0) {
         ui_note(ui, NOTE_BAD, "save failed: %s", err);
         ui_flash(ui, "save failed (see events)");
         return;
     }
     memcpy(ui->saved, s->gains, sizeof ui->saved);
-    ui_note(ui, NOTE_GOOD, "gains saved to %s", ui->cfg->path);
-    ui_flash(ui, "gains saved to %s", ui->cfg->path);
+    ui_note(ui, NOTE_GOOD, "gains saved to %s", ui->setup->config_path);
+    ui_flash(ui, "gains saved to %s", ui->setup->config_path);
 }
 
 // how an event of the core's log is shown (its row in event_info says how loud)
@@ -349,8 +349,8 @@ unsigned ui_key(Ui *ui, int key) {
         ui->help = false; // any key closes the help
         return UI_REDRAW;
     }
-    const Params *p = &ui->cfg->sim.params;
-    const DashSettings *ds = &ui->cfg->dash;
+    const Params *p = &ui->setup->params;
+    const DashSettings *ds = &ui->setup->settings;
     Reference r = ui->ref;
     switch (ui_action_of(key)) {
     case ACT_NONE:

@@ -6,7 +6,6 @@
 #include <stdbool.h>
 #include <stddef.h>
 
-#include "config/config.h"
 #include "dash.h"
 #include "sim/channel.h"
 
@@ -107,7 +106,7 @@ typedef struct {
 enum { UI_REDRAW = 1, UI_QUIT = 2 };
 
 typedef struct {
-    const Config *cfg;
+    const DashSetup *setup; // the caller's, outlives the Ui
     Channel *chan;
     const DashRecorder *rec;
     double now; // wall clock [s], set by the loop before ui_key and ui_sync
@@ -144,8 +143,8 @@ typedef struct {
     unsigned long log_count;
 } Ui;
 
-// set up from cfg and the channel's first snapshot. rec may be NULL.
-void ui_init(Ui *ui, const Config *cfg, Channel *chan, const DashRecorder *rec);
+// set up from setup (kept, not copied) and the channel's first snapshot. rec may be NULL.
+void ui_init(Ui *ui, const DashSetup *setup, Channel *chan, const DashRecorder *rec);
 
 // read the latest snapshot: adopt its values when no command is in flight, take new events,
 // finish a pending save, read the recorder's counts.

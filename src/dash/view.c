@@ -4,7 +4,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "core/dynamics.h"
+#include "core/status.h"
 #include "core/numfmt.h"
 #include "fmt.h"
 
@@ -126,7 +126,7 @@ static void draw_header(View *v, const Ui *ui, Grid *g) {
         pen_put(&p, " HOLD ", STY_ALERT);
         pen_put(&p, "  ", STY_BAR);
     } else if (s->scn_steps > 0) {
-        const char *name = ui->cfg->scenario_name[0] ? ui->cfg->scenario_name : "scenario";
+        const char *name = ui->setup->scenario_name[0] ? ui->setup->scenario_name : "scenario";
         if (s->manual) {
             pen_put(&p, " MANUAL ", STY_WARN); // 'a' gives the references back
         } else {
@@ -145,7 +145,7 @@ static void draw_header(View *v, const Ui *ui, Grid *g) {
     // the config file at the right end, shortened from the left when needed
     int room = r.x + r.w - p.x - 1;
     if (room >= 8) {
-        fmt_path_tail(b, sizeof b, ui->cfg->path, room, v->unicode);
+        fmt_path_tail(b, sizeof b, ui->setup->config_path, room, v->unicode);
         grid_text_right(g, r.x + r.w - 1, r.y, b, STY_BAR);
     }
 }
@@ -239,8 +239,8 @@ static void draw_tension(View *v, const Ui *ui, Grid *g) {
     const Glyphs *gl = glyphs(v);
     Rect r = v->lay.tension;
     const Snapshot *s = &ui->snap;
-    const Params *p = &ui->cfg->sim.params;
-    double qmax = ui->cfg->sim.safety.tension_max;
+    const Params *p = &ui->setup->params;
+    double qmax = ui->setup->tension_max;
     double nominal = p->m_p * p->g;
     char b[64];
 
@@ -574,7 +574,7 @@ static double side_y(const SideMap *s, double wz) {
 static void draw_side(View *v, const Ui *ui, Grid *g) {
     Rect r = v->lay.side;
     const Snapshot *s = &ui->snap;
-    const Params *p = &ui->cfg->sim.params;
+    const Params *p = &ui->setup->params;
     Canvas *c = &v->side;
     canvas_clear(c);
     const double *st = s->s.s;
@@ -796,7 +796,8 @@ static void help_text(const Ui *ui, Action a, char *buf, size_t n) {
         snprintf(buf, n, "%s", w);
         return;
     }
-    double step = strncmp(ph, "{ref}", 5) == 0 ? ui->cfg->dash.ref_step : ui->cfg->dash.rope_step;
+    double step =
+        strncmp(ph, "{ref}", 5) == 0 ? ui->setup->settings.ref_step : ui->setup->settings.rope_step;
     const char *rest = strchr(ph, '}') + 1;
     snprintf(buf, n, "%.*s%g m%s", (int)(ph - w), w, step, rest);
 }

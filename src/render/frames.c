@@ -22,15 +22,6 @@ void frames_name(char *buf, size_t n, const char *dir, long k) {
     snprintf(buf, n, "%s/frame_%06ld.png", dir, k);
 }
 
-SimStatus frames_advance(Sim *sim, double t_frame) {
-    long total = sim_steps_total(sim);
-    while (sim->status == SIM_OK && sim->step < total &&
-           (double)(sim->step + 1) * sim->def.dt <= t_frame + FRAMES_EPS) {
-        sim_step(sim);
-    }
-    return sim->status;
-}
-
 // mkdir -p: each prefix of path in turn
 static int make_dirs(const char *dir, char *err, size_t errsz) {
     char p[4096];

@@ -4,9 +4,8 @@
 
 #include <stddef.h>
 
-#include "core/sim.h"
-
-// tolerance when comparing times on the frame grid [s]
+// tolerance when comparing times on the frame grid [s]; the batch render steps its Sim to the
+// last step with t <= frames_time(k) + FRAMES_EPS (snap_advance, sim/capture.h)
 #define FRAMES_EPS 1e-9
 
 // number of frames in duration [s] at fps: floor(duration fps + 1e-9) + 1
@@ -17,10 +16,6 @@ double frames_time(long k, double fps);
 
 // DIR/frame_NNNNNN.png for frame k
 void frames_name(char *buf, size_t n, const char *dir, long k);
-
-// step sim to the last step with t <= t_frame + FRAMES_EPS (never past its duration).
-// Returns the Sim's status: anything but SIM_OK means the run stopped (see sim->reason).
-SimStatus frames_advance(Sim *sim, double t_frame);
 
 // create dir and its parents as needed and check that files can be made in it. Returns 0,
 // or -1 with "dir: what is wrong" in err.

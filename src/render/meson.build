@@ -1,4 +1,6 @@
-# the headless renderer: the only includer of OSMesa, GL and <png.h>
+# the headless renderer: the only includer of OSMesa, GL and <png.h>. It draws snapshots with
+# a SceneDesc the app fills from the config (src/app/scenecfg.c); it sees neither the Sim nor
+# the config module
 render_lib = static_library('qtrender',
   'gl_osmesa.c', 'gl_api.c', 'gfx.c',
   'batch.c', 'font.c', 'scene.c', 'renderer.c',
@@ -9,11 +11,11 @@ render_lib = static_library('qtrender',
     '-DQT_SOURCE_DIR="' + meson.project_source_root() + '"',
     '-DQT_BUILD_DIR="' + meson.project_build_root() + '"',
   ],
-  dependencies: [config_dep, snap_dep, io_dep, osmesa_dep, png_dep, thread_dep, m_dep],
+  dependencies: [snap_dep, io_dep, osmesa_dep, png_dep, thread_dep, m_dep],
 )
 # users link OSMesa and libpng but do not see their headers
 render_dep = declare_dependency(link_with: render_lib,
-  dependencies: [config_dep, snap_dep, thread_dep, m_dep,
+  dependencies: [snap_dep, io_dep, thread_dep, m_dep,
                  osmesa_dep.partial_dependency(links: true),
                  png_dep.partial_dependency(links: true)])
 

@@ -18,8 +18,8 @@
 #define QUEUE_LEN 8
 
 struct Recorder {
-    Config cfg; // copy; rows are not used (cfg.rows NULL)
-    SceneDesc desc;
+    RenderSettings rs; // copy
+    SceneDesc desc;    // copy
     RecorderDrawer drawer;
     void *drawer_arg; // for drawer.open only
     long first_frame;
@@ -52,15 +52,15 @@ typedef struct {
 
 // llvmpipe compiles a shader on its first use: one frame of the initial state drawn and
 // thrown away, so that the first frames of a recording do not wait for it (and drop)
-static void gl_warm_up(Renderer *rd, const Config *cfg, const SceneDesc *desc) {
+static void gl_warm_up(Renderer *rd, const SceneDesc *desc) {
     SceneFrame *f = calloc(1, sizeof *f);
     unsigned char *px = malloc((size_t)desc->width * (size_t)desc->height * 4);
     if (f != NULL && px != NULL) {
-        double v[2];
-        f->s = cfg->sim.initial;
-        f->ref = cfg->sim.ref;
-        dyn_payload(&f->s, f->pay, v);
-        f->q = cfg->sim.params.m_p * cfg->sim.params.g;
+        f->s = desc->initial;
+        f->ref = desc->ref;
+        f->pay[0] = desc->pay0[0];
+        f->pay[1] = desc->pay0[1];
+        f->q = desc->params.m_p * desc->params.g;
         f->hist[0] = (HistSample){.xp = (float)f->pay[0], .zp = (float)f->pay[1], .q = (float)f->q};
         f->nhist = 1;
         char err[256];
@@ -70,12 +70,12 @@ static void gl_warm_up(Renderer *rd, const Config *cfg, const SceneDesc *desc) {
     free(px);
 }
 
-static void *gl_open(void *arg, const Config *cfg, char *err, size_t errsz) {
+static void *gl_open(void *arg, const RenderSettings *rs, const SceneDesc *desc, char *err,
+                     size_t errsz) {
     const GlArg *a = arg;
-    SceneDesc desc = scene_desc(cfg);
-    Renderer *rd = renderer_create(&desc, cfg->render.msaa, a->data_dir, err, errsz);
+    Renderer *rd = renderer_create(desc, rs->msaa, a->data_dir, err, errsz);
     if (rd != NULL) {
-        gl_warm_up(rd, cfg, &desc);
+        gl_warm_up(rd, desc);
     }
     return rd;
 }
@@ -107,7 +107,7 @@ static void *render_main(void *arg) {
 
     // the context is made here and lives on this thread
     char err[2048] = "";
-    void *self = r->drawer.open(r->drawer_arg, &r->cfg, err, sizeof err);
+    void *self = r->drawer.open(r->drawer_arg, &r->rs, &r->desc, err, sizeof err);
     pthread_mutex_lock(&r->lock);
     if (self == NULL) {
         fail_locked(r, err);
@@ -185,9 +185,9 @@ static void recorder_free(Recorder *r) {
     free(r);
 }
 
-Recorder *recorder_create_with(const Config *cfg, const RecorderDrawer *drawer, void *arg,
-                               char *err, size_t errsz) {
-    if (frames_prepare_dir(cfg->render.out_dir, err, errsz) != 0) {
+Recorder *recorder_create_with(const RenderSettings *rs, const SceneDesc *desc,
+                               const RecorderDrawer *drawer, void *arg, char *err, size_t errsz) {
+    if (frames_prepare_dir(rs->out_dir, err, errsz) != 0) {
         return NULL;
     }
     Recorder *r = calloc(1, sizeof *r);
@@ -195,24 +195,21 @@ Recorder *recorder_create_with(const Config *cfg, const RecorderDrawer *drawer, 
         snprintf(err, errsz, "out of memory");
         return NULL;
     }
-    r->cfg = *cfg;
-    r->cfg.rows = NULL;
-    r->cfg.sim.rows = NULL;
-    r->cfg.sim.nrows = 0;
-    r->desc = scene_desc(&r->cfg);
+    r->rs = *rs;
+    r->desc = *desc;
     r->drawer = *drawer;
     r->drawer_arg = arg;
     history_init(&r->hist, &r->desc);
-    r->first_frame = frames_next_free(cfg->render.out_dir);
+    r->first_frame = frames_next_free(rs->out_dir);
     r->next_index = r->first_frame;
     pthread_mutex_init(&r->lock, NULL);
     pthread_cond_init(&r->cond, NULL);
 
     EncDesc ed = {.mode = ENC_PNG,
-                  .width = cfg->render.width,
-                  .height = cfg->render.height,
-                  .png_level = cfg->render.png_level,
-                  .dir = cfg->render.out_dir};
+                  .width = rs->width,
+                  .height = rs->height,
+                  .png_level = rs->png_level,
+                  .dir = rs->out_dir};
     r->enc = enc_create(&ed, err, errsz);
     if (r->enc == NULL) {
         recorder_free(r);
@@ -243,14 +240,15 @@ Recorder *recorder_create_with(const Config *cfg, const RecorderDrawer *drawer, 
     return r;
 }
 
-Recorder *recorder_create(const Config *cfg, const char *data_dir, char *err, size_t errsz) {
+Recorder *recorder_create(const RenderSettings *rs, const SceneDesc *desc, const char *data_dir,
+                          char *err, size_t errsz) {
     char dir[4096];
     if (datadir_find(data_dir, dir, sizeof dir, err, errsz) != 0) {
         return NULL;
     }
     // gl_open reads arg on the render thread before recorder_create_with returns
     GlArg arg = {.data_dir = dir};
-    return recorder_create_with(cfg, &gl_drawer, &arg, err, errsz);
+    return recorder_create_with(rs, desc, &gl_drawer, &arg, err, errsz);
 }
 
 RecPush recorder_push(Recorder *r, const Snapshot *snap) {

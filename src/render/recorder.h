@@ -4,11 +4,11 @@
 // in a worker pool). Handing over never blocks the simulation: when the queue is full the
 // frame is dropped and counted.
 //
-//   Recorder *r = recorder_create(&cfg, NULL, err, sizeof err);  // UI or sim thread
+//   Recorder *r = recorder_create(&rs, &desc, NULL, err, sizeof err); // UI or sim thread
 //   ... on the sim thread, with a snapshot after a sim_step (every step, or each frame time):
 //   snap_capture(&snap, sim, NULL); recorder_push(r, &snap);
 //   ... anywhere: recorder_stats(r, &written, &dropped); recorder_error(r, msg, sizeof msg);
-//   recorder_destroy(r);                                         // drains, joins
+//   recorder_destroy(r);                                              // drains, joins
 //
 // Frames are numbered on from the highest frame_NNNNNN.png already in the folder, so a new
 // recording never overwrites an earlier one (recorder_first_frame says where it started).
@@ -16,7 +16,8 @@
 
 #include <stddef.h>
 
-#include "config/config.h"
+#include "config/settings.h"
+#include "scene.h"
 #include "sim/snapshot.h"
 
 typedef struct Recorder Recorder;
@@ -28,11 +29,13 @@ typedef enum {
     REC_FAILED,  // the recorder has failed (see recorder_error): nothing taken
 } RecPush;
 
-// start recording with cfg's render settings and model (copied). data_dir: the folder with
-// shaders/ and assets/, or NULL to look it up as the render command does (datadir.h).
-// Creates render.out_dir, starts the render thread and waits until its GL context, shaders
-// and font are ready. Returns NULL with a reason in err (may span lines for a shader error).
-Recorder *recorder_create(const Config *cfg, const char *data_dir, char *err, size_t errsz);
+// start recording with the render settings rs and the scene desc (both copied). data_dir: the
+// folder with shaders/ and assets/, or NULL to look it up as the render command does
+// (datadir.h). Creates rs->out_dir, starts the render thread and waits until its GL context,
+// shaders and font are ready. Returns NULL with a reason in err (may span lines for a shader
+// error).
+Recorder *recorder_create(const RenderSettings *rs, const SceneDesc *desc, const char *data_dir,
+                          char *err, size_t errsz);
 
 // offer the Sim's current state as captured in snap (snap_capture; the plot history is not
 // used); call it after every sim_step, or at least at every frame time. Frames are on the grid
@@ -66,12 +69,13 @@ void recorder_destroy(Recorder *r);
 // tests can drive the queue and the encoder without GL (and so under ThreadSanitizer
 // without Mesa's threads).
 typedef struct {
-    void *(*open)(void *arg, const Config *cfg, char *err, size_t errsz);
+    void *(*open)(void *arg, const RenderSettings *rs, const SceneDesc *desc, char *err,
+                  size_t errsz);
     int (*draw)(void *self, const void *frame, unsigned char *rgba, char *err, size_t errsz);
     void (*close)(void *self);
 } RecorderDrawer;
 
 // recorder_create with another drawer; frame points at a SceneFrame (render/scene.h). arg
 // goes to drawer->open, which runs (on the render thread) before this returns.
-Recorder *recorder_create_with(const Config *cfg, const RecorderDrawer *drawer, void *arg,
-                               char *err, size_t errsz);
+Recorder *recorder_create_with(const RenderSettings *rs, const SceneDesc *desc,
+                               const RecorderDrawer *drawer, void *arg, char *err, size_t errsz);

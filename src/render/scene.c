@@ -4,51 +4,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "core/dynamics.h"
-
-// --- description and capture -------------------------------------------------------------
-
-SceneDesc scene_desc(const Config *cfg) {
-    const SimDef *d = &cfg->sim;
-    SceneDesc desc = {
-        .width = cfg->render.width,
-        .height = cfg->render.height,
-        .fps = cfg->render.fps,
-        .camera = cfg->render.camera,
-        .hud = cfg->render.hud,
-        .plot = cfg->render.plot,
-        .trail = cfg->render.trail,
-        .tension_max = d->safety.tension_max,
-        .params = d->params,
-        .initial = d->initial,
-        .ref = d->ref,
-        .ground_z = d->params.ground ? d->params.ground_z : 0.0,
-        .has_target = d->target_x != d->pad_x,
-        .target_x = d->target_x,
-    };
-    // the box of every reference the schedule will fly, the package hanging under it
-    Reference r = d->ref;
-    double *f = desc.fit;
-    f[0] = f[1] = r.x;
-    f[2] = f[3] = r.z;
-    for (int k = -1; k < d->scenario.nsteps; k++) {
-        if (k >= 0) {
-            const ScnStep *st = &d->scenario.steps[k];
-            r.x = st->has[0] ? st->target[0] : r.x;
-            r.z = st->has[1] ? st->target[1] : r.z;
-            r.l = st->has[2] ? st->target[2] : r.l;
-        }
-        f[0] = fmin(f[0], r.x);
-        f[1] = fmax(f[1], r.x);
-        f[2] = fmin(f[2], fmax(r.z - r.l, desc.ground_z));
-        f[3] = fmax(f[3], r.z);
-    }
-    if (desc.has_target) {
-        f[0] = fmin(f[0], desc.target_x);
-        f[1] = fmax(f[1], desc.target_x);
-    }
-    return desc;
-}
+// --- capture -------------------------------------------------------------
 
 // the ring holds one sample fewer than a frame carries: the current one is added on copy
 #define RING_CAP (SCENE_HIST_MAX - 1)
@@ -165,8 +121,7 @@ Camera scene_camera(const SceneDesc *desc, const SceneFrame *f) {
     // fixed: the initial state, the references and the target, with the ground when near
     const State *s0 = &desc->initial;
     const Reference *r = &desc->ref;
-    double p0[2], v0[2];
-    dyn_payload(s0, p0, v0);
+    const double *p0 = desc->pay0;
     const double *fb = desc->fit; // and every reference of the scenario
     double xmin = fmin(fmin(s0->s[ST_XQ], r->x), fb[0]) - side;
     double xmax = fmax(fmax(s0->s[ST_XQ], r->x), fb[1]) + side;

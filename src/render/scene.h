@@ -6,7 +6,11 @@
 #include <stdbool.h>
 
 #include "batch.h"
-#include "config/config.h"
+#include "config/settings.h"
+#include "core/ctrlview.h"
+#include "core/events.h"
+#include "core/status.h"
+#include "core/types.h"
 #include "font.h"
 #include "sim/snapshot.h"
 
@@ -14,7 +18,7 @@
 #define SCENE_EVENTS      3    // latest events the HUD lists
 #define SCENE_PLOT_WINDOW 10.0 // time span of the strip plot [s]
 
-// the run's constants the scene needs; from scene_desc()
+// the run's constants the scene needs; the app fills them from the config (src/app/scenecfg.c)
 typedef struct {
     int width, height;  // frame size [px]
     double fps;         // frames per second of simulation time
@@ -24,15 +28,13 @@ typedef struct {
     double tension_max; // overload limit [N]
     Params params;      // model (arm, masses for the hover thrust, the ground)
     State initial;      // for fitting the fixed camera
+    double pay0[2];     // the payload at the initial state [m] (dyn_payload)
     Reference ref;      // references at t = 0
     double fit[4];      // every reference the scenario will fly: x min, x max, z min, z max [m]
     double ground_z;    // where the ground is drawn: world.ground, or 0 without one [m]
     bool has_target;    // world.target_x is a place of its own (else: under the x reference)
     double target_x;    // delivery target [m]
 } SceneDesc;
-
-// the scene settings of a config: render section, model, initial state, references, safety
-SceneDesc scene_desc(const Config *cfg);
 
 // everything one frame shows, copied out of a Snapshot (no pointers into it)
 typedef struct {

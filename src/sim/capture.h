@@ -15,6 +15,11 @@ void snap_history_step(SnapHistory *h, const Sim *sim);
 // add the sample of sim's current state, due or not. On the thread owning sim.
 void snap_history_push(SnapHistory *h, const Sim *sim);
 
+// step sim to the last step with t <= t_end (never past its duration): a frame's moment for the
+// batch render (t_end = frame time + FRAMES_EPS). Returns the Sim's status: anything but SIM_OK
+// means the run stopped (see sim->reason). On the thread owning sim.
+SimStatus snap_advance(Sim *sim, double t_end);
+
 // copy sim's current state into out, with the samples of h (NULL: none). The fields the
 // simulation thread sets (seq .. hook_frames) are left as they are. On the thread owning sim.
 void snap_capture(Snapshot *out, const Sim *sim, const SnapHistory *h);

@@ -104,3 +104,12 @@ void snap_capture(Snapshot *out, const Sim *sim, const SnapHistory *h) {
         memcpy(out->hist, h->ring, sizeof out->hist);
     }
 }
+
+SimStatus snap_advance(Sim *sim, double t_end) {
+    long total = sim_steps_total(sim);
+    while (sim->status == SIM_OK && sim->step < total &&
+           (double)(sim->step + 1) * sim->def.dt <= t_end) {
+        sim_step(sim);
+    }
+    return sim->status;
+}

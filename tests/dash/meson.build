@@ -3,7 +3,7 @@
 
 test_text = executable('test_dash_text', 'test_text.c',
   include_directories: inc,
-  dependencies: [dash_dep],
+  dependencies: [dash_dep, config_dep],
 )
 test('dash_text', test_text, suite: 'dash',
   env: ['QT_CONFIG_YAML=' + (meson.project_source_root() / 'config.yaml')],

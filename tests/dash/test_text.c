@@ -335,6 +335,26 @@ static void hover_config(Config *cfg) {
     snprintf(cfg->path, sizeof cfg->path, "config.yaml");
 }
 
+// the gains into cfg's file, as the app's saver does
+static int save_gains(void *user, const PidGains gains[LOOP_COUNT], char *err, size_t errsz) {
+    const Config *c = user;
+    return cfg_save_gains(c->path, gains, err, errsz);
+}
+
+// what the app hands the dashboard for cfg (one at a time: the next call replaces it)
+static const DashSetup *setup_of(const Config *cfg) {
+    static DashSetup ds;
+    ds = (DashSetup){.settings = cfg->dash,
+                     .params = cfg->sim.params,
+                     .tension_max = cfg->sim.safety.tension_max,
+                     .config_path = cfg->path,
+                     .scenario_name = cfg->scenario_name,
+                     .save_gains = save_gains,
+                     .save_user = (void *)cfg};
+    memcpy(ds.gains, cfg->sim.gains, sizeof ds.gains);
+    return &ds;
+}
+
 // publish a snapshot of a Sim initialised from cfg
 static void publish_sim(Channel *ch, const Config *cfg, void (*tweak)(Snapshot *)) {
     static Sim sim;
@@ -388,7 +408,7 @@ static void draw_screen(bool unicode, int cols, int rows, void (*tweak)(Snapshot
     hover_config(&cfg);
     Channel *ch = chan_create();
     publish_sim(ch, &cfg, tweak);
-    ui_init(ui, &cfg, ch, NULL);
+    ui_init(ui, setup_of(&cfg), ch, NULL);
     View v;
     view_init(&v, unicode);
     grid_init(g, cols, rows);
@@ -535,7 +555,7 @@ static void test_screen_help(void) {
     Channel *ch = chan_create();
     publish_sim(ch, &cfg, NULL);
     Ui *ui = &the_ui;
-    ui_init(ui, &cfg, ch, NULL);
+    ui_init(ui, setup_of(&cfg), ch, NULL);
     ENSURE(ui_key(ui, '?') & UI_REDRAW);
     ENSURE(ui->help);
     View v;
@@ -565,7 +585,7 @@ static void test_keys_send_commands(void) {
     Channel *ch = chan_create();
     publish_sim(ch, &cfg, NULL);
     Ui *ui = &the_ui;
-    ui_init(ui, &cfg, ch, NULL);
+    ui_init(ui, setup_of(&cfg), ch, NULL);
     SimCmd c[CHAN_QUEUE];
 
     // three presses of the right arrow: 0.5, 1.0, 1.5, shown at once
@@ -697,7 +717,7 @@ static void test_save_waits_for_the_sim(void) {
     Channel *ch = chan_create();
     publish_sim(ch, &cfg, NULL);
     Ui *ui = &the_ui;
-    ui_init(ui, &cfg, ch, NULL);
+    ui_init(ui, setup_of(&cfg), ch, NULL);
     ui_key(ui, '+'); // x.kp 0.2 -> 0.24, not yet applied
     ui_key(ui, 's');
     ui_sync(ui);
@@ -730,7 +750,7 @@ static void test_events_listed(void) {
     Channel *ch = chan_create();
     publish_sim(ch, &cfg, NULL);
     Ui *ui = &the_ui;
-    ui_init(ui, &cfg, ch, NULL);
+    ui_init(ui, setup_of(&cfg), ch, NULL);
 
     // two events, the second still open
     Snapshot *s = chan_back(ch);
@@ -805,7 +825,7 @@ static void test_recording(void) {
     FakeRec f = {0};
     DashRecorder rec = {fake_start, fake_stop, fake_stats, &f};
     Ui *ui = &the_ui;
-    ui_init(ui, &cfg, ch, &rec);
+    ui_init(ui, setup_of(&cfg), ch, &rec);
     ui_key(ui, 'f');
     ENSURE(ui->recording && f.starts == 1);
     ui_sync(ui);

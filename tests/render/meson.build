@@ -6,18 +6,18 @@ render_test_env = {
   'LSAN_OPTIONS': lsan_options,
 }
 
-test_render = executable('test_render', 'test_render.c',
+test_render = executable('test_render', 'test_render.c', scenecfg_src,
   include_directories: inc,
   c_args: render_test_args,
-  dependencies: [render_dep, m_dep],
+  dependencies: [render_dep, config_dep, m_dep],
 )
 test('render', test_render, env: render_test_env, depends: quadtether, suite: 'render',
   timeout: 300)
 
-test_recorder = executable('test_recorder', 'test_recorder.c',
+test_recorder = executable('test_recorder', 'test_recorder.c', scenecfg_src,
   include_directories: inc,
   c_args: render_test_args,
-  dependencies: [render_dep, thread_dep, m_dep],
+  dependencies: [render_dep, config_dep, thread_dep, m_dep],
 )
 test('recorder', test_recorder, env: render_test_env, suite: ['render', 'threads'],
   timeout: 300)

@@ -20,6 +20,7 @@
 #include "render/pngio.h"
 #include "render/recorder.h"
 #include "render/renderer.h"
+#include "app/scenecfg.h"
 #include "render/scene.h"
 #include "sim/capture.h"
 
@@ -66,6 +67,13 @@ static void small_config(Config *cfg, const char *out, double fps) {
     snprintf(cfg->render.out_dir, sizeof cfg->render.out_dir, "%s", out);
 }
 
+// the scene description the app makes of cfg (the recorder copies it)
+static const SceneDesc *desc_of(const Config *cfg) {
+    static SceneDesc desc;
+    desc = scenecfg_desc(cfg);
+    return &desc;
+}
+
 // --- a stand-in drawer: the frame's time as pixels, held back until released ----------------
 
 typedef struct {
@@ -76,12 +84,14 @@ typedef struct {
     int w, h;
 } Fake;
 
-static void *fake_open(void *arg, const Config *cfg, char *err, size_t errsz) {
+static void *fake_open(void *arg, const RenderSettings *rs, const SceneDesc *desc, char *err,
+                       size_t errsz) {
+    (void)desc;
     (void)err;
     (void)errsz;
     Fake *f = arg;
-    f->w = cfg->render.width;
-    f->h = cfg->render.height;
+    f->w = rs->width;
+    f->h = rs->height;
     return f;
 }
 
@@ -170,7 +180,8 @@ static void test_queue_drops_when_full(void) {
     pthread_mutex_init(&fake.lock, NULL);
     pthread_cond_init(&fake.cond, NULL);
     char err[1024];
-    Recorder *rec = recorder_create_with(&cfg, &fake_drawer, &fake, err, sizeof err);
+    Recorder *rec =
+        recorder_create_with(&cfg.render, desc_of(&cfg), &fake_drawer, &fake, err, sizeof err);
     if (rec == NULL) {
         fprintf(stderr, "  %s\n", err);
     }
@@ -232,7 +243,8 @@ static void test_keeps_up_and_numbers_on(void) {
     pthread_mutex_init(&fake.lock, NULL);
     pthread_cond_init(&fake.cond, NULL);
     char err[1024];
-    Recorder *rec = recorder_create_with(&cfg, &fake_drawer, &fake, err, sizeof err);
+    Recorder *rec =
+        recorder_create_with(&cfg.render, desc_of(&cfg), &fake_drawer, &fake, err, sizeof err);
     ENSURE(rec != NULL);
     ENSURE(recorder_first_frame(rec) == 5);
     // 2 s offered step by step: 41 frames due; the pushes are slow enough to all fit when
@@ -283,7 +295,8 @@ static void test_failure_is_reported(void) {
     pthread_mutex_init(&fake.lock, NULL);
     pthread_cond_init(&fake.cond, NULL);
     char err[1024];
-    Recorder *rec = recorder_create_with(&cfg, &fake_drawer, &fake, err, sizeof err);
+    Recorder *rec =
+        recorder_create_with(&cfg.render, desc_of(&cfg), &fake_drawer, &fake, err, sizeof err);
     ENSURE(rec != NULL);
     // the folder disappears under the recorder: writes fail and say so
     harness_remove_tree(out);
@@ -327,11 +340,12 @@ static void test_create_errors(void) {
     small_config(&cfg, out, 30.0);
     char err[1024];
     Fake fake = {.hold = false};
-    ENSURE(recorder_create_with(&cfg, &fake_drawer, &fake, err, sizeof err) == NULL);
+    ENSURE(recorder_create_with(&cfg.render, desc_of(&cfg), &fake_drawer, &fake, err, sizeof err) ==
+           NULL);
     ENSURE_CONTAINS(err, "cannot create folder");
     // a data folder without shaders
     small_config(&cfg, dir, 30.0);
-    ENSURE(recorder_create(&cfg, dir, err, sizeof err) == NULL);
+    ENSURE(recorder_create(&cfg.render, desc_of(&cfg), dir, err, sizeof err) == NULL);
     ENSURE_CONTAINS(err, "no shaders");
     harness_remove_tree(dir);
 }
@@ -361,7 +375,7 @@ static void test_with_gl(void) {
     cfg.render.height = 180;
     cfg.render.fps = 30;
     snprintf(cfg.render.out_dir, sizeof cfg.render.out_dir, "%s", dir);
-    Recorder *rec = recorder_create(&cfg, QT_SOURCE_DIR, err, sizeof err);
+    Recorder *rec = recorder_create(&cfg.render, desc_of(&cfg), QT_SOURCE_DIR, err, sizeof err);
     if (rec == NULL) {
         fprintf(stderr, "  %s\n", err);
     }
@@ -404,7 +418,7 @@ static void test_gl_matches_batch(void) {
     long frames = frames_count(cfg.sim.duration, cfg.render.fps);
 
     // live: every step offered, waiting for each queued frame to be written
-    Recorder *rec = recorder_create(&cfg, QT_SOURCE_DIR, err, sizeof err);
+    Recorder *rec = recorder_create(&cfg.render, desc_of(&cfg), QT_SOURCE_DIR, err, sizeof err);
     ENSURE(rec != NULL);
     Sim *sim = malloc(sizeof *sim);
     ENSURE(sim != NULL && sim_init(sim, &cfg.sim) == 0);
@@ -429,7 +443,7 @@ static void test_gl_matches_batch(void) {
 
     // batch: the render command's loop
     ENSURE(frames_prepare_dir(batch, err, sizeof err) == 0);
-    SceneDesc desc = scene_desc(&cfg);
+    SceneDesc desc = scenecfg_desc(&cfg);
     Renderer *rd = renderer_create(&desc, 0, QT_SOURCE_DIR, err, sizeof err);
     ENSURE(rd != NULL);
     History *h = malloc(sizeof *h);
@@ -442,7 +456,7 @@ static void test_gl_matches_batch(void) {
     bool ok = true;
     for (long k = 0; k < frames && ok; k++) {
         char path[700];
-        ok = frames_advance(sim, frames_time(k, cfg.render.fps)) == SIM_OK;
+        ok = snap_advance(sim, frames_time(k, cfg.render.fps) + FRAMES_EPS) == SIM_OK;
         snap_capture(snap, sim, NULL);
         history_add(h, snap);
         scene_capture(f, snap, h);

@@ -24,6 +24,7 @@
 #include "render/gl_context.h"
 #include "render/pngio.h"
 #include "render/renderer.h"
+#include "app/scenecfg.h"
 #include "render/scene.h"
 #include "sim/capture.h"
 
@@ -177,7 +178,7 @@ static void test_known_frame_colours(void) {
     cfg.sim.initial.s[ST_ZQ] = 5.0;
     cfg.sim.initial.s[ST_L] = 0.6;
     cfg.sim.ref = (Reference){.x = 2.0, .z = 6.0, .l = 0.6};
-    SceneDesc desc = scene_desc(&cfg);
+    SceneDesc desc = scenecfg_desc(&cfg);
     desc.camera = CAM_FOLLOW; // close enough that the drone is drawn to scale
     desc.hud = false;
     desc.plot = false;
@@ -329,7 +330,7 @@ static void test_frame_schedule(void) {
         if (i == 0 || cases[i].fps != cases[i - 1].fps || cases[i].k < cases[i - 1].k) {
             sim_reset(sim);
         }
-        ENSURE(frames_advance(sim, frames_time(cases[i].k, cases[i].fps)) == SIM_OK);
+        ENSURE(snap_advance(sim, frames_time(cases[i].k, cases[i].fps) + FRAMES_EPS) == SIM_OK);
         if (sim->step != cases[i].step) {
             fprintf(stderr, "  fps %g frame %ld: step %ld, expected %ld\n", cases[i].fps,
                     cases[i].k, sim->step, cases[i].step);
