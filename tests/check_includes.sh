@@ -15,16 +15,29 @@ c11='assert.h ctype.h errno.h fenv.h float.h inttypes.h limits.h locale.h math.h
 posix='dirent.h fcntl.h langinfo.h spawn.h strings.h unistd.h sys/stat.h sys/types.h
        sys/wait.h signal.h pthread.h sys/time.h'
 
-# module: the project headers it may include (a folder/ is every header in it)
+# module: the project headers it may include (a folder/ is every header in it). A viewer's
+# row names single headers; each of them may itself include only what that row allows (checked
+# below, through every include it makes), so an allowed header cannot open a way to the rest.
+#   core: libc and libm only. io: libc and POSIX only.
+#   config: the core's model (it fills a SimDef) and io (saving gains, writing outputs).
+#   sim: the core (the thread steps a Sim; capture.h fills snapshots from it).
+#   dash, render: sim/snapshot.h (dash also sim/channel.h), core's plain types and events,
+#   and these, each for one reason:
+#     core/status.h    SimStatus, Tether and the settle bands: a Snapshot carries them
+#     core/ctrlview.h  CtrlView, what a controller shows: a Snapshot carries it
+#     core/numfmt.h    (dash) a gain is shown in the same shortest form the config file gets
+#     config/settings.h  DashSettings, RenderSettings: plain data, no yaml, no functions
+#     io/              (render) frames and videos are written through the output registry
+#   app: everything; it wires the config, the Sim and the viewers together.
 declare -A sees=(
     [core]=''
     [io]=''
     [config]='core/ io/'
     [sim]='core/'
-    [dash]='sim/channel.h sim/snapshot.h core/types.h core/events.h core/pid.h core/ctrlview.h
-            core/numfmt.h config/settings.h'
-    [render]='sim/snapshot.h core/types.h core/events.h core/pid.h core/ctrlview.h
-              core/numfmt.h config/settings.h io/'
+    [dash]='sim/channel.h sim/snapshot.h core/types.h core/events.h core/status.h
+            core/ctrlview.h core/numfmt.h config/settings.h'
+    [render]='sim/snapshot.h core/types.h core/events.h core/status.h core/ctrlview.h
+              config/settings.h io/'
     [app]='core/ io/ config/ sim/ dash/ render/'
 )
 # module: the system headers it may include beyond C11
@@ -47,6 +60,16 @@ declare -A only_in=(
 )
 
 fail=0
+# may module $1 include project header $2 (as written, "dir/name.h")?
+allowed() { # mod header
+    local s
+    [[ ${2%%/*} == "$1" ]] && return 0
+    for s in ${sees[$1]}; do
+        [[ $s == */ && $2 == "$s"* ]] && return 0
+        [[ $s == "$2" ]] && return 0
+    done
+    return 1
+}
 word_in() { # word list...
     local w=$1 x
     shift
@@ -68,13 +91,7 @@ while IFS= read -r -d '' f; do
                 fail=1
                 continue
             fi
-            ok=1
-            [[ ${h%%/*} == "$mod" ]] && ok=0
-            for s in ${sees[$mod]}; do
-                [[ $s == */ && $h == "$s"* ]] && ok=0
-                [[ $s == "$h" ]] && ok=0
-            done
-            if ((ok)); then
+            if ! allowed "$mod" "$h"; then
                 echo "$f:$n: $mod/ may not include \"$h\" (it sees: $(echo ${sees[$mod]:-only itself}))"
                 fail=1
             fi
@@ -89,5 +106,31 @@ while IFS= read -r -d '' f; do
         fi
     done <"$f"
 done < <(find . -name '*.[ch]' -printf '%P\0' | sort -z)
+# the single headers a row names: what they include, and what that includes, on to the end,
+# must be allowed to the row's module too
+for mod in "${!sees[@]}"; do
+    todo=()
+    for s in ${sees[$mod]}; do
+        [[ $s == */ ]] || todo+=("$s")
+    done
+    declare -A seen=()
+    while ((${#todo[@]})); do
+        h=${todo[0]}
+        todo=("${todo[@]:1}")
+        [[ -v "seen[$h]" ]] && continue
+        seen[$h]=1
+        [[ -f $h ]] || { echo "check_includes.sh: $mod's row names $h, which does not exist"; fail=1; continue; }
+        while IFS= read -r inc; do
+            [[ $inc == */* ]] || inc=${h%%/*}/$inc
+            if ! allowed "$mod" "$inc"; then
+                echo "$h includes \"$inc\", which $mod/ may not see (through $mod's row)"
+                fail=1
+            elif [[ ${inc%%/*} != "$mod" ]]; then
+                todo+=("$inc")
+            fi
+        done < <(sed -n 's/^[[:space:]]*#[[:space:]]*include[[:space:]]*"\([^"]*\)".*/\1/p' "$h")
+    done
+    unset seen
+done
 ((fail)) && exit 1
 echo "check_includes: every include within its module's walls"

@@ -23,6 +23,12 @@ foreach name, deps : core_suites
   test(name, exe, suite: 'core', timeout: 120)
 endforeach
 
+# the module walls: every #include against the table in check_includes.sh
+test('check_includes', find_program('check_includes.sh'),
+  args: [meson.project_source_root() / 'src'],
+  suite: 'core',
+)
+
 test('cli', find_program('test_cli.sh'),
   args: [quadtether.full_path(), meson.project_source_root()],
   depends: quadtether,
