@@ -4,8 +4,8 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "core/status.h"
 #include "core/numfmt.h"
+#include "core/status.h"
 #include "fmt.h"
 
 #define DEG       (180.0 / QT_PI)
