@@ -6,6 +6,9 @@
 #include <string.h>
 
 void numfmt_double(double v, char *buf, size_t n) {
+    if (buf == NULL || n == 0) {
+        return; // nowhere to write
+    }
     int prec = 1;
     for (; prec <= 17; prec++) {
         snprintf(buf, n, "%.*g", prec, v);
