@@ -1,4 +1,4 @@
-#include "snapshot.h"
+#include "capture.h"
 
 #include <float.h>
 #include <math.h>
@@ -103,4 +103,13 @@ void snap_capture(Snapshot *out, const Sim *sim, const SnapHistory *h) {
     if (h != NULL) {
         memcpy(out->hist, h->ring, sizeof out->hist);
     }
+}
+
+SimStatus snap_advance(Sim *sim, double t_end) {
+    long total = sim_steps_total(sim);
+    while (sim->status == SIM_OK && sim->step < total &&
+           (double)(sim->step + 1) * sim->def.dt <= t_end) {
+        sim_step(sim);
+    }
+    return sim->status;
 }
