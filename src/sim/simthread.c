@@ -125,6 +125,20 @@ static void rtf_sample(SimThread *st, int64_t now) {
     st->rtf = dns > 0 ? (double)dsteps * st->sim.def.dt / ((double)dns * 1e-9) : 0.0;
 }
 
+long simthread_due(double speed, double dt, int64_t anchor_ns, int64_t now_ns, long done,
+                   int64_t period_ns, bool *stalled) {
+    double owed = speed * (double)(now_ns - anchor_ns) * 1e-9 / dt;
+    long due = (long)floor(owed + 1e-9) - done;
+    long per_tick = (long)ceil(speed * (double)period_ns * 1e-9 / dt);
+    *stalled = false;
+    if (due > 2 * per_tick + 1) {
+        // stalled (stopped process, slow machine): do one tick's worth, forget the rest
+        due = per_tick;
+        *stalled = true;
+    }
+    return due;
+}
+
 // the steps due at now, taken with a wall-time budget of most of one tick
 static void advance(SimThread *st, int64_t now, int64_t period) {
     if (st->speed == SPEED_MAX) {
@@ -139,16 +153,9 @@ static void advance(SimThread *st, int64_t now, int64_t period) {
         } while (mono_ns() < end);
         return;
     }
-    double dt = st->sim.def.dt;
-    double owed = st->speed * (double)(now - st->anchor_ns) * 1e-9 / dt;
-    long due = (long)floor(owed + 1e-9) - st->steps_since_anchor;
-    long per_tick = (long)ceil(st->speed * (double)period * 1e-9 / dt);
     bool drop = false;
-    if (due > 2 * per_tick + 1) {
-        // stalled (stopped process, slow machine): do one tick's worth, forget the rest
-        due = per_tick;
-        drop = true;
-    }
+    long due = simthread_due(st->speed, st->sim.def.dt, st->anchor_ns, now, st->steps_since_anchor,
+                             period, &drop);
     int64_t budget_end = now + period * 3 / 4;
     for (long i = 0; i < due; i++) {
         if (step_once(st) != SIM_OK) {

@@ -6,6 +6,7 @@
 
 #include <stdbool.h>
 #include <stddef.h>
+#include <stdint.h>
 
 #include "channel.h"
 #include "core/sim.h"
@@ -38,3 +39,11 @@ int simthread_hook_on(SimThread *st, FrameHookFn fn, void *user, double fps);
 // any thread but the sim's: stop calling the hook; when this returns, the hook is not running
 // and will not be called again.
 void simthread_hook_off(SimThread *st);
+
+// the pacing rule, pure (the thread calls it every tick): how many steps of dt [s] are due at
+// now_ns for a run at speed (> 0) counted from anchor_ns, with done steps taken since. A tick
+// of period_ns takes at most about one tick's worth; when more than two ticks' worth is owed
+// (a stopped process, a slow machine) only one tick's worth is due and *stalled is set, so
+// the caller starts counting afresh rather than bursting to catch up.
+long simthread_due(double speed, double dt, int64_t anchor_ns, int64_t now_ns, long done,
+                   int64_t period_ns, bool *stalled);

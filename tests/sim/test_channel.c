@@ -3,6 +3,7 @@
 // reset, speed and the frame hook.
 #include <math.h>
 #include <pthread.h>
+#include <sched.h>
 #include <stdatomic.h>
 #include <stdio.h>
 #include <string.h>
@@ -47,9 +48,18 @@ static void fill(Snapshot *s, unsigned long n) {
     snprintf(s->reason, sizeof s->reason, "%lu", n);
 }
 
+static atomic_ulong reader_reads; // copies the reader has made so far
+
 static void *publisher(void *arg) {
     Channel *ch = arg;
     for (unsigned long n = 1; n <= PUBLISHES; n++) {
+        if (n == PUBLISHES) {
+            // the last one only once the reader has copied some while we published, so the
+            // test reads concurrently however the threads are scheduled
+            while (atomic_load(&reader_reads) < 2) {
+                sched_yield();
+            }
+        }
         fill(chan_back(ch), n);
         chan_publish(ch);
     }
@@ -66,6 +76,7 @@ static void test_no_torn_snapshot(void) {
     pthread_t th;
     ENSURE(pthread_create(&th, NULL, publisher, ch) == 0);
     unsigned long last = 0, reads = 0, torn = 0, backwards = 0;
+    atomic_store(&reader_reads, 0);
     do {
         chan_latest(ch, &seen);
         double v = (double)seen.seq;
@@ -82,6 +93,7 @@ static void test_no_torn_snapshot(void) {
         backwards += seen.seq < last;
         last = seen.seq;
         reads++;
+        atomic_store(&reader_reads, reads);
     } while (last < PUBLISHES);
     pthread_join(th, NULL);
     ENSURE(torn == 0);
@@ -245,6 +257,34 @@ static void test_pause_step_reset(void) {
     simthread_destroy(st);
 }
 
+// the pacing rule itself, with no clock: what is due follows speed x elapsed wall time, a
+// stall is forgiven rather than caught up
+static void test_pacing_rule(void) {
+    const int64_t ms = 1000000, period = 1000 * ms / 60; // one tick at 60 Hz
+    bool stalled = true;
+    // 1x, 1 ms steps: one tick owes 16 steps, the next tick 17 more (16.67 ms a tick)
+    ENSURE(simthread_due(1.0, 1e-3, 0, period, 0, period, &stalled) == 16);
+    ENSURE(!stalled);
+    ENSURE(simthread_due(1.0, 1e-3, 0, 2 * period, 16, period, &stalled) == 17);
+    // nothing owed right at the anchor, nothing owed again once taken
+    ENSURE(simthread_due(1.0, 1e-3, 5 * ms, 5 * ms, 0, period, &stalled) == 0);
+    ENSURE(simthread_due(1.0, 1e-3, 0, 40 * ms, 40, period, &stalled) == 0);
+    // 2x owes twice as much, 0.1x a tenth (rounded down: a step is due once it is whole)
+    ENSURE(simthread_due(2.0, 1e-3, 0, 30 * ms, 0, period, &stalled) == 60);
+    ENSURE(simthread_due(0.1, 1e-3, 0, 30 * ms, 0, period, &stalled) == 3);
+    ENSURE(simthread_due(1.0, 1e-3, 0, 1000 * ms, 999, period, &stalled) == 1);
+    // a stall of 0.6 s owes 600 steps: only one tick's worth (17) is due, and it says so
+    ENSURE(simthread_due(1.0, 1e-3, 0, 600 * ms, 0, period, &stalled) == 17);
+    ENSURE(stalled);
+    // just within two ticks' worth plus one is still caught up
+    ENSURE(simthread_due(1.0, 1e-3, 0, 35 * ms, 0, period, &stalled) == 35);
+    ENSURE(!stalled);
+}
+
+// the real thread against the real clock. Only what load cannot break is asserted: the run
+// never gets ahead of speed x wall time, a pause holds it exactly, a resume does not burst,
+// snapshots come no faster than about 60 Hz, and it moves at all. (How fast it keeps up on a
+// busy machine is not a test; BENCHMARKS.md has the dashboard's figures.)
 static void test_real_time_pacing(void) {
     SimDef d = hover_def();
     char err[256];
@@ -253,40 +293,42 @@ static void test_real_time_pacing(void) {
     ENSURE(simthread_start(st, err, sizeof err) == 0);
     Channel *ch = simthread_channel(st);
 
-    // 1x: sim time follows the wall clock
-    double w0 = now_s();
+    // 1x: sim time never runs ahead of the wall clock (one step and one tick of slack)
     chan_latest(ch, &snap);
-    double t0 = snap.t;
-    sleep_s(0.6);
-    chan_latest(ch, &snap);
-    double dw = now_s() - w0, dt = snap.t - t0;
-    ENSURE_NEAR(dt, dw, 0.1);
-    ENSURE_NEAR(snap.rtf, 1.0, 0.15);
+    double w0 = now_s(), t0 = snap.t;
     unsigned long seq0 = snap.seq;
     sleep_s(0.5);
     chan_latest(ch, &snap);
-    // snapshots come at about 60 Hz, not once per step
-    ENSURE(snap.seq - seq0 > 15 && snap.seq - seq0 < 45);
+    double dw = now_s() - w0, dt = snap.t - t0;
+    ENSURE(dt > 0.0);
+    ENSURE(dt <= dw + 0.02);
+    ENSURE(snap.rtf <= 1.15);
+    // snapshots at about 60 Hz, not once per step
+    ENSURE(snap.seq > seq0 && (double)(snap.seq - seq0) <= 60.0 * dw + 3.0);
 
     // paused for a while, then resumed: no burst to catch up
     send_sync(st, (SimCmd){.kind = CMD_PAUSE, .paused = true});
+    chan_latest(ch, &snap);
     double tp = snap.t;
-    sleep_s(0.4);
+    sleep_s(0.3);
     chan_latest(ch, &snap);
     ENSURE_NEAR(snap.t, tp, 0.0);
     send_sync(st, (SimCmd){.kind = CMD_PAUSE, .paused = false});
     w0 = now_s();
     sleep_s(0.2);
     chan_latest(ch, &snap);
-    ENSURE(snap.t - tp < now_s() - w0 + 0.08);
+    ENSURE(snap.t - tp <= now_s() - w0 + 0.02);
 
-    // 2x: twice as fast
+    // 2x: the request is applied and never outrun
     send_sync(st, (SimCmd){.kind = CMD_SPEED, .speed = 2.0});
+    chan_latest(ch, &snap);
+    ENSURE_NEAR(snap.speed, 2.0, 0.0);
     w0 = now_s();
     t0 = snap.t;
-    sleep_s(0.5);
+    sleep_s(0.3);
     chan_latest(ch, &snap);
-    ENSURE_NEAR((snap.t - t0) / (now_s() - w0), 2.0, 0.3);
+    ENSURE(snap.t > t0);
+    ENSURE(snap.t - t0 <= 2.0 * (now_s() - w0) + 0.04);
     simthread_destroy(st);
 }
 
@@ -352,10 +394,15 @@ static void test_bad_definition(void) {
 }
 
 static const TestCase cases[] = {
-    {"no_torn_snapshot", test_no_torn_snapshot},       {"order_kept", test_order_kept},
-    {"full_queue_reported", test_full_queue_reported}, {"pause_step_reset", test_pause_step_reset},
-    {"real_time_pacing", test_real_time_pacing},       {"frame_hook", test_frame_hook},
-    {"bad_definition", test_bad_definition},           {0},
+    {"no_torn_snapshot", test_no_torn_snapshot},
+    {"order_kept", test_order_kept},
+    {"full_queue_reported", test_full_queue_reported},
+    {"pause_step_reset", test_pause_step_reset},
+    {"pacing_rule", test_pacing_rule},
+    {"real_time_pacing", test_real_time_pacing},
+    {"frame_hook", test_frame_hook},
+    {"bad_definition", test_bad_definition},
+    {0},
 };
 
 int main(int argc, char **argv) {
