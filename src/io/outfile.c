@@ -24,8 +24,11 @@ enum {
 
 static atomic_int slot_state[IO_SLOTS];
 static char slot_path[IO_SLOTS][IO_PATH_MAX];
-// set by io_remove_pending: a file created after the handler's sweep removes itself
+// set by io_remove_pending: no temporary file is created from then on
 static atomic_int dying;
+// threads between deciding to create a temporary file and registering it: the handler waits
+// for them before its sweep, so a file another thread is creating is swept too
+static atomic_int creating;
 static atomic_uint name_counter;
 // a stdout error already reported by io_out_commit
 static bool stdout_reported;
@@ -47,7 +50,12 @@ static void slot_release(int slot) {
 }
 
 void io_remove_pending(void) {
+    // every creation either sees dying and gives up, or is counted in creating before we
+    // look: wait (briefly, bounded) for those to be registered, then sweep
     atomic_store(&dying, 1);
+    for (int waited = 0; atomic_load(&creating) > 0 && waited < 100; waited++) {
+        nanosleep(&(struct timespec){.tv_nsec = 1000000}, NULL);
+    }
     for (int i = 0; i < IO_SLOTS; i++) {
         if (atomic_load(&slot_state[i]) == SLOT_LIVE) {
             unlink(slot_path[i]);
@@ -189,7 +197,9 @@ static int temp_create(IoOut *o, Plan plan, const struct stat *old) {
     sigaddset(&block, SIGPIPE);
     pthread_sigmask(SIG_BLOCK, &block, &was);
     int fd = -1;
-    for (int tries = 0; tries < 100; tries++) {
+    errno = EINTR; // the process is ending: no new temporary file
+    atomic_fetch_add(&creating, 1);
+    for (int tries = 0; tries < 100 && !atomic_load(&dying); tries++) {
         random_letters(letters);
         memcpy(slot_path[o->slot], o->tmp, (size_t)n + 1);
         mode_t mode = plan == PLAN_REPLACE ? 0600 : 0666;
@@ -203,10 +213,8 @@ static int temp_create(IoOut *o, Plan plan, const struct stat *old) {
         }
     }
     int saved = errno;
+    atomic_fetch_sub(&creating, 1);
     pthread_sigmask(SIG_SETMASK, &was, NULL);
-    if (fd >= 0 && atomic_load(&dying)) {
-        unlink(o->tmp); // a handler on another thread swept before the file was registered
-    }
     if (fd < 0) {
         slot_release(o->slot);
         o->slot = -1;
