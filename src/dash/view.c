@@ -392,7 +392,12 @@ static void draw_gains(View *v, const Ui *ui, Grid *g) {
         if (t->frozen) {
             grid_text(g, x + 75, y, "FRZ", STY_WARN, 3);
         }
-        if (r.w >= 80 + 12) {
+        // what the loop maps to what, where every row's wording fits whole
+        size_t longest = 0;
+        for (int l = 0; l < LOOP_COUNT; l++) {
+            longest = strlen(loop_what[l]) > longest ? strlen(loop_what[l]) : longest;
+        }
+        if (r.w - 81 >= (int)longest) {
             grid_text(g, x + 80, y, loop_what[k], STY_DIM, r.w - 81);
         }
     }
