@@ -7,6 +7,8 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "config/util.h"
+
 #define SLOTS 4
 
 static char scratch[512];
@@ -61,29 +63,8 @@ const char *fuzz_file(int slot, const char *name, const void *data, size_t len) 
 }
 
 char *fuzz_read(const char *path, size_t *len) {
-    FILE *f = fopen(path, "rb");
-    if (f == NULL) {
-        return NULL;
-    }
-    size_t cap = 4096, n = 0;
-    char *buf = malloc(cap);
-    while (buf != NULL) {
-        n += fread(buf + n, 1, cap - n, f);
-        if (n < cap) {
-            break;
-        }
-        char *nb = realloc(buf, cap * 2);
-        if (nb == NULL) {
-            free(buf);
-            buf = NULL;
-            break;
-        }
-        buf = nb;
-        cap *= 2;
-    }
-    fclose(f);
-    *len = n;
-    return buf;
+    char err[512];
+    return cfg_read_all(path, len, err, sizeof err);
 }
 
 void fuzz_note(const char *fmt, ...) {

@@ -13,8 +13,7 @@
 
 // gains that are awkward to write back: long digits, exponents, zero, a subnormal
 static const double pick[] = {
-    0.0, 1.0, 0.1, 0.30000000000000004, 2.5e-7, 123456.789, 1e300, 1e-300, 7.0, 1e22, 0.35,
-    5e-324,
+    0.0, 1.0, 0.1, 0.30000000000000004, 2.5e-7, 123456.789, 1e300, 1e-300, 7.0, 1e22, 0.35, 5e-324,
 };
 enum { NPICK = sizeof pick / sizeof pick[0] };
 
