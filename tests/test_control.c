@@ -188,9 +188,8 @@ static void test_open_loop_hold(void) {
 static void test_registry_rows_filled(void) {
     for (int k = 0; k < CTRL_TYPE_COUNT; k++) {
         const CtrlKind *c = &ctrl_kinds[k];
-        ENSURE(c->name != NULL && c->ops != NULL && c->init != NULL);
-        ENSURE_STR(c->ops->name, c->name);
-        ENSURE_STR(ctrl_type_names[k], c->name);
+        ENSURE(c->ops != NULL && c->ops->name != NULL && c->init != NULL);
+        ENSURE_STR(ctrl_type_names[k], c->ops->name);
         ENSURE(c->ops->reset != NULL && c->ops->update != NULL && c->ops->copy != NULL);
     }
     ENSURE(ctrl_type_names[CTRL_TYPE_COUNT] == NULL);

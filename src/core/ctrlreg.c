@@ -11,8 +11,8 @@ static void openloop_init_def(void *self, const SimDef *def) {
 }
 
 const CtrlKind ctrl_kinds[CTRL_TYPE_COUNT] = {
-    [CTRL_PID] = {"pid", &cascade_ops, cascade_init_def},
-    [CTRL_OPEN_LOOP] = {"open_loop", &openloop_ops, openloop_init_def},
+    [CTRL_PID] = {&cascade_ops, cascade_init_def},
+    [CTRL_OPEN_LOOP] = {&openloop_ops, openloop_init_def},
 };
 
 const char *const ctrl_type_names[CTRL_TYPE_COUNT + 1] = {

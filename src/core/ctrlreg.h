@@ -1,4 +1,4 @@
-// The registered controllers: each is a row of {name, ops, set-up from a SimDef}, and its
+// The registered controllers: each is a row of {ops, set-up from a SimDef}, and its
 // data has a place in CtrlStore. A new controller is its own file plus one row here (its
 // ControllerType, its member of CtrlStore, its row and name in ctrlreg.c).
 #pragma once
@@ -18,8 +18,7 @@ typedef union {
 
 // one registered controller
 typedef struct {
-    const char *name;         // as controller.type spells it (and ops->name)
-    const ControllerOps *ops; // what it does
+    const ControllerOps *ops; // what it does (ops->name as controller.type spells it)
     // set up its data in self (a CtrlStore) from def; def's tables must outlive it
     void (*init)(void *self, const struct SimDef *def);
 } CtrlKind;
