@@ -41,6 +41,11 @@ inc = include_directories('src')
 # data files (shaders, font) are found here when installed
 datadir = get_option('prefix') / get_option('datadir') / meson.project_name()
 
+# the step is 10 % fewer instructions at -O3 than at -O2 (callgrind, BENCHMARKS.md); -O3 only
+# where the build optimises anyway, so a debug build (-O0, -Og) stays debuggable
+core_opt = get_option('optimization') in ['2', '3'] ? ['-O3'] : []
+
+subdir('src/nn')
 subdir('src/core')
 subdir('src/io')
 subdir('src/config')

@@ -18,8 +18,11 @@ posix='dirent.h fcntl.h langinfo.h spawn.h strings.h unistd.h sys/stat.h sys/typ
 # module: the project headers it may include (a folder/ is every header in it). A viewer's
 # row names single headers; each of them may itself include only what that row allows (checked
 # below, through every include it makes), so an allowed header cannot open a way to the rest.
-#   core: libc and libm only. io: libc and POSIX only.
-#   config: the core's model (it fills a SimDef) and io (saving gains, writing outputs).
+#   core: libc and libm, and nn/net.h (a controller evaluates a network; nothing in net.h
+#         reads a file). nn: libc, libm and the libraries its row names; its loaders read files.
+#   io: libc and POSIX only.
+#   config: the core's model (it fills a SimDef), io (saving gains, writing outputs) and nn/
+#         (it loads the network controller.nn.model names).
 #   sim: the core (the thread steps a Sim; capture.h fills snapshots from it).
 #   dash, render: sim/snapshot.h (dash also sim/channel.h), core's plain types and events,
 #   and these, each for one reason:
@@ -30,19 +33,21 @@ posix='dirent.h fcntl.h langinfo.h spawn.h strings.h unistd.h sys/stat.h sys/typ
 #     io/              (render) frames and videos are written through the output registry
 #   app: everything; it wires the config, the Sim and the viewers together.
 declare -A sees=(
-    [core]=''
+    [core]='nn/net.h'
+    [nn]=''
     [io]=''
-    [config]='core/ io/'
+    [config]='core/ io/ nn/'
     [sim]='core/'
     [dash]='sim/channel.h sim/snapshot.h core/types.h core/events.h core/status.h
             core/ctrlview.h core/numfmt.h config/settings.h'
     [render]='sim/snapshot.h core/types.h core/events.h core/status.h core/ctrlview.h
               config/settings.h io/'
-    [app]='core/ io/ config/ sim/ dash/ render/'
+    [app]='core/ io/ config/ sim/ dash/ render/ nn/'
 )
 # module: the system headers it may include beyond C11
 declare -A sys=(
     [core]=''
+    [nn]="$posix immintrin.h cpuid.h sleef.h protobuf-c/protobuf-c.h nettle/sha2.h"
     [io]="$posix"
     [config]="$posix yaml.h"
     [sim]="$posix"
@@ -53,6 +58,8 @@ declare -A sys=(
 # third-party headers that belong to one file of their module (the walls inside a module)
 declare -A only_in=(
     [yaml.h]='config/config.c'
+    [protobuf-c/protobuf-c.h]='nn/onnx.c'
+    [nettle/sha2.h]='nn/load.c'
     [curses.h]='dash/term.c'
     [png.h]='render/pngio.c'
     [GL/osmesa.h]='render/gl_osmesa.c'

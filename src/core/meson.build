@@ -1,12 +1,9 @@
 # the model, integrator and control: libc and libm only, no I/O
-# the step is 10 % fewer instructions at -O3 than at -O2 (callgrind, BENCHMARKS.md)
-core_opt = get_option('optimization') in ['2', '3'] ? ['-O3'] : []
 core_lib = static_library('qtcore',
   'types.c', 'events.c', 'dynamics.c', 'pid.c', 'mixer.c', 'control.c', 'ctrlreg.c',
   'disturb.c', 'scenario.c', 'contact.c', 'safety.c', 'sim.c', 'numfmt.c',
   include_directories: inc,
-  # errno from libm is never read here; without it sqrt inlines and sin/cos pair up.
-  # -O3 only where the build optimises anyway, so a debug build (-O0, -Og) stays debuggable
+  # errno from libm is never read here; without it sqrt inlines and sin/cos pair up
   c_args: cc.get_supported_arguments(['-fno-math-errno'] + core_opt),
   dependencies: m_dep,
 )

@@ -1,0 +1,32 @@
+// Network files: ONNX (through protobuf-c, from the onnx.proto Debian ships) and the .nnet
+// text format of sisl/NNet, read into a Net (net.h), with the SHA-256 of the file's bytes.
+#pragma once
+
+#include <stddef.h>
+
+#include "net.h"
+
+typedef enum { NN_FORMAT_ONNX, NN_FORMAT_NNET, NN_FORMAT_COUNT } NnFormat;
+
+// what the file was, beside the network it holds
+typedef struct {
+    NnFormat format;
+    char sha256[65];   // lowercase hex of the SHA-256 of the file's bytes
+    char producer[64]; // ONNX producer_name and version ("" when none)
+    long ir_version;   // ONNX IR version (0 for .nnet)
+    long opset;        // ONNX default-domain opset (0 for .nnet)
+} NnFileInfo;
+
+// read the network in the file at path (the format from its extension: .onnx or .nnet) into a
+// new finalized Net (free with nn_free). Returns NULL with one line in err naming the file
+// (and its line, node or tensor where there is one), e.g.
+//   "policy.onnx: node 'Softmax_3' (Softmax): operator not supported (supported: ...)"
+//   "policy.nnet:7: expected 5 numbers, got 4"
+Net *nn_load(const char *path, NnFileInfo *info, char *err, size_t errsz);
+
+// the same from bytes already in memory; name is used in messages and for the format
+Net *nn_load_bytes(const char *name, const unsigned char *data, size_t len, NnFileInfo *info,
+                   char *err, size_t errsz);
+
+// true when this build reads ONNX files (built with protobuf-c and onnx.proto)
+int nn_have_onnx(void);
