@@ -10,6 +10,43 @@
 #define DEG (QT_PI / 180.0)
 
 // the shipped config, set to hover at (0, 5) with 1 m of rope
+// a small network flying the x loop: theta_ref = -0.2 clip(e_x, -1, 1) + 0.05 xdot_q
+static const Net *tiny_net(void) {
+    static Net *net;
+    if (net == NULL) {
+        char err[200] = "out of memory";
+        // tanh of the first input, the second passed through a clip that never acts
+        NnLayer split = {
+            .kind = NN_AFFINE, .n_in = 2, .n_out = 2, .a = (double[]){1, 1}, .b = (double[]){0, 0}};
+        NnLayer squash = {.kind = NN_CLIP,
+                          .n_in = 2,
+                          .n_out = 2,
+                          .lo = (double[]){-1, -1e9},
+                          .hi = (double[]){1, 1e9}};
+        NnLayer out = {.kind = NN_DENSE, .n_in = 2, .n_out = 1, .w = (double[]){-0.2, 0.05}};
+        net = nn_create(2);
+        if (net == NULL || nn_push(net, &split, err, sizeof err) != 0 ||
+            nn_push(net, &squash, err, sizeof err) != 0 ||
+            nn_push(net, &out, err, sizeof err) != 0 || nn_finalize(net, err, sizeof err) != 0) {
+            fprintf(stderr, "tiny_net: %s\n", err);
+            abort();
+        }
+    }
+    return net;
+}
+
+// d flies tiny_net as its outer loop
+static void with_network(SimDef *d) {
+    d->nn = (NnSpec){.net = tiny_net(), .nin = 2, .nout = 1};
+    d->nn.in[0] = NN_SIG_EX;
+    d->nn.in[1] = NN_SIG_XQD;
+    d->nn.out[0] = NN_OUT_THETA_REF;
+    for (int i = 0; i < 2; i++) {
+        d->nn.in_scale[i] = 1.0;
+    }
+    d->nn.out_scale[0] = 1.0;
+}
+
 static SimDef shipped_hover(void) {
     Config cfg;
     char err[512];
@@ -306,6 +343,9 @@ static void test_copy_flies_apart(void) {
         d.controller = (ControllerType)type;
         d.rows = rows;
         d.nrows = 3;
+        if (type == CTRL_NN) {
+            with_network(&d);
+        }
         static CtrlStore s_orig, s_twin, s_copy;
         Controller orig, twin, copy;
         ENSURE(ctrl_make(d.controller, &s_orig, &d, &orig) == 0);
@@ -338,7 +378,7 @@ static void test_copy_flies_apart(void) {
         }
         ENSURE(all_same);
         // and the look-ahead did move the copy away from the original (the test can fail)
-        if (type == CTRL_PID) {
+        if (type == CTRL_PID || type == CTRL_NN) {
             ENSURE(ctrl_copy(&copy, &orig) == 0);
             update_at(&copy, &d.params, 5000, &uc);
             update_at(&orig, &d.params, 700, &uo);

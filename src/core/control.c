@@ -24,35 +24,81 @@ static double clamp(double v, double lo, double hi) {
     return v < lo ? lo : (v > hi ? hi : v);
 }
 
-static void cascade_update(void *self, const CtrlIn *in, Input *out) {
-    Cascade *c = self;
+void cascade_fly(Cascade *c, const CtrlIn *in, const CascadeGiven *given, Input *out) {
     const double *s = in->meas->s;
     const Params *p = in->p;
     double dt = in->dt;
+    unsigned has = given != NULL ? given->has : 0;
+    bool rotors = has & CASCADE_ROTORS;
+    bool torque = rotors || (has & CASCADE_TAU);
 
     // outer position loop and swing damping, both as a tilt toward +x
-    double tilt_x = pid_update(&c->loop[LOOP_X], in->ref->x, s[ST_XQ], s[ST_XQD], dt);
-    double tilt_phi = pid_update(&c->loop[LOOP_PHI], 0.0, s[ST_PHI], s[ST_PHID], dt);
-    const PidGains *gx = &c->loop[LOOP_X].g;
-    double tilt = clamp(tilt_x - tilt_phi, gx->out_min, gx->out_max);
-    c->theta_ref = -tilt;
+    if (has & CASCADE_THETA_REF) {
+        c->theta_ref = given->theta_ref;
+    } else if (!torque) {
+        double tilt_x = pid_update(&c->loop[LOOP_X], in->ref->x, s[ST_XQ], s[ST_XQD], dt);
+        double tilt_phi = pid_update(&c->loop[LOOP_PHI], 0.0, s[ST_PHI], s[ST_PHID], dt);
+        const PidGains *gx = &c->loop[LOOP_X].g;
+        double tilt = clamp(tilt_x - tilt_phi, gx->out_min, gx->out_max);
+        c->theta_ref = -tilt;
+    }
 
     // altitude around the hover feed-forward, compensated for the tilt
-    double uz = pid_update(&c->loop[LOOP_Z], in->ref->z, s[ST_ZQ], s[ST_ZQD], dt);
-    double ct = fmax(cos(s[ST_TH]), 0.5);
-    c->ttot = ((p->m_q + p->m_p) * p->g + uz) / ct;
+    if (has & CASCADE_TTOT) {
+        c->ttot = given->ttot;
+    } else if (!rotors) {
+        double uz = pid_update(&c->loop[LOOP_Z], in->ref->z, s[ST_ZQ], s[ST_ZQD], dt);
+        double ct = fmax(cos(s[ST_TH]), 0.5);
+        c->ttot = ((p->m_q + p->m_p) * p->g + uz) / ct;
+    }
 
     // inner attitude loop
-    c->tau = pid_update(&c->loop[LOOP_THETA], c->theta_ref, s[ST_TH], s[ST_THD], dt);
+    if (has & CASCADE_TAU) {
+        c->tau = given->tau;
+    } else if (!rotors) {
+        c->tau = pid_update(&c->loop[LOOP_THETA], c->theta_ref, s[ST_TH], s[ST_THD], dt);
+    }
 
     // rope length
-    out->u[IN_UL] = pid_update(&c->loop[LOOP_L], in->ref->l, s[ST_L], s[ST_LD], dt);
+    out->u[IN_UL] = has & CASCADE_UL
+                        ? given->ul
+                        : pid_update(&c->loop[LOOP_L], in->ref->l, s[ST_L], s[ST_LD], dt);
 
+    if (rotors) {
+        c->mixer_limited = false;
+        for (int i = 0; i < 4; i++) {
+            out->u[IN_T1 + i] = given->rotor[i];
+        }
+        return;
+    }
     double t[4];
     c->mixer_limited = mixer_mix(c->ttot, c->tau, p->d, p->thrust_max, t);
     for (int i = 0; i < 4; i++) {
         out->u[IN_T1 + i] = t[i];
     }
+}
+
+unsigned cascade_loops_flown(unsigned has) {
+    bool rotors = has & CASCADE_ROTORS;
+    bool torque = rotors || (has & CASCADE_TAU);
+    unsigned flown = 0;
+    if (!torque && !(has & CASCADE_THETA_REF)) {
+        flown |= 1u << LOOP_X | 1u << LOOP_PHI;
+    }
+    if (!rotors && !(has & CASCADE_TTOT)) {
+        flown |= 1u << LOOP_Z;
+    }
+    if (!torque) {
+        flown |= 1u << LOOP_THETA;
+    }
+    if (!(has & CASCADE_UL)) {
+        flown |= 1u << LOOP_L;
+    }
+    return flown;
+}
+
+static void cascade_update(void *self, const CtrlIn *in, Input *out) {
+    cascade_fly(self, in, NULL, out);
 }
 
 static bool cascade_limited(const void *self) {

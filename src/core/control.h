@@ -15,6 +15,7 @@ typedef struct {
     const Params *p;      // model parameters (for feed-forward terms)
     const State *meas;    // measured state
     const Reference *ref; // references to hold
+    double q;             // measured rope tension [N]
 } CtrlIn;
 
 // a controller is a table of functions and its own data; any other controller (a trained
@@ -35,6 +36,9 @@ typedef struct {
     void (*copy)(void *dst, const void *src);
     // optional: new gains for one loop, applied from the next update
     void (*set_gains)(void *self, Loop loop, const PidGains *g);
+    // optional: fly its own policy (own true) or hand every loop to the PID cascade inside it
+    // (own false), from the next update; the loops that take over start from zero
+    void (*engage)(void *self, bool own);
 } ControllerOps;
 
 typedef struct {
@@ -69,6 +73,37 @@ typedef struct {
 
 void cascade_init(Cascade *c, const PidGains gains[LOOP_COUNT]);
 extern const ControllerOps cascade_ops;
+
+// what another controller gives the cascade in place of its own loops (CASCADE_* bits in has):
+//   theta_ref       replaces the x and phi loops (and their clamp: the tilt is not limited)
+//   tau             replaces the x, phi and theta loops
+//   ttot            replaces the z loop (its cos theta floor included)
+//   rotor[0..3]     replaces every loop but l, and the mixer
+//   ul              replaces the l loop
+// The simulation's actuator limits apply afterwards, as for any controller.
+enum {
+    CASCADE_THETA_REF = 1u << 0,
+    CASCADE_TAU = 1u << 1,
+    CASCADE_TTOT = 1u << 2,
+    CASCADE_ROTORS = 1u << 3,
+    CASCADE_UL = 1u << 4,
+};
+
+typedef struct {
+    unsigned has;     // CASCADE_* bits: which of the values below are given
+    double theta_ref; // pitch reference [rad]
+    double tau;       // pitch torque [N m]
+    double ttot;      // total thrust [N]
+    double rotor[4];  // rotor thrusts [N]
+    double ul;        // winch command [m/s]
+} CascadeGiven;
+
+// one update of c with the values in given (NULL: none) in place of the loops they replace;
+// the loops replaced do not run (their memory stays as it was)
+void cascade_fly(Cascade *c, const CtrlIn *in, const CascadeGiven *given, Input *out);
+
+// the loops (bit 1 << Loop) the cascade still flies when the values in has (CASCADE_*) are given
+unsigned cascade_loops_flown(unsigned has);
 
 // one row of recorded actuator commands
 typedef struct {

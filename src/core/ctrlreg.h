@@ -4,16 +4,18 @@
 #pragma once
 
 #include "control.h"
+#include "nnctrl.h"
 
 struct SimDef;
 
 // the controllers controller.type names, in the order of ctrl_kinds
-typedef enum { CTRL_PID, CTRL_OPEN_LOOP, CTRL_TYPE_COUNT } ControllerType;
+typedef enum { CTRL_PID, CTRL_OPEN_LOOP, CTRL_NN, CTRL_TYPE_COUNT } ControllerType;
 
 // room for the data of any registered controller
 typedef union {
     Cascade cascade;
     OpenLoop openloop;
+    NnCtrl nn;
 } CtrlStore;
 
 // one registered controller

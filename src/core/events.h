@@ -20,6 +20,8 @@ typedef enum {
     EV_LANDED,          // the quad set down on the ground; peak = its speed [m/s]
     EV_ITER_CHECK,      // the seed's iteration would diverge here; peak = m_p/m_q
     EV_HOLD,            // safety hold: references frozen, hovering
+    EV_CTRL_NN,         // the network took the controls (a key or a scenario step)
+    EV_CTRL_PID,        // the PID cascade took every loop back from the network
     EV_SAFE_SWING,      // |phi| above safety.swing_max; peak = |phi| [rad]
     EV_SAFE_SLACK,      // tension below safety.tension_min; peak = min Q [N]
     EV_SAFE_OVERLOAD,   // tension above safety.tension_max; peak = max Q [N]

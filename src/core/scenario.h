@@ -11,6 +11,9 @@
 
 typedef enum { SCN_UNTIL_NONE, SCN_UNTIL_TOUCHDOWN } ScnUntil;
 
+// who flies from the start of a step: unchanged, the PID cascade, or the network
+typedef enum { SCN_CTRL_KEEP, SCN_CTRL_PID, SCN_CTRL_NN } ScnController;
+
 // a gain change made when a step starts
 typedef struct {
     Loop loop;
@@ -20,11 +23,12 @@ typedef struct {
 
 // one step: for duration seconds, move the references that have a target (the others hold)
 typedef struct {
-    double duration;  // [s]; a step without targets is a hold
-    bool has[3];      // x, z, l have a target
-    double target[3]; // x, z [m], l [m]
-    ScnUntil until;   // end early when this happens
-    bool release;     // release the package as the step starts
+    double duration;          // [s]; a step without targets is a hold
+    bool has[3];              // x, z, l have a target
+    double target[3];         // x, z [m], l [m]
+    ScnUntil until;           // end early when this happens
+    bool release;             // release the package as the step starts
+    ScnController controller; // hand the controls over as the step starts
     int nset;
     ScnSet set[SCN_SETS_MAX];
 } ScnStep;

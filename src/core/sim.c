@@ -206,6 +206,9 @@ static void scenario_update(Sim *sim, double t) {
     if (st->release) {
         release_package(sim, t);
     }
+    if (st->controller != SCN_CTRL_KEEP) {
+        sim_set_network(sim, st->controller == SCN_CTRL_NN);
+    }
 }
 
 // what the controller sees: the true state sensor_delay ago, plus noise
@@ -232,7 +235,8 @@ static void control_update(Sim *sim, double t) {
     if (sim->def.disturb.noise_q > 0.0) {
         mq += sim->def.disturb.noise_q * rng_gauss(&sim->noise);
     }
-    CtrlIn in = {.t = t, .dt = sim->def.control_dt, .p = p, .meas = &meas, .ref = &sim->ref};
+    CtrlIn in = {
+        .t = t, .dt = sim->def.control_dt, .p = p, .meas = &meas, .ref = &sim->ref, .q = mq};
     Input cmd;
     sim->ctrl.ops->update(sim->ctrl.self, &in, &cmd);
     sim->meas = meas;
@@ -456,9 +460,22 @@ SimStatus sim_step(Sim *sim) {
 
 void sim_set_controller(Sim *sim, Controller ctrl) {
     if (ctrl.ops == NULL) {
-        ctrl = (Controller){.ops = ctrl_kinds[sim->def.controller].ops, .self = &sim->store};
+        ctrl = (Controller){.ops = ctrl_kinds[sim->kind].ops, .self = &sim->store};
     }
     sim->ctrl = ctrl;
+}
+
+int sim_set_network(Sim *sim, bool on) {
+    if (sim->ctrl.ops->engage == NULL) {
+        return -1;
+    }
+    CtrlView v;
+    ctrl_observe(&sim->ctrl, &v);
+    if (v.net.active != on) {
+        sim->ctrl.ops->engage(sim->ctrl.self, on);
+        event_pulse(&sim->log, on ? EV_CTRL_NN : EV_CTRL_PID, sim_time(sim), 0.0);
+    }
+    return 0;
 }
 
 void sim_set_reference(Sim *sim, const Reference *ref) {
@@ -554,8 +571,22 @@ int sim_init(Sim *sim, const SimDef *def) {
         snprintf(sim->reason, sizeof sim->reason, "delays must be under %d steps", SIM_DELAY_MAX);
         return -1;
     }
+    sim->kind = def->controller;
+    if (def->nn.net != NULL && def->controller != CTRL_OPEN_LOOP) {
+        sim->kind = CTRL_NN;
+        double every = def->nn.period / def->control_dt;
+        if (def->nn.period != 0.0 && (!(every >= 0.5) || fabs(every - round(every)) > 1e-6)) {
+            snprintf(sim->reason, sizeof sim->reason,
+                     "the network's period (%g s) must be a whole multiple of control_dt (%g s)",
+                     def->nn.period, def->control_dt);
+            return -1;
+        }
+    } else if (def->controller == CTRL_NN) {
+        snprintf(sim->reason, sizeof sim->reason, "controller type nn needs a network");
+        return -1;
+    }
     Controller ctrl;
-    if (ctrl_make(def->controller, &sim->store, &sim->def, &ctrl) != 0) {
+    if (ctrl_make(sim->kind, &sim->store, &sim->def, &ctrl) != 0) {
         snprintf(sim->reason, sizeof sim->reason, "unknown controller type %d",
                  (int)def->controller);
         return -1;

@@ -47,6 +47,7 @@ typedef struct SimDef {
     PidGains gains[LOOP_COUNT];
     const InputRow *rows; // open-loop commands (caller-owned), sorted by t
     size_t nrows;
+    NnSpec nn;       // a network and its wiring (nn.net NULL: none; caller-owned)
     Disturb disturb; // wind, noise, delays (all off by default)
     SafetyLimits safety;
     Scenario scenario;  // a schedule of references (none by default)
@@ -121,8 +122,10 @@ typedef struct {
         double meas_q; // the tension it saw [N]
         Rng noise;     // sensor noise
     };
-    CtrlStore store; // data of the controller def.controller names
-    Controller ctrl; // in use: that one (self = &store), or one from sim_set_controller
+    ControllerType kind; // the controller in store: def.controller, or CTRL_NN whenever a
+                         // network is configured beside the cascade
+    CtrlStore store;     // its data
+    Controller ctrl;     // in use: that one (self = &store), or one from sim_set_controller
     // the monitor's memory and the run's end
     struct {
         bool touchdown_seen;  // the tension drop has said the package is down
@@ -167,6 +170,10 @@ long sim_steps_total(const Sim *sim);
 
 // replace the controller; the one def.controller names is used when ctrl.ops is NULL.
 void sim_set_controller(Sim *sim, Controller ctrl);
+
+// the network flies (on) or the PID cascade flies every loop (off), from the next controller
+// update, with an event when it changes. Returns 0, or -1 when the controller has no network.
+int sim_set_network(Sim *sim, bool on);
 
 // new references, applied from the next controller update. With a scenario playing, this
 // takes manual control (sim->manual) until sim_resume_scenario.
