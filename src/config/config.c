@@ -31,6 +31,8 @@ typedef enum {
     KT_GROUND, // a height, or none
     KT_STEPS,  // the scenario schedule: a list of steps
     KT_GUSTS,  // a list of gusts
+    KT_WORDS,  // a list of words from names, stored as unsigned char, its length at count
+    KT_NUMS,   // a list of finite numbers, stored as double, its length at count
 } KeyType;
 
 // range flags: which bounds apply and whether they are strict
@@ -43,7 +45,8 @@ typedef struct {
     unsigned range;           // R_* flags
     double lo, hi;            // bounds
     const char *const *names; // KT_ENUM: accepted words, NULL-terminated, stored as int or bool
-    size_t size;              // KT_STRING, KT_ENUM: size of the field
+    size_t size;              // KT_STRING, KT_ENUM: size of the field; KT_WORDS, KT_NUMS: items
+    size_t count;             // KT_WORDS, KT_NUMS: offset of the int that holds the length
 } Key;
 
 static const char *const tension_names[] = {"exact", "iterate", NULL};
@@ -54,19 +57,23 @@ static const char *const action_names[] = {"warn", "hold", "abort", NULL};
 
 #define OFF(field) offsetof(Config, field)
 #define DBL(p, f, r, lo, hi)                                                                       \
-    { p, KT_DOUBLE, OFF(f), r, lo, hi, NULL, 0 }
+    { p, KT_DOUBLE, OFF(f), r, lo, hi, NULL, 0, 0 }
 #define INT(p, f, r, lo, hi)                                                                       \
-    { p, KT_INT, OFF(f), r, lo, hi, NULL, 0 }
+    { p, KT_INT, OFF(f), r, lo, hi, NULL, 0, 0 }
 #define BOOL(p, f)                                                                                 \
-    { p, KT_BOOL, OFF(f), 0, 0, 0, NULL, 0 }
+    { p, KT_BOOL, OFF(f), 0, 0, 0, NULL, 0, 0 }
 #define ENUM(p, f, n)                                                                              \
-    { p, KT_ENUM, OFF(f), 0, 0, 0, n, sizeof(((Config *)0)->f) }
+    { p, KT_ENUM, OFF(f), 0, 0, 0, n, sizeof(((Config *)0)->f), 0 }
 #define STR(p, f)                                                                                  \
-    { p, KT_STRING, OFF(f), 0, 0, 0, NULL, sizeof(((Config *)0)->f) }
+    { p, KT_STRING, OFF(f), 0, 0, 0, NULL, sizeof(((Config *)0)->f), 0 }
 #define U64(p, f)                                                                                  \
-    { p, KT_U64, OFF(f), 0, 0, 0, NULL, 0 }
+    { p, KT_U64, OFF(f), 0, 0, 0, NULL, 0, 0 }
+#define WORDS(p, f, cnt, n)                                                                        \
+    { p, KT_WORDS, OFF(f), 0, 0, 0, n, NN_IO_MAX, OFF(cnt) }
+#define NUMS(p, f, cnt)                                                                            \
+    { p, KT_NUMS, OFF(f), 0, 0, 0, NULL, NN_IO_MAX, OFF(cnt) }
 #define SPECIAL(p, t, f)                                                                           \
-    { p, t, OFF(f), 0, 0, 0, NULL, 0 }
+    { p, t, OFF(f), 0, 0, 0, NULL, 0, 0 }
 #define NOISE(name, idx)   DBL("disturbances.noise." name, sim.disturb.noise[idx], R_GE, 0, 0)
 #define INITIAL(name, idx) DBL("initial." name, sim.initial.s[idx], 0, 0, 0)
 #define PID(loop, idx)                                                                             \
@@ -109,6 +116,14 @@ static const Key keys[] = {
     DBL("sim.control_dt", sim.control_dt, R_GT | R_LE, 0, 1.0),
     ENUM("controller.type", sim.controller, ctrl_type_names),
     STR("controller.inputs", inputs),
+    STR("controller.nn.model", nn_model),
+    WORDS("controller.nn.inputs", sim.nn.in, sim.nn.nin, nn_signal_names),
+    NUMS("controller.nn.input_offset", sim.nn.in_offset, nn_count[0]),
+    NUMS("controller.nn.input_scale", sim.nn.in_scale, nn_count[1]),
+    WORDS("controller.nn.outputs", sim.nn.out, sim.nn.nout, nn_output_names),
+    NUMS("controller.nn.output_offset", sim.nn.out_offset, nn_count[2]),
+    NUMS("controller.nn.output_scale", sim.nn.out_scale, nn_count[3]),
+    DBL("controller.nn.period", sim.nn.period, R_GE, 0, 0),
     PID("x", LOOP_X),
     PID("z", LOOP_Z),
     PID("theta", LOOP_THETA),
@@ -222,6 +237,9 @@ void cfg_defaults(Config *cfg) {
 }
 
 void cfg_fini(Config *cfg) {
+    nn_free(cfg->net);
+    cfg->net = NULL;
+    cfg->sim.nn.net = NULL;
     free(cfg->rows);
     cfg->rows = NULL;
     cfg->sim.rows = NULL;
@@ -342,6 +360,8 @@ static const char *type_word(const Key *k) {
         return "a height or none";
     case KT_STEPS:
     case KT_GUSTS:
+    case KT_WORDS:
+    case KT_NUMS:
         return "a list";
     default:
         return "a string";
@@ -473,6 +493,9 @@ static int value_set(Config *cfg, const Key *k, const char *text, bool quoted, c
     case KT_STEPS:
     case KT_GUSTS:
         return cfg_errf(what, n, "is a list: give it in a file");
+    case KT_WORDS:
+    case KT_NUMS:
+        return cfg_errf(what, n, "is a list: give it as [a, b, ...]");
     case KT_STRING:
         if (strlen(text) >= k->size) {
             return cfg_errf(what, n, "too long (at most %zu characters)", k->size - 1);
@@ -735,7 +758,15 @@ static int step_item(Loader *L, void *item, const char *name, yaml_node_t *v, co
     if (strcmp(name, "set") == 0) {
         return step_set(L, st, v, path);
     }
-    return unknown_in(L, path, "wait, move, x, z, l, until, release, set");
+    if (strcmp(name, "controller") == 0) {
+        const char *t = v->type == YAML_SCALAR_NODE ? (const char *)v->data.scalar.value : "";
+        if (strcmp(t, "pid") != 0 && strcmp(t, "nn") != 0) {
+            return at(L, v->start_mark, path, "expected pid or nn");
+        }
+        st->controller = t[0] == 'n' ? SCN_CTRL_NN : SCN_CTRL_PID;
+        return 0;
+    }
+    return unknown_in(L, path, "wait, move, x, z, l, until, release, set, controller");
 }
 
 static int step_done(Loader *L, void *item, yaml_node_t *n, const char *path) {
@@ -750,8 +781,9 @@ static int step_done(Loader *L, void *item, yaml_node_t *n, const char *path) {
     if (move && !target) {
         return at(L, n->start_mark, path, "move needs a target x, z or l (or use wait)");
     }
-    if (!move && !wait && st->nset == 0 && !st->release) {
-        return at(L, n->start_mark, path, "an empty step: give wait, move, release or set");
+    if (!move && !wait && st->nset == 0 && !st->release && st->controller == SCN_CTRL_KEEP) {
+        return at(L, n->start_mark, path,
+                  "an empty step: give wait, move, release, set or controller");
     }
     if (st->until != SCN_UNTIL_NONE && !move && !wait) {
         return at(L, n->start_mark, path, "until needs a wait or a move to end early");
@@ -794,10 +826,61 @@ static ListKey list_key(Loader *L, int k) {
 
 static int walk(Loader *L, yaml_node_t *map, const char *prefix);
 
+// a flow or block list of words or numbers into key k (KT_WORDS, KT_NUMS)
+static int read_simple_list(Loader *L, const Key *k, yaml_node_t *seq, const char *path) {
+    char *base = (char *)L->cfg + k->off;
+    int *count = (int *)(void *)((char *)L->cfg + k->count);
+    int n = 0;
+    for (yaml_node_item_t *it = seq->data.sequence.items.start; it < seq->data.sequence.items.top;
+         it++, n++) {
+        yaml_node_t *v = yaml_document_get_node(L->doc, *it);
+        char ipath[300];
+        snprintf(ipath, sizeof ipath, "%s[%d]", path, n);
+        if (n == (int)k->size) {
+            return at(L, v->start_mark, ipath, "too many items (at most %zu)", k->size);
+        }
+        if (k->type == KT_NUMS) {
+            if (node_number(L, v, ipath, (double *)(void *)base + n) != 0) {
+                return -1;
+            }
+            continue;
+        }
+        const char *word = v->type == YAML_SCALAR_NODE ? (const char *)v->data.scalar.value : "";
+        int found = -1;
+        char list[400] = "";
+        for (int i = 0; k->names[i] && found < 0; i++) {
+            if (strcmp(word, k->names[i]) == 0) {
+                found = i;
+            }
+        }
+        for (int i = 0; k->names[i]; i++) {
+            size_t l = strlen(list);
+            snprintf(list + l, sizeof list - l, "%s%s", i ? " " : "", k->names[i]);
+        }
+        if (found < 0) {
+            char shown[96];
+            cfg_show(word, strlen(word), shown, sizeof shown);
+            return at(L, v->start_mark, ipath, "unknown name '%s' (known: %s)", shown, list);
+        }
+        ((unsigned char *)base)[n] = (unsigned char)found;
+    }
+    *count = n;
+    return 0;
+}
+
 // the value vn of the key at path (its key's mark km, for an unknown key)
 static int walk_value(Loader *L, const char *path, yaml_mark_t km, yaml_node_t *vn) {
     int k = key_find(path);
-    if (k >= 0 && (keys[k].type == KT_STEPS || keys[k].type == KT_GUSTS)) {
+    if (k >= 0 && (keys[k].type == KT_WORDS || keys[k].type == KT_NUMS)) {
+        if (vn->type != YAML_SEQUENCE_NODE) {
+            return at(L, vn->start_mark, path, "expected a list [a, b, ...], got %s",
+                      node_kind(vn));
+        }
+        if (read_simple_list(L, &keys[k], vn, path) != 0) {
+            return -1;
+        }
+        set_origin(L, k, vn->start_mark);
+    } else if (k >= 0 && (keys[k].type == KT_STEPS || keys[k].type == KT_GUSTS)) {
         if (vn->type != YAML_SEQUENCE_NODE) {
             return at(L, vn->start_mark, path, "expected a list, got %s", node_kind(vn));
         }
@@ -1230,6 +1313,10 @@ int cfg_set(Config *cfg, const char *assign, char *err, size_t errsz) {
         *br = '\0';
     }
     int k = key_find(path);
+    if (br != NULL && k >= 0 && (keys[k].type == KT_WORDS || keys[k].type == KT_NUMS)) {
+        return cfg_errf(err, errsz, "--set %s: %s: give the whole list, e.g. %s=[a, b]", shown,
+                        path, path);
+    }
     if (br != NULL && (k < 0 || (keys[k].type != KT_STEPS && keys[k].type != KT_GUSTS))) {
         return cfg_errf(err, errsz, "--set %s: %s: not a list, so [N] does not apply", shown, path);
     }
@@ -1300,18 +1387,21 @@ static bool from_default(const Config *cfg, const char *path) {
     return k < 0 || cfg->origin[k].src == CFG_SRC_DEFAULT;
 }
 
-// controller.inputs relative to the folder of the file that set it; a --set path to the
+// a path value of key k relative to the folder of the file that set it; a --set path to the
 // working folder. Returns what snprintf returns.
-static int inputs_where(const Config *cfg, char *out, size_t n) {
-    int k = K("controller.inputs");
+static int path_where(const Config *cfg, int k, const char *value, char *out, size_t n) {
     const CfgOrigin *o = k >= 0 ? &cfg->origin[k] : NULL;
     const char *file =
         o && o->src == CFG_SRC_FILE && o->file < cfg->nfiles ? cfg->files[o->file] : "";
     const char *slash = strrchr(file, '/');
-    if (cfg->inputs[0] == '/' || slash == NULL) {
-        return snprintf(out, n, "%s", cfg->inputs);
+    if (value[0] == '/' || slash == NULL) {
+        return snprintf(out, n, "%s", value);
     }
-    return snprintf(out, n, "%.*s/%s", (int)(slash - file), file, cfg->inputs);
+    return snprintf(out, n, "%.*s/%s", (int)(slash - file), file, value);
+}
+
+static int inputs_where(const Config *cfg, char *out, size_t n) {
+    return path_where(cfg, K("controller.inputs"), cfg->inputs, out, n);
 }
 
 static int resolve_inputs(Config *cfg, char *err, size_t errsz) {
@@ -1328,6 +1418,156 @@ static int resolve_inputs(Config *cfg, char *err, size_t errsz) {
     }
     return 0;
 }
+
+// --- what controllers read from files -----------------------------------------------------
+
+// open loop: the CSV of commands
+static bool needs_rows(const Config *cfg) {
+    return cfg->sim.controller == CTRL_OPEN_LOOP;
+}
+
+static int load_rows(Config *cfg, char *err, size_t errsz) {
+    if (resolve_inputs(cfg, err, errsz) != 0) {
+        return -1;
+    }
+    size_t n = 0;
+    if (inputs_load(cfg->inputs_path, &cfg->rows, &n, err, errsz) != 0) {
+        return -1;
+    }
+    cfg->sim.rows = cfg->rows;
+    cfg->sim.nrows = n;
+    return 0;
+}
+
+// the first scenario step that hands the controls over, or -1
+static int step_switching(const Config *cfg) {
+    for (int k = 0; k < cfg->sim.scenario.nsteps; k++) {
+        if (cfg->sim.scenario.steps[k].controller != SCN_CTRL_KEEP) {
+            return k;
+        }
+    }
+    return -1;
+}
+
+// a network: named, or wanted by controller.type or a scenario step
+static bool needs_network(const Config *cfg) {
+    return cfg->nn_model[0] != '\0' || cfg->sim.controller == CTRL_NN || step_switching(cfg) >= 0;
+}
+
+// one list of offsets or scales (index w of nn_count) for n signals: the default when not
+// given, else exactly n values; scales must not be 0
+static int nn_list(Config *cfg, int w, const char *key, double *v, int n, double dflt,
+                   const char *against, char *err, size_t errsz) {
+    int given = cfg->nn_count[w];
+    if (given == 0) {
+        for (int i = 0; i < n; i++) {
+            v[i] = dflt;
+        }
+        return 0;
+    }
+    if (given != n) {
+        return key_err(cfg, K(key), err, errsz, "lists %d values, %s lists %d", given, against, n);
+    }
+    for (int i = 0; dflt != 0.0 && i < n; i++) {
+        if (v[i] == 0.0) {
+            return key_err(cfg, K(key), err, errsz, "item %d is 0: a scale must not be 0", i);
+        }
+    }
+    return 0;
+}
+
+static int load_network(Config *cfg, char *err, size_t errsz) {
+    SimDef *d = &cfg->sim;
+    NnSpec *nn = &d->nn;
+    int sw = step_switching(cfg);
+    if (cfg->nn_model[0] == '\0') {
+        if (d->controller == CTRL_NN) {
+            return key_err(cfg, K("controller.nn.model"), err, errsz,
+                           "controller.type is nn but no network file is given");
+        }
+        char item[64], where[CFG_PATH_MAX + 160];
+        snprintf(item, sizeof item, "scenario.steps[%d].controller", sw);
+        origin_prefix_named(cfg, K("scenario.steps"), item, where, sizeof where);
+        return cfg_errf(err, errsz,
+                        "%s: hands over to a network, but controller.nn.model names "
+                        "none",
+                        where);
+    }
+    if (d->controller == CTRL_OPEN_LOOP) {
+        return key_err(cfg, K("controller.type"), err, errsz,
+                       "open_loop cannot fly with a network (controller.nn.model is set): "
+                       "use pid or nn");
+    }
+    if (nn->nin == 0) {
+        return key_err(cfg, K("controller.nn.inputs"), err, errsz,
+                       "missing: list the signals the network reads");
+    }
+    if (nn->nout == 0) {
+        return key_err(cfg, K("controller.nn.outputs"), err, errsz,
+                       "missing: list the commands the network gives");
+    }
+    unsigned flown;
+    char why[200];
+    if (nn_outputs_check(nn->out, nn->nout, &flown, why, sizeof why) != 0) {
+        return key_err(cfg, K("controller.nn.outputs"), err, errsz, "%s", why);
+    }
+    if (nn_list(cfg, 0, "controller.nn.input_offset", nn->in_offset, nn->nin, 0.0,
+                "controller.nn.inputs", err, errsz) != 0 ||
+        nn_list(cfg, 1, "controller.nn.input_scale", nn->in_scale, nn->nin, 1.0,
+                "controller.nn.inputs", err, errsz) != 0 ||
+        nn_list(cfg, 2, "controller.nn.output_offset", nn->out_offset, nn->nout, 0.0,
+                "controller.nn.outputs", err, errsz) != 0 ||
+        nn_list(cfg, 3, "controller.nn.output_scale", nn->out_scale, nn->nout, 1.0,
+                "controller.nn.outputs", err, errsz) != 0) {
+        return -1;
+    }
+    if (nn->period != 0.0) {
+        double every = nn->period / d->control_dt;
+        if (every < 1.0 - 1e-9 || fabs(every - round(every)) > 1e-6) {
+            return key_err(cfg, K("controller.nn.period"), err, errsz,
+                           "must be a whole multiple of sim.control_dt (%g s), got %g s",
+                           d->control_dt, nn->period);
+        }
+    }
+    if (cfg->nn_model_path[0] == '\0') {
+        int w = path_where(cfg, K("controller.nn.model"), cfg->nn_model, cfg->nn_model_path,
+                           sizeof cfg->nn_model_path);
+        if (w < 0 || (size_t)w >= sizeof cfg->nn_model_path) {
+            cfg->nn_model_path[0] = '\0';
+            return key_err(cfg, K("controller.nn.model"), err, errsz, "path too long");
+        }
+    }
+#if defined(QT_HAVE_NN)
+    nn_free(cfg->net);
+    cfg->net = nn_load(cfg->nn_model_path, &cfg->nn_info, err, errsz);
+    if (cfg->net == NULL) {
+        return -1;
+    }
+#else
+    return key_err(cfg, K("controller.nn.model"), err, errsz,
+                   "this build reads no network files (it was built without protobuf-c, "
+                   "protoc-c, libonnx-dev and nettle-dev, or with -Dnn=disabled)");
+#endif
+    if (cfg->net->n_in != nn->nin || cfg->net->n_out != nn->nout) {
+        bool in = cfg->net->n_in != nn->nin;
+        return cfg_errf(err, errsz, "%s: network has %d %s, controller.nn.%s lists %d",
+                        cfg->nn_model_path, in ? cfg->net->n_in : cfg->net->n_out,
+                        in ? "inputs" : "outputs", in ? "inputs" : "outputs",
+                        in ? nn->nin : nn->nout);
+    }
+    nn->net = cfg->net;
+    return 0;
+}
+
+// what a controller reads from files before a run, one row per kind of data: whether this
+// config needs it, and how to load it
+static const struct {
+    bool (*needed)(const Config *cfg);
+    int (*load)(Config *cfg, char *err, size_t errsz);
+} ctrl_data[] = {
+    {needs_rows, load_rows},
+    {needs_network, load_network},
+};
 
 int cfg_finish(Config *cfg, char *err, size_t errsz) {
     SimDef *d = &cfg->sim;
@@ -1463,17 +1703,10 @@ int cfg_finish(Config *cfg, char *err, size_t errsz) {
                        "missing value: expected a folder for the frames");
     }
 
-    // open loop: read the commands
-    if (d->controller == CTRL_OPEN_LOOP) {
-        if (resolve_inputs(cfg, err, errsz) != 0) {
+    for (size_t i = 0; i < sizeof ctrl_data / sizeof ctrl_data[0]; i++) {
+        if (ctrl_data[i].needed(cfg) && ctrl_data[i].load(cfg, err, errsz) != 0) {
             return -1;
         }
-        size_t n = 0;
-        if (inputs_load(cfg->inputs_path, &cfg->rows, &n, err, errsz) != 0) {
-            return -1;
-        }
-        d->rows = cfg->rows;
-        d->nrows = n;
     }
     return 0;
 }
@@ -1588,6 +1821,13 @@ static bool key_equal(const Config *a, const Config *b, const Key *k) {
         return a->sim.scenario.nsteps == b->sim.scenario.nsteps &&
                memcmp(a->sim.scenario.steps, b->sim.scenario.steps,
                       (size_t)a->sim.scenario.nsteps * sizeof a->sim.scenario.steps[0]) == 0;
+    case KT_WORDS:
+    case KT_NUMS: {
+        int na = *(const int *)(const void *)((const char *)a + k->count);
+        int nb = *(const int *)(const void *)((const char *)b + k->count);
+        size_t item = k->type == KT_WORDS ? 1 : sizeof(double);
+        return na == nb && memcmp(x, y, (size_t)na * item) == 0;
+    }
     case KT_GUSTS:
         return a->sim.disturb.ngusts == b->sim.disturb.ngusts &&
                memcmp(a->sim.disturb.gusts, b->sim.disturb.gusts,
@@ -1828,6 +2068,10 @@ static void put_step(FILE *f, const ScnStep *st) {
         fprintf(f, "%srelease: true", sep);
         sep = ", ";
     }
+    if (st->controller != SCN_CTRL_KEEP) {
+        fprintf(f, "%scontroller: %s", sep, st->controller == SCN_CTRL_NN ? "nn" : "pid");
+        sep = ", ";
+    }
     if (st->nset > 0) {
         fprintf(f, "%sset: {", sep);
         for (int j = 0; j < st->nset; j++) {
@@ -1875,6 +2119,16 @@ static void put_value(FILE *f, const Config *cfg, const Key *k, int depth) {
             } else {
                 put_quoted(f, "");
             }
+        } else if (strcmp(k->path, "controller.nn.model") == 0) {
+            char where[CFG_PATH_MAX];
+            if (cfg->nn_model_path[0]) {
+                put_path(f, cfg->nn_model_path);
+            } else if (cfg->nn_model[0] && path_where(cfg, K("controller.nn.model"), cfg->nn_model,
+                                                      where, sizeof where) > 0) {
+                put_path(f, where);
+            } else {
+                put_quoted(f, "");
+            }
         } else if (strcmp(k->path, "render.out_dir") == 0) {
             put_path(f, base);
         } else {
@@ -1889,6 +2143,21 @@ static void put_value(FILE *f, const Config *cfg, const Key *k, int depth) {
             fputs("none", f);
         }
         break;
+    case KT_WORDS:
+    case KT_NUMS: {
+        int n = *(const int *)(const void *)((const char *)cfg + k->count);
+        fputs(" [", f);
+        for (int i = 0; i < n; i++) {
+            fputs(i ? ", " : "", f);
+            if (k->type == KT_WORDS) {
+                fputs(k->names[((const unsigned char *)base)[i]], f);
+            } else {
+                put_double(f, ((const double *)(const void *)base)[i]);
+            }
+        }
+        fputc(']', f);
+        break;
+    }
     case KT_STEPS:
     case KT_GUSTS: {
         int n = k->type == KT_STEPS ? cfg->sim.scenario.nsteps : cfg->sim.disturb.ngusts;

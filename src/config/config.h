@@ -8,9 +8,10 @@
 #include <stdio.h>
 
 #include "core/sim.h"
+#include "nn/load.h"
 #include "settings.h"
 
-#define CFG_KEYS_MAX  128
+#define CFG_KEYS_MAX  192
 #define CFG_STEPS_MAX 1e12 // most steps of sim.dt in sim.duration (and in sim.control_dt)
 #define CFG_FILES_MAX 9    // the config file and up to 8 scenario files laid over it
 
@@ -35,7 +36,12 @@ typedef struct {
     char inputs[CFG_PATH_MAX];        // controller.inputs as written
     char inputs_path[CFG_PATH_MAX];   // file actually read; set it before cfg_finish to override
     InputRow *rows;                   // open-loop commands, owned
-    CfgOrigin origin[CFG_KEYS_MAX];   // per schema key
+    char nn_model[CFG_PATH_MAX];      // controller.nn.model as written
+    char nn_model_path[CFG_PATH_MAX]; // the network file actually read
+    int nn_count[4];    // values given for input_offset, input_scale, output_offset, output_scale
+    Net *net;           // the network sim.nn flies, owned (NULL: none)
+    NnFileInfo nn_info; // what its file was (format, SHA-256)
+    CfgOrigin origin[CFG_KEYS_MAX];          // per schema key
     char files[CFG_FILES_MAX][CFG_PATH_MAX]; // files read: the config, then each scenario
     int nfiles;
 } Config;
@@ -68,8 +74,9 @@ int cfg_set(Config *cfg, const char *assign, char *err, size_t errsz);
 int cfg_set_plain(Config *cfg, const char *assign, char *err, size_t errsz);
 
 // fill derived defaults (initial.l from reference.l), check the keys against each other and
-// load the open-loop CSV (controller.inputs relative to the folder of the file that set it,
-// or to the working folder when --set gave it). Call once, after cfg_load and the cfg_set calls.
+// load the open-loop CSV and the network (controller.inputs and controller.nn.model relative
+// to the folder of the file that set them, or to the working folder when --set gave them). Call
+// once, after cfg_load and the cfg_set calls.
 int cfg_finish(Config *cfg, char *err, size_t errsz);
 
 // write the effective config of cfg (after cfg_finish) to f as one self-contained YAML file:
