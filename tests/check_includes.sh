@@ -65,6 +65,10 @@ declare -A only_in=(
     [GL/osmesa.h]='render/gl_osmesa.c'
     [GL/glcorearb.h]='render/gl_api.h'
 )
+# headers generated in the build folder, and the one file that includes each
+declare -A generated=(
+    [onnx.pb-c.h]='nn/onnx.c'
+)
 
 fail=0
 # may module $1 include project header $2 (as written, "dir/name.h")?
@@ -94,6 +98,7 @@ while IFS= read -r -d '' f; do
         if [[ $kind == '"' ]]; then
             if [[ $h != */* ]]; then
                 [[ -f $mod/$h ]] && continue
+                [[ -v "generated[$h]" && ${generated[$h]} == "$f" ]] && continue
                 echo "$f:$n: \"$h\" is not a header of $mod/"
                 fail=1
                 continue

@@ -6,3 +6,44 @@ nn_eval_lib = static_library('qtnneval', 'net.c',
 )
 nn_eval_dep = declare_dependency(link_with: nn_eval_lib, include_directories: inc,
   dependencies: m_dep)
+
+# the loaders (load.h): ONNX through protobuf-c, its C code generated here from the onnx.proto
+# Debian ships (libonnx-dev); .nnet text; the SHA-256 of a file by nettle. All or nothing:
+# without any of them the loader library is not built (have_nn false).
+fs = import('fs')
+protoc_c = find_program('protoc-c', required: get_option('nn'))
+protobuf_c_dep = dependency('libprotobuf-c', required: get_option('nn'))
+nettle_dep = dependency('nettle', required: get_option('nn'))
+onnx_proto_dir = ''
+foreach d : ['/usr/include/onnx', '/usr/local/include/onnx']
+  if onnx_proto_dir == '' and fs.is_file(d / 'onnx.proto')
+    onnx_proto_dir = d
+  endif
+endforeach
+if onnx_proto_dir == '' and get_option('nn').enabled()
+  error('-Dnn=enabled: onnx.proto not found in /usr/include/onnx (install libonnx-dev)')
+endif
+have_nn = (not get_option('nn').disabled() and protoc_c.found() and protobuf_c_dep.found()
+           and nettle_dep.found() and onnx_proto_dir != '')
+if have_nn
+  onnx_pb = custom_target('onnx.pb-c',
+    input: onnx_proto_dir / 'onnx.proto',
+    output: ['onnx.pb-c.c', 'onnx.pb-c.h'],
+    command: [protoc_c, '--proto_path=' + onnx_proto_dir, '--c_out=@OUTDIR@', '@INPUT@'],
+  )
+  # generated code: not held to the project's warnings
+  onnx_pb_lib = static_library('qtonnxpb', onnx_pb,
+    c_args: ['-w'],
+    override_options: ['werror=false', 'warning_level=0'],
+    dependencies: protobuf_c_dep,
+  )
+  nn_load_lib = static_library('qtnnload', 'load.c', 'onnx.c', 'nnet.c', onnx_pb[1],
+    include_directories: inc,
+    c_args: ['-DQT_NN_ONNX=1'],
+    link_with: onnx_pb_lib,
+    dependencies: [nn_eval_dep, protobuf_c_dep, nettle_dep, m_dep],
+  )
+  nn_load_dep = declare_dependency(link_with: nn_load_lib, include_directories: inc,
+    dependencies: [nn_eval_dep, protobuf_c_dep, nettle_dep])
+endif
+summary({'nn (ONNX and .nnet files)': have_nn}, section: 'features')
