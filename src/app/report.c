@@ -7,7 +7,7 @@
 
 #define RAD2DEG (180.0 / QT_PI)
 
-void report_csv_header(FILE *f) {
+void report_csv_header(FILE *f, const Sim *sim) {
     fputs("t", f);
     for (int i = 0; i < ST_COUNT; i++) {
         fprintf(f, ",%s", state_names[i]);
@@ -17,8 +17,12 @@ void report_csv_header(FILE *f) {
         fprintf(f, ",%s", input_names[i]);
     }
     fputs(",x_ref,z_ref,l_ref,x_p,z_p,xdot_p,zdot_p,r,tether,landed,wind_x,wind_z,"
-          "T1_act,T2_act,T3_act,T4_act,saturated\n",
+          "T1_act,T2_act,T3_act,T4_act,saturated",
           f);
+    for (int j = 0; sim->def.nn.net != NULL && j < sim->def.nn.nout; j++) {
+        fprintf(f, ",nn_%d", j);
+    }
+    fputc('\n', f);
 }
 
 void report_csv_row(FILE *f, const Sim *sim) {
@@ -40,7 +44,19 @@ void report_csv_row(FILE *f, const Sim *sim) {
     for (int i = 0; i < 4; i++) {
         fprintf(f, ",%.17g", lag ? sim->x[X_T1 + i] : sim->u.u[IN_T1 + i]);
     }
-    fprintf(f, ",%d\n", sim->saturated ? 1 : 0);
+    fprintf(f, ",%d", sim->saturated ? 1 : 0);
+    if (sim->def.nn.net != NULL) {
+        // the network's raw outputs, nan while the cascade flies instead
+        const double *y = sim_network_outputs(sim);
+        for (int j = 0; j < sim->def.nn.nout; j++) {
+            if (y != NULL && !isnan(y[j])) {
+                fprintf(f, ",%.17g", y[j]);
+            } else {
+                fputs(",nan", f);
+            }
+        }
+    }
+    fputc('\n', f);
 }
 
 void report_events_csv(FILE *f, const Sim *sim) {
@@ -67,14 +83,19 @@ void report_summary_text(FILE *f, const Sim *sim, const ReportInfo *info) {
     const SimStats *st = &sim->stats;
     const SimDef *d = &sim->def;
     fprintf(f, "%s%s%s: %s controller, %.6g s simulated (%ld steps of %g s) in %.3f s wall",
-            info->config, info->scenario[0] ? " + " : "", info->scenario, sim->ctrl.ops->name,
-            sim_time(sim), sim->step, d->dt, info->wall);
+            info->config, info->scenario[0] ? " + " : "", info->scenario,
+            ctrl_type_names[sim->def.controller], sim_time(sim), sim->step, d->dt, info->wall);
     if (info->wall > 0) {
         fprintf(f, " (%.3g steps/s)", (double)sim->step / info->wall);
     }
     fputc('\n', f);
     if (info->name[0]) {
         fprintf(f, "scenario    %s: %s\n", info->name, info->description);
+    }
+    if (info->nn != NULL && sim->def.nn.net != NULL) {
+        fprintf(f, "network     %s (%s, sha256 %s), %s at the end\n", info->model,
+                nn_format_names[info->nn->format], info->nn->sha256,
+                sim_network_outputs(sim) ? "flying" : "handed to the cascade");
     }
     if (d->scenario.nsteps > 0) {
         int done = sim->player.step;
@@ -176,9 +197,26 @@ void report_summary_json(FILE *f, const Sim *sim, const ReportInfo *info) {
     json_string(f, info->name);
     fputs(",\"scenario_file\":", f);
     json_string(f, info->scenario);
-    fprintf(f, ",\"controller\":\"%s\",\"status\":\"%s\",\"reason\":", sim->ctrl.ops->name,
-            sim_status_info[sim->status].name);
+    fprintf(f, ",\"controller\":\"%s\",\"status\":\"%s\",\"reason\":",
+            ctrl_type_names[sim->def.controller], sim_status_info[sim->status].name);
     json_string(f, sim->reason);
+    if (info->nn != NULL && sim->def.nn.net != NULL) {
+        const NnSpec *nn = &sim->def.nn;
+        fputs(",\"network\":{\"model\":", f);
+        json_string(f, info->model);
+        fprintf(f, ",\"model_sha256\":\"%s\",\"format\":\"%s\",\"inputs\":[", info->nn->sha256,
+                nn_format_names[info->nn->format]);
+        for (int i = 0; i < nn->nin; i++) {
+            fprintf(f, "%s\"%s\"", i ? "," : "", nn_signal_names[nn->in[i]]);
+        }
+        fputs("],\"outputs\":[", f);
+        for (int j = 0; j < nn->nout; j++) {
+            fprintf(f, "%s\"%s\"", j ? "," : "", nn_output_names[nn->out[j]]);
+        }
+        fputs("],\"period\":", f);
+        json_num(f, nn->period > 0.0 ? nn->period : sim->def.control_dt);
+        fprintf(f, ",\"flying_at_end\":%s}", sim_network_outputs(sim) ? "true" : "false");
+    }
     fputs(",\"t\":", f);
     json_num(f, sim_time(sim));
     fprintf(f, ",\"steps\":%ld,\"dt\":", sim->step);

@@ -4,6 +4,7 @@
 #include <stdio.h>
 
 #include "core/sim.h"
+#include "nn/load.h"
 
 // context the summary shows besides the Sim
 typedef struct {
@@ -12,10 +13,13 @@ typedef struct {
     const char *name;        // scenario.name
     const char *description; // scenario.description
     double wall;             // wall time of the run [s]
+    const char *model;       // the network file ("" or NULL for none)
+    const NnFileInfo *nn;    // what it was (NULL for none)
 } ReportInfo;
 
-// the CSV header: t, the ten states, Q, the five inputs, the references, then extras
-void report_csv_header(FILE *f);
+// the CSV header: t, the ten states, Q, the five inputs, the references, then extras, then
+// nn_0 .. nn_{m-1} when sim has a network
+void report_csv_header(FILE *f, const Sim *sim);
 
 // one row: the state at t, the input applied over [t, t+dt) and the tension of both (%.17g)
 void report_csv_row(FILE *f, const Sim *sim);

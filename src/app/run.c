@@ -133,7 +133,7 @@ int cmd_run(int argc, char **argv) {
     if (tel.f) {
         static char buf[1 << 16];
         setvbuf(tel.f, buf, _IOFBF, sizeof buf);
-        report_csv_header(tel.f);
+        report_csv_header(tel.f, sim);
     }
 
     // a write error (full disk, file-size limit) stops the run at once
@@ -188,6 +188,8 @@ int cmd_run(int argc, char **argv) {
             .name = cfg.scenario_name,
             .description = cfg.scenario_text,
             .wall = wall,
+            .model = cfg.nn_model_path,
+            .nn = cfg.net != NULL ? &cfg.nn_info : NULL,
         };
         if (strcmp(summary, "json") == 0) {
             report_summary_json(out, sim, &info);

@@ -478,6 +478,12 @@ int sim_set_network(Sim *sim, bool on) {
     return 0;
 }
 
+const double *sim_network_outputs(const Sim *sim) {
+    const NnCtrl *n = &sim->store.nn;
+    bool ours = sim->kind == CTRL_NN && sim->ctrl.self == (const void *)&sim->store;
+    return ours && n->active ? n->y : NULL;
+}
+
 void sim_set_reference(Sim *sim, const Reference *ref) {
     sim->ref = *ref;
     if (sim->def.scenario.nsteps > 0 && sim->player.step < sim->def.scenario.nsteps) {

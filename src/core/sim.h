@@ -175,6 +175,10 @@ void sim_set_controller(Sim *sim, Controller ctrl);
 // update, with an event when it changes. Returns 0, or -1 when the controller has no network.
 int sim_set_network(Sim *sim, bool on);
 
+// the raw outputs of the network's last evaluation (def.nn.nout of them), or NULL when no
+// network flies now (none configured, or the cascade flies every loop)
+const double *sim_network_outputs(const Sim *sim);
+
 // new references, applied from the next controller update. With a scenario playing, this
 // takes manual control (sim->manual) until sim_resume_scenario.
 void sim_set_reference(Sim *sim, const Reference *ref);

@@ -8,6 +8,9 @@
 
 typedef enum { NN_FORMAT_ONNX, NN_FORMAT_NNET, NN_FORMAT_COUNT } NnFormat;
 
+// "onnx", "nnet"
+extern const char *const nn_format_names[NN_FORMAT_COUNT];
+
 // what the file was, beside the network it holds
 typedef struct {
     NnFormat format;
