@@ -46,6 +46,9 @@ test('outputs_cli', find_program('test_outputs.sh'),
 
 subdir('sim')
 
+# networks: the loaders and the evaluator against independent references
+subdir('nn')
+
 # fuzz harnesses: the corpus replay, and the libFuzzer builds with -Dfuzz=enabled
 subdir('fuzz')
 
