@@ -28,8 +28,9 @@ same double), so a strict strtod reads back exactly what was written.
 
 Before writing, the script checks that a float64 numpy forward pass from the ONNX file's own
 initializers (python/tools/onnx_ref.py, walking the graph) and from the .nnet file as written
-both agree with torch's float64 outputs to 1e-12: the data are self-consistent, and a C
-evaluator that is right can match y64 to about 1e-13 and y to about 1e-6.
+(python/tools/nnet_ref.py) both agree with torch's float64 outputs to 1e-12: the data are
+self-consistent, and a C evaluator that is right can match y64 to about 1e-13 and y to about
+1e-6.
 """
 
 import copy
@@ -42,6 +43,7 @@ import torch
 from torch import nn
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import nnet_ref  # noqa: E402
 import onnx_ref  # noqa: E402
 
 ROOT = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
@@ -117,46 +119,6 @@ def write_nnet(path, weights, biases, input_mins, input_maxes, means, ranges, he
                 f.write(fmt(b[i]) + ",\n")
 
 
-def read_nnet(path):
-    """Read a .nnet file back (as sisl/NNet's python/nnet.py does) for the check."""
-    with open(path) as f:
-        lines = [ln for ln in f if not ln.startswith("//")]
-    nums = [[float(v) for v in ln.strip().split(",")[:-1]] for ln in lines]
-    nl, n_in, n_out, _ = [int(v) for v in nums[0]]
-    sizes = [int(v) for v in nums[1]]
-    mins, maxes, means, ranges = nums[3], nums[4], nums[5], nums[6]
-    k = 7
-    ws, bs = [], []
-    for layer in range(nl):
-        rows = []
-        for _ in range(sizes[layer + 1]):
-            rows.append(nums[k])
-            k += 1
-        ws.append(np.array(rows))
-        b = []
-        for _ in range(sizes[layer + 1]):
-            b.append(nums[k][0])
-            k += 1
-        bs.append(np.array(b))
-    assert k == len(nums)
-    return ws, bs, np.array(mins), np.array(maxes), np.array(means), np.array(ranges)
-
-
-def eval_nnet(path, xs):
-    """The .nnet forward pass: clip each input to [min, max], subtract the mean, divide by the
-    range, ReLU hidden layers, linear output, then scale by the output range and add its mean."""
-    ws, bs, mins, maxes, means, ranges = read_nnet(path)
-    out = []
-    for x in xs:
-        v = (np.clip(x, mins, maxes) - means[:-1]) / ranges[:-1]
-        for k in range(len(ws)):
-            v = ws[k] @ v + bs[k]
-            if k < len(ws) - 1:
-                v = np.maximum(v, 0.0)
-        out.append(v * ranges[-1] + means[-1])
-    return np.array(out)
-
-
 def torch_outputs(model, x32):
     with torch.no_grad():
         y32 = model(torch.from_numpy(x32)).numpy().astype(np.float64)
@@ -193,7 +155,7 @@ def make(name, model, x32, dynamic=False, nnet=None):
     if nnet is not None:
         nnet_path = os.path.join(OUT, name + ".nnet")
         nnet(nnet_path)
-        check(name, eval_nnet(nnet_path, x32.astype(np.float64)), y64,
+        check(name, nnet_ref.evaluate(nnet_path, x32.astype(np.float64)), y64,
               "numpy from .nnet vs torch64")
     write_csv(os.path.join(OUT, name + ".csv"), x32, y32, y64)
     ops = sorted({n.op_type for n in m.graph.node})
