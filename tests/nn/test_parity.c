@@ -2,9 +2,9 @@
 // tests/nn/data: PyTorch's exports (python/tools/make_nn_parity.py) against torch's own float32
 // outputs (1e-5) and its float64 outputs of the same float32 weights (1e-11 relative).
 // tests/nn/archcomp: the ARCH-COMP AINNCS controller files against a float64 numpy walk of
-// their graphs (python/tools/make_archcomp_ref.py). controllers/pd_outer.onnx against the
-// cascade's x and phi loops written out by hand. Every file is loaded with nn_load and run
-// through nn_eval and nn_eval_portable; the largest errors are printed per file.
+// their graphs or the .nnet format (python/tools/make_archcomp_ref.py). controllers/pd_outer.onnx
+// against the cascade's x and phi loops written out by hand. Every file is loaded with nn_load and
+// run through nn_eval and nn_eval_portable; the largest errors are printed per file.
 #include <ctype.h>
 #include <errno.h>
 #include <math.h>
@@ -270,9 +270,15 @@ static const ParityFile torch_files[] = {
     { ARCH name ".onnx", ARCH name ".csv", NN_FORMAT_ONNX, ir, opset, 0.0, 1e-9 }
 
 static const ParityFile archcomp_files[] = {
-    ARCHCOMP("controller_5_20", 3, 6), ARCHCOMP("controllerTora", 5, 8),
-    ARCHCOMP("cartpole_model", 8, 17), ARCHCOMP("quad_controller_3_64_torch", 4, 9),
-    ARCHCOMP("quad_model", 7, 8),      ARCHCOMP("controller_single_pendulum", 4, 9),
+    ARCHCOMP("controller_5_20", 3, 6),
+    ARCHCOMP("controllerTora", 5, 8),
+    ARCHCOMP("cartpole_model", 8, 17),
+    ARCHCOMP("quad_controller_3_64_torch", 4, 9),
+    ARCHCOMP("quad_model", 7, 8),
+    ARCHCOMP("controller_single_pendulum", 4, 9),
+    // the .nnet format: its input clip, normalisation and output scaling from the file
+    {ARCH "VertCAS_noResp_pra01_v9_20HU_200.nnet", ARCH "VertCAS_noResp_pra01_v9_20HU_200.csv",
+     NN_FORMAT_NNET, 0, 0, 0.0, 1e-9},
 };
 
 static void test_mlp_tanh(void) {
@@ -307,6 +313,9 @@ static void test_archcomp_quad_matlab(void) {
 }
 static void test_archcomp_single_pendulum(void) {
     check_file(&archcomp_files[5]);
+}
+static void test_archcomp_vcas_nnet(void) {
+    check_file(&archcomp_files[6]);
 }
 
 // the shipped equivalence network is the x and phi loops of config.yaml (kp_x 0.2, kd_x 0.35,
@@ -400,6 +409,7 @@ static const TestCase cases[] = {
     {"archcomp_quad_torch", test_archcomp_quad_torch},
     {"archcomp_quad_matlab", test_archcomp_quad_matlab},
     {"archcomp_single_pendulum", test_archcomp_single_pendulum},
+    {"archcomp_vcas_nnet", test_archcomp_vcas_nnet},
     {"pd_outer", test_pd_outer},
     {0},
 };
