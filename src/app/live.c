@@ -90,6 +90,8 @@ static void dash_setup_of(DashSetup *ds, const Config *cfg) {
         .tension_max = cfg->sim.safety.tension_max,
         .config_path = cfg->path,
         .scenario_name = cfg->scenario_name,
+        .model_path = cfg->net != NULL ? cfg->nn_model_path : NULL,
+        .model_sha256 = cfg->net != NULL ? cfg->nn_info.sha256 : NULL,
         .save_gains = save_gains,
         .save_user = (void *)cfg,
     };

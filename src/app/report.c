@@ -92,16 +92,16 @@ void report_summary_text(FILE *f, const Sim *sim, const ReportInfo *info) {
     if (info->name[0]) {
         fprintf(f, "scenario    %s: %s\n", info->name, info->description);
     }
-    if (info->nn != NULL && sim->def.nn.net != NULL) {
-        fprintf(f, "network     %s (%s, sha256 %s), %s at the end\n", info->model,
-                nn_format_names[info->nn->format], info->nn->sha256,
-                sim_network_outputs(sim) ? "flying" : "handed to the cascade");
-    }
     if (d->scenario.nsteps > 0) {
         int done = sim->player.step;
         fprintf(f, "            step %d of %d%s%s\n", done < d->scenario.nsteps ? done + 1 : done,
                 d->scenario.nsteps, done >= d->scenario.nsteps ? " (done)" : "",
                 sim->hold ? ", safety hold" : "");
+    }
+    if (info->nn != NULL && sim->def.nn.net != NULL) {
+        fprintf(f, "network     %s (%s, sha256 %s), %s at the end\n", info->model,
+                nn_format_names[info->nn->format], info->nn->sha256,
+                sim_network_outputs(sim) ? "flying" : "handed to the cascade");
     }
     if (sim->status != SIM_OK) {
         fprintf(f, "status      %s: %s\n", sim_status_info[sim->status].name, sim->reason);

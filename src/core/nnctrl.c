@@ -284,6 +284,7 @@ static void nnctrl_observe(const void *self, CtrlView *v) {
     const NnCtrl *n = self;
     const NnSpec *sp = n->spec;
     cascade_ops.observe(&n->cascade, v);
+    v->name = n->active ? nnctrl_ops.name : cascade_ops.name;
     unsigned flown = n->active ? n->flown : cascade_loops_flown(0);
     for (int k = 0; k < LOOP_COUNT; k++) {
         v->row[k].idle = !(flown & (1u << k));

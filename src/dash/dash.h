@@ -32,6 +32,8 @@ typedef struct {
     PidGains gains[LOOP_COUNT]; // gains as loaded: what the config file holds
     const char *config_path;    // shown in the header; where save_gains writes
     const char *scenario_name;  // scenario.name ("" for none)
+    const char *model_path;     // the network file (NULL: no network configured)
+    const char *model_sha256;   // its SHA-256 in hex
     // write gains into the config file (the app: cfg_save_gains into config_path). Returns 0,
     // or -1 with a message in err. On the UI thread.
     int (*save_gains)(void *user, const PidGains gains[LOOP_COUNT], char *err, size_t errsz);

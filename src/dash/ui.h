@@ -50,6 +50,7 @@ typedef enum {
     ACT_FASTER,
     ACT_SAVE,
     ACT_RECORD,
+    ACT_NETWORK,
     ACT_HELP,
     ACT_QUIT,
     ACT_COUNT

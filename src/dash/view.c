@@ -119,7 +119,13 @@ static void draw_header(View *v, const Ui *ui, Grid *g) {
     } else {
         pen_put(&p, " RUNNING ", STY_GOOD);
     }
-    snprintf(b, sizeof b, "  %s  ", s->ctrl.name ? s->ctrl.name : "");
+    if (s->ctrl.net.present && ui->setup->model_sha256 != NULL) {
+        // which file flies (or waits for n): the start of its hash
+        snprintf(b, sizeof b, "  %s (nn %.8s)  ", s->ctrl.name ? s->ctrl.name : "",
+                 ui->setup->model_sha256);
+    } else {
+        snprintf(b, sizeof b, "  %s  ", s->ctrl.name ? s->ctrl.name : "");
+    }
     pen_put(&p, b, STY_BAR);
     // who has the references: the scenario, a person, or the safety hold
     if (s->hold) {
@@ -411,6 +417,100 @@ static void draw_gains(View *v, const Ui *ui, Grid *g) {
         grid_text_right(g, r.x + r.w, y, "saving...", STY_WARN);
     } else if (unsaved) {
         grid_text_right(g, r.x + r.w, y, "* unsaved (s saves)", STY_WARN);
+    }
+}
+
+// --- the network ----------------------------------------------------------------------------
+
+// in place of the gains table while a network flies: its file and hash, each input signal
+// with its value and what the network read (after offset and scale), each output as the
+// command it gave, and the loops the cascade still flies with their gains (still tunable)
+static void draw_network(View *v, const Ui *ui, Grid *g) {
+    Rect r = v->lay.gains;
+    const CtrlNetView *nv = &ui->snap.ctrl.net;
+    const char *arrow = v->unicode ? "→" : ">";
+    char b[200], name[64], num[32], num2[32];
+    int x = r.x, y = r.y;
+    grid_text(g, x, y, "NETWORK", STY_TITLE, -1);
+    // the file's name (its folder is in the summary; the hash says which file it is)
+    const char *path = ui->setup->model_path ? ui->setup->model_path : "";
+    const char *base = strrchr(path, '/') ? strrchr(path, '/') + 1 : path;
+    fmt_path_tail(name, sizeof name, base, 30, v->unicode);
+    snprintf(b, sizeof b, "%s  sha256 %.12s", name,
+             ui->setup->model_sha256 ? ui->setup->model_sha256 : "");
+    grid_text(g, x + 9, y, b, STY_BOLD, r.w - 10);
+
+    // the loops the cascade flies beside the network: a column of their gains when it fits,
+    // else their names on the title line
+    int nloops = 0;
+    char loops[64] = "";
+    for (int k = 0; k < LOOP_COUNT; k++) {
+        if (nv->flown & (1u << k)) {
+            size_t l = strlen(loops);
+            snprintf(loops + l, sizeof loops - l, "%s%s", nloops++ ? " " : "", loop_names[k]);
+        }
+    }
+    const int cellw = 26, gainw = 27;
+    int cells_w = r.w;
+    if (nloops > 0 && r.w >= 3 * cellw + gainw) {
+        cells_w = r.w - gainw;
+        int gx = r.x + cells_w;
+        grid_text(g, gx, y, "PID", STY_TITLE, -1);
+        for (int j = 0; j < PID_TERM_COUNT; j++) {
+            grid_text_right(g, gx + 12 + 7 * j, y, pid_term_names[j], STY_TITLE);
+        }
+        int row = 1;
+        for (int k = 0; k < LOOP_COUNT && row < r.h; k++) {
+            if (!(nv->flown & (1u << k))) {
+                continue;
+            }
+            grid_text(g, gx, r.y + row, loop_names[k], STY_BOLD, 6);
+            for (int j = 0; j < PID_TERM_COUNT; j++) {
+                fmt_compact(num, sizeof num, pid_gain_get(&ui->gains[k], (PidTerm)j), 6);
+                snprintf(b, sizeof b, "%6s", num);
+                grid_text(g, gx + 6 + 7 * j, r.y + row, b,
+                          ui->sel == k * 3 + j ? STY_SEL : STY_NORMAL, 6);
+            }
+            row++;
+        }
+    } else {
+        // no room for the column: the loops, and the gain Tab has selected
+        int sl = ui->sel / 3, sj = ui->sel % 3;
+        numfmt_double(pid_gain_get(&ui->gains[sl], (PidTerm)sj), num, sizeof num);
+        if (nloops) {
+            snprintf(b, sizeof b, "PID flies %s  %s.%s %s", loops, loop_names[sl],
+                     pid_term_names[sj], num);
+        } else {
+            snprintf(b, sizeof b, "no PID loop flies");
+        }
+        grid_text_right(g, r.x + r.w, y, b, STY_DIM);
+    }
+
+    // the cells, column by column: the inputs, then the outputs
+    int rows = r.h - 1, cols = cells_w / cellw;
+    int cap = rows * (cols > 0 ? cols : 0), total = nv->nin + nv->nout;
+    for (int c = 0; c < total && c < cap; c++) {
+        int cx = r.x + (c / rows) * cellw, cy = r.y + 1 + c % rows;
+        if (c == cap - 1 && total > cap) {
+            snprintf(b, sizeof b, "+%d more", total - cap + 1);
+            grid_text(g, cx, cy, b, STY_DIM, cellw - 1);
+            break;
+        }
+        if (c < nv->nin) {
+            fmt_fixed(num, sizeof num, nv->in_value[c], 7, 3, true);
+            fmt_fixed(num2, sizeof num2, nv->in_norm[c], 7, 3, true);
+            grid_text(g, cx, cy, nv->in_name[c], STY_BOLD, 9);
+            snprintf(b, sizeof b, "%s %s%s", num, arrow, num2);
+            grid_text(g, cx + 9, cy, b, STY_NORMAL, cellw - 9);
+        } else {
+            int j = c - nv->nin;
+            fmt_fixed(num, sizeof num, nv->out_cmd[j], 7, 3, true);
+            snprintf(b, sizeof b, "%s ", arrow);
+            grid_text(g, cx, cy, b, STY_DIM, 2);
+            grid_text(g, cx + 2, cy, nv->out_name[j], STY_BOLD, 9);
+            snprintf(b, sizeof b, "%s %s", num, nv->out_unit[j]);
+            grid_text(g, cx + 11, cy, b, STY_NORMAL, cellw - 12);
+        }
     }
 }
 
@@ -897,7 +997,11 @@ void view_draw(View *v, const Ui *ui, Grid *g) {
     draw_header(v, ui, g);
     draw_state(v, ui, g);
     draw_tension(v, ui, g);
-    draw_gains(v, ui, g);
+    if (ui->snap.ctrl.net.present && ui->snap.ctrl.net.active) {
+        draw_network(v, ui, g);
+    } else {
+        draw_gains(v, ui, g);
+    }
     for (int i = 0; i < LAYOUT_PLOTS; i++) {
         draw_plot(v, ui, g, i);
     }

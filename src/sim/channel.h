@@ -33,6 +33,7 @@ typedef enum {
     CMD_HOOK_ON,   // start calling a frame hook
     CMD_HOOK_OFF,  // stop calling it
     CMD_RESUME,    // give the references back to the scenario (sim_resume_scenario)
+    CMD_NETWORK,   // the network flies, or the PID cascade (sim_set_network)
     CMD_KIND_COUNT
 } SimCmdKind;
 
@@ -46,6 +47,7 @@ typedef struct {
             PidGains g;
         } gains;      // CMD_GAINS
         bool paused;  // CMD_PAUSE
+        bool network; // CMD_NETWORK: the network flies (false: the PID cascade)
         double speed; // CMD_SPEED: 0.1..10, or SPEED_MAX
         struct {
             FrameHookFn fn;

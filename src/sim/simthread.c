@@ -218,6 +218,9 @@ static void apply(SimThread *st, const SimCmd *c) {
     case CMD_RESUME:
         sim_resume_scenario(sim);
         break;
+    case CMD_NETWORK:
+        sim_set_network(sim, c->network);
+        break;
     case CMD_KIND_COUNT:
         break;
     }
