@@ -1,6 +1,7 @@
 #include "scenecfg.h"
 
 #include <math.h>
+#include <stdio.h>
 
 #include "core/dynamics.h"
 
@@ -44,6 +45,9 @@ SceneDesc scenecfg_desc(const Config *cfg) {
     if (desc.has_target) {
         f[0] = fmin(f[0], desc.target_x);
         f[1] = fmax(f[1], desc.target_x);
+    }
+    if (cfg->net != NULL) {
+        snprintf(desc.model_sha256, sizeof desc.model_sha256, "%s", cfg->nn_info.sha256);
     }
     return desc;
 }

@@ -616,7 +616,8 @@ static void event_text(const Font *font, const Event *e, float width, float px, 
 static void hud_layout(Ctx *c) {
     float ui = c->ui;
     int nev = c->f->nev > 0 ? c->f->nev : 1;
-    float h = (14.0f + 5.0f * HUD_LINE + 10.0f + 22.0f + (float)nev * HUD_EV + 8.0f) * ui;
+    float lines = c->desc->model_sha256[0] ? 6.0f : 5.0f;
+    float h = (14.0f + lines * HUD_LINE + 10.0f + 22.0f + (float)nev * HUD_EV + 8.0f) * ui;
     c->hud_x1 = (HUD_X + HUD_W) * ui;
     c->hud_y1 = HUD_Y * ui + h;
 }
@@ -676,6 +677,16 @@ static void draw_hud(Ctx *c) {
     batch_text(b, font, vx, by, px, v, ALIGN_RIGHT, THRUST, 0, HALO);
     batch_text(b, font, ux, by, px, "N", ALIGN_LEFT, LABEL, 0, HALO);
     batch_text(b, font, ux + 22.0f * ui, by, small, "(1+2 | 3+4)", ALIGN_LEFT, LABEL, 0, HALO);
+    if (c->desc->model_sha256[0]) {
+        // who flies, and which network file: the start of its SHA-256
+        by += line;
+        char sha[32];
+        snprintf(sha, sizeof sha, "sha %.8s", c->desc->model_sha256);
+        batch_text(b, font, lx, by, px, "control", ALIGN_LEFT, LABEL, 0, HALO);
+        batch_text(b, font, vx, by, px, f->ctrl.name ? f->ctrl.name : "", ALIGN_RIGHT, WHITE, 0,
+                   HALO);
+        batch_text(b, font, ux, by, small, sha, ALIGN_LEFT, LABEL, 0, HALO);
+    }
     by += 10.0f * ui;
 
     // the latest events

@@ -20,20 +20,21 @@
 
 // the run's constants the scene needs; the app fills them from the config (src/app/scenecfg.c)
 typedef struct {
-    int width, height;  // frame size [px]
-    double fps;         // frames per second of simulation time
-    CameraMode camera;  // fixed window or following the drone
-    bool hud, plot;     // overlays
-    double trail;       // payload trail length [s]
-    double tension_max; // overload limit [N]
-    Params params;      // model (arm, masses for the hover thrust, the ground)
-    State initial;      // for fitting the fixed camera
-    double pay0[2];     // the payload at the initial state [m] (dyn_payload)
-    Reference ref;      // references at t = 0
-    double fit[4];      // every reference the scenario will fly: x min, x max, z min, z max [m]
-    double ground_z;    // where the ground is drawn: world.ground, or 0 without one [m]
-    bool has_target;    // world.target_x is a place of its own (else: under the x reference)
-    double target_x;    // delivery target [m]
+    int width, height;     // frame size [px]
+    double fps;            // frames per second of simulation time
+    CameraMode camera;     // fixed window or following the drone
+    bool hud, plot;        // overlays
+    double trail;          // payload trail length [s]
+    double tension_max;    // overload limit [N]
+    Params params;         // model (arm, masses for the hover thrust, the ground)
+    State initial;         // for fitting the fixed camera
+    double pay0[2];        // the payload at the initial state [m] (dyn_payload)
+    Reference ref;         // references at t = 0
+    double fit[4];         // every reference the scenario will fly: x min, x max, z min, z max [m]
+    double ground_z;       // where the ground is drawn: world.ground, or 0 without one [m]
+    bool has_target;       // world.target_x is a place of its own (else: under the x reference)
+    double target_x;       // delivery target [m]
+    char model_sha256[65]; // the network's file hash ("" when no network is configured)
 } SceneDesc;
 
 // everything one frame shows, copied out of a Snapshot (no pointers into it)
