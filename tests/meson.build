@@ -13,6 +13,7 @@ core_suites = {
   'world': [core_dep],
   'scenarios': [config_dep],
   'outputs': [config_dep],
+  'network': [config_dep],
 }
 foreach name, deps : core_suites
   exe = executable('test_' + name, 'test_' + name + '.c',

@@ -1565,8 +1565,8 @@ static const struct {
     bool (*needed)(const Config *cfg);
     int (*load)(Config *cfg, char *err, size_t errsz);
 } ctrl_data[] = {
-    {needs_rows, load_rows},
     {needs_network, load_network},
+    {needs_rows, load_rows},
 };
 
 int cfg_finish(Config *cfg, char *err, size_t errsz) {
