@@ -60,6 +60,7 @@ declare -A only_in=(
     [yaml.h]='config/config.c'
     [protobuf-c/protobuf-c.h]='nn/onnx.c'
     [nettle/sha2.h]='nn/load.c'
+    [sleef.h]='nn/kernels.c'
     [curses.h]='dash/term.c'
     [png.h]='render/pngio.c'
     [GL/osmesa.h]='render/gl_osmesa.c'

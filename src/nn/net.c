@@ -6,6 +6,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "kernels.h"
+
 const char *const nn_layer_kind_names[NN_LAYER_KIND_COUNT] = {
     [NN_DENSE] = "dense", [NN_AFFINE] = "affine",
     [NN_RELU] = "relu",   [NN_LEAKY_RELU] = "leaky_relu",
@@ -142,6 +144,15 @@ int nn_finalize(Net *net, char *err, size_t errsz) {
     if (net->nlayers == 0) {
         return fail(err, errsz, "the network has no layers");
     }
+    if (net->final) {
+        return 0;
+    }
+    // the vector kernels' own copy, when this machine runs them
+    bool oom;
+    net->packed = nnk_pack(net, &oom);
+    if (oom) {
+        return fail(err, errsz, "out of memory");
+    }
     net->final = true;
     return 0;
 }
@@ -208,9 +219,13 @@ void nn_eval_portable(const Net *net, const double *x, double *y, double *scratc
 }
 
 void nn_eval(const Net *net, const double *x, double *y, double *scratch) {
-    nn_eval_portable(net, x, y, scratch);
+    if (net->packed != NULL) {
+        nnk_eval(net->packed, x, y, scratch);
+    } else {
+        nn_eval_portable(net, x, y, scratch);
+    }
 }
 
 const char *nn_kernel_name(void) {
-    return "portable";
+    return nnk_name();
 }

@@ -1,0 +1,355 @@
+#include "kernels.h"
+
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+
+// the vector kernels exist on x86-64 only; QT_NN_PORTABLE_ONLY builds the other machines' way
+#if defined(__x86_64__) && !defined(QT_NN_PORTABLE_ONLY)
+#define NNK_X86 1
+#include <immintrin.h>
+#if defined(QT_HAVE_SLEEF)
+#include <sleef.h>
+// sleef.h declares its AVX2 functions only to a file built for AVX; this file stays baseline
+// x86-64 with its vector functions marked target("avx2,fma"), so the two it calls are declared
+// here as sleef.h declares them
+#ifndef __AVX__
+__attribute__((target("avx2,fma"))) __m256d Sleef_tanhd4_u35avx2(__m256d);
+__attribute__((target("avx2,fma"))) __m256d Sleef_expd4_u10avx2(__m256d);
+#endif
+#endif
+#else
+#define NNK_X86 0
+#endif
+
+bool nnk_vector(void) {
+#if NNK_X86
+    return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+#else
+    return false;
+#endif
+}
+
+const char *nnk_name(void) {
+    return nnk_vector() ? "avx2-fma" : "portable";
+}
+
+#if NNK_X86
+
+// vectors of outputs one pass of a dense layer computes at once
+#define NNK_BLOCK 8
+// accumulators a pass keeps in flight: enough to cover the FMA latency at two FMAs a cycle
+#define NNK_ACC 8
+
+// one step of the packed chain: a dense layer (with the activation after it done in the same
+// pass) or an element-wise layer
+typedef struct {
+    NnLayerKind kind; // NN_DENSE or an element-wise kind
+    NnLayerKind act;  // NN_DENSE: NN_RELU, NN_LEAKY_RELU, NN_TANH, NN_SIGMOID, or NN_DENSE (none)
+    int n_in, n_out;  // as the layer's
+    double alpha;     // the leaky relu's slope
+    const double *w;  // NN_DENSE: the weights in blocks (pack_dense)
+    const double *b;  // NN_DENSE: the biases to whole vectors, zeros for none; NN_AFFINE: c
+    const double *a;  // NN_AFFINE: the factors
+    const double *lo; // NN_CLIP: the lower bounds
+    const double *hi; // NN_CLIP: the upper bounds
+} NnkOp;
+
+// the packed chain: one allocation, the steps then the blocked weights (32-byte aligned);
+// element-wise steps point at the Net's own arrays, which outlive it
+typedef struct {
+    int nops;
+    NnkOp op[];
+} NnkPacked;
+
+static bool fusable(NnLayerKind k) {
+    return k == NN_RELU || k == NN_LEAKY_RELU || k == NN_TANH || k == NN_SIGMOID;
+}
+
+// doubles the dense layer l takes packed: its weights and biases, out to whole vectors
+static size_t dense_doubles(const NnLayer *l) {
+    size_t nv = ((size_t)l->n_out + 3) / 4;
+    return 4 * nv * ((size_t)l->n_in + 1);
+}
+
+// the weights of dense layer l in blocks of up to NNK_BLOCK vectors of outputs: block j holds
+// for each input i the weights from i to its outputs, side by side (zero past n_out), so one
+// broadcast input meets whole vectors of weights; then the biases
+static void pack_dense(const NnLayer *l, double *w, double *b) {
+    int nv = (l->n_out + 3) / 4;
+    for (int vb = 0; vb < nv; vb += NNK_BLOCK) {
+        int nb = nv - vb < NNK_BLOCK ? nv - vb : NNK_BLOCK;
+        double *blk = w + (size_t)4 * (size_t)vb * (size_t)l->n_in;
+        for (int i = 0; i < l->n_in; i++) {
+            for (int j = 0; j < 4 * nb; j++) {
+                int o = 4 * vb + j;
+                blk[(size_t)i * (size_t)(4 * nb) + (size_t)j] =
+                    o < l->n_out ? l->w[(size_t)o * (size_t)l->n_in + (size_t)i] : 0.0;
+            }
+        }
+    }
+    for (int o = 0; o < 4 * nv; o++) {
+        b[o] = o < l->n_out && l->b != NULL ? l->b[o] : 0.0;
+    }
+}
+
+void *nnk_pack(const Net *net, bool *oom) {
+    *oom = false;
+    if (!nnk_vector()) {
+        return NULL;
+    }
+    // count the steps and the doubles
+    int nops = 0;
+    size_t nd = 0;
+    for (int k = 0; k < net->nlayers; k++) {
+        const NnLayer *l = &net->layers[k];
+        nops++;
+        if (l->kind == NN_DENSE) {
+            nd += dense_doubles(l);
+            if (k + 1 < net->nlayers && fusable(net->layers[k + 1].kind)) {
+                k++;
+            }
+        }
+    }
+    size_t head = sizeof(NnkPacked) + (size_t)nops * sizeof(NnkOp);
+    head = (head + 31) / 32 * 32;
+    size_t size = (head + nd * sizeof(double) + 31) / 32 * 32;
+    NnkPacked *p = aligned_alloc(32, size);
+    if (p == NULL) {
+        *oom = true;
+        return NULL;
+    }
+    // fill them in, each activation after a dense layer folded into it
+    double *d = (double *)((char *)p + head);
+    p->nops = 0;
+    for (int k = 0; k < net->nlayers; k++) {
+        const NnLayer *l = &net->layers[k];
+        NnkOp *op = &p->op[p->nops++];
+        *op = (NnkOp){.kind = l->kind,
+                      .act = NN_DENSE,
+                      .n_in = l->n_in,
+                      .n_out = l->n_out,
+                      .alpha = l->alpha,
+                      .b = l->b,
+                      .a = l->a,
+                      .lo = l->lo,
+                      .hi = l->hi};
+        if (l->kind == NN_DENSE) {
+            size_t nw = (size_t)4 * (size_t)((l->n_out + 3) / 4) * (size_t)l->n_in;
+            pack_dense(l, d, d + nw);
+            op->w = d;
+            op->b = d + nw;
+            d += dense_doubles(l);
+            if (k + 1 < net->nlayers && fusable(net->layers[k + 1].kind)) {
+                k++;
+                op->act = net->layers[k].kind;
+                op->alpha = net->layers[k].alpha;
+            }
+        }
+    }
+    return p;
+}
+
+#define NNK_AVX2   __attribute__((target("avx2,fma")))
+#define NNK_INLINE static inline __attribute__((always_inline, target("avx2,fma")))
+
+// lanes 0..n-1 on (n below 4)
+NNK_INLINE __m256i lanes(int n) {
+    return _mm256_cmpgt_epi64(_mm256_set1_epi64x(n), _mm256_setr_epi64x(0, 1, 2, 3));
+}
+
+// the first min(n, 4) doubles at p (the rest zero), reading no further
+NNK_INLINE __m256d load_n(const double *p, int n) {
+    return n >= 4 ? _mm256_loadu_pd(p) : _mm256_maskload_pd(p, lanes(n));
+}
+
+// store the first min(n, 4) lanes of v at p, writing no further
+NNK_INLINE void store_n(double *p, __m256d v, int n) {
+    if (n >= 4) {
+        _mm256_storeu_pd(p, v);
+    } else {
+        _mm256_maskstore_pd(p, lanes(n), v);
+    }
+}
+
+// tanh and the logistic function lane by lane: SLEEF's vector functions (tanh within 3.5 ulp,
+// exp within 1 ulp), or libm's one lane at a time
+NNK_INLINE __m256d v_tanh(__m256d v) {
+#if defined(QT_HAVE_SLEEF)
+    return Sleef_tanhd4_u35avx2(v);
+#else
+    double t[4];
+    _mm256_storeu_pd(t, v);
+    for (int j = 0; j < 4; j++) {
+        t[j] = tanh(t[j]);
+    }
+    return _mm256_loadu_pd(t);
+#endif
+}
+
+NNK_INLINE __m256d v_sigmoid(__m256d v) {
+#if defined(QT_HAVE_SLEEF)
+    __m256d one = _mm256_set1_pd(1.0);
+    __m256d e = Sleef_expd4_u10avx2(_mm256_xor_pd(v, _mm256_set1_pd(-0.0)));
+    return _mm256_div_pd(one, _mm256_add_pd(one, e));
+#else
+    double t[4];
+    _mm256_storeu_pd(t, v);
+    for (int j = 0; j < 4; j++) {
+        t[j] = 1.0 / (1.0 + exp(-t[j]));
+    }
+    return _mm256_loadu_pd(t);
+#endif
+}
+
+// an activation on four lanes, each comparison as the portable kernels make it (max_pd(a, b)
+// is a > b ? a : b)
+NNK_INLINE __m256d activate(NnLayerKind kind, double alpha, __m256d v) {
+    __m256d zero = _mm256_setzero_pd();
+    switch (kind) {
+    case NN_RELU:
+        return _mm256_max_pd(v, zero);
+    case NN_LEAKY_RELU:
+        return _mm256_blendv_pd(_mm256_mul_pd(_mm256_set1_pd(alpha), v), v,
+                                _mm256_cmp_pd(v, zero, _CMP_GE_OQ));
+    case NN_TANH:
+        return v_tanh(v);
+    case NN_SIGMOID:
+        return v_sigmoid(v);
+    default:
+        return v;
+    }
+}
+
+// nb vectors of outputs of a dense step from block weights w, starting at vector vb: nu
+// partial sums per output over inputs i = u mod nu (nu = 1 keeps the portable order, bias
+// first), added pairwise, then the fused activation
+NNK_INLINE void dense_block(const NnkOp *op, const double *w, const double *x, double *y, int vb,
+                            const int nb, const int nu) {
+    __m256d acc[NNK_ACC];
+    const double *b = op->b + 4 * vb;
+    for (int v = 0; v < nb; v++) {
+        acc[v] = _mm256_loadu_pd(b + 4 * v);
+    }
+    for (int k = nb; k < nb * nu; k++) {
+        acc[k] = _mm256_setzero_pd();
+    }
+    int n = op->n_in, i = 0;
+    size_t stride = (size_t)(4 * nb);
+    for (; i + nu <= n; i += nu) {
+        for (int u = 0; u < nu; u++) {
+            __m256d xi = _mm256_broadcast_sd(x + i + u);
+            const double *wi = w + (size_t)(i + u) * stride;
+            for (int v = 0; v < nb; v++) {
+                acc[u * nb + v] = _mm256_fmadd_pd(_mm256_load_pd(wi + 4 * v), xi, acc[u * nb + v]);
+            }
+        }
+    }
+    for (; i < n; i++) {
+        __m256d xi = _mm256_broadcast_sd(x + i);
+        const double *wi = w + (size_t)i * stride;
+        for (int v = 0; v < nb; v++) {
+            acc[v] = _mm256_fmadd_pd(_mm256_load_pd(wi + 4 * v), xi, acc[v]);
+        }
+    }
+    for (int s = 1; s < nu; s *= 2) {
+        for (int u = 0; u + s < nu; u += 2 * s) {
+            for (int v = 0; v < nb; v++) {
+                acc[u * nb + v] = _mm256_add_pd(acc[u * nb + v], acc[(u + s) * nb + v]);
+            }
+        }
+    }
+    for (int v = 0; v < nb; v++) {
+        store_n(y + 4 * (vb + v), activate(op->act, op->alpha, acc[v]), op->n_out - 4 * (vb + v));
+    }
+}
+
+// y = act(W x + b), a block of up to NNK_BLOCK vectors at a time; a narrow block splits the
+// sum over the inputs so that NNK_ACC accumulators stay in flight
+NNK_AVX2 static void dense(const NnkOp *op, const double *x, double *y) {
+    int nv = (op->n_out + 3) / 4;
+    for (int vb = 0; vb < nv; vb += NNK_BLOCK) {
+        const double *w = op->w + (size_t)4 * (size_t)vb * (size_t)op->n_in;
+        switch (nv - vb < NNK_BLOCK ? nv - vb : NNK_BLOCK) {
+        case 1:
+            dense_block(op, w, x, y, vb, 1, 8);
+            break;
+        case 2:
+            dense_block(op, w, x, y, vb, 2, 4);
+            break;
+        case 3:
+            dense_block(op, w, x, y, vb, 3, 2);
+            break;
+        case 4:
+            dense_block(op, w, x, y, vb, 4, 2);
+            break;
+        case 5:
+            dense_block(op, w, x, y, vb, 5, 1);
+            break;
+        case 6:
+            dense_block(op, w, x, y, vb, 6, 1);
+            break;
+        case 7:
+            dense_block(op, w, x, y, vb, 7, 1);
+            break;
+        default:
+            dense_block(op, w, x, y, vb, 8, 1);
+            break;
+        }
+    }
+}
+
+// an element-wise step, four lanes at a time, reading and writing only its n_out values
+NNK_AVX2 static void elementwise(const NnkOp *op, const double *x, double *y) {
+    int n = op->n_out;
+    for (int o = 0; o < n; o += 4) {
+        int r = n - o;
+        __m256d v = load_n(x + o, r);
+        switch (op->kind) {
+        case NN_AFFINE:
+            // a x then + c, rounded twice as the portable kernel does
+            v = _mm256_add_pd(_mm256_mul_pd(load_n(op->a + o, r), v), load_n(op->b + o, r));
+            break;
+        case NN_CLIP:
+            v = _mm256_min_pd(load_n(op->hi + o, r), _mm256_max_pd(load_n(op->lo + o, r), v));
+            break;
+        default:
+            v = activate(op->kind, op->alpha, v);
+            break;
+        }
+        store_n(y + o, v, r);
+    }
+}
+
+NNK_AVX2 static void eval_avx2(const NnkPacked *p, const double *x, double *y, double *scratch) {
+    const double *in = x;
+    double *buf[2] = {scratch, scratch + NN_WIDTH_MAX};
+    for (int k = 0; k < p->nops; k++) {
+        const NnkOp *op = &p->op[k];
+        double *out = k == p->nops - 1 ? y : buf[k & 1];
+        if (op->kind == NN_DENSE) {
+            dense(op, in, out);
+        } else {
+            elementwise(op, in, out);
+        }
+        in = out;
+    }
+}
+
+void nnk_eval(const void *p, const double *x, double *y, double *scratch) {
+    eval_avx2(p, x, y, scratch);
+}
+
+#else
+
+void *nnk_pack(const Net *net, bool *oom) {
+    (void)net;
+    *oom = false;
+    return NULL;
+}
+
+void nnk_eval(const void *p, const double *x, double *y, double *scratch) {
+    (void)p, (void)x, (void)y, (void)scratch;
+}
+
+#endif
