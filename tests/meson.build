@@ -46,6 +46,9 @@ test('outputs_cli', find_program('test_outputs.sh'),
 
 subdir('sim')
 
+# the network evaluator
+subdir('nn')
+
 # fuzz harnesses: the corpus replay, and the libFuzzer builds with -Dfuzz=enabled
 subdir('fuzz')
 

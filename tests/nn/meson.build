@@ -1,0 +1,14 @@
+# the network evaluator: the vector kernels against the portable ones and against nets worked
+# out on paper (suite 'nn'), and its benchmark (meson test --benchmark, or run bench_net)
+test_net = executable('test_net', 'test_net.c',
+  include_directories: inc,
+  dependencies: [nn_eval_dep, thread_dep],
+)
+test('net', test_net, suite: 'nn', timeout: 60)
+
+bench_net = executable('bench_net', 'bench_net.c',
+  include_directories: inc,
+  c_args: core_opt,
+  dependencies: [nn_eval_dep],
+)
+benchmark('nn_eval', bench_net, timeout: 120)
