@@ -11,10 +11,9 @@
 #if defined(QT_HAVE_SLEEF)
 #include <sleef.h>
 // sleef.h declares its AVX2 functions only to a file built for AVX; this file stays baseline
-// x86-64 with its vector functions marked target("avx2,fma"), so the two it calls are declared
-// here as sleef.h declares them
+// x86-64 with its vector functions marked target("avx2,fma"), so the one it calls is declared
+// here as sleef.h declares it
 #ifndef __AVX__
-__attribute__((target("avx2,fma"))) __m256d Sleef_tanhd4_u35avx2(__m256d);
 __attribute__((target("avx2,fma"))) __m256d Sleef_expd4_u10avx2(__m256d);
 #endif
 #endif
@@ -36,10 +35,11 @@ const char *nnk_name(void) {
 
 #if NNK_X86
 
-// vectors of outputs one pass of a dense layer computes at once
-#define NNK_BLOCK 8
-// accumulators a pass keeps in flight: enough to cover the FMA latency at two FMAs a cycle
-#define NNK_ACC 8
+// vectors of outputs one pass of a dense layer computes at once (6 measured fastest on a
+// 64-wide layer here, against 4, 5, 7 and 8)
+#define NNK_BLOCK 6
+// accumulators a pass may keep in flight (of the 16 vector registers), to cover the FMA latency
+#define NNK_ACC 12
 
 // one step of the packed chain: a dense layer (with the activation after it done in the same
 // pass) or an element-wise layer
@@ -172,11 +172,17 @@ NNK_INLINE void store_n(double *p, __m256d v, int n) {
     }
 }
 
-// tanh and the logistic function lane by lane: SLEEF's vector functions (tanh within 3.5 ulp,
-// exp within 1 ulp), or libm's one lane at a time
+// tanh and the logistic function lane by lane, from SLEEF's exp (within 1 ulp), or libm's
+// one lane at a time. tanh |x| = (1 - e) / (1 + e) with e = exp(-2 |x|) in (0, 1], the sign put
+// back: within 2e-16 of tanh everywhere (a tanh within 1 ulp near zero too would cost SLEEF's
+// tanhd4_u10 three times the time, its u35 twice)
 NNK_INLINE __m256d v_tanh(__m256d v) {
 #if defined(QT_HAVE_SLEEF)
-    return Sleef_tanhd4_u35avx2(v);
+    __m256d sign = _mm256_set1_pd(-0.0), one = _mm256_set1_pd(1.0);
+    __m256d m2x = _mm256_mul_pd(_mm256_set1_pd(-2.0), _mm256_andnot_pd(sign, v));
+    __m256d e = Sleef_expd4_u10avx2(m2x);
+    __m256d t = _mm256_div_pd(_mm256_sub_pd(one, e), _mm256_add_pd(one, e));
+    return _mm256_or_pd(t, _mm256_and_pd(sign, v));
 #else
     double t[4];
     _mm256_storeu_pd(t, v);
@@ -223,7 +229,7 @@ NNK_INLINE __m256d activate(NnLayerKind kind, double alpha, __m256d v) {
 
 // nb vectors of outputs of a dense step from block weights w, starting at vector vb: nu
 // partial sums per output over inputs i = u mod nu (nu = 1 keeps the portable order, bias
-// first), added pairwise, then the fused activation
+// first), added in order, then the fused activation
 NNK_INLINE void dense_block(const NnkOp *op, const double *w, const double *x, double *y, int vb,
                             const int nb, const int nu) {
     __m256d acc[NNK_ACC];
@@ -252,11 +258,10 @@ NNK_INLINE void dense_block(const NnkOp *op, const double *w, const double *x, d
             acc[v] = _mm256_fmadd_pd(_mm256_load_pd(wi + 4 * v), xi, acc[v]);
         }
     }
-    for (int s = 1; s < nu; s *= 2) {
-        for (int u = 0; u + s < nu; u += 2 * s) {
-            for (int v = 0; v < nb; v++) {
-                acc[u * nb + v] = _mm256_add_pd(acc[u * nb + v], acc[(u + s) * nb + v]);
-            }
+    // the partial sums into the first (loops of fixed length: the accumulators stay in registers)
+    for (int u = 1; u < nu; u++) {
+        for (int v = 0; v < nb; v++) {
+            acc[v] = _mm256_add_pd(acc[v], acc[u * nb + v]);
         }
     }
     for (int v = 0; v < nb; v++) {
@@ -275,25 +280,19 @@ NNK_AVX2 static void dense(const NnkOp *op, const double *x, double *y) {
             dense_block(op, w, x, y, vb, 1, 8);
             break;
         case 2:
-            dense_block(op, w, x, y, vb, 2, 4);
+            dense_block(op, w, x, y, vb, 2, 6);
             break;
         case 3:
-            dense_block(op, w, x, y, vb, 3, 2);
+            dense_block(op, w, x, y, vb, 3, 4);
             break;
         case 4:
-            dense_block(op, w, x, y, vb, 4, 2);
+            dense_block(op, w, x, y, vb, 4, 3);
             break;
         case 5:
-            dense_block(op, w, x, y, vb, 5, 1);
-            break;
-        case 6:
-            dense_block(op, w, x, y, vb, 6, 1);
-            break;
-        case 7:
-            dense_block(op, w, x, y, vb, 7, 1);
+            dense_block(op, w, x, y, vb, 5, 2);
             break;
         default:
-            dense_block(op, w, x, y, vb, 8, 1);
+            dense_block(op, w, x, y, vb, 6, 2);
             break;
         }
     }

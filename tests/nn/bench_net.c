@@ -10,7 +10,7 @@
 
 #include "nn/net.h"
 
-#define REPEATS 7
+#define REPEATS 30
 
 static uint64_t rng_state = 0x9e3779b97f4a7c15u;
 static double uniform(double lo, double hi) {
@@ -81,7 +81,7 @@ static double time_eval(const Net *net, EvalFn eval, long calls) {
 }
 
 int main(int argc, char **argv) {
-    long calls = argc > 1 ? atol(argv[1]) : 100000;
+    long calls = argc > 1 ? atol(argv[1]) : 20000;
     if (calls < 1) {
         fprintf(stderr, "usage: bench_net [CALLS]\n");
         return 2;
