@@ -1,7 +1,6 @@
 #include "kernels.h"
 
 #include <math.h>
-#include <stdint.h>
 #include <stdlib.h>
 
 // the vector kernels exist on x86-64 only; QT_NN_PORTABLE_ONLY builds the other machines' way
