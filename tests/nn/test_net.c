@@ -368,6 +368,32 @@ static void random_input(double *x, int n, double r) {
     }
 }
 
+static void test_activation_range(void) {
+    // tanh and sigmoid from tiny to overflowing arguments, both signs: the vector kernels
+    // within 1e-15 of libm's
+    static const NnLayerKind kinds[] = {NN_TANH, NN_SIGMOID};
+    double x[64];
+    for (int i = 0; i < 64; i++) {
+        double m = pow(10.0, -300.0 + 303.0 * i / 63.0); // 1e-300 .. 1e3
+        x[i] = i % 2 ? -m : m;
+    }
+    x[0] = 0.0;
+    x[1] = -0.0;
+    for (int k = 0; k < 2; k++) {
+        Net *net = nn_create(64);
+        ENSURE(net != NULL);
+        ENSURE(push(net, (NnLayer){.kind = kinds[k], .n_in = 64, .n_out = 64}) == 0);
+        ENSURE(finalize(net) == 0);
+        double y[64];
+        nn_eval(net, x, y, scratch);
+        for (int i = 0; i < 64; i++) {
+            double want = kinds[k] == NN_TANH ? tanh(x[i]) : 1.0 / (1.0 + exp(-x[i]));
+            ENSURE_NEAR(y[i], want, 1e-15);
+        }
+        nn_free(net);
+    }
+}
+
 static void test_widths(void) {
     // each kind, and each activation after a dense layer, at widths around whole vectors
     static const int widths[] = {1, 2, 3, 4, 5, 7, 8, 9, 31, 33, 63, 65};
@@ -498,6 +524,7 @@ static const TestCase cases[] = {
     {"tanh_sigmoid", test_tanh_sigmoid},
     {"clip", test_clip},
     {"chain", test_chain},
+    {"activation_range", test_activation_range},
     {"errors", test_errors},
     {"copies", test_copies},
     {"widths", test_widths},
