@@ -62,8 +62,19 @@ sim:
   seed: 1                  # random turbulence and sensor noise: same seed, same run [-]
 
 controller:
-  type: pid                # pid | open_loop
+  type: pid                # pid | open_loop | nn
   inputs: ""               # open_loop: CSV t,T1,T2,T3,T4,u_l, relative to this file
+  nn:                      # a network (README "Neural-network controllers"); unrelated to
+                           # controller.inputs above. With type pid and a model given, the
+                           # cascade flies until n (dashboard) or a scenario step hands over
+    model: ""              # .onnx or .nnet, relative to this file ("" = no network)
+    inputs: []             # signals it reads, e.g. [e_x, xdot_q, phi, phidot]
+    input_offset: []       # network input i = (signal_i - offset_i) / scale_i; [] = all 0
+    input_scale: []        # [] = all 1
+    outputs: []            # commands it gives, e.g. [theta_ref]; the cascade flies the rest
+    output_offset: []      # command j = offset_j + scale_j * y_j; [] = all 0
+    output_scale: []       # [] = all 1
+    period: 0.0            # seconds between evaluations, a multiple of control_dt (0 = it)
   pid:
     # kp, ki, kd >= 0: the signs live in the cascade. out_min/out_max limit the
     # output; tf [s] low-passes the derivative term (0 = off).

@@ -267,8 +267,8 @@ static void test_config_errors(void) {
         const char *want; // the message must contain this
     } cases[] = {
         {{"controller.type=nn"},
-         "config.yaml: controller.nn.model (built-in default): controller.type is nn but no "
-         "network file is given"},
+         "config.yaml:70:12: controller.nn.model: controller.type is nn but no network file is "
+         "given"},
         {{"controller.type=nn", PD_OUTER, "controller.nn.inputs=[e_x, xdot_q, phi, e_q]"},
          "controller.nn.inputs[3]: unknown name 'e_q' (known: x_q z_q theta xdot_q zdot_q "
          "thetadot l phi ldot phidot x_ref z_ref l_ref e_x e_z e_l Q sin_theta cos_theta "
@@ -298,7 +298,7 @@ static void test_config_errors(void) {
          "/nonexistent/policy.onnx: "},
         {{"controller.type=nn", "controller.nn.model=" SRC "/controllers/pd_outer.onnx",
           "controller.nn.outputs=[theta_ref]"},
-         "controller.nn.inputs (built-in default): missing: list the signals the network reads"},
+         "config.yaml:71:13: controller.nn.inputs: missing: list the signals the network reads"},
         {{"controller.nn.inputs[0]=e_x"},
          "--set controller.nn.inputs[0]=e_x: controller.nn.inputs: give the whole list, e.g. "
          "controller.nn.inputs=[a, b]"},
