@@ -215,6 +215,39 @@ t_save_config() {
         has "save-config .*: cannot write" "$T/err"
 }
 
+# a network flies through run: its raw outputs end the CSV (nan once the cascade has the
+# controls), the summaries name its file and SHA-256, and a broken file is one line, exit 2
+t_network() {
+    "$Q" run --config "$CFG" --scenario network --duration 0.01 --quiet 2>"$T/err" ||
+        { has "reads no network files" "$T/err" && return 77; }
+    status 0 "$Q" run --config "$CFG" --scenario network --csv "$T/n.csv" --summary json || return 1
+    local sha
+    sha=$(sha256sum "$SRC/controllers/pd_outer.onnx" | cut -d' ' -f1)
+    python3 - "$T/out" "$T/n.csv" "$sha" <<'EOF2' || return 1
+import csv, json, math, sys
+j = json.load(open(sys.argv[1]))
+n = j['network']
+assert j['controller'] == 'nn' and n['model_sha256'] == sys.argv[3], n
+assert n['format'] == 'onnx' and n['inputs'] == ['e_x', 'xdot_q', 'phi', 'phidot'], n
+assert n['outputs'] == ['theta_ref'] and n['flying_at_end'] is False, n
+assert [e['kind'] for e in j['events']].count('controller_pid') == 1, j['events']
+rows = list(csv.DictReader(open(sys.argv[2])))
+assert list(rows[0])[-2:] == ['saturated', 'nn_0'], list(rows[0])[-3:]
+for r in rows:
+    y = float(r['nn_0'])
+    # the network flies until the step at 8 s hands every loop to the cascade
+    assert math.isnan(y) == (float(r['t']) >= 8.0 - 1e-9), (r['t'], r['nn_0'])
+assert abs(float(rows[2000]['nn_0'])) > 1e-3
+EOF2
+    status 0 "$Q" run --config "$CFG" --scenario network --duration 1 && has "^network .*pd_outer.onnx (onnx, sha256 $sha)" "$T/out" || return 1
+    head -c 100 "$SRC/controllers/pd_outer.onnx" >"$T/cut.onnx"
+    status 2 "$Q" run --config "$CFG" --set controller.type=nn --set "controller.nn.model=$T/cut.onnx" \
+        --set 'controller.nn.inputs=[e_x, xdot_q, phi, phidot]' --set 'controller.nn.outputs=[theta_ref]' &&
+        one_line "$T/err" && has "cut.onnx: " "$T/err" || return 1
+    status 2 "$Q" run --config "$CFG" --set controller.type=nn && one_line "$T/err" &&
+        has "controller.nn.model: controller.type is nn but no network file is given" "$T/err"
+}
+
 check help t_help
 check run_shipped t_run_shipped
 check csv_header_and_time t_csv_header_and_time
@@ -235,4 +268,5 @@ check config_strict t_config_strict
 check step_count t_step_count
 check overlays t_overlays
 check save_config t_save_config
+check network t_network
 finish

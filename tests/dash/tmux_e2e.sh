@@ -2,7 +2,8 @@
 # End to end: the real quadtether binary in a detached tmux session of a fixed size, its screen
 # read with capture-pane. Checks the hover tension, the arrow keys, saving a gain into a copy of
 # the config (diff of the file), resizing, the "terminal too small" screen, q and SIGTERM
-# giving the shell back, and a scenario handing the references to a person and back. Polls
+# giving the shell back, a scenario handing the references to a person and back, and a
+# network's panel with n switching to the PID cascade and back. Polls
 # with timeouts, no fixed sleeps.
 #   usage: tmux_e2e.sh QUADTETHER CONFIG_YAML
 set -u
@@ -154,6 +155,34 @@ poll shows 'delivery [0-9]+/12' || fail "a did not give the references back"
 t send-keys -t qt q
 poll shows '^EXIT=0' || fail "q did not quit the scenario run"
 ok "a scenario plays, a key takes manual control, a gives it back"
+
+# a network flies: its panel in place of the gains, n hands every loop to the PID cascade and
+# back (an event each way); without a network n says so (only in builds that read networks)
+if "$BIN" run --config "$SRC" --scenario network --duration 0.01 --quiet 2>/dev/null; then
+    t send-keys -t qt -l "clear; '$BIN' --config config.yaml --scenario network; echo EXIT=\$?"
+    t send-keys -t qt Enter
+    poll shows '^NETWORK +pd_outer.onnx +sha256 8403737a9fe6' || fail "no network panel"
+    shows '^e_x ' && shows '^phidot ' && shows 'theta_ref' || fail "the panel lacks a signal"
+    shows 'PID flies z theta l|^z +[0-9]' || fail "the panel does not say what the cascade flies"
+    shows ' nn \(nn 8403737a\) ' || fail "the header does not show the network flying"
+    t send-keys -t qt n
+    poll shows '^GAINS ' || fail "n did not hand the loops to the cascade"
+    poll shows 'the PID cascade flies' || fail "no event for the hand-over"
+    shows ' pid \(nn 8403737a\) ' || fail "the header does not show the cascade flying"
+    t send-keys -t qt n
+    poll shows '^NETWORK ' || fail "n did not give the controls back to the network"
+    poll shows 'the network flies' || fail "no event for the hand-back"
+    t send-keys -t qt q
+    poll shows '^EXIT=0' || fail "q did not quit the network run"
+    t send-keys -t qt -l "clear; '$BIN' --config config.yaml; echo EXIT=\$?"
+    t send-keys -t qt Enter
+    poll shows 'RUNNING' || fail "the dashboard did not start again"
+    t send-keys -t qt n
+    poll shows 'no network to switch to' || fail "n without a network said nothing"
+    t send-keys -t qt q
+    poll shows '^EXIT=0' || fail "q did not quit"
+    ok "a network's panel, n to the cascade and back, n without a network"
+fi
 
 # f records PNG frames through the renderer (when it is built), REC and the count on screen
 if "$BIN" render --help >/dev/null 2>&1; then
