@@ -31,6 +31,18 @@ static bool no_loader(const char *err) {
     return strstr(err, "this build reads no network files") != NULL;
 }
 
+// load with call (it fills err); skip the case in a build that reads no network files
+#define LOAD_OR_SKIP(call)                                                                         \
+    do {                                                                                           \
+        if ((call) != 0) {                                                                         \
+            if (no_loader(err)) {                                                                  \
+                SKIP("%s", err);                                                                   \
+            }                                                                                      \
+            fprintf(stderr, "  %s\n", err);                                                        \
+            ENSURE(false);                                                                         \
+        }                                                                                          \
+    } while (0)
+
 #define PD_OUTER                                                                                   \
     "controller.nn.model=" SRC "/controllers/pd_outer.onnx",                                       \
         "controller.nn.inputs=[e_x, xdot_q, phi, phidot]", "controller.nn.outputs=[theta_ref]"
@@ -141,13 +153,7 @@ static void test_period_holds(void) {
                           "sim.control_dt=0.001",      NULL};
     static Config c;
     char err[512];
-    if (load(&c, sets, err, sizeof err) != 0) {
-        if (no_loader(err)) {
-            SKIP("%s", err);
-        }
-        fprintf(stderr, "%s\n", err);
-        ENSURE(false);
-    }
+    LOAD_OR_SKIP(load(&c, sets, err, sizeof err));
     Sim *sim = malloc(sizeof *sim);
     ENSURE(sim && sim_init(sim, &c.sim) == 0);
     double prev = sim_network_outputs(sim)[0], tau_prev = sim->store.nn.cascade.tau;
@@ -175,13 +181,7 @@ static void test_hand_over(void) {
     const char *sets[] = {"controller.type=nn", PD_OUTER, "reference.x=1", NULL};
     static Config c;
     char err[512];
-    if (load(&c, sets, err, sizeof err) != 0) {
-        if (no_loader(err)) {
-            SKIP("%s", err);
-        }
-        fprintf(stderr, "%s\n", err);
-        ENSURE(false);
-    }
+    LOAD_OR_SKIP(load(&c, sets, err, sizeof err));
     Sim *sim = malloc(sizeof *sim);
     ENSURE(sim && sim_init(sim, &c.sim) == 0);
     for (int k = 0; k < 1000; k++) {
@@ -229,13 +229,7 @@ static void test_scenario_switch(void) {
     cfg_defaults(&c);
     ENSURE(cfg_load(&c, SRC "/config.yaml", err, sizeof err) == 0);
     ENSURE(cfg_load_scenario(&c, SRC "/scenarios/network.yaml", err, sizeof err) == 0);
-    if (cfg_finish(&c, err, sizeof err) != 0) {
-        if (no_loader(err)) {
-            SKIP("%s", err);
-        }
-        fprintf(stderr, "%s\n", err);
-        ENSURE(false);
-    }
+    LOAD_OR_SKIP(cfg_finish(&c, err, sizeof err));
     Sim *sim = malloc(sizeof *sim);
     ENSURE(sim && sim_init(sim, &c.sim) == 0);
     while (sim_time(sim) < 7.999) {
@@ -337,13 +331,7 @@ static void test_effective_roundtrip(void) {
                           "controller.nn.period=0.002", NULL};
     static Config a, b;
     char err[512];
-    if (load(&a, sets, err, sizeof err) != 0) {
-        if (no_loader(err)) {
-            SKIP("%s", err);
-        }
-        fprintf(stderr, "%s\n", err);
-        ENSURE(false);
-    }
+    LOAD_OR_SKIP(load(&a, sets, err, sizeof err));
     char *text = NULL;
     size_t len = 0;
     ENSURE(cfg_effective_text(&a, &text, &len, err, sizeof err) == 0);

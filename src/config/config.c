@@ -290,6 +290,19 @@ __attribute__((format(printf, 5, 6))) static int key_err(const Config *cfg, int 
     return cfg_errf(err, n, "%s: %s", where, what);
 }
 
+// an error about field of scenario step k, named as --set names it (scenario.steps[k].field)
+__attribute__((format(printf, 6, 7))) static int
+step_err(const Config *cfg, int k, const char *field, char *err, size_t n, const char *fmt, ...) {
+    char item[64], where[CFG_PATH_MAX + 160], what[400];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(what, sizeof what, fmt, ap);
+    va_end(ap);
+    snprintf(item, sizeof item, "scenario.steps[%d].%s", k, field);
+    origin_prefix_named(cfg, key_find("scenario.steps"), item, where, sizeof where);
+    return cfg_errf(err, n, "%s: %s", where, what);
+}
+
 static size_t edit_distance(const char *a, const char *b) {
     size_t la = strlen(a), lb = strlen(b);
     if (la > 63 || lb > 63) {
@@ -1485,13 +1498,8 @@ static int load_network(Config *cfg, char *err, size_t errsz) {
             return key_err(cfg, K("controller.nn.model"), err, errsz,
                            "controller.type is nn but no network file is given");
         }
-        char item[64], where[CFG_PATH_MAX + 160];
-        snprintf(item, sizeof item, "scenario.steps[%d].controller", sw);
-        origin_prefix_named(cfg, K("scenario.steps"), item, where, sizeof where);
-        return cfg_errf(err, errsz,
-                        "%s: hands over to a network, but controller.nn.model names "
-                        "none",
-                        where);
+        return step_err(cfg, sw, "controller", err, errsz,
+                        "hands over to a network, but controller.nn.model names none");
     }
     if (d->controller == CTRL_OPEN_LOOP) {
         return key_err(cfg, K("controller.type"), err, errsz,
@@ -1678,14 +1686,10 @@ int cfg_finish(Config *cfg, char *err, size_t errsz) {
     for (int k = 0; k < d->scenario.nsteps; k++) {
         const ScnStep *st = &d->scenario.steps[k];
         if (st->has[2] && (st->target[2] < p->length_min || st->target[2] > p->length_max)) {
-            // named as --set names it: scenario.steps[k].l
-            char item[64], where[CFG_PATH_MAX + 160];
-            snprintf(item, sizeof item, "scenario.steps[%d].l", k);
-            origin_prefix_named(cfg, K("scenario.steps"), item, where, sizeof where);
-            return cfg_errf(err, errsz,
-                            "%s: rope target %g m is outside [winch.length_min, "
-                            "winch.length_max] = [%g, %g] m",
-                            where, st->target[2], p->length_min, p->length_max);
+            return step_err(cfg, k, "l", err, errsz,
+                            "rope target %g m is outside [winch.length_min, winch.length_max] "
+                            "= [%g, %g] m",
+                            st->target[2], p->length_min, p->length_max);
         }
     }
     if (cfg->render.width % 2 || cfg->render.height % 2) {
