@@ -45,6 +45,7 @@ test('outputs_cli', find_program('test_outputs.sh'),
 )
 
 subdir('sim')
+subdir('nn')
 
 # fuzz harnesses: the corpus replay, and the libFuzzer builds with -Dfuzz=enabled
 subdir('fuzz')

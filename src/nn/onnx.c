@@ -862,7 +862,7 @@ static bool convert_node(Conv *c, const Onnx__NodeProto *nd) {
     } else if (strcmp(op, "Sigmoid") == 0) {
         ok = add_layer(c, NN_SIGMOID, (int)n, (int)n, NULL, NULL, NULL, NULL, NULL, 0);
     } else if (strcmp(op, "LeakyRelu") == 0) {
-        double alpha = attr_float(nd, "alpha", 0.01);
+        double alpha = attr_float(nd, "alpha", (double)0.01f); // a float attribute
         ok = isfinite(alpha)
                  ? add_layer(c, NN_LEAKY_RELU, (int)n, (int)n, NULL, NULL, NULL, NULL, NULL, alpha)
                  : cfail(c, "alpha is not finite");
@@ -964,7 +964,7 @@ static bool walk(Conv *c, const Onnx__GraphProto *g) {
                 }
             }
             free(done);
-            return cfail(c, "is on a cycle (the graph must be acyclic)");
+            return cfail(c, "cannot run: the graph has a cycle");
         }
         done[pick] = true;
         left--;
