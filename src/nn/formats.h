@@ -15,5 +15,6 @@ Net *nn_onnx_read(const char *name, const unsigned char *data, size_t len, NnFil
 // "name:LINE: " where there is a line. Defined in nnet.c.
 Net *nn_nnet_read(const char *name, const unsigned char *data, size_t len, char *err, size_t errsz);
 
-// vsnprintf into err (when there is room); returns NULL so readers can `return nn_fail(...)`
+// vsnprintf into err (when there is room), control characters replaced by '?' so the message
+// stays one line; returns NULL so readers can `return nn_fail(...)`
 __attribute__((format(printf, 3, 4))) void *nn_fail(char *err, size_t errsz, const char *fmt, ...);

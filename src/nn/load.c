@@ -21,6 +21,12 @@ void *nn_fail(char *err, size_t errsz, const char *fmt, ...) {
         va_start(ap, fmt);
         vsnprintf(err, errsz, fmt, ap);
         va_end(ap);
+        // one line whatever the file held: control characters (a name's newline) become '?'
+        for (char *p = err; *p != '\0'; p++) {
+            if ((unsigned char)*p < 0x20 || *p == 0x7f) {
+                *p = '?';
+            }
+        }
     }
     return NULL;
 }

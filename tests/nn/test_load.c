@@ -290,6 +290,10 @@ static void test_nnet_errors(void) {
         {8, "0,5,1,2,", "policy.nnet:8: expected 3 numbers, got 4"},
         {10, "1,abc,", "policy.nnet:10: 'abc' is not a number"},
         {11, "0.5,nan,", "policy.nnet:11: number 2 is not finite"},
+        {10,
+         "1,a\x01"
+         "b,",
+         "policy.nnet:10: 'a?b' is not a number"},
         {14, "1,,2,", "policy.nnet:14: empty field 2"},
         {13, NULL, "policy.nnet:13: file ends early (expected layer 1's biases)"},
         {14, NULL, "policy.nnet:14: file ends early (expected layer 2's weights)"},
@@ -327,7 +331,8 @@ static int check_outcome(Net *net, const char *err) {
     return 0;
 }
 
-// every prefix of a good file, and every byte changed three ways: refused or read, no crash
+// every prefix of a good file, every byte changed three ways, and random changes: refused (one
+// line) or read, never a crash
 static void test_garbage(void) {
     static const char *const files[] = {"gemm_tanh.onnx", "conv_matlab.onnx", "clip11.onnx",
                                         "clip6_ir3.onnx", "small.nnet"};
@@ -355,6 +360,25 @@ static void test_garbage(void) {
                 bad += check_outcome(nn_load_bytes(files[f], copy, len, NULL, err, sizeof err),
                                      err) < 0;
             }
+        }
+        // a few changes at once, at random places (a fixed sequence)
+        unsigned long long seed = 20261215u + f;
+        for (int it = 0; it < 4000; it++) {
+            memcpy(copy, data, len);
+            size_t n = len;
+            for (int m = 0; m < 1 + it % 5; m++) {
+                seed = seed * 6364136223846793005ull + 1442695040888963407ull;
+                size_t i = (size_t)(seed >> 33) % n;
+                unsigned char v = (unsigned char)(seed >> 20);
+                if (m % 3 == 2 && n > 1) {
+                    memmove(copy + i, copy + i + 1, n - i - 1);
+                    n--;
+                } else {
+                    copy[i] = m % 3 == 0 ? v : (unsigned char)(copy[i] ^ (1u << (v & 7)));
+                }
+            }
+            char err[512] = "";
+            bad += check_outcome(nn_load_bytes(files[f], copy, n, NULL, err, sizeof err), err) < 0;
         }
         free(copy);
         free(data);
