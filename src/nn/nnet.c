@@ -4,6 +4,8 @@
 // (inputSize+1 each, the last for every output); then for each layer its weight rows, one row
 // a line, and its biases, one a line. Hidden layers are ReLU, the output layer linear. Inputs
 // are clipped to [min, max] and normalised to (x - mean) / range; outputs are y * range + mean.
+// As the format's own C reader does, numbers after the layer sizes are ignored; and, as the
+// ARCH-COMP benchmark files are written, four normalisation lines of a lone 0 mean none.
 #include <ctype.h>
 #include <math.h>
 #include <stdbool.h>
@@ -46,8 +48,16 @@ static bool next_line(Reader *r) {
     return false;
 }
 
-// the next line as exactly n numbers into v (what names the line's content for messages)
-static bool read_row(Reader *r, int n, double *v, const char *what) {
+// how many numbers a line may hold
+typedef enum {
+    ROW_EXACT,    // exactly n
+    ROW_AT_LEAST, // n or more, the rest ignored
+    ROW_OR_ONE,   // n, or a single number (the caller decides what it means)
+} RowMode;
+
+// the next line as n numbers into v (what names the line's content for messages); *gotp (when
+// not NULL) receives how many the line held
+static bool read_row_mode(Reader *r, int n, double *v, const char *what, RowMode mode, int *gotp) {
     if (!next_line(r)) {
         nn_fail(r->err, r->errsz, "%s:%d: file ends early (expected %s)", r->name, r->line, what);
         return false;
@@ -96,12 +106,20 @@ static bool read_row(Reader *r, int n, double *v, const char *what) {
         }
         got++;
     }
-    if (got != n) {
+    if (gotp != NULL) {
+        *gotp = got;
+    }
+    bool ok = got == n || (mode == ROW_AT_LEAST && got > n) || (mode == ROW_OR_ONE && got == 1);
+    if (!ok) {
         nn_fail(r->err, r->errsz, "%s:%d: expected %d number%s, got %d", r->name, r->line, n,
                 n == 1 ? "" : "s", got);
         return false;
     }
     return true;
+}
+
+static bool read_row(Reader *r, int n, double *v, const char *what) {
+    return read_row_mode(r, n, v, what, ROW_EXACT, NULL);
 }
 
 // the pieces read so far (freed together)
@@ -172,7 +190,7 @@ static Net *read_nnet(Reader *r, Parts *p, Net **netp) {
     }
     int nl = (int)hdr[0], nin = (int)hdr[1], nout = (int)hdr[2];
     double sz[1001];
-    if (!read_row(r, nl + 1, sz, "the layer sizes")) {
+    if (!read_row_mode(r, nl + 1, sz, "the layer sizes", ROW_AT_LEAST, NULL)) {
         return NULL;
     }
     p->sizes = malloc(sizeof *p->sizes * (size_t)(nl + 1));
@@ -207,23 +225,36 @@ static Net *read_nnet(Reader *r, Parts *p, Net **netp) {
         p->a == NULL || p->c == NULL) {
         return nn_fail(err, errsz, "%s: out of memory", name);
     }
-    if (!read_row(r, nin, p->mins, "the input minimums") ||
-        !read_row(r, nin, p->maxes, "the input maximums")) {
-        return NULL;
+    // the four normalisation lines; each a lone 0 (as some converters write) means none
+    double *rows[4] = {p->mins, p->maxes, p->means, p->ranges};
+    static const char *const row_what[4] = {"the input minimums", "the input maximums", "the means",
+                                            "the ranges"};
+    int lines[4], got[4], lone = 0;
+    for (int k = 0; k < 4; k++) {
+        int n = k < 2 ? nin : nin + 1;
+        if (!read_row_mode(r, n, rows[k], row_what[k], ROW_OR_ONE, &got[k])) {
+            return NULL;
+        }
+        lines[k] = r->line;
+        lone += got[k] == 1 && rows[k][0] == 0;
     }
-    for (int i = 0; i < nin; i++) {
-        if (p->mins[i] > p->maxes[i]) {
-            return nn_fail(err, errsz, "%s:%d: input %d: maximum %g is below minimum %g", name,
-                           r->line, i + 1, p->maxes[i], p->mins[i]);
+    bool norm = lone < 4;
+    for (int k = 0; k < 4 && norm; k++) {
+        int n = k < 2 ? nin : nin + 1;
+        if (got[k] != n) {
+            return nn_fail(err, errsz, "%s:%d: expected %d number%s, got %d", name, lines[k], n,
+                           n == 1 ? "" : "s", got[k]);
         }
     }
-    if (!read_row(r, nin + 1, p->means, "the means") ||
-        !read_row(r, nin + 1, p->ranges, "the ranges")) {
-        return NULL;
+    for (int i = 0; i < nin && norm; i++) {
+        if (p->mins[i] > p->maxes[i]) {
+            return nn_fail(err, errsz, "%s:%d: input %d: maximum %g is below minimum %g", name,
+                           lines[1], i + 1, p->maxes[i], p->mins[i]);
+        }
     }
-    for (int i = 0; i <= nin; i++) {
+    for (int i = 0; i <= nin && norm; i++) {
         if (p->ranges[i] == 0) {
-            return nn_fail(err, errsz, "%s:%d: range %d is zero", name, r->line, i + 1);
+            return nn_fail(err, errsz, "%s:%d: range %d is zero", name, lines[3], i + 1);
         }
     }
 
@@ -238,9 +269,9 @@ static Net *read_nnet(Reader *r, Parts *p, Net **netp) {
         p->a[i] = 1.0 / p->ranges[i];
         p->c[i] = -p->means[i] / p->ranges[i];
     }
-    NnLayer norm = {.kind = NN_AFFINE, .n_in = nin, .n_out = nin, .a = p->a, .b = p->c};
-    snprintf(norm.name, sizeof norm.name, "input normalisation");
-    if (!push(net, &clip, name, err, errsz) || !push(net, &norm, name, err, errsz)) {
+    NnLayer scale = {.kind = NN_AFFINE, .n_in = nin, .n_out = nin, .a = p->a, .b = p->c};
+    snprintf(scale.name, sizeof scale.name, "input normalisation");
+    if (norm && (!push(net, &clip, name, err, errsz) || !push(net, &scale, name, err, errsz))) {
         return NULL;
     }
     for (int k = 0; k < nl; k++) {
@@ -289,7 +320,7 @@ static Net *read_nnet(Reader *r, Parts *p, Net **netp) {
     }
     NnLayer out = {.kind = NN_AFFINE, .n_in = nout, .n_out = nout, .a = p->a, .b = p->c};
     snprintf(out.name, sizeof out.name, "output scaling");
-    if (!push(net, &out, name, err, errsz)) {
+    if (norm && !push(net, &out, name, err, errsz)) {
         return NULL;
     }
     char e[256];

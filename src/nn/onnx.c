@@ -383,7 +383,8 @@ static bool op_gemm(Conv *c, const Onnx__NodeProto *nd, int dyn) {
     if (attr_int(nd, "transA", 0) != 0) {
         return cfail(c, "transA must be 0 (the network's value is one row)");
     }
-    if (c->rank > 2 || !one_row(c, 1)) {
+    // one row: [K], [1,K], or (as MATLAB's exporter writes) an image [1,C,H,W] taken flat
+    if (c->rank > 1 && c->dims[0] != 1) {
         return cfail(c, "input A of shape %s is not one row",
                      shape_str(c->dims, c->rank, s1, sizeof s1));
     }

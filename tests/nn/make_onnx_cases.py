@@ -162,6 +162,26 @@ def conv_matlab():
            lambda x: d(w2).reshape(k, m) @ np.maximum(d(w1).reshape(m, n) @ x + d(b1), 0), n)
 
 
+def matlab_gemm():
+    # as MATLAB's exporter writes at IR 3, opset 6: an image input [1,1,1,N], its average image
+    # subtracted (with opset 6's broadcast attribute), then Gemm on the image taken flat
+    n = 4
+    avg, w1, b1, w2, b2 = f32(1, 1, 1, n), f32(6, n), f32(6), f32(1, 6), f32(1)
+    nodes = [
+        helper.make_node("Sub", ["input", "avg"], ["s"], name="input_Sub", broadcast=1),
+        helper.make_node("Gemm", ["s", "W1", "B1"], ["g1"], name="Operation_1", alpha=1.0,
+                         beta=1.0, broadcast=1, transA=0, transB=1),
+        helper.make_node("Relu", ["g1"], ["r1"], name="relu_1"),
+        helper.make_node("Gemm", ["r1", "W2", "B2"], ["y"], name="linear_2", broadcast=1,
+                         transB=1),
+    ]
+    inits = [init("avg", avg), init("W1", w1), init("B1", b1), init("W2", w2), init("B2", b2)]
+    save("matlab_gemm", nodes, [vi("input", [1, 1, 1, n])], [vi("y", [1, 1])], inits, opset=6,
+         ir=3, extra_inputs=[vi(t.name, list(t.dims)) for t in inits])
+    expect("matlab_gemm",
+           lambda x: d(w2) @ np.maximum(d(w1) @ (x - d(avg).ravel()) + d(b1), 0) + d(b2), n)
+
+
 def conv_image():
     # an image input [1,C,H,W] and a kernel spanning it (Conv as dense), a per-channel Add
     w, b = f32(3, 2, 2, 2), f32(3, 1, 1)
@@ -247,7 +267,7 @@ def errors():
 def main():
     os.makedirs(OUT, exist_ok=True)
     for make in (gemm_tanh, matmul_add_relu, normalise_sigmoid, clip6_ir3, clip11, conv_matlab,
-                 conv_image, float64_raw, typed_data, errors):
+                 conv_image, float64_raw, typed_data, errors, matlab_gemm):
         make()
 
 

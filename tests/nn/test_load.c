@@ -96,6 +96,9 @@ static void test_clip11(void) {
 static void test_conv_matlab(void) {
     ENSURE(check_expect("conv_matlab", 1e-9) == 0);
 }
+static void test_matlab_gemm(void) {
+    ENSURE(check_expect("matlab_gemm", 1e-9) == 0);
+}
 static void test_conv_image(void) {
     ENSURE(check_expect("conv_image", 1e-9) == 0);
 }
@@ -261,6 +264,23 @@ static void test_nnet(void) {
     ENSURE_NEAR(y[0], 6.1, 1e-12);
 }
 
+// the ARCH-COMP layout: four lone 0 lines for no normalisation, extra layer sizes ignored
+static void test_nnet_no_normalisation(void) {
+    char err[256];
+    Net *net = nn_load(CASES "zero_norm.nnet", NULL, err, sizeof err);
+    ENSURE(net != NULL);
+    double y[1], y2[1];
+    // (0.5, 7): hidden relu(-6.4) = 0, relu(1.45); out 2.9 + 0.5
+    nn_eval(net, (const double[]){0.5, 7}, y, scratch);
+    // (3, -2), no clipping: hidden 5.1, 0.9; out 5.1 + 1.8 + 0.5
+    nn_eval(net, (const double[]){3, -2}, y2, scratch);
+    int nlayers = net->nlayers;
+    nn_free(net);
+    ENSURE(nlayers == 3); // dense, relu, dense: no clip or affine layers
+    ENSURE_NEAR(y[0], 3.4, 1e-12);
+    ENSURE_NEAR(y2[0], 7.4, 1e-12);
+}
+
 // small_nnet with line `line` (1-based) replaced by `text` (NULL: the file ends before it)
 static Net *nnet_edit(int line, const char *text, char *err, size_t errsz) {
     char buf[1024] = "";
@@ -287,6 +307,8 @@ static void test_nnet_errors(void) {
         const char *text, *msg;
     } cases[] = {
         {7, "1,", "policy.nnet:7: expected 2 numbers, got 1"},
+        {6, "0", "policy.nnet:6: expected 2 numbers, got 1"},
+        {9, "0", "policy.nnet:9: expected 3 numbers, got 1"},
         {8, "0,5,1,2,", "policy.nnet:8: expected 3 numbers, got 4"},
         {10, "1,abc,", "policy.nnet:10: 'abc' is not a number"},
         {11, "0.5,nan,", "policy.nnet:11: number 2 is not finite"},
@@ -335,7 +357,8 @@ static int check_outcome(Net *net, const char *err) {
 // line) or read, never a crash
 static void test_garbage(void) {
     static const char *const files[] = {"gemm_tanh.onnx", "conv_matlab.onnx", "clip11.onnx",
-                                        "clip6_ir3.onnx", "small.nnet"};
+                                        "clip6_ir3.onnx", "matlab_gemm.onnx", "small.nnet",
+                                        "zero_norm.nnet"};
     int bad = 0;
     for (size_t f = 0; f < sizeof files / sizeof files[0]; f++) {
         char path[512];
@@ -393,6 +416,7 @@ static const TestCase cases[] = {
     {"clip6_ir3", test_clip6_ir3},
     {"clip11", test_clip11},
     {"conv_matlab", test_conv_matlab},
+    {"matlab_gemm", test_matlab_gemm},
     {"conv_image", test_conv_image},
     {"float64_raw", test_float64_raw},
     {"typed_data", test_typed_data},
@@ -401,6 +425,7 @@ static const TestCase cases[] = {
     {"file_errors", test_file_errors},
     {"onnx_errors", test_onnx_errors},
     {"nnet", test_nnet},
+    {"nnet_no_normalisation", test_nnet_no_normalisation},
     {"nnet_errors", test_nnet_errors},
     {"garbage", test_garbage},
     {0},
