@@ -199,7 +199,7 @@ static bool parse_tensor(Conv *c, const Onnx__TensorProto *t, const char *tname,
                   : type == ONNX__TENSOR_PROTO__DATA_TYPE__INT64  ? t->n_int64_data
                                                                   : t->n_int32_data;
     if (have != n) {
-        return cfail(c, "tensor '%s' holds %zu values, its shape needs %zu", tname, have, n);
+        return cfail(c, "tensor '%s': holds %zu values, its shape needs %zu", tname, have, n);
     }
     for (size_t i = 0; i < n; i++) {
         k->v[i] = type == ONNX__TENSOR_PROTO__DATA_TYPE__FLOAT    ? (double)t->float_data[i]
@@ -227,7 +227,8 @@ static Const *get_const(Conv *c, const char *name) {
 static bool check_finite(Conv *c, const Const *k, bool allow_inf) {
     for (size_t i = 0; i < k->n; i++) {
         if (isnan(k->v[i]) || (!allow_inf && isinf(k->v[i]))) {
-            return cfail(c, "tensor '%s' element %zu is not finite (%g)", str(k->name), i, k->v[i]);
+            return cfail(c, "tensor '%s': element %zu is not finite (%g)", str(k->name), i,
+                         k->v[i]);
         }
     }
     return true;
@@ -658,6 +659,10 @@ static bool op_conv(Conv *c, const Onnx__NodeProto *nd, int dyn) {
         return cfail(c, "input of shape %s is not one image [1,C,...]",
                      shape_str(c->dims, c->rank, s1, sizeof s1));
     }
+    if (attr_int(nd, "group", 1) != 1) {
+        return cfail(c, "group %lld is not 1 (only Conv used as a dense layer is supported)",
+                     attr_int(nd, "group", 1));
+    }
     Const *W = get_const(c, nd->input[1]);
     if (W == NULL || !check_finite(c, W, false)) {
         return false;
@@ -666,10 +671,6 @@ static bool op_conv(Conv *c, const Onnx__NodeProto *nd, int dyn) {
         return cfail(c, "weights '%s' of shape %s do not fit the input of shape %s", str(W->name),
                      shape_str(W->dims, W->rank, s1, sizeof s1),
                      shape_str(c->dims, c->rank, s2, sizeof s2));
-    }
-    if (attr_int(nd, "group", 1) != 1) {
-        return cfail(c, "group %lld is not 1 (only Conv used as a dense layer is supported)",
-                     attr_int(nd, "group", 1));
     }
     bool spans = true, image1 = true;
     for (int s = 0; s < sr; s++) {
@@ -1030,11 +1031,13 @@ static bool graph_input(Conv *c, const Onnx__GraphProto *g) {
                              name, (long long)v);
             }
             v = 1;
-        } else if (v < 1 || v > NN_WIDTH_MAX) {
+        } else if (v < 0) {
             return cfail(c,
-                         "input '%s' dimension %zu is %s (only the batch dimension may be "
-                         "symbolic; at most %d)",
-                         name, i, v < 0 ? "symbolic" : "out of range", NN_WIDTH_MAX);
+                         "input '%s' dimension %zu is symbolic (only the batch dimension may be)",
+                         name, i);
+        } else if (v < 1 || v > NN_WIDTH_MAX) {
+            return cfail(c, "input '%s' dimension %zu is %lld (1 to %d)", name, i, (long long)v,
+                         NN_WIDTH_MAX);
         }
         c->dims[i] = v;
         c->n *= (size_t)v;

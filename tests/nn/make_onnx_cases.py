@@ -264,10 +264,40 @@ def errors():
         f.write(b"this is not a network\n")
 
 
+def more_errors():
+    x, y = [vi("x", [1, 2])], [vi("y", [1, 2])]
+    w = init("W", f32(2, 2))
+    save("err_transa", [helper.make_node("Gemm", ["x", "W"], ["y"], name="g", transA=1)], x, y,
+         [w])
+    save("err_domain", [helper.make_node("FusedGemm", ["x", "W"], ["y"], name="f",
+                                         domain="com.microsoft")], x, y, [w])
+    save("err_batch", [helper.make_node("Relu", ["x"], ["y"], name="r")], [vi("x", [2, 2])], y,
+         [])
+    save("err_symbolic", [helper.make_node("Relu", ["x"], ["y"], name="r")],
+         [vi("x", ["batch", "n"])], y, [])
+    save("err_div_zero", [helper.make_node("Div", ["x", "k"], ["y"], name="d")], x, y,
+         [init("k", np.array([1.0, 0.0], dtype=np.float32))])
+    save("err_reshape", [helper.make_node("Reshape", ["x", "s"], ["y"], name="r")], x, y,
+         [init("s", np.array([1, 3], dtype=np.int64))])
+    save("err_output", [helper.make_node("Relu", ["x"], ["r"], name="r")], x,
+         [vi("W", [2, 2])], [w])
+    ext = TensorProto(name="W", data_type=TensorProto.FLOAT, dims=[2, 2],
+                      data_location=TensorProto.EXTERNAL)
+    ext.external_data.add(key="location", value="weights.bin")
+    save("err_external", [helper.make_node("Gemm", ["x", "W"], ["y"], name="g")], x, y, [ext])
+    save("err_float16", [helper.make_node("Mul", ["x", "k"], ["y"], name="m")], x, y,
+         [init("k", np.array([1.0, 2.0], dtype=np.float16))])
+    save("err_conv_group", [helper.make_node("Conv", ["x", "W"], ["y"], name="c", group=2)],
+         [vi("x", [1, 2, 1, 1])], [vi("y", [1, 2, 1, 1])], [init("W", f32(2, 1, 1, 1))])
+    save("err_wide", [helper.make_node("MatMul", ["x", "W"], ["y"], name="m")], x,
+         [vi("y", [1, 2000])], [init("W", np.zeros((2, 2000), dtype=np.float32))])
+
+
 def main():
     os.makedirs(OUT, exist_ok=True)
     for make in (gemm_tanh, matmul_add_relu, normalise_sigmoid, clip6_ir3, clip11, conv_matlab,
-                 conv_image, float64_raw, typed_data, errors, matlab_gemm):
+                 conv_image, float64_raw, typed_data, errors, matlab_gemm,
+                 more_errors):
         make()
 
 

@@ -159,6 +159,11 @@ static void test_file_errors(void) {
     net = nn_load_bytes("empty.onnx", (const unsigned char *)"", 0, NULL, err, sizeof err);
     ENSURE(net == NULL);
     ENSURE_STR(err, "empty.onnx: file is empty");
+    // the size is refused before a byte is read (so a short buffer stands in for a huge one)
+    net = nn_load_bytes("huge.nnet", (const unsigned char *)"", ((size_t)256 << 20) + 1, NULL, err,
+                        sizeof err);
+    ENSURE(net == NULL);
+    ENSURE_STR(err, "huge.nnet: file is too large (more than 256 MiB)");
     // a folder named like a network
     char dir[256];
     harness_temp_dir(dir, sizeof dir - 16, "load");
@@ -189,7 +194,7 @@ static const struct {
     {"err_opset", "opset 18 is not supported (6 to 17)"},
     {"err_opset5", "opset 5 is not supported (6 to 17)"},
     {"err_ir9", "IR version 9 is not supported (3 to 8)"},
-    {"err_nan", "node 'Gemm_0' (Gemm): tensor 'W' element 2 is not finite (nan)"},
+    {"err_nan", "node 'Gemm_0' (Gemm): tensor 'W': element 2 is not finite (nan)"},
     {"err_two_inputs", "graph has 2 inputs (x, z); a network has one"},
     {"err_undefined", "node 'add' (Add): input 'ghost' is not defined"},
     {"err_cycle", "node 'first' (Add): cannot run: the graph has a cycle"},
@@ -197,6 +202,20 @@ static const struct {
                            "Conv used as a dense layer is supported)"},
     {"err_constant_only", "node 'lonely' (Tanh): no input depends on the network's input (the "
                           "graph must be one chain)"},
+    {"err_transa", "node 'g' (Gemm): transA must be 0 (the network's value is one row)"},
+    {"err_domain", "node 'f' (FusedGemm): domain 'com.microsoft' is not supported (only the "
+                   "default ONNX domain)"},
+    {"err_batch", "input 'x' has batch dimension 2 (1 or symbolic expected)"},
+    {"err_symbolic", "input 'x' dimension 1 is symbolic (only the batch dimension may be)"},
+    {"err_div_zero", "node 'd' (Div): divides by zero (tensor 'k')"},
+    {"err_reshape", "node 'r' (Reshape): cannot reshape 2 values to [1,3]"},
+    {"err_output", "graph output 'W' is not the end of the chain on the input (which ends at 'r')"},
+    {"err_external", "node 'g' (Gemm): tensor 'W': external data is not supported"},
+    {"err_float16", "node 'm' (Mul): tensor 'k': data type 10 is not supported (float, double, "
+                    "int64, int32)"},
+    {"err_conv_group", "node 'c' (Conv): group 2 is not 1 (only Conv used as a dense layer is "
+                       "supported)"},
+    {"err_wide", "node 'm' (MatMul): makes 2000 values (a layer may have 1 to 1024)"},
     {"err_truncated", "not an ONNX model (protobuf parse failed)"},
     {"err_not_onnx", "not an ONNX model (protobuf parse failed)"},
 };
