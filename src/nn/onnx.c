@@ -20,6 +20,8 @@
 #define IR_MAX    8
 #define OPSET_MIN 6
 #define OPSET_MAX 17
+// the most nodes (and initializers) a graph may have: far more than a controller needs
+#define NODES_MAX 4096
 // the most elements one constant tensor may have
 #define TENSOR_MAX ((size_t)1 << 22)
 
@@ -895,22 +897,6 @@ static bool convert_node(Conv *c, const Onnx__NodeProto *nd) {
     return true;
 }
 
-// is value name known before node i runs: a constant, the dynamic value or a dead one?
-static bool defined(const Conv *c, const char *name) {
-    return name_eq(name, c->cur) || is_dead(c, name) || find_const((Conv *)c, name) != NULL;
-}
-
-static bool produced_by_a_node(const Onnx__GraphProto *g, const char *name) {
-    for (size_t i = 0; i < g->n_node; i++) {
-        for (size_t j = 0; j < g->node[i]->n_output; j++) {
-            if (name_eq(g->node[i]->output[j], name)) {
-                return true;
-            }
-        }
-    }
-    return false;
-}
-
 static void set_where(Conv *c, const Onnx__NodeProto *nd, size_t i) {
     if (str(nd->name)[0] != '\0') {
         snprintf(c->where, sizeof c->where, "node '%.100s' (%.40s): ", nd->name, str(nd->op_type));
@@ -921,60 +907,97 @@ static void set_where(Conv *c, const Onnx__NodeProto *nd, size_t i) {
     }
 }
 
-// the nodes in topological order, each converted once its inputs are known
-static bool walk(Conv *c, const Onnx__GraphProto *g) {
-    bool *done = calloc(g->n_node ? g->n_node : 1, sizeof *done);
-    if (done == NULL) {
-        return cfail(c, "out of memory");
+// a node's output, for finding the node that makes a value
+typedef struct {
+    const char *name;
+    size_t node;
+} Maker;
+
+static int maker_cmp(const void *pa, const void *pb) {
+    const Maker *x = pa, *y = pb;
+    int k = strcmp(x->name, y->name);
+    return k != 0 ? k : (x->node > y->node) - (x->node < y->node);
+}
+
+// the first node that makes value name, or SIZE_MAX (a constant, the input, or undefined)
+static size_t maker_of(const Maker *m, size_t n, const char *name) {
+    size_t lo = 0, hi = n;
+    while (lo < hi) {
+        size_t mid = lo + (hi - lo) / 2;
+        if (strcmp(m[mid].name, name) < 0) {
+            lo = mid + 1;
+        } else {
+            hi = mid;
+        }
     }
-    size_t left = g->n_node;
-    bool ok = true;
-    while (ok && left > 0) {
-        size_t pick = g->n_node;
-        for (size_t i = 0; i < g->n_node && pick == g->n_node; i++) {
-            if (done[i]) {
-                continue;
-            }
-            bool ready = true;
-            for (size_t j = 0; j < g->node[i]->n_input && ready; j++) {
-                const char *in = str(g->node[i]->input[j]);
-                ready = in[0] == '\0' || defined(c, in);
-            }
-            if (ready) {
-                pick = i;
+    return lo < n && strcmp(m[lo].name, name) == 0 ? m[lo].node : SIZE_MAX;
+}
+
+// the nodes in topological order (the first ready one in file order each time), each converted
+// once the nodes making its inputs have been
+static bool walk(Conv *c, const Onnx__GraphProto *g) {
+    size_t nn = g->n_node, nm = 0, ne = 0;
+    for (size_t i = 0; i < nn; i++) {
+        nm += g->node[i]->n_output;
+        ne += g->node[i]->n_input;
+    }
+    Maker *makers = malloc((nm ? nm : 1) * sizeof *makers);
+    size_t *deps = malloc((ne ? ne : 1) * sizeof *deps); // each input's maker, node by node
+    size_t *first = malloc((nn + 1) * sizeof *first);    // node i's inputs: deps[first[i]..]
+    bool *done = calloc(nn ? nn : 1, sizeof *done);
+    bool ok = makers != NULL && deps != NULL && first != NULL && done != NULL;
+    if (!ok) {
+        cfail(c, "out of memory");
+    }
+    nm = 0;
+    for (size_t i = 0; ok && i < nn; i++) {
+        for (size_t j = 0; j < g->node[i]->n_output; j++) {
+            if (str(g->node[i]->output[j])[0] != '\0') {
+                makers[nm++] = (Maker){str(g->node[i]->output[j]), i};
             }
         }
-        if (pick == g->n_node) {
-            // nothing can run: an input no one makes, or a cycle
-            for (size_t i = 0; i < g->n_node; i++) {
-                if (done[i]) {
-                    continue;
-                }
-                for (size_t j = 0; j < g->node[i]->n_input; j++) {
-                    const char *in = str(g->node[i]->input[j]);
-                    if (in[0] != '\0' && !defined(c, in) && !produced_by_a_node(g, in)) {
-                        set_where(c, g->node[i], i);
-                        free(done);
-                        return cfail(c, "input '%s' is not defined", in);
-                    }
-                }
+    }
+    if (ok) {
+        qsort(makers, nm, sizeof *makers, maker_cmp);
+        ne = 0;
+        for (size_t i = 0; i < nn; i++) {
+            first[i] = ne;
+            for (size_t j = 0; j < g->node[i]->n_input; j++) {
+                const char *in = str(g->node[i]->input[j]);
+                deps[ne++] = in[0] != '\0' ? maker_of(makers, nm, in) : SIZE_MAX;
             }
-            for (size_t i = 0; i < g->n_node; i++) {
+        }
+        first[nn] = ne;
+    }
+    for (size_t left = nn; ok && left > 0; left--) {
+        size_t pick = nn;
+        for (size_t i = 0; i < nn && pick == nn; i++) {
+            bool ready = !done[i];
+            for (size_t e = first[i]; e < first[i + 1] && ready; e++) {
+                ready = deps[e] == SIZE_MAX || (deps[e] != i && done[deps[e]]);
+            }
+            pick = ready ? i : nn;
+        }
+        if (pick == nn) {
+            // nothing can run: every node left waits on another left
+            for (size_t i = 0; i < nn; i++) {
                 if (!done[i]) {
                     set_where(c, g->node[i], i);
                     break;
                 }
             }
-            free(done);
-            return cfail(c, "cannot run: the graph has a cycle");
+            ok = cfail(c, "cannot run: the graph has a cycle");
+            break;
         }
         done[pick] = true;
-        left--;
         set_where(c, g->node[pick], pick);
         ok = convert_node(c, g->node[pick]);
         c->where[0] = '\0';
         c->lname[0] = '\0';
     }
+    free(makers);
+    free(deps);
+    free(first);
     free(done);
     return ok;
 }
@@ -1114,6 +1137,10 @@ static bool convert(Conv *c, const Onnx__ModelProto *m, NnFileInfo *info) {
         return cfail(c, "opset %ld is not supported (%d to %d)", c->opset, OPSET_MIN, OPSET_MAX);
     }
     const Onnx__GraphProto *g = m->graph;
+    if (g->n_node > NODES_MAX || g->n_initializer > NODES_MAX || g->n_input > 2 * NODES_MAX) {
+        return cfail(c, "graph has %zu nodes, %zu initializers and %zu inputs (at most %d each)",
+                     g->n_node, g->n_initializer, g->n_input, NODES_MAX);
+    }
     if (g->n_sparse_initializer > 0) {
         return cfail(c, "sparse initializers are not supported");
     }
