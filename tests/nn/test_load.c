@@ -267,6 +267,8 @@ static void test_nnet(void) {
     nn_free(net);
     ENSURE(n_in == 2 && n_out == 1);
     ENSURE(info.format == NN_FORMAT_NNET && info.opset == 0 && info.producer[0] == '\0');
+    // what sha256sum says of the file
+    ENSURE_STR(info.sha256, "953963d16b957d6fb5f62ad2435b36249e86416f485ff9971b1b415ce2bf5971");
     ENSURE_NEAR(y[0], 6.1, 1e-12);
     ENSURE_NEAR(y2[0], 22.0, 1e-12);
     // the same text from memory, CRLF line ends, no trailing commas, blank lines, spaces
