@@ -25,8 +25,9 @@
 // the most elements one constant tensor may have
 #define TENSOR_MAX ((size_t)1 << 22)
 
-static const char supported_ops[] = "Add, Clip, Constant, Conv, Div, Flatten, Gemm, Identity, "
-                                    "LeakyRelu, MatMul, Mul, Relu, Reshape, Sigmoid, Sub, Tanh";
+static const char supported_ops[] =
+    "Add, BatchNormalization, Clip, Constant, Conv, Div, Dropout, Flatten, Gemm, Identity, "
+    "LeakyRelu, MatMul, Mul, Relu, Reshape, Sigmoid, Sub, Tanh";
 
 // a constant: an initializer (parsed when first used) or a Constant node's value
 typedef struct {
@@ -166,10 +167,12 @@ static bool parse_tensor(Conv *c, const Onnx__TensorProto *t, const char *tname,
                : type == ONNX__TENSOR_PROTO__DATA_TYPE__DOUBLE ? 8
                : type == ONNX__TENSOR_PROTO__DATA_TYPE__INT64  ? 8
                : type == ONNX__TENSOR_PROTO__DATA_TYPE__INT32  ? 4
+               : type == ONNX__TENSOR_PROTO__DATA_TYPE__BOOL   ? 1
                                                                : 0;
     if (size == 0) {
-        return cfail(c, "tensor '%s': data type %d is not supported (float, double, int64, int32)",
-                     tname, type);
+        return cfail(
+            c, "tensor '%s': data type %d is not supported (float, double, int64, int32, bool)",
+            tname, type);
     }
     if (t->has_raw_data) {
         if (t->raw_data.len != n * (size_t)size) {
@@ -190,8 +193,10 @@ static bool parse_tensor(Conv *c, const Onnx__TensorProto *t, const char *tname,
                 k->v[i] = d;
             } else if (type == ONNX__TENSOR_PROTO__DATA_TYPE__INT64) {
                 k->v[i] = (double)(int64_t)u;
-            } else {
+            } else if (size == 4) {
                 k->v[i] = (double)(int32_t)(uint32_t)u;
+            } else {
+                k->v[i] = (double)(u != 0);
             }
         }
         return true;
@@ -199,7 +204,7 @@ static bool parse_tensor(Conv *c, const Onnx__TensorProto *t, const char *tname,
     size_t have = type == ONNX__TENSOR_PROTO__DATA_TYPE__FLOAT    ? t->n_float_data
                   : type == ONNX__TENSOR_PROTO__DATA_TYPE__DOUBLE ? t->n_double_data
                   : type == ONNX__TENSOR_PROTO__DATA_TYPE__INT64  ? t->n_int64_data
-                                                                  : t->n_int32_data;
+                                                                  : t->n_int32_data; // int32, bool
     if (have != n) {
         return cfail(c, "tensor '%s': holds %zu values, its shape needs %zu", tname, have, n);
     }
@@ -794,6 +799,90 @@ static bool op_constant(Conv *c, const Onnx__NodeProto *nd) {
     return cfail(c, "has no value (value, value_float(s) or value_int(s))");
 }
 
+// Identity of a constant: the same values under the output's name
+static bool op_alias(Conv *c, const Onnx__NodeProto *nd) {
+    Const *src = get_const(c, nd->input[0]);
+    if (src == NULL) {
+        return false;
+    }
+    Const copy = *src;
+    Const *k = add_const(c, nd->output[0]); // may move the table: src is stale from here
+    if (k == NULL) {
+        return false;
+    }
+    const char *name = k->name;
+    *k = copy;
+    k->name = name;
+    k->v = dalloc(c, copy.n);
+    if (k->v == NULL) {
+        return false;
+    }
+    memcpy(k->v, copy.v, sizeof(double) * copy.n);
+    return true;
+}
+
+// BatchNormalization at inference: per channel (dimension 1), scale (x - mean) / sqrt(var +
+// epsilon) + bias, one affine layer
+static bool op_batchnorm(Conv *c, const Onnx__NodeProto *nd) {
+    if (nd->n_input != 5) {
+        return cfail(c, "needs five inputs (X, scale, B, mean, var)");
+    }
+    if (attr_int(nd, "training_mode", 0) != 0 || attr_int(nd, "spatial", 1) != 1) {
+        return cfail(c, "only inference with per-channel statistics is supported");
+    }
+    for (size_t i = 1; i < nd->n_output; i++) {
+        if (str(nd->output[i])[0] != '\0') {
+            return cfail(c, "has more than one output (training statistics)");
+        }
+    }
+    if (c->rank < 2 || c->dims[0] != 1) {
+        char s1[96];
+        return cfail(c, "input of shape %s has no channel dimension",
+                     shape_str(c->dims, c->rank, s1, sizeof s1));
+    }
+    size_t ch = (size_t)c->dims[1], inner = prod(c->dims, 2, c->rank);
+    const Const *k[4];
+    for (int i = 0; i < 4; i++) {
+        if ((k[i] = get_const(c, nd->input[1 + i])) == NULL || !check_finite(c, k[i], false)) {
+            return false;
+        }
+        if (k[i]->n != ch) {
+            return cfail(c, "'%s' has %zu values for %zu channels", str(k[i]->name), k[i]->n, ch);
+        }
+    }
+    double eps = attr_float(nd, "epsilon", (double)1e-5f); // a float attribute
+    double *a = dalloc(c, c->n), *b = dalloc(c, c->n);
+    if (a == NULL || b == NULL) {
+        free(a), free(b);
+        return false;
+    }
+    for (size_t e = 0; e < c->n; e++) {
+        size_t j = e / inner % ch;
+        double var = k[3]->v[j] + eps;
+        if (!(var > 0)) {
+            free(a), free(b);
+            return cfail(c, "variance '%s' plus epsilon is not positive", str(k[3]->name));
+        }
+        a[e] = k[0]->v[j] / sqrt(var);
+        b[e] = k[1]->v[j] - k[2]->v[j] * a[e];
+    }
+    return add_layer(c, NN_AFFINE, (int)c->n, (int)c->n, NULL, b, a, NULL, NULL, 0);
+}
+
+// Dropout at inference passes its input through (a training_mode input must be false)
+static bool op_dropout(Conv *c, const Onnx__NodeProto *nd) {
+    if (nd->n_input > 2 && str(nd->input[2])[0] != '\0') {
+        Const *t = get_const(c, nd->input[2]);
+        if (t == NULL) {
+            return false;
+        }
+        if (t->n != 1 || t->v[0] != 0) {
+            return cfail(c, "training_mode is not false");
+        }
+    }
+    return true;
+}
+
 // one node on the chain: it consumes the dynamic value (and constants) and makes the next one
 static bool convert_node(Conv *c, const Onnx__NodeProto *nd) {
     const char *op = str(nd->op_type);
@@ -801,9 +890,15 @@ static bool convert_node(Conv *c, const Onnx__NodeProto *nd) {
     if (dom[0] != '\0' && strcmp(dom, "ai.onnx") != 0) {
         return cfail(c, "domain '%s' is not supported (only the default ONNX domain)", dom);
     }
-    static const char *const ops[] = {
-        "Add",       "Clip",   "Constant", "Conv", "Div",     "Flatten", "Gemm", "Identity",
-        "LeakyRelu", "MatMul", "Mul",      "Relu", "Reshape", "Sigmoid", "Sub",  "Tanh"};
+    static const char *const ops[] = {"Add",       "BatchNormalization",
+                                      "Clip",      "Constant",
+                                      "Conv",      "Div",
+                                      "Dropout",   "Flatten",
+                                      "Gemm",      "Identity",
+                                      "LeakyRelu", "MatMul",
+                                      "Mul",       "Relu",
+                                      "Reshape",   "Sigmoid",
+                                      "Sub",       "Tanh"};
     bool known = false;
     for (size_t i = 0; i < sizeof ops / sizeof ops[0]; i++) {
         known = known || strcmp(op, ops[i]) == 0;
@@ -832,6 +927,10 @@ static bool convert_node(Conv *c, const Onnx__NodeProto *nd) {
             return cfail(c, "input '%s' is not defined", in);
         }
     }
+    if (ndyn == 0 && strcmp(op, "Identity") == 0 && nd->n_input == 1 && nd->n_output == 1) {
+        // a constant under another name (exporters share equal initializers this way)
+        return op_alias(c, nd);
+    }
     if (ndyn == 0) {
         return cfail(c, "no input depends on the network's input (the graph must be one chain)");
     }
@@ -841,7 +940,8 @@ static bool convert_node(Conv *c, const Onnx__NodeProto *nd) {
     if (nd->n_output < 1 || str(nd->output[0])[0] == '\0') {
         return cfail(c, "has no output");
     }
-    for (size_t i = 1; i < nd->n_output; i++) {
+    // (Dropout's mask may be named as long as no node takes it)
+    for (size_t i = 1; i < nd->n_output && strcmp(op, "Dropout") != 0; i++) {
         if (str(nd->output[i])[0] != '\0') {
             return cfail(c, "has more than one output");
         }
@@ -878,6 +978,10 @@ static bool convert_node(Conv *c, const Onnx__NodeProto *nd) {
         ok = op_reshape(c, nd);
     } else if (strcmp(op, "Conv") == 0) {
         ok = op_conv(c, nd, dyn);
+    } else if (strcmp(op, "BatchNormalization") == 0) {
+        ok = op_batchnorm(c, nd);
+    } else if (strcmp(op, "Dropout") == 0) {
+        ok = op_dropout(c, nd);
     } // Identity: nothing to do
     if (!ok) {
         return false;

@@ -293,11 +293,35 @@ def more_errors():
          [vi("y", [1, 2000])], [init("W", np.zeros((2, 2000), dtype=np.float32))])
 
 
+def bn_dropout():
+    # what torch writes for an eval-mode BatchNorm1d with equal statistics: Identity nodes that
+    # give an initializer a second name; then Dropout with its ratio and a false training_mode
+    w, b = f32(3, 2), f32(3)
+    scale, bias = f32(3), f32(3)
+    mean, var = scale.copy(), (np.abs(f32(3)) + 0.1).astype(np.float32)
+    nodes = [
+        helper.make_node("Identity", ["scale"], ["running_mean"], name="Identity_0"),
+        helper.make_node("Gemm", ["x", "W", "B"], ["g"], name="Gemm_1", transB=1),
+        helper.make_node("BatchNormalization", ["g", "scale", "bias", "running_mean", "var"],
+                         ["n"], name="BatchNorm_2", epsilon=1e-3),
+        helper.make_node("Constant", [], ["train"], name="Constant_3",
+                         value=helper.make_tensor("t", TensorProto.BOOL, [], [False])),
+        helper.make_node("Dropout", ["n", "ratio", "train"], ["dr", "mask"], name="Dropout_4"),
+        helper.make_node("Relu", ["dr"], ["y"], name="Relu_5"),
+    ]
+    save("bn_dropout", nodes, [vi("x", ["N", 2])], [vi("y", ["N", 3])],
+         [init("W", w), init("B", b), init("scale", scale), init("bias", bias), init("var", var),
+          init("ratio", np.float32(0.5))], opset=13, ir=7)
+    eps = d(np.float32(1e-3))
+    expect("bn_dropout", lambda x: np.maximum(
+        d(scale) * ((d(w) @ x + d(b)) - d(mean)) / np.sqrt(d(var) + eps) + d(bias), 0), 2)
+
+
 def main():
     os.makedirs(OUT, exist_ok=True)
     for make in (gemm_tanh, matmul_add_relu, normalise_sigmoid, clip6_ir3, clip11, conv_matlab,
                  conv_image, float64_raw, typed_data, errors, matlab_gemm,
-                 more_errors):
+                 more_errors, bn_dropout):
         make()
 
 

@@ -99,6 +99,9 @@ static void test_conv_matlab(void) {
 static void test_matlab_gemm(void) {
     ENSURE(check_expect("matlab_gemm", 1e-9) == 0);
 }
+static void test_bn_dropout(void) {
+    ENSURE(check_expect("bn_dropout", 1e-9) == 0);
+}
 static void test_conv_image(void) {
     ENSURE(check_expect("conv_image", 1e-9) == 0);
 }
@@ -182,9 +185,9 @@ static void test_file_errors(void) {
 static const struct {
     const char *file, *msg;
 } onnx_errors[] = {
-    {"err_softmax", "node 'Softmax_3' (Softmax): operator not supported (supported: Add, Clip, "
-                    "Constant, Conv, Div, Flatten, Gemm, Identity, LeakyRelu, MatMul, Mul, Relu, "
-                    "Reshape, Sigmoid, Sub, Tanh)"},
+    {"err_softmax", "node 'Softmax_3' (Softmax): operator not supported (supported: Add, "
+                    "BatchNormalization, Clip, Constant, Conv, Div, Dropout, Flatten, Gemm, "
+                    "Identity, LeakyRelu, MatMul, Mul, Relu, Reshape, Sigmoid, Sub, Tanh)"},
     {"err_branch", "node 'B' (Tanh): uses 'x', which another node already took (the graph must "
                    "be one chain: no branches)"},
     {"err_two_dynamic",
@@ -212,7 +215,7 @@ static const struct {
     {"err_output", "graph output 'W' is not the end of the chain on the input (which ends at 'r')"},
     {"err_external", "node 'g' (Gemm): tensor 'W': external data is not supported"},
     {"err_float16", "node 'm' (Mul): tensor 'k': data type 10 is not supported (float, double, "
-                    "int64, int32)"},
+                    "int64, int32, bool)"},
     {"err_conv_group", "node 'c' (Conv): group 2 is not 1 (only Conv used as a dense layer is "
                        "supported)"},
     {"err_wide", "node 'm' (MatMul): makes 2000 values (a layer may have 1 to 1024)"},
@@ -439,6 +442,7 @@ static const TestCase cases[] = {
     {"conv_matlab", test_conv_matlab},
     {"matlab_gemm", test_matlab_gemm},
     {"conv_image", test_conv_image},
+    {"bn_dropout", test_bn_dropout},
     {"float64_raw", test_float64_raw},
     {"typed_data", test_typed_data},
     {"info", test_info},
