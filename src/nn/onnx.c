@@ -622,8 +622,10 @@ static bool op_reshape(Conv *c, const Onnx__NodeProto *nd) {
                 return cfail(c, "shape '%s' has two -1 dimensions", str(k->name));
             }
             infer = (int)i;
-        } else {
-            known *= (size_t)d[i];
+        } else if (d[i] > (int64_t)c->n || (known *= (size_t)d[i]) > c->n) {
+            // more values than the value has (checked as it grows, so it cannot overflow)
+            return cfail(c, "cannot reshape %zu values to %s", c->n,
+                         shape_str(d, (int)i + 1, s1, sizeof s1));
         }
     }
     if (infer >= 0 && known > 0 && c->n % known == 0) {
@@ -1168,9 +1170,9 @@ static bool graph_input(Conv *c, const Onnx__GraphProto *g) {
         }
         c->dims[i] = v;
         c->n *= (size_t)v;
-    }
-    if (c->n > NN_WIDTH_MAX) {
-        return cfail(c, "input '%s' has %zu values (at most %d)", name, c->n, NN_WIDTH_MAX);
+        if (c->n > NN_WIDTH_MAX) {
+            return cfail(c, "input '%s' has more than %d values", name, NN_WIDTH_MAX);
+        }
     }
     c->cur = name;
     c->n_in = (int)c->n;
