@@ -20,11 +20,14 @@
 #define IR_MAX    8
 #define OPSET_MIN 6
 #define OPSET_MAX 17
+// the most nodes (and initializers) a graph may have: far more than a controller needs
+#define NODES_MAX 4096
 // the most elements one constant tensor may have
 #define TENSOR_MAX ((size_t)1 << 22)
 
-static const char supported_ops[] = "Add, Clip, Constant, Conv, Div, Flatten, Gemm, Identity, "
-                                    "LeakyRelu, MatMul, Mul, Relu, Reshape, Sigmoid, Sub, Tanh";
+static const char supported_ops[] =
+    "Add, BatchNormalization, Clip, Constant, Conv, Div, Dropout, Flatten, Gemm, Identity, "
+    "LeakyRelu, MatMul, Mul, Relu, Reshape, Sigmoid, Sub, Tanh";
 
 // a constant: an initializer (parsed when first used) or a Constant node's value
 typedef struct {
@@ -164,10 +167,12 @@ static bool parse_tensor(Conv *c, const Onnx__TensorProto *t, const char *tname,
                : type == ONNX__TENSOR_PROTO__DATA_TYPE__DOUBLE ? 8
                : type == ONNX__TENSOR_PROTO__DATA_TYPE__INT64  ? 8
                : type == ONNX__TENSOR_PROTO__DATA_TYPE__INT32  ? 4
+               : type == ONNX__TENSOR_PROTO__DATA_TYPE__BOOL   ? 1
                                                                : 0;
     if (size == 0) {
-        return cfail(c, "tensor '%s': data type %d is not supported (float, double, int64, int32)",
-                     tname, type);
+        return cfail(
+            c, "tensor '%s': data type %d is not supported (float, double, int64, int32, bool)",
+            tname, type);
     }
     if (t->has_raw_data) {
         if (t->raw_data.len != n * (size_t)size) {
@@ -188,8 +193,10 @@ static bool parse_tensor(Conv *c, const Onnx__TensorProto *t, const char *tname,
                 k->v[i] = d;
             } else if (type == ONNX__TENSOR_PROTO__DATA_TYPE__INT64) {
                 k->v[i] = (double)(int64_t)u;
-            } else {
+            } else if (size == 4) {
                 k->v[i] = (double)(int32_t)(uint32_t)u;
+            } else {
+                k->v[i] = (double)(u != 0);
             }
         }
         return true;
@@ -197,9 +204,9 @@ static bool parse_tensor(Conv *c, const Onnx__TensorProto *t, const char *tname,
     size_t have = type == ONNX__TENSOR_PROTO__DATA_TYPE__FLOAT    ? t->n_float_data
                   : type == ONNX__TENSOR_PROTO__DATA_TYPE__DOUBLE ? t->n_double_data
                   : type == ONNX__TENSOR_PROTO__DATA_TYPE__INT64  ? t->n_int64_data
-                                                                  : t->n_int32_data;
+                                                                  : t->n_int32_data; // int32, bool
     if (have != n) {
-        return cfail(c, "tensor '%s' holds %zu values, its shape needs %zu", tname, have, n);
+        return cfail(c, "tensor '%s': holds %zu values, its shape needs %zu", tname, have, n);
     }
     for (size_t i = 0; i < n; i++) {
         k->v[i] = type == ONNX__TENSOR_PROTO__DATA_TYPE__FLOAT    ? (double)t->float_data[i]
@@ -227,7 +234,8 @@ static Const *get_const(Conv *c, const char *name) {
 static bool check_finite(Conv *c, const Const *k, bool allow_inf) {
     for (size_t i = 0; i < k->n; i++) {
         if (isnan(k->v[i]) || (!allow_inf && isinf(k->v[i]))) {
-            return cfail(c, "tensor '%s' element %zu is not finite (%g)", str(k->name), i, k->v[i]);
+            return cfail(c, "tensor '%s': element %zu is not finite (%g)", str(k->name), i,
+                         k->v[i]);
         }
     }
     return true;
@@ -383,7 +391,8 @@ static bool op_gemm(Conv *c, const Onnx__NodeProto *nd, int dyn) {
     if (attr_int(nd, "transA", 0) != 0) {
         return cfail(c, "transA must be 0 (the network's value is one row)");
     }
-    if (c->rank > 2 || !one_row(c, 1)) {
+    // one row: [K], [1,K], or (as MATLAB's exporter writes) an image [1,C,H,W] taken flat
+    if (c->rank > 1 && c->dims[0] != 1) {
         return cfail(c, "input A of shape %s is not one row",
                      shape_str(c->dims, c->rank, s1, sizeof s1));
     }
@@ -613,8 +622,10 @@ static bool op_reshape(Conv *c, const Onnx__NodeProto *nd) {
                 return cfail(c, "shape '%s' has two -1 dimensions", str(k->name));
             }
             infer = (int)i;
-        } else {
-            known *= (size_t)d[i];
+        } else if (d[i] > (int64_t)c->n || (known *= (size_t)d[i]) > c->n) {
+            // more values than the value has (checked as it grows, so it cannot overflow)
+            return cfail(c, "cannot reshape %zu values to %s", c->n,
+                         shape_str(d, (int)i + 1, s1, sizeof s1));
         }
     }
     if (infer >= 0 && known > 0 && c->n % known == 0) {
@@ -657,6 +668,10 @@ static bool op_conv(Conv *c, const Onnx__NodeProto *nd, int dyn) {
         return cfail(c, "input of shape %s is not one image [1,C,...]",
                      shape_str(c->dims, c->rank, s1, sizeof s1));
     }
+    if (attr_int(nd, "group", 1) != 1) {
+        return cfail(c, "group %lld is not 1 (only Conv used as a dense layer is supported)",
+                     attr_int(nd, "group", 1));
+    }
     Const *W = get_const(c, nd->input[1]);
     if (W == NULL || !check_finite(c, W, false)) {
         return false;
@@ -665,10 +680,6 @@ static bool op_conv(Conv *c, const Onnx__NodeProto *nd, int dyn) {
         return cfail(c, "weights '%s' of shape %s do not fit the input of shape %s", str(W->name),
                      shape_str(W->dims, W->rank, s1, sizeof s1),
                      shape_str(c->dims, c->rank, s2, sizeof s2));
-    }
-    if (attr_int(nd, "group", 1) != 1) {
-        return cfail(c, "group %lld is not 1 (only Conv used as a dense layer is supported)",
-                     attr_int(nd, "group", 1));
     }
     bool spans = true, image1 = true;
     for (int s = 0; s < sr; s++) {
@@ -790,6 +801,90 @@ static bool op_constant(Conv *c, const Onnx__NodeProto *nd) {
     return cfail(c, "has no value (value, value_float(s) or value_int(s))");
 }
 
+// Identity of a constant: the same values under the output's name
+static bool op_alias(Conv *c, const Onnx__NodeProto *nd) {
+    Const *src = get_const(c, nd->input[0]);
+    if (src == NULL) {
+        return false;
+    }
+    Const copy = *src;
+    Const *k = add_const(c, nd->output[0]); // may move the table: src is stale from here
+    if (k == NULL) {
+        return false;
+    }
+    const char *name = k->name;
+    *k = copy;
+    k->name = name;
+    k->v = dalloc(c, copy.n);
+    if (k->v == NULL) {
+        return false;
+    }
+    memcpy(k->v, copy.v, sizeof(double) * copy.n);
+    return true;
+}
+
+// BatchNormalization at inference: per channel (dimension 1), scale (x - mean) / sqrt(var +
+// epsilon) + bias, one affine layer
+static bool op_batchnorm(Conv *c, const Onnx__NodeProto *nd) {
+    if (nd->n_input != 5) {
+        return cfail(c, "needs five inputs (X, scale, B, mean, var)");
+    }
+    if (attr_int(nd, "training_mode", 0) != 0 || attr_int(nd, "spatial", 1) != 1) {
+        return cfail(c, "only inference with per-channel statistics is supported");
+    }
+    for (size_t i = 1; i < nd->n_output; i++) {
+        if (str(nd->output[i])[0] != '\0') {
+            return cfail(c, "has more than one output (training statistics)");
+        }
+    }
+    if (c->rank < 2 || c->dims[0] != 1) {
+        char s1[96];
+        return cfail(c, "input of shape %s has no channel dimension",
+                     shape_str(c->dims, c->rank, s1, sizeof s1));
+    }
+    size_t ch = (size_t)c->dims[1], inner = prod(c->dims, 2, c->rank);
+    const Const *k[4];
+    for (int i = 0; i < 4; i++) {
+        if ((k[i] = get_const(c, nd->input[1 + i])) == NULL || !check_finite(c, k[i], false)) {
+            return false;
+        }
+        if (k[i]->n != ch) {
+            return cfail(c, "'%s' has %zu values for %zu channels", str(k[i]->name), k[i]->n, ch);
+        }
+    }
+    double eps = attr_float(nd, "epsilon", (double)1e-5f); // a float attribute
+    double *a = dalloc(c, c->n), *b = dalloc(c, c->n);
+    if (a == NULL || b == NULL) {
+        free(a), free(b);
+        return false;
+    }
+    for (size_t e = 0; e < c->n; e++) {
+        size_t j = e / inner % ch;
+        double var = k[3]->v[j] + eps;
+        if (!(var > 0)) {
+            free(a), free(b);
+            return cfail(c, "variance '%s' plus epsilon is not positive", str(k[3]->name));
+        }
+        a[e] = k[0]->v[j] / sqrt(var);
+        b[e] = k[1]->v[j] - k[2]->v[j] * a[e];
+    }
+    return add_layer(c, NN_AFFINE, (int)c->n, (int)c->n, NULL, b, a, NULL, NULL, 0);
+}
+
+// Dropout at inference passes its input through (a training_mode input must be false)
+static bool op_dropout(Conv *c, const Onnx__NodeProto *nd) {
+    if (nd->n_input > 2 && str(nd->input[2])[0] != '\0') {
+        Const *t = get_const(c, nd->input[2]);
+        if (t == NULL) {
+            return false;
+        }
+        if (t->n != 1 || t->v[0] != 0) {
+            return cfail(c, "training_mode is not false");
+        }
+    }
+    return true;
+}
+
 // one node on the chain: it consumes the dynamic value (and constants) and makes the next one
 static bool convert_node(Conv *c, const Onnx__NodeProto *nd) {
     const char *op = str(nd->op_type);
@@ -797,9 +892,15 @@ static bool convert_node(Conv *c, const Onnx__NodeProto *nd) {
     if (dom[0] != '\0' && strcmp(dom, "ai.onnx") != 0) {
         return cfail(c, "domain '%s' is not supported (only the default ONNX domain)", dom);
     }
-    static const char *const ops[] = {
-        "Add",       "Clip",   "Constant", "Conv", "Div",     "Flatten", "Gemm", "Identity",
-        "LeakyRelu", "MatMul", "Mul",      "Relu", "Reshape", "Sigmoid", "Sub",  "Tanh"};
+    static const char *const ops[] = {"Add",       "BatchNormalization",
+                                      "Clip",      "Constant",
+                                      "Conv",      "Div",
+                                      "Dropout",   "Flatten",
+                                      "Gemm",      "Identity",
+                                      "LeakyRelu", "MatMul",
+                                      "Mul",       "Relu",
+                                      "Reshape",   "Sigmoid",
+                                      "Sub",       "Tanh"};
     bool known = false;
     for (size_t i = 0; i < sizeof ops / sizeof ops[0]; i++) {
         known = known || strcmp(op, ops[i]) == 0;
@@ -828,6 +929,10 @@ static bool convert_node(Conv *c, const Onnx__NodeProto *nd) {
             return cfail(c, "input '%s' is not defined", in);
         }
     }
+    if (ndyn == 0 && strcmp(op, "Identity") == 0 && nd->n_input == 1 && nd->n_output == 1) {
+        // a constant under another name (exporters share equal initializers this way)
+        return op_alias(c, nd);
+    }
     if (ndyn == 0) {
         return cfail(c, "no input depends on the network's input (the graph must be one chain)");
     }
@@ -837,7 +942,8 @@ static bool convert_node(Conv *c, const Onnx__NodeProto *nd) {
     if (nd->n_output < 1 || str(nd->output[0])[0] == '\0') {
         return cfail(c, "has no output");
     }
-    for (size_t i = 1; i < nd->n_output; i++) {
+    // (Dropout's mask may be named as long as no node takes it)
+    for (size_t i = 1; i < nd->n_output && strcmp(op, "Dropout") != 0; i++) {
         if (str(nd->output[i])[0] != '\0') {
             return cfail(c, "has more than one output");
         }
@@ -862,7 +968,7 @@ static bool convert_node(Conv *c, const Onnx__NodeProto *nd) {
     } else if (strcmp(op, "Sigmoid") == 0) {
         ok = add_layer(c, NN_SIGMOID, (int)n, (int)n, NULL, NULL, NULL, NULL, NULL, 0);
     } else if (strcmp(op, "LeakyRelu") == 0) {
-        double alpha = attr_float(nd, "alpha", 0.01);
+        double alpha = attr_float(nd, "alpha", (double)0.01f); // a float attribute
         ok = isfinite(alpha)
                  ? add_layer(c, NN_LEAKY_RELU, (int)n, (int)n, NULL, NULL, NULL, NULL, NULL, alpha)
                  : cfail(c, "alpha is not finite");
@@ -874,6 +980,10 @@ static bool convert_node(Conv *c, const Onnx__NodeProto *nd) {
         ok = op_reshape(c, nd);
     } else if (strcmp(op, "Conv") == 0) {
         ok = op_conv(c, nd, dyn);
+    } else if (strcmp(op, "BatchNormalization") == 0) {
+        ok = op_batchnorm(c, nd);
+    } else if (strcmp(op, "Dropout") == 0) {
+        ok = op_dropout(c, nd);
     } // Identity: nothing to do
     if (!ok) {
         return false;
@@ -893,22 +1003,6 @@ static bool convert_node(Conv *c, const Onnx__NodeProto *nd) {
     return true;
 }
 
-// is value name known before node i runs: a constant, the dynamic value or a dead one?
-static bool defined(const Conv *c, const char *name) {
-    return name_eq(name, c->cur) || is_dead(c, name) || find_const((Conv *)c, name) != NULL;
-}
-
-static bool produced_by_a_node(const Onnx__GraphProto *g, const char *name) {
-    for (size_t i = 0; i < g->n_node; i++) {
-        for (size_t j = 0; j < g->node[i]->n_output; j++) {
-            if (name_eq(g->node[i]->output[j], name)) {
-                return true;
-            }
-        }
-    }
-    return false;
-}
-
 static void set_where(Conv *c, const Onnx__NodeProto *nd, size_t i) {
     if (str(nd->name)[0] != '\0') {
         snprintf(c->where, sizeof c->where, "node '%.100s' (%.40s): ", nd->name, str(nd->op_type));
@@ -919,60 +1013,97 @@ static void set_where(Conv *c, const Onnx__NodeProto *nd, size_t i) {
     }
 }
 
-// the nodes in topological order, each converted once its inputs are known
-static bool walk(Conv *c, const Onnx__GraphProto *g) {
-    bool *done = calloc(g->n_node ? g->n_node : 1, sizeof *done);
-    if (done == NULL) {
-        return cfail(c, "out of memory");
+// a node's output, for finding the node that makes a value
+typedef struct {
+    const char *name;
+    size_t node;
+} Maker;
+
+static int maker_cmp(const void *pa, const void *pb) {
+    const Maker *x = pa, *y = pb;
+    int k = strcmp(x->name, y->name);
+    return k != 0 ? k : (x->node > y->node) - (x->node < y->node);
+}
+
+// the first node that makes value name, or SIZE_MAX (a constant, the input, or undefined)
+static size_t maker_of(const Maker *m, size_t n, const char *name) {
+    size_t lo = 0, hi = n;
+    while (lo < hi) {
+        size_t mid = lo + (hi - lo) / 2;
+        if (strcmp(m[mid].name, name) < 0) {
+            lo = mid + 1;
+        } else {
+            hi = mid;
+        }
     }
-    size_t left = g->n_node;
-    bool ok = true;
-    while (ok && left > 0) {
-        size_t pick = g->n_node;
-        for (size_t i = 0; i < g->n_node && pick == g->n_node; i++) {
-            if (done[i]) {
-                continue;
-            }
-            bool ready = true;
-            for (size_t j = 0; j < g->node[i]->n_input && ready; j++) {
-                const char *in = str(g->node[i]->input[j]);
-                ready = in[0] == '\0' || defined(c, in);
-            }
-            if (ready) {
-                pick = i;
+    return lo < n && strcmp(m[lo].name, name) == 0 ? m[lo].node : SIZE_MAX;
+}
+
+// the nodes in topological order (the first ready one in file order each time), each converted
+// once the nodes making its inputs have been
+static bool walk(Conv *c, const Onnx__GraphProto *g) {
+    size_t nn = g->n_node, nm = 0, ne = 0;
+    for (size_t i = 0; i < nn; i++) {
+        nm += g->node[i]->n_output;
+        ne += g->node[i]->n_input;
+    }
+    Maker *makers = malloc((nm ? nm : 1) * sizeof *makers);
+    size_t *deps = malloc((ne ? ne : 1) * sizeof *deps); // each input's maker, node by node
+    size_t *first = malloc((nn + 1) * sizeof *first);    // node i's inputs: deps[first[i]..]
+    bool *done = calloc(nn ? nn : 1, sizeof *done);
+    bool ok = makers != NULL && deps != NULL && first != NULL && done != NULL;
+    if (!ok) {
+        cfail(c, "out of memory");
+    }
+    nm = 0;
+    for (size_t i = 0; ok && i < nn; i++) {
+        for (size_t j = 0; j < g->node[i]->n_output; j++) {
+            if (str(g->node[i]->output[j])[0] != '\0') {
+                makers[nm++] = (Maker){str(g->node[i]->output[j]), i};
             }
         }
-        if (pick == g->n_node) {
-            // nothing can run: an input no one makes, or a cycle
-            for (size_t i = 0; i < g->n_node; i++) {
-                if (done[i]) {
-                    continue;
-                }
-                for (size_t j = 0; j < g->node[i]->n_input; j++) {
-                    const char *in = str(g->node[i]->input[j]);
-                    if (in[0] != '\0' && !defined(c, in) && !produced_by_a_node(g, in)) {
-                        set_where(c, g->node[i], i);
-                        free(done);
-                        return cfail(c, "input '%s' is not defined", in);
-                    }
-                }
+    }
+    if (ok) {
+        qsort(makers, nm, sizeof *makers, maker_cmp);
+        ne = 0;
+        for (size_t i = 0; i < nn; i++) {
+            first[i] = ne;
+            for (size_t j = 0; j < g->node[i]->n_input; j++) {
+                const char *in = str(g->node[i]->input[j]);
+                deps[ne++] = in[0] != '\0' ? maker_of(makers, nm, in) : SIZE_MAX;
             }
-            for (size_t i = 0; i < g->n_node; i++) {
+        }
+        first[nn] = ne;
+    }
+    for (size_t left = nn; ok && left > 0; left--) {
+        size_t pick = nn;
+        for (size_t i = 0; i < nn && pick == nn; i++) {
+            bool ready = !done[i];
+            for (size_t e = first[i]; e < first[i + 1] && ready; e++) {
+                ready = deps[e] == SIZE_MAX || (deps[e] != i && done[deps[e]]);
+            }
+            pick = ready ? i : nn;
+        }
+        if (pick == nn) {
+            // nothing can run: every node left waits on another left
+            for (size_t i = 0; i < nn; i++) {
                 if (!done[i]) {
                     set_where(c, g->node[i], i);
                     break;
                 }
             }
-            free(done);
-            return cfail(c, "is on a cycle (the graph must be acyclic)");
+            ok = cfail(c, "cannot run: the graph has a cycle");
+            break;
         }
         done[pick] = true;
-        left--;
         set_where(c, g->node[pick], pick);
         ok = convert_node(c, g->node[pick]);
         c->where[0] = '\0';
         c->lname[0] = '\0';
     }
+    free(makers);
+    free(deps);
+    free(first);
     free(done);
     return ok;
 }
@@ -1029,17 +1160,19 @@ static bool graph_input(Conv *c, const Onnx__GraphProto *g) {
                              name, (long long)v);
             }
             v = 1;
-        } else if (v < 1 || v > NN_WIDTH_MAX) {
+        } else if (v < 0) {
             return cfail(c,
-                         "input '%s' dimension %zu is %s (only the batch dimension may be "
-                         "symbolic; at most %d)",
-                         name, i, v < 0 ? "symbolic" : "out of range", NN_WIDTH_MAX);
+                         "input '%s' dimension %zu is symbolic (only the batch dimension may be)",
+                         name, i);
+        } else if (v < 1 || v > NN_WIDTH_MAX) {
+            return cfail(c, "input '%s' dimension %zu is %lld (1 to %d)", name, i, (long long)v,
+                         NN_WIDTH_MAX);
         }
         c->dims[i] = v;
         c->n *= (size_t)v;
-    }
-    if (c->n > NN_WIDTH_MAX) {
-        return cfail(c, "input '%s' has %zu values (at most %d)", name, c->n, NN_WIDTH_MAX);
+        if (c->n > NN_WIDTH_MAX) {
+            return cfail(c, "input '%s' has more than %d values", name, NN_WIDTH_MAX);
+        }
     }
     c->cur = name;
     c->n_in = (int)c->n;
@@ -1110,6 +1243,10 @@ static bool convert(Conv *c, const Onnx__ModelProto *m, NnFileInfo *info) {
         return cfail(c, "opset %ld is not supported (%d to %d)", c->opset, OPSET_MIN, OPSET_MAX);
     }
     const Onnx__GraphProto *g = m->graph;
+    if (g->n_node > NODES_MAX || g->n_initializer > NODES_MAX || g->n_input > 2 * NODES_MAX) {
+        return cfail(c, "graph has %zu nodes, %zu initializers and %zu inputs (at most %d each)",
+                     g->n_node, g->n_initializer, g->n_input, NODES_MAX);
+    }
     if (g->n_sparse_initializer > 0) {
         return cfail(c, "sparse initializers are not supported");
     }

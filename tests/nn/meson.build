@@ -13,9 +13,17 @@ bench_net = executable('bench_net', 'bench_net.c',
 )
 benchmark('nn_eval', bench_net, timeout: 120)
 
-# networks: parity against files made by independent implementations (PyTorch's exporter, the
-# ARCH-COMP benchmark files with numpy references) and the shipped equivalence network
-if is_variable('nn_load_dep')
+if have_nn
+  # the loaders: ONNX and .nnet files into a Net (cases written by make_onnx_cases.py)
+  test_load = executable('test_load', 'test_load.c',
+    include_directories: inc,
+    c_args: test_args,
+    dependencies: [nn_load_dep],
+  )
+  test('load', test_load, suite: 'nn', timeout: 120)
+
+  # parity against files made by independent implementations (PyTorch's exporter, the
+  # ARCH-COMP benchmark files with numpy references) and the shipped equivalence network
   test_parity = executable('test_parity', 'test_parity.c',
     include_directories: inc,
     c_args: test_args,
