@@ -359,7 +359,39 @@ static void test_effective_roundtrip(void) {
     cfg_fini(&b);
 }
 
+// every signal of the table reads what its name says, from a state where each differs
+static void test_signals(void) {
+    State m;
+    for (int i = 0; i < ST_COUNT; i++) {
+        m.s[i] = 0.1 * (i + 1) + 0.01 * i * i;
+    }
+    Reference ref = {.x = 3.0, .z = 7.0, .l = 2.5};
+    CtrlIn in = {.meas = &m, .ref = &ref, .q = 4.25};
+    double want[NN_SIG_COUNT];
+    for (int i = 0; i < ST_COUNT; i++) {
+        want[i] = m.s[i]; // the ten states come first, in the state's order
+        ENSURE_STR(nn_signal_names[i], state_names[i]);
+    }
+    want[NN_SIG_XREF] = 3.0;
+    want[NN_SIG_ZREF] = 7.0;
+    want[NN_SIG_LREF] = 2.5;
+    want[NN_SIG_EX] = 3.0 - m.s[ST_XQ];
+    want[NN_SIG_EZ] = 7.0 - m.s[ST_ZQ];
+    want[NN_SIG_EL] = 2.5 - m.s[ST_L];
+    want[NN_SIG_Q] = 4.25;
+    want[NN_SIG_SIN_TH] = sin(m.s[ST_TH]);
+    want[NN_SIG_COS_TH] = cos(m.s[ST_TH]);
+    want[NN_SIG_SIN_PHI] = sin(m.s[ST_PHI]);
+    want[NN_SIG_COS_PHI] = cos(m.s[ST_PHI]);
+    for (int k = 0; k < NN_SIG_COUNT; k++) {
+        ENSURE(nn_signal_names[k] != NULL && nn_signal_info[k].unit != NULL);
+        ENSURE_NEAR(nn_signal_info[k].get(&in), want[k], 0);
+    }
+    ENSURE(nn_signal_names[NN_SIG_COUNT] == NULL && nn_output_names[NN_OUT_COUNT] == NULL);
+}
+
 static const TestCase cases[] = {
+    {"signals", test_signals},
     {"equivalence_pd_outer", test_equivalence_pd_outer},
     {"output_sets", test_output_sets},
     {"period_holds", test_period_holds},

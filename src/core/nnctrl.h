@@ -50,13 +50,11 @@ typedef enum {
 
 typedef struct {
     const char *unit;                // "m", "rad", "N", "" ...
-    const char *what;                // one line for the README and the dashboard
     double (*get)(const CtrlIn *in); // its value at an update
 } NnSignalInfo;
 
 typedef struct {
     const char *unit;
-    const char *what;
     unsigned part; // the CASCADE_* value it gives
 } NnOutputInfo;
 
