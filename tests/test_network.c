@@ -318,7 +318,8 @@ static void test_config_errors(void) {
             continue; // the cases that reach the loader cannot run here
         }
         if (strstr(err, cases[i].want) == NULL) {
-            fprintf(stderr, "  case %zu: got  %s\n  want %s\n", i, err, cases[i].want);
+            fprintf(stderr, "  case %zu: got  %s\n  want %s\n", i, err,
+                    cases[i].want ? cases[i].want : "");
         }
         ENSURE_CONTAINS(err, cases[i].want);
         ENSURE(strchr(err, '\n') == NULL);

@@ -100,7 +100,7 @@ void report_summary_text(FILE *f, const Sim *sim, const ReportInfo *info) {
     }
     if (info->nn != NULL && sim->def.nn.net != NULL) {
         fprintf(f, "network     %s (%s, sha256 %s), %s at the end\n", info->model,
-                nn_format_names[info->nn->format], info->nn->sha256,
+                nn_format_name(info->nn->format), info->nn->sha256,
                 sim_network_outputs(sim) ? "flying" : "handed to the cascade");
     }
     if (sim->status != SIM_OK) {
@@ -205,7 +205,7 @@ void report_summary_json(FILE *f, const Sim *sim, const ReportInfo *info) {
         fputs(",\"network\":{\"model\":", f);
         json_string(f, info->model);
         fprintf(f, ",\"model_sha256\":\"%s\",\"format\":\"%s\",\"inputs\":[", info->nn->sha256,
-                nn_format_names[info->nn->format]);
+                nn_format_name(info->nn->format));
         for (int i = 0; i < nn->nin; i++) {
             fprintf(f, "%s\"%s\"", i ? "," : "", nn_signal_names[nn->in[i]]);
         }

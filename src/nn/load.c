@@ -12,11 +12,6 @@
 
 #include "formats.h"
 
-const char *const nn_format_names[NN_FORMAT_COUNT] = {
-    [NN_FORMAT_ONNX] = "onnx",
-    [NN_FORMAT_NNET] = "nnet",
-};
-
 // a network file larger than this is refused before it is parsed
 #define NN_FILE_MAX ((size_t)256 << 20)
 

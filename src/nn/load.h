@@ -8,8 +8,10 @@
 
 typedef enum { NN_FORMAT_ONNX, NN_FORMAT_NNET, NN_FORMAT_COUNT } NnFormat;
 
-// "onnx", "nnet"
-extern const char *const nn_format_names[NN_FORMAT_COUNT];
+// "onnx", "nnet" (inline: a build without the loaders still names a format)
+static inline const char *nn_format_name(NnFormat f) {
+    return f == NN_FORMAT_ONNX ? "onnx" : f == NN_FORMAT_NNET ? "nnet" : "?";
+}
 
 // what the file was, beside the network it holds
 typedef struct {
