@@ -184,3 +184,12 @@ render:
   hud: true                # time, tension, swing, rope and events overlay
   plot: true               # strip plot of tension and swing
   trail: 3.0               # payload trail length [s]
+
+env:                       # the Python environments (README "Python and training")
+  reward:                  # default reward per step = -(x e_x^2 + z e_z^2 + l e_l^2
+                           #   + phi phi^2 + effort sum y_j^2); e_* = measured minus reference
+    x: 1.0                 # weight of the squared x error [1/m^2]
+    z: 1.0                 # weight of the squared z error [1/m^2]
+    l: 1.0                 # weight of the squared rope length error [1/m^2]
+    phi: 1.0               # weight of the squared swing angle [1/rad^2]
+    effort: 0.001          # weight of the squared raw network outputs y [-]

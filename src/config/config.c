@@ -193,6 +193,11 @@ static const Key keys[] = {
     BOOL("render.hud", render.hud),
     BOOL("render.plot", render.plot),
     DBL("render.trail", render.trail, R_GE | R_LE, 0, 600),
+    DBL("env.reward.x", reward[CFG_REWARD_X], R_GE, 0, 0),
+    DBL("env.reward.z", reward[CFG_REWARD_Z], R_GE, 0, 0),
+    DBL("env.reward.l", reward[CFG_REWARD_L], R_GE, 0, 0),
+    DBL("env.reward.phi", reward[CFG_REWARD_PHI], R_GE, 0, 0),
+    DBL("env.reward.effort", reward[CFG_REWARD_EFFORT], R_GE, 0, 0),
 };
 
 enum { KEY_COUNT = sizeof keys / sizeof keys[0] };
@@ -234,6 +239,9 @@ void cfg_defaults(Config *cfg) {
         .trail = 3.0,
     };
     snprintf(cfg->render.out_dir, sizeof cfg->render.out_dir, "frames");
+    cfg->reward[CFG_REWARD_X] = cfg->reward[CFG_REWARD_Z] = cfg->reward[CFG_REWARD_L] = 1.0;
+    cfg->reward[CFG_REWARD_PHI] = 1.0;
+    cfg->reward[CFG_REWARD_EFFORT] = 0.001;
 }
 
 void cfg_fini(Config *cfg) {
@@ -1489,23 +1497,9 @@ static int nn_list(Config *cfg, int w, const char *key, double *v, int n, double
     return 0;
 }
 
-static int load_network(Config *cfg, char *err, size_t errsz) {
+int cfg_nn_wiring(Config *cfg, char *err, size_t errsz) {
     SimDef *d = &cfg->sim;
     NnSpec *nn = &d->nn;
-    int sw = step_switching(cfg);
-    if (cfg->nn_model[0] == '\0') {
-        if (d->controller == CTRL_NN) {
-            return key_err(cfg, K("controller.nn.model"), err, errsz,
-                           "controller.type is nn but no network file is given");
-        }
-        return step_err(cfg, sw, "controller", err, errsz,
-                        "hands over to a network, but controller.nn.model names none");
-    }
-    if (d->controller == CTRL_OPEN_LOOP) {
-        return key_err(cfg, K("controller.type"), err, errsz,
-                       "open_loop cannot fly with a network (controller.nn.model is set): "
-                       "use pid or nn");
-    }
     if (nn->nin == 0) {
         return key_err(cfg, K("controller.nn.inputs"), err, errsz,
                        "missing: list the signals the network reads");
@@ -1536,6 +1530,29 @@ static int load_network(Config *cfg, char *err, size_t errsz) {
                            "must be a whole multiple of sim.control_dt (%g s), got %g s",
                            d->control_dt, nn->period);
         }
+    }
+    return 0;
+}
+
+static int load_network(Config *cfg, char *err, size_t errsz) {
+    SimDef *d = &cfg->sim;
+    NnSpec *nn = &d->nn;
+    int sw = step_switching(cfg);
+    if (cfg->nn_model[0] == '\0') {
+        if (d->controller == CTRL_NN) {
+            return key_err(cfg, K("controller.nn.model"), err, errsz,
+                           "controller.type is nn but no network file is given");
+        }
+        return step_err(cfg, sw, "controller", err, errsz,
+                        "hands over to a network, but controller.nn.model names none");
+    }
+    if (d->controller == CTRL_OPEN_LOOP) {
+        return key_err(cfg, K("controller.type"), err, errsz,
+                       "open_loop cannot fly with a network (controller.nn.model is set): "
+                       "use pid or nn");
+    }
+    if (cfg_nn_wiring(cfg, err, errsz) != 0) {
+        return -1;
     }
     if (cfg->nn_model_path[0] == '\0') {
         int w = path_where(cfg, K("controller.nn.model"), cfg->nn_model, cfg->nn_model_path,

@@ -15,6 +15,16 @@
 #define CFG_STEPS_MAX 1e12 // most steps of sim.dt in sim.duration (and in sim.control_dt)
 #define CFG_FILES_MAX 9    // the config file and up to 8 scenario files laid over it
 
+// the weights of the environments' default reward (src/api, python/quadtether): env.reward.*
+typedef enum {
+    CFG_REWARD_X,      // squared x error [1/m^2]
+    CFG_REWARD_Z,      // squared z error [1/m^2]
+    CFG_REWARD_L,      // squared rope length error [1/m^2]
+    CFG_REWARD_PHI,    // squared swing angle [1/rad^2]
+    CFG_REWARD_EFFORT, // squared raw network outputs y
+    CFG_REWARD_COUNT
+} CfgReward;
+
 typedef enum { CFG_SRC_DEFAULT, CFG_SRC_FILE, CFG_SRC_SET } CfgSource;
 
 // where a value came from, for messages about it
@@ -29,6 +39,7 @@ typedef struct {
     SimDef sim; // the run, safety limits in sim.safety; sim.rows points at rows below
     RenderSettings render;
     DashSettings dash;
+    double reward[CFG_REWARD_COUNT];  // env.reward.*
     char path[CFG_PATH_MAX];          // the config file ("" before cfg_load)
     char scenario_path[CFG_PATH_MAX]; // the last scenario file laid over it ("" for none)
     char scenario_name[64];           // scenario.name
@@ -78,6 +89,11 @@ int cfg_set_plain(Config *cfg, const char *assign, char *err, size_t errsz);
 // to the folder of the file that set them, or to the working folder when --set gave them). Call
 // once, after cfg_load and the cfg_set calls.
 int cfg_finish(Config *cfg, char *err, size_t errsz);
+
+// check controller.nn's wiring (inputs, outputs, their offsets and scales, the period) and
+// fill the offsets and scales not given, without loading a network: cfg_finish does this for a
+// network it loads; an environment whose policy lives outside calls it after cfg_finish.
+int cfg_nn_wiring(Config *cfg, char *err, size_t errsz);
 
 // write the effective config of cfg (after cfg_finish) to f as one self-contained YAML file:
 // every key of the schema with the value the run uses, lists in full, paths absolute, the

@@ -189,14 +189,30 @@ void nnctrl_init(NnCtrl *n, const NnSpec *spec, const PidGains gains[LOOP_COUNT]
     }
 }
 
-// evaluate the network on what the controller sees, into n->given
+void nnctrl_inputs(const NnSpec *spec, const CtrlIn *in, double *sig, double *xin) {
+    for (int i = 0; i < spec->nin; i++) {
+        sig[i] = nn_signal_info[spec->in[i]].get(in);
+        xin[i] = (sig[i] - spec->in_offset[i]) / spec->in_scale[i];
+    }
+}
+
+void nnctrl_give(NnCtrl *n, const double *y) {
+    memcpy(n->ext, y, (size_t)n->spec->nout * sizeof *y);
+}
+
+bool nnctrl_due(const NnCtrl *n) {
+    return n->active && n->count == 0;
+}
+
+// evaluate the network (or take the outputs given) on what the controller sees, into n->given
 static void nnctrl_evaluate(NnCtrl *n, const CtrlIn *in) {
     const NnSpec *sp = n->spec;
-    for (int i = 0; i < sp->nin; i++) {
-        n->sig[i] = nn_signal_info[sp->in[i]].get(in);
-        n->xin[i] = (n->sig[i] - sp->in_offset[i]) / sp->in_scale[i];
+    nnctrl_inputs(sp, in, n->sig, n->xin);
+    if (sp->net != NULL) {
+        nn_eval(sp->net, n->xin, n->y, n->scratch);
+    } else {
+        memcpy(n->y, n->ext, (size_t)sp->nout * sizeof n->y[0]);
     }
-    nn_eval(sp->net, n->xin, n->y, n->scratch);
     CascadeGiven *g = &n->given;
     g->has = 0;
     for (int j = 0; j < sp->nout; j++) {

@@ -81,6 +81,7 @@ typedef struct {
     double out_offset[NN_IO_MAX]; // command j = offset + scale * y_j
     double out_scale[NN_IO_MAX];
     double period; // seconds between evaluations; 0: every controller update
+    bool external; // net NULL: the outputs come from nnctrl_give (a policy outside the core)
 } NnSpec;
 
 // check a set of outputs: no repeats, all four rotors or none, rotors alone or T_tot/tau
@@ -100,6 +101,7 @@ typedef struct {
     double sig[NN_IO_MAX]; // the signals of the last evaluation
     double xin[NN_IO_MAX]; // the network inputs they gave
     double y[NN_IO_MAX];   // the raw network outputs
+    double ext[NN_IO_MAX]; // the outputs given (nnctrl_give) when the spec is external
     double scratch[NN_SCRATCH_MAX];
 } NnCtrl;
 
@@ -107,5 +109,17 @@ typedef struct {
 // controller updates per evaluation (>= 1)
 void nnctrl_init(NnCtrl *n, const NnSpec *spec, const PidGains gains[LOOP_COUNT], bool active,
                  long every);
+
+// the network inputs spec gives for what a controller sees: the signals into sig and the
+// normalised inputs (signal - offset) / scale into xin (spec->nin of each). Pure.
+void nnctrl_inputs(const NnSpec *spec, const CtrlIn *in, double *sig, double *xin);
+
+// the raw outputs y (spec->nout of them) for the next evaluations of a controller whose spec
+// is external, applied with the output offsets and scales as a network's; held until given
+// again (the thread that steps n)
+void nnctrl_give(NnCtrl *n, const double *y);
+
+// the next update of n evaluates its outputs (its policy flies and an evaluation is due)
+bool nnctrl_due(const NnCtrl *n);
 
 extern const ControllerOps nnctrl_ops;

@@ -227,20 +227,31 @@ static void measure(Sim *sim, State *meas) {
     }
 }
 
-static void control_update(Sim *sim, double t) {
-    const Params *p = &sim->p;
-    State meas;
-    measure(sim, &meas);
+// what the controller sees at an update: sim->meas and sim->meas_q, measured for this one
+static void control_measure(Sim *sim) {
+    measure(sim, &sim->meas);
     double mq = sim->q;
     if (sim->def.disturb.noise_q > 0.0) {
         mq += sim->def.disturb.noise_q * rng_gauss(&sim->noise);
     }
-    CtrlIn in = {
-        .t = t, .dt = sim->def.control_dt, .p = p, .meas = &meas, .ref = &sim->ref, .q = mq};
+    sim->meas_q = mq;
+}
+
+CtrlIn sim_control_in(const Sim *sim) {
+    return (CtrlIn){.t = sim_time(sim),
+                    .dt = sim->def.control_dt,
+                    .p = &sim->p,
+                    .meas = &sim->meas,
+                    .ref = &sim->ref,
+                    .q = sim->meas_q};
+}
+
+// the controller's update on what control_measure measured
+static void control_apply(Sim *sim) {
+    const Params *p = &sim->p;
+    CtrlIn in = sim_control_in(sim);
     Input cmd;
     sim->ctrl.ops->update(sim->ctrl.self, &in, &cmd);
-    sim->meas = meas;
-    sim->meas_q = mq;
     if (!finite_all(cmd.u, IN_COUNT)) {
         sim_stop(sim, SIM_DIVERGED, EV_DIVERGED, 0.0, "controller output is not finite", &sim->s);
         return;
@@ -387,8 +398,11 @@ static void stage_statistics(Sim *sim, double t, double q, bool rope_pushes) {
     }
 }
 
+static SimStatus sim_prepare_rest(Sim *sim, double t, bool stopped);
+
 // everything between two steps, stage by stage: rope limits, sensors and scenario, the
-// controller, actuation, tension, statistics, the safety monitor.
+// controller, actuation, tension, statistics, the safety monitor (with sim->pause_control,
+// up to the controller's update when one is due: sim_resume runs the rest).
 // On return (s, u, q, x, k1) describe the start of the next step.
 static SimStatus sim_prepare(Sim *sim) {
     double t = sim_time(sim);
@@ -401,11 +415,22 @@ static SimStatus sim_prepare(Sim *sim) {
     scenario_update(sim, t);
 
     if (sim->step % sim->ctrl_every == 0) {
-        control_update(sim, t);
+        control_measure(sim);
+        if (sim->pause_control) {
+            sim->paused = true;
+            sim->paused_stopped = stopped;
+            return SIM_OK;
+        }
+        control_apply(sim);
         if (sim->status != SIM_OK) {
             return sim->status;
         }
     }
+    return sim_prepare_rest(sim, t, stopped);
+}
+
+// the stages after the controller's update at t; stopped: the rope limit stopped the rope
+static SimStatus sim_prepare_rest(Sim *sim, double t, bool stopped) {
     // the limit stopped the rope, or the winch command that would have gone past it
     event_track(&sim->log, EV_LENGTH_LIMIT, stopped || sim->winch_cut, t, sim->s.s[ST_L]);
 
@@ -418,6 +443,18 @@ static SimStatus sim_prepare(Sim *sim) {
     stage_statistics(sim, t, q, rope_pushes);
     safety_check(sim, t);
     return sim->status;
+}
+
+SimStatus sim_resume(Sim *sim) {
+    if (!sim->paused) {
+        return sim->status;
+    }
+    sim->paused = false;
+    control_apply(sim);
+    if (sim->status != SIM_OK) {
+        return sim->status;
+    }
+    return sim_prepare_rest(sim, sim_time(sim), sim->paused_stopped);
 }
 
 SimStatus sim_step(Sim *sim) {
@@ -536,7 +573,7 @@ void sim_reset(Sim *sim) {
     sim->saturated = sim->winch_cut = sim->manual = sim->hold = sim->touchdown_seen = false;
     sim->low_q_time = sim->sat_run = sim->q_check = 0.0;
     sim->touchdown_now = -1.0;
-    sim->check_failed = false;
+    sim->check_failed = sim->paused = false;
     sim->status = SIM_OK;
     sim->reason[0] = '\0';
     memset(&sim->log, 0, sizeof sim->log);
@@ -578,7 +615,7 @@ int sim_init(Sim *sim, const SimDef *def) {
         return -1;
     }
     sim->kind = def->controller;
-    if (def->nn.net != NULL && def->controller != CTRL_OPEN_LOOP) {
+    if ((def->nn.net != NULL || def->nn.external) && def->controller != CTRL_OPEN_LOOP) {
         sim->kind = CTRL_NN;
         double every = def->nn.period / def->control_dt;
         if (def->nn.period != 0.0 && (!(every >= 0.5) || fabs(every - round(every)) > 1e-6)) {

@@ -122,6 +122,13 @@ typedef struct {
         double meas_q; // the tension it saw [N]
         Rng noise;     // sensor noise
     };
+    // a policy outside the Sim (the library's environments, src/api): with pause_control set,
+    // a due controller update waits (paused) after the measurement for sim_resume
+    struct {
+        bool pause_control;
+        bool paused;
+        bool paused_stopped; // the rope limit stopped the rope in the paused step
+    };
     ControllerType kind; // the controller in store: def.controller, or CTRL_NN whenever a
                          // network is configured beside the cascade
     CtrlStore store;     // its data
@@ -161,6 +168,14 @@ SimStatus sim_step(Sim *sim);
 // put the run in state s on a taut rope at the current time (the payload follows from l and
 // phi); the input and tension are evaluated again for it. For tests and tools.
 void sim_set_state(Sim *sim, const State *s);
+
+// with sim->pause_control set, sim_step and sim_reset stop at a due controller update once
+// the sensors have measured (sim->paused): this runs the controller's update and the rest of
+// the step. Returns the status; does nothing when not paused. Call it before the next sim_step.
+SimStatus sim_resume(Sim *sim);
+
+// what the controller sees at its current (or last) update: pointers into sim
+CtrlIn sim_control_in(const Sim *sim);
 
 // time of the current state [s]
 double sim_time(const Sim *sim);
