@@ -81,9 +81,21 @@ quadtether = executable('quadtether', app_src,
 
 install_subdir('scenarios', install_dir: datadir)
 
+# the Python package (python/quadtether) over libquadtether (src/api): build/python is
+# importable; an interpreter with numpy (Debian's), not whichever python3 is first on PATH
+py = import('python').find_installation(modules: ['numpy'],
+  required: get_option('python'))
+have_python = py.found()
+if have_python
+  py_pkg_dir = py.get_install_dir() / 'quadtether'
+  subdir('src/api')
+  subdir('python/quadtether')
+endif
+
 subdir('tests')
 
 summary({
   'dashboard': ncurses_dep.found(),
   'render': have_render,
+  'python': have_python,
 }, section: 'features')

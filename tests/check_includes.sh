@@ -31,6 +31,8 @@ posix='dirent.h fcntl.h langinfo.h spawn.h strings.h unistd.h sys/stat.h sys/typ
 #     core/numfmt.h    (dash) a gain is shown in the same shortest form the config file gets
 #     config/settings.h  DashSettings, RenderSettings: plain data, no yaml, no functions
 #     io/              (render) frames and videos are written through the output registry
+#   api: the core, the config and what the config's header includes (nn/): the library's
+#        environments (qtapi.h) are a config and a Sim, stepped on threads.
 #   app: everything; it wires the config, the Sim and the viewers together.
 declare -A sees=(
     [core]='nn/net.h'
@@ -42,6 +44,7 @@ declare -A sees=(
             core/ctrlview.h core/numfmt.h config/settings.h'
     [render]='sim/snapshot.h core/types.h core/events.h core/status.h core/ctrlview.h
               config/settings.h io/'
+    [api]='core/ config/ nn/'
     [app]='core/ io/ config/ sim/ dash/ render/ nn/'
 )
 # module: the system headers it may include beyond C11
@@ -53,6 +56,7 @@ declare -A sys=(
     [sim]="$posix"
     [dash]="$posix curses.h"
     [render]="$posix png.h GL/osmesa.h GL/glcorearb.h"
+    [api]="$posix"
     [app]="$posix"
 )
 # third-party headers that belong to one file of their module (the walls inside a module)

@@ -60,3 +60,29 @@ endif
 if have_render
   subdir('render')
 endif
+
+# the Python package (python/quadtether) with pytest, over build/python. A sanitizer-built
+# library cannot be loaded into an uninstrumented Python (ASan aborts): those builds skip it.
+if have_python
+  py_env = {
+    'PYTHONPATH': meson.project_build_root() / 'python',
+    'PYTHONDONTWRITEBYTECODE': '1',
+    'QUADTETHER': quadtether.full_path(),
+    'QT_SOURCE': meson.project_source_root(),
+  }
+  if get_option('b_sanitize') != 'none'
+    test('python', py, args: ['-c', 'import sys; print("sanitizer build: the Python suite is skipped"); sys.exit(77)'],
+      suite: 'python')
+  elif run_command(py, '-c', 'import pytest', check: false).returncode() != 0
+    test('python', py, args: ['-c', 'import sys; print("no pytest (python3-pytest): skipped"); sys.exit(77)'],
+      suite: 'python')
+  else
+    test('python', py,
+      args: ['-m', 'pytest', '-q', '-p', 'no:cacheprovider', meson.current_source_dir() / 'python'],
+      env: py_env,
+      depends: [quadtether, py_lib_copy],
+      suite: 'python',
+      timeout: 120,
+    )
+  endif
+endif
