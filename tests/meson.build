@@ -84,5 +84,17 @@ if have_python
       suite: 'python',
       timeout: 120,
     )
+    # examples/train_bc.py in its reduced setting (a small network, a few epochs): it clones,
+    # exports ONNX and flies the file through the CLI; with torch and onnx only
+    if run_command(py, '-c', 'import torch, onnx', check: false).returncode() == 0
+      test('train_bc_quick', py,
+        args: [meson.project_source_root() / 'examples' / 'train_bc.py', '--quick',
+               '--out', meson.current_build_dir() / 'bc_quick.onnx'],
+        env: py_env,
+        depends: [quadtether, py_lib_copy],
+        suite: 'python',
+        timeout: 120,
+      )
+    endif
   endif
 endif
