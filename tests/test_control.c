@@ -393,6 +393,70 @@ static void test_copy_flies_apart(void) {
     }
 }
 
+// a Sim paused at each due update and resumed at once flies the very run of one never paused
+// (noise, delays and the scenario's order of operations included); an external source's
+// outputs are what the cascade flies
+static void test_pause_resume_and_external(void) {
+    SimDef d = shipped_hover();
+    d.ref.x = 2.0;
+    d.control_dt = 0.002;
+    d.disturb.noise[ST_PHI] = 0.01;
+    d.disturb.noise_q = 0.1;
+    d.disturb.sensor_delay = 0.003;
+    Sim *a = malloc(sizeof *a), *b = malloc(sizeof *b);
+    ENSURE(sim_init(a, &d) == 0 && sim_init(b, &d) == 0);
+    b->pause_control = true;
+    sim_reset(b);
+    ENSURE(b->paused);
+    long pauses = 0;
+    for (int k = 0; k < 3000; k++) {
+        if (b->paused) {
+            pauses++;
+            ENSURE(sim_resume(b) == SIM_OK && !b->paused);
+        }
+        ENSURE(sim_step(a) == SIM_OK);
+        ENSURE(sim_step(b) == SIM_OK);
+    }
+    ENSURE(pauses == 1500 && b->paused);
+    sim_resume(b); // the last state's update and tension
+    ENSURE(memcmp(a->x, b->x, sizeof a->x) == 0);
+    ENSURE(memcmp(&a->meas, &b->meas, sizeof a->meas) == 0);
+    ENSURE(a->q == b->q && a->meas_q == b->meas_q);
+
+    // the network's outputs given from outside: theta_ref held at 0.1, every second update
+    d.controller = CTRL_NN;
+    d.nn = (NnSpec){.nin = 1,
+                    .nout = 1,
+                    .in = {NN_SIG_PHI},
+                    .in_offset = {0.0},
+                    .in_scale = {2.0},
+                    .out = {NN_OUT_THETA_REF},
+                    .out_offset = {0.05},
+                    .out_scale = {0.5},
+                    .period = 0.004,
+                    .external = true};
+    ENSURE(sim_init(b, &d) == 0);
+    b->pause_control = true;
+    sim_reset(b);
+    NnCtrl *n = &b->store.nn;
+    double y = 0.1, obs[1], sig[1];
+    for (int k = 0; k < 200; k++) {
+        if (b->paused) {
+            CtrlIn in = sim_control_in(b);
+            nnctrl_inputs(&b->def.nn, &in, sig, obs);
+            ENSURE(obs[0] == b->meas.s[ST_PHI] / 2.0);
+            if (nnctrl_due(n)) {
+                nnctrl_give(n, &y);
+            }
+            sim_resume(b);
+            ENSURE(n->y[0] == y && n->cascade.theta_ref == 0.05 + 0.5 * y);
+        }
+        ENSURE(sim_step(b) == SIM_OK);
+    }
+    free(a);
+    free(b);
+}
+
 static const TestCase cases[] = {
     {"x_step", test_x_step},
     {"z_step", test_z_step},
@@ -404,6 +468,7 @@ static const TestCase cases[] = {
     {"observe_cascade", test_observe_cascade},
     {"observe_open_loop_and_gains", test_observe_open_loop_and_gains},
     {"copy_flies_apart", test_copy_flies_apart},
+    {"pause_resume_and_external", test_pause_resume_and_external},
     {0},
 };
 
