@@ -64,6 +64,14 @@ endif
 # the Python package (python/quadtether) with pytest, over build/python. A sanitizer-built
 # library cannot be loaded into an uninstrumented Python (ASan aborts): those builds skip it.
 if have_python
+  # the C API itself, in every build (sanitizers included)
+  test('api', executable('test_api', 'test_api.c',
+      include_directories: inc,
+      c_args: test_args,
+      link_with: api_lib,
+    ),
+    suite: ['core', 'threads'],
+  )
   py_env = {
     'PYTHONPATH': meson.project_build_root() / 'python',
     'PYTHONDONTWRITEBYTECODE': '1',

@@ -317,9 +317,9 @@ int qt_env_step(QtEnv *e, const double *y, char *err, size_t errsz) {
     NnCtrl *n = &sim->store.nn;
     int nact = sim->def.nn.nout;
     if (e->done) {
-        return errf(err, errsz, "the run has ended (t = %g s, %s): reset before stepping again",
-                    sim_time(sim), sim->status == SIM_OK ? "truncated" : sim->reason),
-               QT_STEP_ERROR;
+        errf(err, errsz, "the run has ended (t = %g s, %s): reset before stepping again",
+             sim_time(sim), sim->status == SIM_OK ? "truncated" : sim->reason);
+        return QT_STEP_ERROR;
     }
     for (int j = 0; j < nact; j++) {
         if (!isfinite(y[j])) {
@@ -574,6 +574,7 @@ int qt_env_events(const QtEnv *e, unsigned long seq, double *out, int cap, unsig
 struct QtBatch {
     int n, nthreads;
     QtEnv **env;
+    Config *cfg; // the config the environments share until one is configured apart (owned)
 };
 
 QtBatch *qt_batch_new(const char *config, const char *scenario, const char *const *sets, int nsets,
@@ -599,7 +600,9 @@ QtBatch *qt_batch_new(const char *config, const char *scenario, const char *cons
         qt_batch_free(b);
         return NULL;
     }
-    // the others share the first one's config
+    // every environment shares the batch's config (the first one's, handed over)
+    b->cfg = b->env[0]->cfg;
+    b->env[0]->shared_cfg = true;
     for (int i = 1; i < n; i++) {
         QtEnv *e = env_alloc();
         b->env[i] = e;
@@ -608,7 +611,7 @@ QtBatch *qt_batch_new(const char *config, const char *scenario, const char *cons
             errf(err, errsz, "out of memory");
             return NULL;
         }
-        e->cfg = b->env[0]->cfg;
+        e->cfg = b->cfg;
         e->shared_cfg = true;
         if (env_start(e, err, errsz) != 0) {
             qt_batch_free(b);
@@ -623,9 +626,12 @@ void qt_batch_free(QtBatch *b) {
     if (b == NULL) {
         return;
     }
-    // the first environment owns the shared config: free it last
-    for (int i = b->n - 1; i >= 0; i--) {
+    for (int i = 0; i < b->n; i++) {
         qt_env_free(b->env[i]);
+    }
+    if (b->cfg != NULL) {
+        cfg_fini(b->cfg);
+        free(b->cfg);
     }
     free(b->env);
     free(b);

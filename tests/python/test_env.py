@@ -34,12 +34,14 @@ def test_replay_reproduces_cli_telemetry_bit_for_bit(cli):
     assert env.t == tel["t"][-1]
 
 
-def test_vecenv_equals_separate_envs():
+@pytest.mark.parametrize("vary", [None, {"model.m_p": ("uniform", 0.3, 1.0)}])
+def test_vecenv_equals_separate_envs(vary):
     sets = dict(OUTER, **{"controller.nn.period": 0.01})
     vec = quadtether.VecEnv(3, config=CONFIG, scenario="gust", overrides=sets, threads=2)
     envs = [quadtether.Env(config=CONFIG, scenario="gust", overrides=sets) for _ in range(3)]
-    O, _ = vec.reset(seed=7)
-    obs = [e.reset(seed=7 + i)[0] for i, e in enumerate(envs)]
+    opts = {"vary": vary} if vary else None
+    O, _ = vec.reset(seed=7, options=opts)
+    obs = [e.reset(seed=7 + i, options=opts)[0] for i, e in enumerate(envs)]
     assert np.array_equal(O, np.stack(obs))
     rng = np.random.default_rng(0)
     for k in range(60):
@@ -50,6 +52,10 @@ def test_vecenv_equals_separate_envs():
             assert np.array_equal(O[i], o) and R[i] == r and T[i] == t and U[i] == u
             assert np.array_equal(info["state"][i], e.state)
             assert np.array_equal(info["constraint_values"][i], inf["constraint_values"])
+    if vary:
+        # the draws differ between environments: their tensions do
+        assert len(set(info["Q"].tolist())) == 3
+    vec.close()
 
 
 def test_seeds_reproduce_and_differ():

@@ -1,0 +1,78 @@
+// libquadtether's C API (src/api/qtapi.h): errors, stepping, a batch against single
+// environments, configuring one environment of a batch apart. In every build (the sanitizer
+// ones too, where the Python suite cannot load the library).
+#include <math.h>
+#include <string.h>
+
+#include "api/qtapi.h"
+#include "harness.h"
+
+static const char *const outer[] = {
+    "controller.nn.inputs=[e_x, xdot_q, phi, phidot]",
+    "controller.nn.outputs=[theta_ref]",
+    "controller.nn.period=0.01",
+};
+
+static void test_errors(void) {
+    char err[512];
+    const char *bad[] = {outer[0], outer[1], "model.frobnicate=1"};
+    ENSURE(qt_env_new(QT_SOURCE_DIR "/config.yaml", NULL, bad, 3, err, sizeof err) == NULL);
+    ENSURE(strstr(err, "model.frobnicate") != NULL);
+    ENSURE(qt_env_new(QT_SOURCE_DIR "/config.yaml", NULL, NULL, 0, err, sizeof err) == NULL);
+    ENSURE(strstr(err, "controller.nn.inputs") != NULL);
+    ENSURE(qt_env_new(QT_SOURCE_DIR "/nope.yaml", NULL, outer, 3, err, sizeof err) == NULL);
+    QtEnv *e = qt_env_new(QT_SOURCE_DIR "/config.yaml", "delivery", outer, 3, err, sizeof err);
+    ENSURE(e != NULL);
+    ENSURE(qt_env_nobs(e) == 4 && qt_env_nact(e) == 1 && qt_env_period_steps(e) == 10);
+    double y = NAN;
+    ENSURE(qt_env_step(e, &y, err, sizeof err) == QT_STEP_ERROR && strstr(err, "not finite"));
+    const char *more[] = {"sim.duration=0.02"};
+    ENSURE(qt_env_configure(e, more, 1, err, sizeof err) == 0);
+    y = 0.0;
+    ENSURE(qt_env_step(e, &y, err, sizeof err) == QT_STEP_OK);
+    ENSURE(qt_env_step(e, &y, err, sizeof err) == QT_STEP_TRUNCATED);
+    ENSURE(qt_env_step(e, &y, err, sizeof err) == QT_STEP_ERROR && strstr(err, "reset"));
+    const char *worse[] = {"sim.dt=-1"};
+    ENSURE(qt_env_configure(e, worse, 1, err, sizeof err) == -1 && strstr(err, "sim.dt"));
+    qt_env_reset(e, 5);
+    ENSURE(qt_env_step(e, &y, err, sizeof err) == QT_STEP_OK); // the old config stays
+    qt_env_free(e);
+}
+
+static void test_batch_equals_single(void) {
+    char err[512];
+    QtBatch *b =
+        qt_batch_new(QT_SOURCE_DIR "/config.yaml", "gust", outer, 3, 3, 2, err, sizeof err);
+    QtEnv *e = qt_env_new(QT_SOURCE_DIR "/config.yaml", "gust", outer, 3, err, sizeof err);
+    ENSURE(b != NULL && e != NULL);
+    // environment 0 configured apart, then 2 compared with a single one
+    const char *heavy[] = {"model.m_p=0.9"};
+    ENSURE(qt_env_configure(qt_batch_env(b, 0), heavy, 1, err, sizeof err) == 0);
+    uint64_t seeds[3] = {4, 5, 6};
+    qt_batch_reset(b, NULL, seeds);
+    qt_env_reset(e, 6);
+    double Y[3] = {0.01, -0.02, 0.03}, s[3][10], one[10];
+    int flags[3];
+    for (int k = 0; k < 100; k++) {
+        ENSURE(qt_batch_step(b, Y, flags, err, sizeof err) == 0);
+        ENSURE(qt_env_step(e, &Y[2], err, sizeof err) == flags[2]);
+    }
+    qt_batch_get(b, QT_FIELD_STATE, &s[0][0]);
+    qt_env_get(e, QT_FIELD_STATE, one);
+    ENSURE(memcmp(s[2], one, sizeof one) == 0);
+    ENSURE(memcmp(s[0], s[2], sizeof one) != 0);
+    Y[1] = INFINITY;
+    ENSURE(qt_batch_step(b, Y, flags, err, sizeof err) == -1 && strstr(err, "[1, 0]"));
+    qt_batch_free(b);
+    qt_env_free(e);
+}
+
+static const TestCase cases[] = {
+    {"errors", test_errors},
+    {"batch_equals_single", test_batch_equals_single},
+    {0},
+};
+
+int main(int argc, char **argv) {
+    return harness_main(argc, argv, cases);
+}
