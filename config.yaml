@@ -183,4 +183,6 @@ render:
   camera: fixed            # fixed (fitted to the scenario) | follow (the drone)
   hud: true                # time, tension, swing, rope and events overlay
   plot: true               # strip plot of tension and swing
+  plot_wind: auto          # wind-speed trace in the strip plot: auto (when any wind is
+                           # configured) | on | off
   trail: 3.0               # payload trail length [s]

@@ -23,6 +23,12 @@ SceneDesc scenecfg_desc(const Config *cfg) {
         .has_target = d->target_x != d->pad_x,
         .target_x = d->target_x,
     };
+    const Disturb *dist = &d->disturb;
+    desc.windy =
+        dist->wind[0] != 0.0 || dist->wind[1] != 0.0 || dist->ngusts > 0 || dist->turb_sigma > 0.0;
+    desc.gusts = dist->ngusts > 0;
+    desc.plot_wind = cfg->render.plot_wind == PLOT_WIND_ON ||
+                     (cfg->render.plot_wind == PLOT_WIND_AUTO && desc.windy);
     double v0[2];
     dyn_payload(&d->initial, desc.pay0, v0);
     // the box of every reference the schedule will fly, the package hanging under it

@@ -52,6 +52,7 @@ typedef struct {
 static const char *const tension_names[] = {"exact", "iterate", NULL};
 static const char *const winch_names[] = {"first_order", "algebraic", NULL};
 static const char *const camera_names[] = {"fixed", "follow", NULL};
+static const char *const plot_wind_names[] = {"auto", "on", "off", NULL};
 static const char *const tether_names[] = {"taut", "slack", NULL};
 static const char *const action_names[] = {"warn", "hold", "abort", NULL};
 
@@ -192,6 +193,7 @@ static const Key keys[] = {
     ENUM("render.camera", render.camera, camera_names),
     BOOL("render.hud", render.hud),
     BOOL("render.plot", render.plot),
+    ENUM("render.plot_wind", render.plot_wind, plot_wind_names),
     DBL("render.trail", render.trail, R_GE | R_LE, 0, 600),
 };
 
@@ -231,6 +233,7 @@ void cfg_defaults(Config *cfg) {
         .camera = CAM_FIXED,
         .hud = true,
         .plot = true,
+        .plot_wind = PLOT_WIND_AUTO,
         .trail = 3.0,
     };
     snprintf(cfg->render.out_dir, sizeof cfg->render.out_dir, "frames");

@@ -9,6 +9,9 @@
 
 typedef enum { CAM_FIXED, CAM_FOLLOW } CameraMode;
 
+// the strip plot's wind trace: when any wind is configured, always, never
+typedef enum { PLOT_WIND_AUTO, PLOT_WIND_ON, PLOT_WIND_OFF } PlotWind;
+
 // render: headless frames (see the renderer)
 typedef struct {
     int width, height;          // frame size [px]
@@ -19,6 +22,7 @@ typedef struct {
     CameraMode camera;          // fixed window or following the drone
     bool hud;                   // text overlay
     bool plot;                  // tension / swing strip plot
+    PlotWind plot_wind;         // a wind-speed trace in the strip plot
     double trail;               // payload trail length [s]
 } RenderSettings;
 

@@ -1,8 +1,11 @@
 #include "scene.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <string.h>
+
+#include "labels.h"
 
 // --- capture -------------------------------------------------------------
 
@@ -43,6 +46,7 @@ void scene_capture(SceneFrame *f, const Snapshot *snap, const History *h) {
     f->u = snap->u;
     f->q = snap->q;
     f->ref = snap->ref;
+    f->world = snap->world;
     f->ctrl = snap->ctrl;
     f->pay[0] = snap->pay[0];
     f->pay[1] = snap->pay[1];
@@ -83,6 +87,15 @@ void scene_capture(SceneFrame *f, const Snapshot *snap, const History *h) {
     }
 }
 
+// the smallest text scale: 18 px HUD values stay 13.5 px, 14.5 px notes 11 px
+#define TEXT_MIN_UI 0.75f
+
+// the strip plot's panel size [design px]: two strips, or three with the wind
+static void plot_size(const SceneDesc *d, double *w, double *h) {
+    *w = 404.0;
+    *h = d->plot_wind ? 240.0 : 226.0;
+}
+
 // --- camera -------------------------------------------------------------------------------
 
 // frame margins as fractions of the frame: sides, top, bottom (room for the ground)
@@ -105,6 +118,12 @@ Camera scene_camera(const SceneDesc *desc, const SceneFrame *f) {
     drone_extent(&desc->params, &side, &up, &down);
     double W = desc->width, H = desc->height;
     double top = desc->camera == CAM_FIXED && (desc->hud || desc->plot) ? FIT_TOP_PANELS : FIT_TOP;
+    if (desc->camera == CAM_FIXED && desc->plot) {
+        // below the plot, which text keeps legible on small frames, but never past half
+        double tu = fmax(H / 720.0, TEXT_MIN_UI), pw, ph;
+        plot_size(desc, &pw, &ph);
+        top = fmax(top, fmin(0.5, (16.0 + ph + 12.0) * tu / H));
+    }
     double avail_w = W * (1.0 - 2.0 * FIT_SIDE), avail_h = H * (1.0 - top - FIT_BOTTOM);
     const double payload_pad = 0.15;
 
@@ -174,6 +193,7 @@ static const Rgba TAPE = {0.93f, 0.85f, 0.66f, 1.0f};
 static const Rgba TARGET = {0.99f, 0.80f, 0.10f, 1.0f};
 static const Rgba PLOT_Q = {0.99f, 0.74f, 0.26f, 1.0f};
 static const Rgba PLOT_PHI = {0.40f, 0.82f, 1.0f, 1.0f};
+static const Rgba WIND = {0.93f, 0.30f, 0.75f, 1.0f}; // the wind arrow and its plot trace
 
 // the rope's colour for tension q [N] against the overload limit qmax [N]
 static Rgba rope_color(double q, double qmax) {
@@ -221,16 +241,57 @@ static void fmt_tick(char *buf, size_t n, double v, double step) {
     fmt_num(buf, n, v, decimals);
 }
 
+// the HUD's rows in the order they are drawn
+typedef enum {
+    HR_TIME,
+    HR_TENSION,
+    HR_SWING,
+    HR_ROPE,
+    HR_THRUST,
+    HR_CONTROL,
+    HR_WIND,
+    HR_GUST,
+    HR_COUNT
+} HudRow;
+
+#define SCENE_AVOID_MAX 48 // boxes the labels keep clear of
+
 typedef struct {
     const SceneDesc *desc;
     const Font *font;
     const SceneFrame *f;
     Batch *b;
     Camera cam;
-    float ui;               // pixels per design pixel (720 rows)
-    float hud_x1, hud_y1;   // the HUD panel's bottom-right corner, 0 when none
-    float plot_x0, plot_y1; // the plot panel's left and bottom edges
+    float ui;                        // pixels per design pixel (720 rows)
+    float tu;                        // the same for text: never below legibility (TEXT_MIN_UI)
+    float hud_x1, hud_y1;            // the HUD panel's bottom-right corner, 0 when none
+    float plot_x0, plot_y1;          // the plot panel's left and bottom edges
+    bool plot_fits;                  // the plot has room beside the HUD
+    bool hud_fits;                   // the HUD has room at all
+    bool row[HR_COUNT];              // the HUD rows shown
+    int hud_nev;                     // events listed (-1: the list is dropped)
+    int hud_hidden;                  // lines dropped for want of room
+    LabelBox avoid[SCENE_AVOID_MAX]; // what the labels must not cover
+    int navoid;
 } Ctx;
+
+// keep the labels clear of the box (x0, y0) - (x1, y1) [px]
+static void avoid_box(Ctx *c, float x0, float y0, float x1, float y1) {
+    if (c->navoid < SCENE_AVOID_MAX) {
+        c->avoid[c->navoid++] =
+            (LabelBox){fminf(x0, x1), fminf(y0, y1), fmaxf(x0, x1), fmaxf(y0, y1)};
+    }
+}
+
+// keep the labels clear of the segment a-b with half width r [px] (a run of boxes along it)
+static void avoid_segment(Ctx *c, float ax, float ay, float bx, float by, float r) {
+    const int n = 8;
+    for (int i = 0; i < n; i++) {
+        float x0 = ax + (bx - ax) * (float)i / n, y0 = ay + (by - ay) * (float)i / n;
+        float x1 = ax + (bx - ax) * (float)(i + 1) / n, y1 = ay + (by - ay) * (float)(i + 1) / n;
+        avoid_box(c, fminf(x0, x1) - r, fminf(y0, y1) - r, fmaxf(x0, x1) + r, fmaxf(y0, y1) + r);
+    }
+}
 
 static float halo_w(const Ctx *c) {
     return 1.8f * c->ui;
@@ -283,7 +344,7 @@ static void draw_background(Ctx *c) {
     }
 
     // the ground surface and its ruler
-    float label_px = 15.0f * ui;
+    float label_px = 15.0f * c->tu;
     char txt[32];
     if (gy >= 0.0f && gy < H) {
         batch_rect(b, 0, gy, W, gy + 3.0f * ui, rgba(0.55f, 0.70f, 0.38f, 1), GROUND_TOP);
@@ -354,8 +415,6 @@ static void draw_markers(Ctx *c) {
     batch_triangle(b, tx, ty - 10.0f * ui, 0, 1, 12.0f * ui, 7.0f * ui,
                    rgba(0.15f, 0.13f, 0.05f, 0.9f));
     batch_triangle(b, tx, ty - 12.0f * ui, 0, 1, 9.0f * ui, 5.0f * ui, TARGET);
-    batch_text(b, c->font, tx + hw + 6.0f * ui, ty - 6.0f * ui, 14.0f * ui, "target", ALIGN_LEFT,
-               WHITE, halo_w(c), HALO);
 
     // the position reference: a ring with a cross, a faint guide down to the target
     float rx, ry;
@@ -376,8 +435,6 @@ static void draw_markers(Ctx *c) {
                       rx + dx * (rr + 6.0f * ui), ry + dy * (rr + 6.0f * ui), 1.0f * ui,
                       rgba(1, 1, 1, 0.9f));
     }
-    batch_text(b, c->font, rx + rr + 9.0f * ui, ry - rr, 14.0f * ui, "ref", ALIGN_LEFT, WHITE,
-               halo_w(c), HALO);
 }
 
 // --- the payload trail, rope, payload --------------------------------------------------------
@@ -438,8 +495,6 @@ static void draw_rope_payload(Ctx *c) {
     batch_capsule(b, lx - uy * bw, ly + ux * bw, lx + uy * bw, ly - ux * bw, 2.4f * ui,
                   rgba(0.05f, 0.07f, 0.10f, 0.45f));
     batch_capsule(b, lx - uy * bw, ly + ux * bw, lx + uy * bw, ly - ux * bw, 1.2f * ui, WHITE);
-    batch_text(b, c->font, lx + uy * (bw + 6.0f * ui) + 2.0f * ui, ly + 5.0f * ui, 13.0f * ui,
-               "l ref", ALIGN_LEFT, WHITE, halo_w(c), HALO);
 
     // the package: a box hanging along the rope, with tape and a hook; once released it lies
     // where it was set down and the rope ends in the empty hook
@@ -590,6 +645,237 @@ static void draw_shadows(Ctx *c) {
     }
 }
 
+// --- wind: streaks across the sky, the arrow at the drone ---------------------------------
+
+// the wind [m/s] below which nothing is drawn for it
+#define WIND_MIN 0.05
+
+// a well-mixed 32-bit hash of a and b (deterministic streak placement)
+static uint32_t mix32(uint32_t a, uint32_t b) {
+    uint32_t h = a * 0x9E3779B1u ^ (b + 0x7F4A7C15u + (a << 6) + (a >> 2));
+    h ^= h >> 16;
+    h *= 0x85EBCA6Bu;
+    h ^= h >> 13;
+    h *= 0xC2B2AE35u;
+    h ^= h >> 16;
+    return h;
+}
+
+static float unit_of(uint32_t h) {
+    return (float)(h >> 8) * (1.0f / 16777216.0f);
+}
+
+// faint streaks moving with the wind over the sky. Each lives STREAK_LIFE seconds from a spot
+// hashed from its number and its life count, so a frame depends on its time and wind alone.
+#define STREAKS     40
+#define STREAK_LIFE 1.6
+static void draw_streaks(Ctx *c) {
+    const SceneFrame *f = c->f;
+    double wx = f->world.wind[0], wz = f->world.wind[1], speed = hypot(wx, wz);
+    if (!(speed >= WIND_MIN)) {
+        return;
+    }
+    float ui = c->ui, W = (float)c->cam.w, H = (float)c->cam.h;
+    float gx, gy;
+    camera_project(&c->cam, 0.0, c->desc->ground_z, &gx, &gy);
+    float horizon = fminf(gy, H);
+    if (horizon <= 0.0f) {
+        return;
+    }
+    // screen velocity [px/s], its direction, the travel over one life
+    float vx = (float)(wx * c->cam.s), vy = (float)(-wz * c->cam.s);
+    float dx = (float)(wx / speed), dy = (float)(-wz / speed);
+    float len = fminf(fmaxf((float)(speed * 0.15 * c->cam.s), 10.0f * ui), 60.0f * ui);
+    float spanx = fabsf(vx) * (float)STREAK_LIFE, spany = fabsf(vy) * (float)STREAK_LIFE;
+    float strength = (float)fmin(speed / 3.0, 1.0);
+    for (uint32_t k = 0; k < STREAKS; k++) {
+        double phase = unit_of(mix32(k, 0xA5A5u)) * STREAK_LIFE;
+        double life = floor((f->t + phase) / STREAK_LIFE);
+        float age = (float)(f->t + phase - life * STREAK_LIFE);
+        uint32_t h = mix32(k, (uint32_t)(int64_t)life);
+        // spawn upwind of the frame as far as a life carries it, so the sky stays covered
+        float sx = unit_of(h) * (W + spanx) - (vx > 0.0f ? spanx : 0.0f);
+        float sy = unit_of(mix32(h, 7u)) * (horizon + spany) - (vy > 0.0f ? spany : 0.0f);
+        float px = sx + vx * age, py = sy + vy * age;
+        if (py < 0.0f || py > horizon - 2.0f * ui || px < -len || px > W + len) {
+            continue;
+        }
+        float fade = sinf((float)QT_PI * age / (float)STREAK_LIFE);
+        Rgba col = rgba(1.0f, 1.0f, 1.0f, 0.28f * strength * fade);
+        batch_capsule(c->b, px - dx * len, py - dy * len, px, py, 0.9f * ui, col);
+    }
+}
+
+// the label's box height and baseline offset at size px
+static void label_metrics(const Font *font, float px, float *h, float *asc) {
+    float k = font->size > 0.0f ? px / font->size : 1.0f;
+    *asc = font->ascender * k;
+    *h = (font->ascender - font->descender) * k;
+}
+
+// the wind arrow by the drone, above it where that is free of the panels, the rope and the
+// package (else the first free spot around it): tail, tip [px] and the label's baseline
+// centre; false when there is no wind to show
+static bool wind_arrow(const Ctx *c, float *x0, float *y0, float *x1, float *y1, float *lx,
+                       float *ly) {
+    const SceneFrame *f = c->f;
+    double wx = f->world.wind[0], wz = f->world.wind[1], speed = hypot(wx, wz);
+    if (!(speed >= WIND_MIN)) {
+        return false;
+    }
+    float ui = c->ui;
+    float qx, qy, px, py;
+    camera_project(&c->cam, f->s.s[ST_XQ], f->s.s[ST_ZQ], &qx, &qy);
+    camera_project(&c->cam, f->pay[0], f->pay[1], &px, &py);
+    float dk = (float)c->desc->params.d * drone_scale(c);
+    // 14 design px per m/s, at least a head's length, at most 10 m/s worth
+    float len = fminf(fmaxf((float)speed * 14.0f * ui, 18.0f * ui), 140.0f * ui);
+    float dx = (float)(wx / speed), dy = (float)(-wz / speed);
+    // the arrow and its label as one box
+    float tpx = 14.0f * c->tu, th, asc;
+    label_metrics(c->font, tpx, &th, &asc);
+    float tw = font_text_width(c->font, "wind 00.0 m/s", tpx);
+    float bw = fmaxf(len + 18.0f * ui, tw),
+          bh = th + 4.0f * ui + fmaxf(fabsf(dy) * len, 0.0f) + 18.0f * ui;
+    LabelBox avoid[12];
+    int n = 0;
+    if (c->hud_y1 > 0.0f) {
+        avoid[n++] = (LabelBox){0.0f, 0.0f, c->hud_x1 + 4.0f * ui, c->hud_y1 + 4.0f * ui};
+    }
+    if (c->desc->plot && c->plot_fits) {
+        avoid[n++] =
+            (LabelBox){c->plot_x0 - 4.0f * ui, 0.0f, (float)c->cam.w, c->plot_y1 + 4.0f * ui};
+    }
+    float hs = fmaxf(0.075f * (float)c->cam.s, 10.0f * ui) + 6.0f * ui;
+    avoid[n++] = (LabelBox){px - hs, py - hs, px + hs, py + hs};
+    for (int i = 0; i < 8; i++) {
+        float ax = qx + (px - qx) * (float)i / 8.0f, ay = qy + (py - qy) * (float)i / 8.0f;
+        float bx = qx + (px - qx) * (float)(i + 1) / 8.0f,
+              by = qy + (py - qy) * (float)(i + 1) / 8.0f;
+        avoid[n++] = (LabelBox){fminf(ax, bx) - 4.0f * ui, fminf(ay, by) - 4.0f * ui,
+                                fmaxf(ax, bx) + 4.0f * ui, fmaxf(ay, by) + 4.0f * ui};
+    }
+    LabelBox frame = {2.0f, 2.0f, (float)c->cam.w - 2.0f, (float)c->cam.h - 2.0f};
+    float gx = 1.8f * dk, gy = 2.4f * dk;
+    // straight above first, then the placer's order
+    LabelBox at = label_candidate(qx, qy, bw, bh, gx, gy, 4);
+    bool free_ = at.x0 >= frame.x0 && at.y0 >= frame.y0 && at.x1 <= frame.x1 && at.y1 <= frame.y1;
+    for (int i = 0; i < n && free_; i++) {
+        free_ = !label_overlap(&at, &avoid[i]);
+    }
+    if (!free_) {
+        label_place(qx, qy, bw, bh, gx, gy, avoid, n, &frame, &at);
+    }
+    float cx = 0.5f * (at.x0 + at.x1),
+          cy = at.y0 + th + 4.0f * ui + 0.5f * (at.y1 - at.y0 - th - 4.0f * ui);
+    *x0 = cx - 0.5f * dx * len;
+    *y0 = cy - 0.5f * dy * len;
+    *x1 = cx + 0.5f * dx * len;
+    *y1 = cy + 0.5f * dy * len;
+    *lx = cx;
+    *ly = at.y0 + asc;
+    return true;
+}
+
+static void draw_wind(Ctx *c) {
+    float x0, y0, x1, y1, lx, ly;
+    if (!wind_arrow(c, &x0, &y0, &x1, &y1, &lx, &ly)) {
+        return;
+    }
+    Batch *b = c->b;
+    float ui = c->ui;
+    float dx = x1 - x0, dy = y1 - y0, len = hypotf(dx, dy);
+    dx /= len;
+    dy /= len;
+    float head = fminf(14.0f * ui, len);
+    float hx = x1 - dx * head * 0.8f, hy = y1 - dy * head * 0.8f;
+    // a dark outline under the shaft and head, then the arrow
+    if (len > head) {
+        batch_capsule(b, x0, y0, hx, hy, 4.0f * ui, rgba(0.05f, 0.07f, 0.10f, 0.45f));
+    }
+    batch_triangle(b, x1 + dx * 2.0f * ui, y1 + dy * 2.0f * ui, dx, dy, head + 3.0f * ui, 9.0f * ui,
+                   rgba(0.05f, 0.07f, 0.10f, 0.45f));
+    if (len > head) {
+        batch_capsule(b, x0, y0, hx, hy, 2.6f * ui, WIND);
+    }
+    batch_triangle(b, x1, y1, dx, dy, head, 7.0f * ui, WIND);
+    // the speed, mean + gusts + turbulence
+    char v[32], txt[48];
+    fmt_num(v, sizeof v, hypot(c->f->world.wind[0], c->f->world.wind[1]), 1);
+    snprintf(txt, sizeof txt, "wind %s m/s", v);
+    batch_text(b, c->font, lx, ly, 14.0f * c->tu, txt, ALIGN_CENTER, WHITE, halo_w(c), HALO);
+}
+
+// --- labels: placed clear of the drone, the package, the rope and each other --------------
+
+// place text near the anchor (gx, gy clear of it) and draw it; the box joins what the next
+// labels avoid
+static void place_label(Ctx *c, float ax, float ay, float gx, float gy, float px,
+                        const char *text) {
+    float w = font_text_width(c->font, text, px), h, asc;
+    label_metrics(c->font, px, &h, &asc);
+    LabelBox frame = {2.0f, 2.0f, (float)c->cam.w - 2.0f, (float)c->cam.h - 2.0f};
+    LabelBox at;
+    label_place(ax, ay, w, h, gx, gy, c->avoid, c->navoid, &frame, &at);
+    batch_text(c->b, c->font, at.x0, at.y0 + asc, px, text, ALIGN_LEFT, WHITE, halo_w(c), HALO);
+    avoid_box(c, at.x0 - 2.0f * c->ui, at.y0, at.x1 + 2.0f * c->ui, at.y1);
+}
+
+static void draw_labels(Ctx *c) {
+    const SceneFrame *f = c->f;
+    const Camera *cam = &c->cam;
+    float ui = c->ui;
+    // the drone with its thrust arrows, the package, the rope, the wind arrow, the panels
+    float qx, qy, px, py;
+    camera_project(cam, f->s.s[ST_XQ], f->s.s[ST_ZQ], &qx, &qy);
+    camera_project(cam, f->pay[0], f->pay[1], &px, &py);
+    float dk = (float)c->desc->params.d * drone_scale(c);
+    avoid_box(c, qx - 1.8f * dk, qy - 2.4f * dk, qx + 1.8f * dk, qy + 1.0f * dk);
+    float hs = fmaxf(0.075f * (float)cam->s, 10.0f * ui) + 6.0f * ui;
+    avoid_box(c, px - hs, py - hs, px + hs, py + hs);
+    if (f->released) {
+        float kx, ky;
+        camera_project(cam, f->package[0], f->package[1], &kx, &ky);
+        avoid_box(c, kx - hs, ky - 2.0f * hs, kx + hs, ky + 2.0f * ui);
+    }
+    avoid_segment(c, qx, qy, px, py, 4.0f * ui);
+    float x0, y0, x1, y1, lx, ly;
+    if (wind_arrow(c, &x0, &y0, &x1, &y1, &lx, &ly)) {
+        avoid_box(c, x0 - 9.0f * ui, y0 - 9.0f * ui, x1 + 9.0f * ui, y1 + 9.0f * ui);
+        float tw = 0.5f * font_text_width(c->font, "wind 00.0 m/s", 14.0f * c->tu), h, asc;
+        label_metrics(c->font, 14.0f * c->tu, &h, &asc);
+        avoid_box(c, lx - tw, ly - asc, lx + tw, ly - asc + h);
+    }
+    if (c->hud_y1 > 0.0f) {
+        avoid_box(c, 0.0f, 0.0f, c->hud_x1 + 4.0f * ui, c->hud_y1 + 4.0f * ui);
+    }
+    if (c->desc->plot && c->plot_fits) {
+        avoid_box(c, c->plot_x0 - 4.0f * ui, 0.0f, (float)cam->w, c->plot_y1 + 4.0f * ui);
+    }
+
+    // the target pad, the reference ring, the rope-length bar (the markers' geometry)
+    float tx, ty;
+    camera_project(cam, c->desc->has_target ? c->desc->target_x : f->ref.x, c->desc->ground_z, &tx,
+                   &ty);
+    float hw = fmaxf(0.25f * (float)cam->s, 16.0f * ui);
+    avoid_box(c, tx - hw - 2.0f * ui, ty - 24.0f * ui, tx + hw + 2.0f * ui, ty + 3.0f * ui);
+    float rx, ry;
+    camera_project(cam, f->ref.x, f->ref.z, &rx, &ry);
+    float rr = 13.0f * ui;
+    avoid_box(c, rx - rr - 6.0f * ui, ry - rr - 6.0f * ui, rx + rr + 6.0f * ui,
+              ry + rr + 6.0f * ui);
+    double phi = f->s.s[ST_PHI];
+    float ux = (float)sin(phi), uy = (float)cos(phi);
+    float bx = qx + ux * (float)(f->ref.l * cam->s), by = qy + uy * (float)(f->ref.l * cam->s);
+    float bw = 10.0f * ui;
+    avoid_segment(c, bx - uy * bw, by + ux * bw, bx + uy * bw, by - ux * bw, 3.0f * ui);
+
+    float small = 14.0f * c->tu;
+    place_label(c, tx, ty - 6.0f * ui, hw + 6.0f * ui, 2.0f * ui, small, "target");
+    place_label(c, rx, ry, rr + 9.0f * ui, rr * 0.4f, small, "ref");
+    place_label(c, bx, by, bw + 8.0f * ui, 2.0f * ui, 13.0f * c->tu, "l ref");
+}
+
 // --- HUD ---------------------------------------------------------------------------------------
 
 // "t0 s  " and the event's longest wording that fits width px at size px
@@ -611,103 +897,210 @@ static void event_text(const Font *font, const Event *e, float width, float px, 
 #define HUD_W    318.0f
 #define HUD_LINE 25.0f
 #define HUD_EV   20.0f
+// the most of the frame's height the HUD may take
+#define HUD_MAX_H 0.5f
 
-// the HUD panel's extent, known before anything is drawn
+// the HUD's height [design px] with the rows of row, nev events (-1: no list) and, when
+// hidden > 0, a line saying so
+static float hud_height(const bool row[HR_COUNT], int nev, int hidden) {
+    float lines = 0.0f;
+    for (int i = 0; i < HR_COUNT; i++) {
+        lines += row[i] ? 1.0f : 0.0f;
+    }
+    float h = 14.0f + lines * HUD_LINE + 10.0f + 8.0f;
+    if (nev >= 0) {
+        h += 38.0f + (float)(nev > 0 ? nev : 1) * HUD_EV;
+    }
+    if (hidden > 0) {
+        h += nev >= 0 ? HUD_EV : 38.0f;
+    }
+    return h;
+}
+
+// the HUD panel's rows and extent, known before anything is drawn. Where the frame is too
+// small, lines drop in this order: the event list, thrust, control, rope, swing, gust,
+// wind, tension; time always stays.
 static void hud_layout(Ctx *c) {
-    float ui = c->ui;
-    int nev = c->f->nev > 0 ? c->f->nev : 1;
-    float lines = c->desc->model_sha256[0] ? 6.0f : 5.0f;
-    float h = (14.0f + lines * HUD_LINE + 10.0f + 22.0f + (float)nev * HUD_EV + 8.0f) * ui;
-    c->hud_x1 = (HUD_X + HUD_W) * ui;
-    c->hud_y1 = HUD_Y * ui + h;
+    float tu = c->tu;
+    const SceneDesc *d = c->desc;
+    for (int i = 0; i < HR_COUNT; i++) {
+        c->row[i] = true;
+    }
+    c->row[HR_CONTROL] = d->model_sha256[0] != '\0';
+    c->row[HR_WIND] = d->windy;
+    c->row[HR_GUST] = d->gusts;
+    c->hud_nev = c->f->nev;
+    c->hud_hidden = 0;
+    c->hud_fits = (HUD_X + HUD_W) * tu <= (float)d->width;
+    float budget = HUD_MAX_H * (float)d->height / tu - HUD_Y;
+    static const HudRow drop[] = {HR_THRUST, HR_CONTROL, HR_ROPE,   HR_SWING,
+                                  HR_GUST,   HR_WIND,    HR_TENSION};
+    int k = 0;
+    while (hud_height(c->row, c->hud_nev, c->hud_hidden) > budget) {
+        if (c->hud_nev >= 0) {
+            c->hud_hidden += 1 + (c->hud_nev > 0 ? c->hud_nev : 1);
+            c->hud_nev = -1;
+        } else if (k < (int)(sizeof drop / sizeof drop[0])) {
+            if (c->row[drop[k]]) {
+                c->row[drop[k]] = false;
+                c->hud_hidden++;
+            }
+            k++;
+        } else {
+            c->hud_fits = false;
+            break;
+        }
+    }
+    c->hud_x1 = (HUD_X + HUD_W) * tu;
+    c->hud_y1 = c->hud_fits ? (HUD_Y + hud_height(c->row, c->hud_nev, c->hud_hidden)) * tu : 0.0f;
+}
+
+// one HUD row: label, value right-aligned, unit; returns the x where the unit starts
+static float hud_row(Ctx *c, float by, const char *label, const char *value, Rgba vc,
+                     const char *unit) {
+    float tu = c->tu, px = 18.0f * tu;
+    float lx = (HUD_X + 14.0f) * tu, vx = (HUD_X + 190.0f) * tu, ux = vx + 6.0f * tu;
+    batch_text(c->b, c->font, lx, by, px, label, ALIGN_LEFT, LABEL, 0, HALO);
+    batch_text(c->b, c->font, vx, by, px, value, ALIGN_RIGHT, vc, 0, HALO);
+    batch_text(c->b, c->font, ux, by, px, unit, ALIGN_LEFT, LABEL, 0, HALO);
+    return ux;
 }
 
 static void draw_hud(Ctx *c) {
     Batch *b = c->b;
     const SceneFrame *f = c->f;
     const Font *font = c->font;
-    float ui = c->ui;
-    float x = HUD_X * ui, y = HUD_Y * ui, w = HUD_W * ui, h = c->hud_y1 - y;
-    float line = HUD_LINE * ui, px = 18.0f * ui, small = 14.5f * ui;
-    batch_panel(b, x, y, x + w, y + h, 10.0f * ui, rgba(0.05f, 0.07f, 0.11f, 0.72f));
+    float tu = c->tu;
+    if (!c->hud_fits) {
+        // say so rather than draw it illegibly small
+        batch_text(b, font, 8.0f * tu, 8.0f * tu + 11.0f * tu, 14.5f * tu,
+                   "HUD hidden: frame too small", ALIGN_LEFT, WHITE, halo_w(c), HALO);
+        return;
+    }
+    float x = HUD_X * tu, y = HUD_Y * tu, w = HUD_W * tu, h = c->hud_y1 - y;
+    float line = HUD_LINE * tu, small = 14.5f * tu;
+    batch_panel(b, x, y, x + w, y + h, 10.0f * tu, rgba(0.05f, 0.07f, 0.11f, 0.72f));
 
-    float lx = x + 14.0f * ui, vx = x + 190.0f * ui, ux = vx + 6.0f * ui;
-    float by = y + 14.0f * ui + 18.0f * ui;
+    float lx = x + 14.0f * tu;
+    float by = y + 14.0f * tu + 18.0f * tu;
     char v[80];
     // time, tension, swing, rope, thrust: label, value right-aligned, unit
     fmt_num(v, sizeof v, f->t, 2);
-    batch_text(b, font, lx, by, px, "time", ALIGN_LEFT, LABEL, 0, HALO);
-    batch_text(b, font, vx, by, px, v, ALIGN_RIGHT, WHITE, 0, HALO);
-    batch_text(b, font, ux, by, px, "s", ALIGN_LEFT, LABEL, 0, HALO);
+    hud_row(c, by, "time", v, WHITE, "s");
     by += line;
 
-    Rgba rc = rope_color(f->q, c->desc->tension_max);
-    fmt_num(v, sizeof v, f->q, 2);
-    batch_text(b, font, lx, by, px, "tension", ALIGN_LEFT, LABEL, 0, HALO);
-    batch_text(b, font, vx, by, px, v, ALIGN_RIGHT, WHITE, 0, HALO);
-    batch_text(b, font, ux, by, px, "N", ALIGN_LEFT, LABEL, 0, HALO);
-    const char *state = f->q <= 0.0 ? "slack" : f->q >= c->desc->tension_max ? "overload" : "";
-    batch_circle(b, ux + 24.0f * ui, by - 6.0f * ui, 5.5f * ui, rc);
-    if (state[0]) {
-        batch_text(b, font, ux + 36.0f * ui, by, small, state, ALIGN_LEFT, rc, 0, HALO);
-    }
-    by += line;
-
-    fmt_num(v, sizeof v, f->s.s[ST_PHI] * 180.0 / QT_PI, 1);
-    batch_text(b, font, lx, by, px, "swing", ALIGN_LEFT, LABEL, 0, HALO);
-    batch_text(b, font, vx, by, px, v, ALIGN_RIGHT, WHITE, 0, HALO);
-    batch_text(b, font, ux, by, px, "\xC2\xB0", ALIGN_LEFT, LABEL, 0, HALO);
-    by += line;
-
-    fmt_num(v, sizeof v, f->s.s[ST_L], 2);
-    batch_text(b, font, lx, by, px, "rope", ALIGN_LEFT, LABEL, 0, HALO);
-    batch_text(b, font, vx, by, px, v, ALIGN_RIGHT, WHITE, 0, HALO);
-    batch_text(b, font, ux, by, px, "m", ALIGN_LEFT, LABEL, 0, HALO);
-    fmt_num(v, sizeof v, f->ref.l, 2);
-    char refl[96];
-    snprintf(refl, sizeof refl, "ref %s", v);
-    batch_text(b, font, ux + 22.0f * ui, by, small, refl, ALIGN_LEFT, LABEL, 0, HALO);
-    by += line;
-
-    char t12[32], t34[32];
-    fmt_num(t12, sizeof t12, f->u.u[IN_T1] + f->u.u[IN_T2], 1);
-    fmt_num(t34, sizeof t34, f->u.u[IN_T3] + f->u.u[IN_T4], 1);
-    snprintf(v, sizeof v, "%s | %s", t12, t34);
-    batch_text(b, font, lx, by, px, "thrust", ALIGN_LEFT, LABEL, 0, HALO);
-    batch_text(b, font, vx, by, px, v, ALIGN_RIGHT, THRUST, 0, HALO);
-    batch_text(b, font, ux, by, px, "N", ALIGN_LEFT, LABEL, 0, HALO);
-    batch_text(b, font, ux + 22.0f * ui, by, small, "(1+2 | 3+4)", ALIGN_LEFT, LABEL, 0, HALO);
-    if (c->desc->model_sha256[0]) {
-        // who flies, and which network file: the start of its SHA-256
+    if (c->row[HR_TENSION]) {
+        Rgba rc = rope_color(f->q, c->desc->tension_max);
+        fmt_num(v, sizeof v, f->q, 2);
+        float ux = hud_row(c, by, "tension", v, WHITE, "N");
+        const char *state = f->q <= 0.0 ? "slack" : f->q >= c->desc->tension_max ? "overload" : "";
+        batch_circle(b, ux + 24.0f * tu, by - 6.0f * tu, 5.5f * tu, rc);
+        if (state[0]) {
+            batch_text(b, font, ux + 36.0f * tu, by, small, state, ALIGN_LEFT, rc, 0, HALO);
+        }
         by += line;
+    }
+
+    if (c->row[HR_SWING]) {
+        fmt_num(v, sizeof v, f->s.s[ST_PHI] * 180.0 / QT_PI, 1);
+        hud_row(c, by, "swing", v, WHITE, "\xC2\xB0");
+        by += line;
+    }
+
+    if (c->row[HR_ROPE]) {
+        fmt_num(v, sizeof v, f->s.s[ST_L], 2);
+        float ux = hud_row(c, by, "rope", v, WHITE, "m");
+        fmt_num(v, sizeof v, f->ref.l, 2);
+        char refl[96];
+        snprintf(refl, sizeof refl, "ref %s", v);
+        batch_text(b, font, ux + 22.0f * tu, by, small, refl, ALIGN_LEFT, LABEL, 0, HALO);
+        by += line;
+    }
+
+    if (c->row[HR_THRUST]) {
+        char t12[32], t34[32];
+        fmt_num(t12, sizeof t12, f->u.u[IN_T1] + f->u.u[IN_T2], 1);
+        fmt_num(t34, sizeof t34, f->u.u[IN_T3] + f->u.u[IN_T4], 1);
+        snprintf(v, sizeof v, "%s | %s", t12, t34);
+        float ux = hud_row(c, by, "thrust", v, THRUST, "N");
+        batch_text(b, font, ux + 22.0f * tu, by, small, "(1+2 | 3+4)", ALIGN_LEFT, LABEL, 0, HALO);
+        by += line;
+    }
+    if (c->row[HR_CONTROL]) {
+        // who flies, and which network file: the start of its SHA-256
         char sha[32];
         snprintf(sha, sizeof sha, "sha %.8s", c->desc->model_sha256);
-        batch_text(b, font, lx, by, px, "control", ALIGN_LEFT, LABEL, 0, HALO);
-        batch_text(b, font, vx, by, px, f->ctrl.name ? f->ctrl.name : "", ALIGN_RIGHT, WHITE, 0,
-                   HALO);
+        float ux = hud_row(c, by, "control", f->ctrl.name ? f->ctrl.name : "", WHITE, "");
         batch_text(b, font, ux, by, small, sha, ALIGN_LEFT, LABEL, 0, HALO);
+        by += line;
     }
-    by += 10.0f * ui;
+    if (c->row[HR_WIND]) {
+        // the wind at the drone: its speed, then its components
+        const double *wv = f->world.wind;
+        fmt_num(v, sizeof v, hypot(wv[0], wv[1]), 1);
+        float ux = hud_row(c, by, "wind", v, WIND, "m/s");
+        char wx[32], wz[32], comp[80];
+        fmt_num(wx, sizeof wx, wv[0], 1);
+        fmt_num(wz, sizeof wz, wv[1], 1);
+        snprintf(comp, sizeof comp, "x %s z %s", wx, wz);
+        batch_text(b, font, ux + 38.0f * tu, by, small, comp, ALIGN_LEFT, LABEL, 0, HALO);
+        by += line;
+    }
+    if (c->row[HR_GUST]) {
+        // the scripted gust in force: which, its peak, the time it has left; else the next
+        const SnapWorld *wd = &f->world;
+        char note[96], left[32];
+        if (wd->gust >= 0) {
+            fmt_num(v, sizeof v, hypot(wd->gust_peak[0], wd->gust_peak[1]), 1);
+            fmt_num(left, sizeof left, wd->gust_left, 1);
+            snprintf(note, sizeof note, "%s s left", left);
+            char name[32];
+            snprintf(name, sizeof name, "gust %d/%d peak", wd->gust + 1, wd->ngusts);
+            float ux = hud_row(c, by, name, v, WIND, "m/s");
+            batch_text(b, font, ux + 38.0f * tu, by, small, note, ALIGN_LEFT, LABEL, 0, HALO);
+        } else {
+            if (wd->gust_next >= 0.0) {
+                fmt_num(left, sizeof left, wd->gust_next, 1);
+                snprintf(note, sizeof note, "next at %s s", left);
+            } else {
+                snprintf(note, sizeof note, "none left");
+            }
+            hud_row(c, by, "gust", "-", rgba(1, 1, 1, 0.6f), "");
+            batch_text(b, font, (HUD_X + 196.0f) * tu, by, small, note, ALIGN_LEFT, LABEL, 0, HALO);
+        }
+        by += line;
+    }
+    by += 10.0f * tu;
 
     // the latest events
-    batch_capsule(b, lx, by, x + w - 14.0f * ui, by, 0.5f * ui, rgba(1, 1, 1, 0.25f));
-    by += 20.0f * ui;
-    char head[48];
-    snprintf(head, sizeof head, "events (%lu)", f->nevents);
-    batch_text(b, font, lx, by, small, head, ALIGN_LEFT, LABEL, 0, HALO);
-    by += 20.0f * ui;
-    if (f->nev == 0) {
-        batch_text(b, font, lx, by, small, "none", ALIGN_LEFT, rgba(1, 1, 1, 0.6f), 0, HALO);
+    if (c->hud_nev >= 0) {
+        batch_capsule(b, lx, by, x + w - 14.0f * tu, by, 0.5f * tu, rgba(1, 1, 1, 0.25f));
+        by += 20.0f * tu;
+        char head[48];
+        snprintf(head, sizeof head, "events (%lu)", f->nevents);
+        batch_text(b, font, lx, by, small, head, ALIGN_LEFT, LABEL, 0, HALO);
+        by += 20.0f * tu;
+        if (c->hud_nev == 0) {
+            batch_text(b, font, lx, by, small, "none", ALIGN_LEFT, rgba(1, 1, 1, 0.6f), 0, HALO);
+        }
+        for (int i = 0; i < c->hud_nev; i++) {
+            char line_txt[208];
+            event_text(font, &f->ev[i], x + w - 14.0f * tu - lx, small, line_txt, sizeof line_txt);
+            Severity sev = event_info[f->ev[i].kind].severity;
+            Rgba col = sev != SEV_INFO ? rgba(1.0f, 0.45f, 0.40f, 1)
+                       : f->ev[i].open ? rgba(1.0f, 0.80f, 0.45f, 1)
+                                       : rgba(1, 1, 1, 0.85f);
+            batch_text(b, font, lx, by, small, line_txt, ALIGN_LEFT, col, 0, HALO);
+            by += 20.0f * tu;
+        }
     }
-    for (int i = 0; i < f->nev; i++) {
-        char line_txt[208];
-        event_text(font, &f->ev[i], x + w - 14.0f * ui - lx, small, line_txt, sizeof line_txt);
-        Severity sev = event_info[f->ev[i].kind].severity;
-        Rgba col = sev != SEV_INFO ? rgba(1.0f, 0.45f, 0.40f, 1)
-                   : f->ev[i].open ? rgba(1.0f, 0.80f, 0.45f, 1)
-                                   : rgba(1, 1, 1, 0.85f);
-        batch_text(b, font, lx, by, small, line_txt, ALIGN_LEFT, col, 0, HALO);
-        by += 20.0f * ui;
+    if (c->hud_hidden > 0) {
+        // said plainly: the frame has no room for everything
+        char note[64];
+        snprintf(note, sizeof note, "%d line%s hidden: frame too small", c->hud_hidden,
+                 c->hud_hidden == 1 ? "" : "s");
+        by += c->hud_nev >= 0 ? 0.0f : 20.0f * tu;
+        batch_text(b, font, lx, by, small, note, ALIGN_LEFT, rgba(1.0f, 0.80f, 0.45f, 1), 0, HALO);
     }
 }
 
@@ -743,7 +1136,7 @@ static float strip_y(const Strip *s, double v) {
 static void draw_strip(Ctx *c, const Strip *s, int which, const char *title, Rgba col) {
     Batch *b = c->b;
     const SceneFrame *f = c->f;
-    float ui = c->ui;
+    float ui = c->tu;
     float small = 13.0f * ui;
     batch_panel(b, s->x0, s->y0, s->x1, s->y1, 3.0f * ui, rgba(1, 1, 1, 0.06f));
     char txt[32];
@@ -785,28 +1178,48 @@ static void draw_strip(Ctx *c, const Strip *s, int which, const char *title, Rgb
         if (h->t < t0) {
             continue;
         }
-        double v = which == 0 ? h->q : h->phi * 180.0 / QT_PI;
+        double v = which == 0 ? h->q : which == 1 ? h->phi * 180.0 / QT_PI : hypot(h->wx, h->wz);
         xy[2 * n] = s->x0 + (float)((h->t - t0) / SCENE_PLOT_WINDOW) * (s->x1 - s->x0);
         xy[2 * n + 1] = strip_y(s, v);
         cols[n] = col;
         n++;
     }
     batch_polyline(b, xy, cols, n, 1.1f * ui);
-    double now = which == 0 ? f->q : f->s.s[ST_PHI] * 180.0 / QT_PI;
+    double now = which == 0   ? f->q
+                 : which == 1 ? f->s.s[ST_PHI] * 180.0 / QT_PI
+                              : hypot(f->world.wind[0], f->world.wind[1]);
     batch_circle(b, s->x1, strip_y(s, now), 2.8f * ui, col);
+}
+
+// where the plot goes, and whether it has room beside the HUD
+static void plot_layout(Ctx *c) {
+    float tu = c->tu;
+    double w, h;
+    plot_size(c->desc, &w, &h);
+    c->plot_x0 = (float)c->cam.w - 16.0f * tu - (float)w * tu;
+    c->plot_y1 = (16.0f + (float)h) * tu;
+    float left = c->hud_y1 > 0.0f ? c->hud_x1 + 8.0f * tu : 0.0f;
+    c->plot_fits = c->plot_x0 >= left;
 }
 
 static void draw_plot(Ctx *c) {
     const SceneFrame *f = c->f;
-    float ui = c->ui;
-    float w = 404.0f * ui, h = 226.0f * ui;
-    float x = (float)c->cam.w - 16.0f * ui - w, y = 16.0f * ui;
-    c->plot_x0 = x;
-    c->plot_y1 = y + h;
+    float ui = c->tu;
+    if (!c->plot_fits) {
+        // said plainly rather than drawn over the HUD
+        batch_text(c->b, c->font, (float)c->cam.w - 8.0f * ui, 8.0f * ui + 11.0f * ui, 14.5f * ui,
+                   "plot hidden: frame too narrow", ALIGN_RIGHT, WHITE, halo_w(c), HALO);
+        return;
+    }
+    double pw, ph;
+    plot_size(c->desc, &pw, &ph);
+    float w = (float)pw * ui, h = (float)ph * ui;
+    float x = c->plot_x0, y = 16.0f * ui;
     batch_panel(c->b, x, y, x + w, y + h, 10.0f * ui, rgba(0.05f, 0.07f, 0.11f, 0.72f));
 
-    // value ranges from the window: tension up to past the overload line, swing symmetric
-    double qmin = 0.0, qmax = c->desc->tension_max * 1.15, amax = 0.0;
+    // value ranges from the window: tension up to past the overload line, swing symmetric,
+    // wind speed from 0
+    double qmin = 0.0, qmax = c->desc->tension_max * 1.15, amax = 0.0, wmax = 0.0;
     double t0 = f->t - SCENE_PLOT_WINDOW;
     for (int i = 0; i < f->nhist; i++) {
         if (f->hist[i].t < t0) {
@@ -815,22 +1228,31 @@ static void draw_plot(Ctx *c) {
         qmin = fmin(qmin, f->hist[i].q);
         qmax = fmax(qmax, f->hist[i].q);
         amax = fmax(amax, fabs(f->hist[i].phi) * 180.0 / QT_PI);
+        wmax = fmax(wmax, hypot(f->hist[i].wx, f->hist[i].wz));
     }
     double a = nice_ceil(fmax(amax * 1.1, 5.0));
-    Strip sq = {x + 48.0f * ui,
-                y + 14.0f * ui,
-                x + w - 14.0f * ui,
-                y + 94.0f * ui,
-                qmin < 0.0 ? -nice_ceil(-qmin) : 0.0,
-                nice_ceil(qmax)};
-    Strip sp = {sq.x0, y + 112.0f * ui, sq.x1, y + 192.0f * ui, -a, a};
-    draw_strip(c, &sq, 0, "tension [N]", PLOT_Q);
-    draw_strip(c, &sp, 1, "swing [\xC2\xB0]", PLOT_PHI);
+    double qlo = qmin < 0.0 ? -nice_ceil(-qmin) : 0.0, qhi = nice_ceil(qmax);
+    if (c->desc->plot_wind) {
+        // three strips of 52 design px
+        Strip sq = {x + 48.0f * ui, y + 14.0f * ui, x + w - 14.0f * ui, y + 66.0f * ui, qlo, qhi};
+        Strip sp = {sq.x0, y + 84.0f * ui, sq.x1, y + 136.0f * ui, -a, a};
+        Strip sw = {
+            sq.x0, y + 154.0f * ui, sq.x1, y + 206.0f * ui, 0.0, nice_ceil(fmax(wmax * 1.1, 2.0))};
+        draw_strip(c, &sq, 0, "tension [N]", PLOT_Q);
+        draw_strip(c, &sp, 1, "swing [\xC2\xB0]", PLOT_PHI);
+        draw_strip(c, &sw, 2, "wind [m/s]", WIND);
+    } else {
+        Strip sq = {x + 48.0f * ui, y + 14.0f * ui, x + w - 14.0f * ui, y + 94.0f * ui, qlo, qhi};
+        Strip sp = {sq.x0, y + 112.0f * ui, sq.x1, y + 192.0f * ui, -a, a};
+        draw_strip(c, &sq, 0, "tension [N]", PLOT_Q);
+        draw_strip(c, &sp, 1, "swing [\xC2\xB0]", PLOT_PHI);
+    }
     float small = 12.5f * ui;
     char lbl[32];
     snprintf(lbl, sizeof lbl, "-%g s", SCENE_PLOT_WINDOW);
-    batch_text(c->b, c->font, sq.x0, y + h - 12.0f * ui, small, lbl, ALIGN_LEFT, LABEL, 0, HALO);
-    batch_text(c->b, c->font, sq.x1, y + h - 12.0f * ui, small, "now", ALIGN_RIGHT, LABEL, 0, HALO);
+    float sx0 = x + 48.0f * ui, sx1 = x + w - 14.0f * ui;
+    batch_text(c->b, c->font, sx0, y + h - 12.0f * ui, small, lbl, ALIGN_LEFT, LABEL, 0, HALO);
+    batch_text(c->b, c->font, sx1, y + h - 12.0f * ui, small, "now", ALIGN_RIGHT, LABEL, 0, HALO);
 }
 
 // --- the frame ----------------------------------------------------------------------------------
@@ -862,10 +1284,14 @@ int scene_build(const SceneDesc *desc, const Font *font, const SceneFrame *f, Ba
         return -1;
     }
     Ctx c = {.desc = desc, .font = font, .f = f, .b = bg, .ui = (float)desc->height / 720.0f};
+    c.tu = fmaxf(c.ui, TEXT_MIN_UI);
     c.cam = scene_camera(desc, f);
-    // the HUD is laid out first so the tick labels can keep clear of it
+    // the HUD and the plot are laid out first so the tick labels can keep clear of them
     if (desc->hud) {
         hud_layout(&c);
+    }
+    if (desc->plot) {
+        plot_layout(&c);
     }
     // layer by layer, each one's text above its shapes: the sky, fixed in the frame; what
     // changes only with the camera and the references; then what moves
@@ -875,11 +1301,15 @@ int scene_build(const SceneDesc *desc, const Font *font, const SceneFrame *f, Ba
     draw_markers(&c);
     batch_layer(bg);
     c.b = out;
+    draw_streaks(&c);
     draw_shadows(&c);
     draw_trail(&c);
     draw_rope_payload(&c);
     batch_layer(out);
     draw_drone(&c);
+    draw_wind(&c);
+    draw_labels(&c);
+    batch_layer(out);
     if (desc->hud) {
         draw_hud(&c);
         batch_layer(out);

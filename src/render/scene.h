@@ -24,6 +24,9 @@ typedef struct {
     double fps;            // frames per second of simulation time
     CameraMode camera;     // fixed window or following the drone
     bool hud, plot;        // overlays
+    bool plot_wind;        // the strip plot has a wind-speed trace
+    bool windy;            // any wind is configured: the HUD has a wind line
+    bool gusts;            // scripted gusts are configured: the HUD has a gust line
     double trail;          // payload trail length [s]
     double tension_max;    // overload limit [N]
     Params params;         // model (arm, masses for the hover thrust, the ground)
@@ -48,6 +51,7 @@ typedef struct {
     bool released;                   // the package lies at package; pay is the empty hook
     double package[2];               // [m]
     Reference ref;                   // references in force
+    SnapWorld world;                 // wind, gusts and sensor effects at t
     CtrlView ctrl;                   // what the controller shows (name, loops)
     unsigned long nevents;           // events so far
     int nev;                         // entries in ev

@@ -19,8 +19,9 @@ static float to_float(double v) {
 HistSample snap_sample(const Sim *sim) {
     CtrlView cv;
     ctrl_observe(&sim->ctrl, &cv);
-    double p[2], v[2];
+    double p[2], v[2], w[2];
     sim_payload(sim, p, v);
+    wind_peek(&sim->def.disturb, &sim->turb, sim_time(sim), w);
     const double *s = sim->s.s;
     return (HistSample){
         .t = sim_time(sim),
@@ -36,7 +37,37 @@ HistSample snap_sample(const Sim *sim) {
         .l_ref = to_float(sim->ref.l),
         .xp = to_float(p[0]),
         .zp = to_float(p[1]),
+        .wx = to_float(w[0]),
+        .wz = to_float(w[1]),
     };
+}
+
+// the disturbances of sim at its current time, as a viewer shows them
+static SnapWorld snap_world(const Sim *sim) {
+    const Disturb *d = &sim->def.disturb;
+    double t = sim_time(sim);
+    SnapWorld w = {
+        .windy = d->wind[0] != 0.0 || d->wind[1] != 0.0 || d->ngusts > 0 || d->turb_sigma > 0.0,
+        .ngusts = d->ngusts,
+        .gust = wind_gust_active(d, t),
+        .gust_next = -1.0,
+        .noise = sim->noisy || d->noise_q > 0.0,
+        .sensor_delay = d->sensor_delay,
+        .act_delay = d->actuator_delay,
+        .rotor_tau = sim->p.rotor_tau,
+    };
+    wind_peek(d, &sim->turb, t, w.wind);
+    if (w.gust >= 0) {
+        const Gust *g = &d->gusts[w.gust];
+        w.gust_peak[0] = g->vx;
+        w.gust_peak[1] = g->vz;
+        w.gust_left = g->t0 + g->duration - t;
+    }
+    int next = wind_gust_next(d, t);
+    if (next >= 0) {
+        w.gust_next = d->gusts[next].t0;
+    }
+    return w;
 }
 
 void snap_history_init(SnapHistory *h, double interval, double dt) {
@@ -88,6 +119,7 @@ void snap_capture(Snapshot *out, const Sim *sim, const SnapHistory *h) {
     out->manual = sim->manual;
     out->hold = sim->hold;
     out->now = snap_sample(sim);
+    out->world = snap_world(sim);
 
     // the latest events, oldest first
     unsigned long count = sim->log.count;

@@ -27,7 +27,23 @@ typedef struct {
     float q;                // tension [N]
     float l, l_ref;         // rope length and its reference [m]
     float xp, zp;           // payload position (any tether mode) [m]
+    float wx, wz;           // wind at the drone over the step from t [m/s]
 } HistSample;
+
+// the world's disturbances as a viewer shows them (the cause next to the effect)
+typedef struct {
+    bool windy;          // any wind is configured: a mean, gusts or turbulence
+    double wind[2];      // wind over the step from t: mean + gusts + turbulence [m/s]
+    int ngusts;          // scripted gusts of the run
+    int gust;            // the gust in force (0-based), -1 when none
+    double gust_peak[2]; // its peak [m/s]
+    double gust_left;    // time until it ends [s]
+    double gust_next;    // start of the next gust [s], -1 when none is left
+    bool noise;          // sensor noise on some state or the tension
+    double sensor_delay; // measurement delay [s]
+    double act_delay;    // command delay [s]
+    double rotor_tau;    // rotor thrust lag [s]
+} SnapWorld;
 
 // the live plot history: a sample every `every` steps, the latest SNAP_HISTORY kept
 typedef struct {
@@ -72,6 +88,7 @@ typedef struct {
     bool manual;               // a person has the references, not the scenario
     bool hold;                 // safety hold engaged
     HistSample now;            // the sample of this very state
+    SnapWorld world;           // wind, gusts and sensor effects
     unsigned long event_count; // events since the last reset
     int nevents;               // events[0..nevents) are the latest, oldest first
     Event events[SNAP_EVENTS]; // events[i] has sequence number event_count - nevents + i
