@@ -5,6 +5,10 @@ static int clampi(int v, int lo, int hi) {
 }
 
 Layout layout_compute(int cols, int rows) {
+    return layout_compute_note(cols, rows, false);
+}
+
+Layout layout_compute_note(int cols, int rows, bool note) {
     Layout l = {.cols = cols, .rows = rows};
     if (cols < LAYOUT_MIN_COLS || rows < LAYOUT_MIN_ROWS) {
         l.too_small = true;
@@ -24,11 +28,13 @@ Layout layout_compute(int cols, int rows) {
     int extra = rest - 10;
     int ev = 1 + (extra < 3 ? extra : 3) + (extra > 3 ? (extra - 3) / 3 : 0);
     ev = clampi(ev, 1, 12);
-    int mid = rest - ev;
+    int nh = note ? 1 : 0;
+    int mid = rest - ev - nh;
     int side_w = clampi(cols * 3 / 10, 24, 72);
     l.plots = (Rect){0, 13, cols - side_w - 1, mid};
     l.side = (Rect){cols - side_w, 13, side_w, mid};
-    l.events = (Rect){0, 13 + mid, cols, ev};
+    l.note = (Rect){0, 13 + mid, cols, nh};
+    l.events = (Rect){0, 13 + mid + nh, cols, ev};
 
     // 2 x 3 plots, the left column takes the odd column
     int lw = (l.plots.w + 1) / 2, rw = l.plots.w - lw - 1;

@@ -22,9 +22,14 @@ typedef struct {
     Rect plots;   // the plot area, split into plot[]
     Rect plot[LAYOUT_PLOTS];
     Rect side;   // the side view
+    Rect note;   // one line above the events: sensor effects (h 0 when not asked for)
     Rect events; // the latest events, newest first
     Rect footer; // keys, or the line editor
 } Layout;
 
 // the layout of a cols x rows terminal
 Layout layout_compute(int cols, int rows);
+
+// the same with a note line above the events when note is set (a row of the plots and the
+// side view gives way to it)
+Layout layout_compute_note(int cols, int rows, bool note);

@@ -82,7 +82,7 @@ void view_fini(View *v) {
 }
 
 int view_layout(View *v, int cols, int rows) {
-    v->lay = layout_compute(cols, rows);
+    v->lay = layout_compute_note(cols, rows, v->note);
     v->side_m = 0.0;
     if (v->lay.too_small) {
         return 0;
@@ -98,55 +98,108 @@ int view_layout(View *v, int cols, int rows) {
 
 // --- header ---------------------------------------------------------------------------------
 
+// one piece of the header: its text, style and rank (0 is kept longest)
+typedef struct {
+    char text[96];
+    Style st;
+    int rank;
+} HeadField;
+
+// the header's ranks, in the order the fields drop when the line is full: the config path
+// first (it only takes the room left), then the program name, rtf, speed, the network hash,
+// the scenario step, the controller, REC, the time; the run state and HOLD / MANUAL stay
+enum {
+    HR_KEEP,  // RUNNING / PAUSED / the stop reason, HOLD, MANUAL
+    HR_TIME,  // t
+    HR_REC,   // REC frames and drops
+    HR_CTRL,  // the controller's name
+    HR_SCN,   // scenario name and step
+    HR_HASH,  // the network file's hash prefix
+    HR_SPEED, // requested speed
+    HR_RTF,   // measured real-time factor
+    HR_NAME,  // "quadtether"
+    HR_RANKS
+};
+
+static void head_add(HeadField *f, int *n, Style st, int rank, const char *text) {
+    if (*n < 16) {
+        snprintf(f[*n].text, sizeof f[*n].text, "%s", text);
+        f[*n].st = st;
+        f[*n].rank = rank;
+        (*n)++;
+    }
+}
+
 static void draw_header(View *v, const Ui *ui, Grid *g) {
     Rect r = v->lay.header;
     const Snapshot *s = &ui->snap;
     grid_fill(g, r, " ", STY_BAR);
-    Pen p = {g, r.x, r.y, r.x + r.w};
+    HeadField f[16];
+    int n = 0;
     char b[160], sp[24], rtf[24];
-    pen_put(&p, " quadtether  ", STY_BAR);
+    head_add(f, &n, STY_BAR, HR_NAME, " quadtether  ");
     snprintf(b, sizeof b, "t %.3f s  ", s->t);
-    pen_put(&p, b, STY_BAR);
+    head_add(f, &n, STY_BAR, HR_TIME, b);
     fmt_speed(sp, sizeof sp, ui->speed);
     fmt_rtf(rtf, sizeof rtf, s->rtf);
-    snprintf(b, sizeof b, "speed %s  rtf %s  ", sp, rtf);
-    pen_put(&p, b, STY_BAR);
+    snprintf(b, sizeof b, "speed %s  ", sp);
+    head_add(f, &n, STY_BAR, HR_SPEED, b);
+    snprintf(b, sizeof b, "rtf %s  ", rtf);
+    head_add(f, &n, STY_BAR, HR_RTF, b);
     if (s->status != SIM_OK) {
         snprintf(b, sizeof b, " %s ", sim_status_info[s->status].display);
-        pen_put(&p, b, STY_ALERT);
+        head_add(f, &n, STY_ALERT, HR_KEEP, b);
     } else if (ui->paused) {
-        pen_put(&p, " PAUSED ", STY_WARN);
+        head_add(f, &n, STY_WARN, HR_KEEP, " PAUSED ");
     } else {
-        pen_put(&p, " RUNNING ", STY_GOOD);
+        head_add(f, &n, STY_GOOD, HR_KEEP, " RUNNING ");
     }
+    snprintf(b, sizeof b, "  %s", s->ctrl.name ? s->ctrl.name : "");
+    head_add(f, &n, STY_BAR, HR_CTRL, b);
     if (s->ctrl.net.present && ui->setup->model_sha256 != NULL) {
         // which file flies (or waits for n): the start of its hash
-        snprintf(b, sizeof b, "  %s (nn %.8s)  ", s->ctrl.name ? s->ctrl.name : "",
-                 ui->setup->model_sha256);
-    } else {
-        snprintf(b, sizeof b, "  %s  ", s->ctrl.name ? s->ctrl.name : "");
+        snprintf(b, sizeof b, " (nn %.8s)", ui->setup->model_sha256);
+        head_add(f, &n, STY_BAR, HR_HASH, b);
     }
-    pen_put(&p, b, STY_BAR);
+    head_add(f, &n, STY_BAR, HR_CTRL, "  ");
     // who has the references: the scenario, a person, or the safety hold
     if (s->hold) {
-        pen_put(&p, " HOLD ", STY_ALERT);
-        pen_put(&p, "  ", STY_BAR);
+        head_add(f, &n, STY_ALERT, HR_KEEP, " HOLD ");
+        head_add(f, &n, STY_BAR, HR_KEEP, "  ");
     } else if (s->scn_steps > 0) {
         const char *name = ui->setup->scenario_name[0] ? ui->setup->scenario_name : "scenario";
         if (s->manual) {
-            pen_put(&p, " MANUAL ", STY_WARN); // 'a' gives the references back
+            head_add(f, &n, STY_WARN, HR_KEEP, " MANUAL "); // 'a' gives the references back
+            head_add(f, &n, STY_BAR, HR_KEEP, "  ");
         } else {
             int step = s->scn_step < s->scn_steps ? s->scn_step + 1 : s->scn_steps;
-            snprintf(b, sizeof b, "%s %d/%d%s", name, step, s->scn_steps,
+            snprintf(b, sizeof b, "%s %d/%d%s  ", name, step, s->scn_steps,
                      s->scn_step >= s->scn_steps ? " done" : "");
-            pen_put(&p, b, STY_BAR);
+            head_add(f, &n, STY_BAR, HR_SCN, b);
         }
-        pen_put(&p, "  ", STY_BAR);
     }
     if (ui->recording) {
         snprintf(b, sizeof b, " REC %ld fr %ld drop ", ui->rec_frames, ui->rec_dropped);
-        pen_put(&p, b, STY_ALERT);
-        pen_put(&p, "  ", STY_BAR);
+        head_add(f, &n, STY_ALERT, HR_REC, b);
+        head_add(f, &n, STY_BAR, HR_REC, "  ");
+    }
+    // the lowest ranks drop until the rest fits
+    int width = 0;
+    for (int i = 0; i < n; i++) {
+        width += utf8_width(f[i].text);
+    }
+    int keep = HR_RANKS;
+    while (width > r.w && keep > HR_TIME) {
+        keep--;
+        for (int i = 0; i < n; i++) {
+            width -= f[i].rank == keep ? utf8_width(f[i].text) : 0;
+        }
+    }
+    Pen p = {g, r.x, r.y, r.x + r.w};
+    for (int i = 0; i < n; i++) {
+        if (f[i].rank < keep) {
+            pen_put(&p, f[i].text, f[i].st);
+        }
     }
     // the config file at the right end, shortened from the left when needed
     int room = r.x + r.w - p.x - 1;
@@ -263,11 +316,34 @@ static void draw_tension(View *v, const Ui *ui, Grid *g) {
     fmt_fixed(b, sizeof b, s->q, 7, 2, false);
     pen_put(&pen, "Q", STY_NORMAL);
     pen_put(&pen, b, STY_BOLD);
-    pen_put(&pen, " N  ", STY_DIM);
+    const SnapWorld *wd = &s->world;
+    pen_put(&pen, wd->windy ? " N " : " N  ", STY_DIM);
     pen_put(&pen, word, zs);
-    snprintf(b, sizeof b, "max %g", qmax);
-    if (pen.x + 2 + utf8_width(b) <= r.x + r.w) {
-        grid_text_right(g, r.x + r.w, r.y, b, STY_DIM);
+    // the right end: the wind at the drone when there is any (the cause of a swing), then
+    // the limit, as much as fits: the wind in full, short, or as a bare figure
+    int room = r.x + r.w - pen.x;
+    char lim[32];
+    snprintf(lim, sizeof lim, "max %g", qmax);
+    if (wd->windy) {
+        char ws[24], wind[3][48];
+        fmt_fixed(ws, sizeof ws, hypot(wd->wind[0], wd->wind[1]), 4, 1, false);
+        const char *wsp = ws + strspn(ws, " ");
+        snprintf(wind[0], sizeof wind[0], "wind %s m/s  %s", wsp, lim);
+        snprintf(wind[1], sizeof wind[1], "wind %s m/s", wsp);
+        snprintf(wind[2], sizeof wind[2], "wind %s", wsp);
+        for (int k = 0; k < 3; k++) {
+            if (1 + utf8_width(wind[k]) <= room) {
+                int x = r.x + r.w - utf8_width(wind[k]);
+                grid_text(g, x, r.y, "wind", STY_NORMAL, 4);
+                grid_text(g, x + 5, r.y, wind[k] + 5, STY_BOLD, -1);
+                if (k == 0) {
+                    grid_text_right(g, r.x + r.w, r.y, lim, STY_DIM);
+                }
+                break;
+            }
+        }
+    } else if (2 + utf8_width(lim) <= room) {
+        grid_text_right(g, r.x + r.w, r.y, lim, STY_DIM);
     }
 
     // the gauge: slack left of 0, the nominal m_p g and the overload limit marked
@@ -689,11 +765,18 @@ static void draw_side(View *v, const Ui *ui, Grid *g) {
 
     // fit quad, payload and the reference (with the payload's place under it), the ground
     // below them and a released package
-    double xs[6] = {xq, pos[0], xr, xr, xq, s->package[0]};
-    double zs[6] = {
-        zq, pos[1], zr, zr - lr, p->ground ? p->ground_z : NAN, s->released ? s->package[1] : NAN};
+    // (and room over the drone for the wind arrow)
+    bool windy = hypot(s->world.wind[0], s->world.wind[1]) >= 0.05;
+    double xs[7] = {xq, pos[0], xr, xr, xq, s->package[0], xq};
+    double zs[7] = {zq,
+                    pos[1],
+                    zr,
+                    zr - lr,
+                    p->ground ? p->ground_z : NAN,
+                    s->released ? s->package[1] : NAN,
+                    windy ? zq + fmax(1.0, 10.0 * v->side_m * canvas_aspect(c)) : NAN};
     double x0 = INFINITY, x1 = -INFINITY, z0 = INFINITY, z1 = -INFINITY;
-    for (int i = 0; i < 6; i++) {
+    for (int i = 0; i < 7; i++) {
         if (isfinite(xs[i]) && isfinite(zs[i])) {
             x0 = fmin(x0, xs[i]);
             x1 = fmax(x1, xs[i]);
@@ -764,9 +847,30 @@ static void draw_side(View *v, const Ui *ui, Grid *g) {
     canvas_line_f(c, ax - ex, az - ez, ax - ex + ux, az - ez + uz, 5, 0);
     canvas_line_f(c, ax + ex, az + ez, ax + ex + ux, az + ez + uz, 5, 0);
 
+    // the wind at the drone: an arrow above it, along the wind, longer for more
+    double wx = s->world.wind[0], wz = s->world.wind[1], ws = hypot(wx, wz);
+    if (windy) {
+        double len = fmin(fmax(1.5 * ws, 3.0), 14.0);
+        double dx = wx / ws, dy = -wz / ws / asp;
+        double n = hypot(dx, dy);
+        dx /= n;
+        dy /= n;
+        // (clear of the title row)
+        double cx = ax, cy = fmax(az - fmax(6.0, 3.0 / asp), (double)c->dh + 1.0);
+        double hx0 = cx + 0.5 * len * dx, hy0 = cy + 0.5 * len * dy;
+        canvas_line_f(c, cx - 0.5 * len * dx, cy - 0.5 * len * dy, hx0, hy0, 6, 0);
+        // the head: two strokes back from the tip, 35 degrees off the shaft
+        for (int sgn = -1; sgn <= 1; sgn += 2) {
+            double ca = cos(0.6), sa = sgn * sin(0.6);
+            double hx = -(dx * ca - dy * sa), hy = -(dx * sa + dy * ca);
+            canvas_line_f(c, hx0, hy0, hx0 + 2.5 * hx, hy0 + 2.5 * hy, 6, 0);
+        }
+    }
+
     CanvasInk ink = {
-        .style = {STY_NORMAL, STY_DIM, taut ? STY_NORMAL : STY_BAD, STY_REF, STY_LOAD, STY_QUAD},
-        .ascii = {0, 0, 0, '+', 'O', '='},
+        .style = {STY_NORMAL, STY_DIM, taut ? STY_NORMAL : STY_BAD, STY_REF, STY_LOAD, STY_QUAD,
+                  STY_WARN},
+        .ascii = {0, 0, 0, '+', 'O', '=', 0},
     };
     canvas_blit(c, g, r.x, r.y, &ink);
 
@@ -778,6 +882,10 @@ static void draw_side(View *v, const Ui *ui, Grid *g) {
     char b[32];
     snprintf(b, sizeof b, "tick %g m", tick);
     grid_text_right(g, r.x + r.w, r.y, b, STY_DIM);
+    if (windy && utf8_width(b) + 11 <= r.w) {
+        // what the arrow over the drone means, in its colour
+        grid_text(g, r.x + 5, r.y, "wind", STY_WARN, -1);
+    }
 }
 
 // --- events and footer ------------------------------------------------------------------
@@ -988,8 +1096,62 @@ static void draw_too_small(View *v, Grid *g) {
     }
 }
 
+// whether the measured values differ from the truth: sensor noise, delays, rotor lag
+static bool sensors_on(const SnapWorld *w) {
+    return w->noise || w->sensor_delay > 0.0 || w->act_delay > 0.0 || w->rotor_tau > 0.0;
+}
+
+// the sensor line: what makes the measured values differ from the true ones, long words when
+// they fit, short ones else
+static void draw_note(View *v, const Ui *ui, Grid *g) {
+    Rect r = v->lay.note;
+    const SnapWorld *w = &ui->snap.world;
+    if (r.h <= 0) {
+        return;
+    }
+    char lines[2][256];
+    for (int k = 0; k < 2; k++) {
+        bool lng = k == 0;
+        char *b = lines[k];
+        size_t len = 0, cap = sizeof lines[k];
+        len += (size_t)snprintf(b + len, cap - len, "%s",
+                                lng ? " measured values are not the truth:" : " not the truth:");
+        const char *sep = "";
+        if (w->noise) {
+            len += (size_t)snprintf(b + len, cap - len, " %s", lng ? "sensor noise" : "noise");
+            sep = ",";
+        }
+        if (w->sensor_delay > 0.0 && len < cap) {
+            len += (size_t)snprintf(b + len, cap - len, "%s %s %g ms", sep,
+                                    lng ? "sensor delay" : "delay", 1e3 * w->sensor_delay);
+            sep = ",";
+        }
+        if (w->act_delay > 0.0 && len < cap) {
+            len += (size_t)snprintf(b + len, cap - len, "%s %s %g ms", sep,
+                                    lng ? "command delay" : "cmd", 1e3 * w->act_delay);
+            sep = ",";
+        }
+        if (w->rotor_tau > 0.0 && len < cap) {
+            snprintf(b + len, cap - len, "%s %s %g ms", sep, lng ? "rotor lag" : "lag",
+                     1e3 * w->rotor_tau);
+        }
+    }
+    grid_text(g, r.x, r.y, "SENSORS", STY_TITLE, -1);
+    int room = r.w - 7;
+    const char *t = utf8_width(lines[0]) <= room ? lines[0] : lines[1];
+    grid_text(g, r.x + 7, r.y, t, STY_WARN, room);
+}
+
 void view_draw(View *v, const Ui *ui, Grid *g) {
     grid_clear(g);
+    // the sensor line takes a row when the run has sensor effects
+    bool note = sensors_on(&ui->snap.world);
+    if (note != v->note && !v->lay.too_small) {
+        v->note = note;
+        if (view_layout(v, v->lay.cols, v->lay.rows) != 0) {
+            v->lay.too_small = true; // out of memory: the short message rather than a crash
+        }
+    }
     if (v->lay.too_small) {
         draw_too_small(v, g);
         return;
@@ -1006,6 +1168,7 @@ void view_draw(View *v, const Ui *ui, Grid *g) {
         draw_plot(v, ui, g, i);
     }
     draw_side(v, ui, g);
+    draw_note(v, ui, g);
     draw_events(v, ui, g);
     draw_footer(v, ui, g);
     if (ui->snap.status != SIM_OK) {

@@ -16,6 +16,7 @@ typedef struct {
     Canvas plot[LAYOUT_PLOTS];
     Canvas side;
     double side_m; // side view scale [m per dot across], 0 = not chosen yet
+    bool note;     // the layout has the sensor line (set by view_draw from the snapshot)
 } View;
 
 // an empty view; Unicode (braille, box drawing) or plain ASCII
