@@ -341,6 +341,9 @@ static int save_gains(void *user, const PidGains gains[LOOP_COUNT], char *err, s
     return cfg_save_gains(c->path, gains, err, errsz);
 }
 
+// a network hash and a scenario name for the next setups (NULL: the config's)
+static const char *setup_sha, *setup_scn;
+
 // what the app hands the dashboard for cfg (one at a time: the next call replaces it)
 static const DashSetup *setup_of(const Config *cfg) {
     static DashSetup ds;
@@ -352,6 +355,10 @@ static const DashSetup *setup_of(const Config *cfg) {
                      .save_gains = save_gains,
                      .save_user = (void *)cfg};
     memcpy(ds.gains, cfg->sim.gains, sizeof ds.gains);
+    ds.model_sha256 = setup_sha;
+    if (setup_scn != NULL) {
+        ds.scenario_name = setup_scn;
+    }
     return &ds;
 }
 
@@ -452,6 +459,119 @@ static void test_screen_ascii(void) {
         }
     }
     grid_fini(&g);
+}
+
+// the row of the screen holding needle, or "" when none does
+static void row_with(const Grid *g, const char *needle, char *row, size_t n) {
+    for (int y = 0; y < g->h; y++) {
+        grid_row_text(g, y, row, n);
+        if (strstr(row, needle)) {
+            return;
+        }
+    }
+    row[0] = '\0';
+}
+
+static void windy(Snapshot *s) {
+    s->world.windy = true;
+    s->world.wind[0] = 5.0;
+    s->world.wind[1] = 0.0;
+}
+
+static void test_screen_wind(void) {
+    // the wind figure ends the tension title, the side view draws and names the arrow
+    Grid g;
+    char row[4096];
+    draw_screen(true, 80, 24, windy, &g, &the_ui);
+    row_with(&g, "TENSION", row, sizeof row);
+    ENSURE_CONTAINS(row, "wind 5.0");
+    ENSURE(screen_has(&g, "SIDE wind"));
+    grid_fini(&g);
+    draw_screen(true, 120, 30, windy, &g, &the_ui);
+    row_with(&g, "TENSION", row, sizeof row);
+    ENSURE_CONTAINS(row, "wind 5.0 m/s  max");
+    grid_fini(&g);
+    // without wind: the limit as before, no arrow named
+    draw_screen(true, 80, 24, NULL, &g, &the_ui);
+    row_with(&g, "TENSION", row, sizeof row);
+    ENSURE(strstr(row, "wind") == NULL);
+    ENSURE(!screen_has(&g, "SIDE wind"));
+    grid_fini(&g);
+}
+
+static void sensors(Snapshot *s) {
+    s->world.noise = true;
+    s->world.sensor_delay = 0.02;
+    s->world.rotor_tau = 0.03;
+}
+
+static void test_screen_sensors(void) {
+    Grid g;
+    char row[4096];
+    // one line, short words at 80 columns, with the events still below it
+    draw_screen(true, 80, 24, sensors, &g, &the_ui);
+    row_with(&g, "SENSORS", row, sizeof row);
+    ENSURE_CONTAINS(row, "noise");
+    ENSURE_CONTAINS(row, "delay 20 ms");
+    ENSURE_CONTAINS(row, "lag 30 ms");
+    ENSURE(screen_has(&g, "EVENTS"));
+    for (int y = 0; y < g.h; y++) {
+        grid_row_text(&g, y, row, sizeof row);
+        ENSURE(utf8_width(row) == 80);
+    }
+    grid_fini(&g);
+    // long words where they fit
+    draw_screen(true, 120, 30, sensors, &g, &the_ui);
+    ENSURE(screen_has(&g, "measured values are not the truth: sensor noise, sensor delay 20 ms, "
+                          "rotor lag 30 ms"));
+    grid_fini(&g);
+    // none without sensor effects
+    draw_screen(true, 80, 24, NULL, &g, &the_ui);
+    ENSURE(!screen_has(&g, "SENSORS"));
+    grid_fini(&g);
+}
+
+static void flown_by_network(Snapshot *s) {
+    s->ctrl.net.present = true;
+    s->ctrl.name = "nn";
+    s->scn_steps = 3;
+    s->scn_step = 1;
+}
+
+static void test_header_drop_order(void) {
+    Grid g;
+    char row[4096];
+    setup_sha = "8403737a0123456789abcdef";
+    // one field too many: the program name goes first, the network hash stays
+    setup_scn = "deliver";
+    draw_screen(true, 80, 24, flown_by_network, &g, &the_ui);
+    grid_row_text(&g, 0, row, sizeof row);
+    fprintf(stderr, "  [%s]\n", row);
+    ENSURE(strstr(row, "quadtether") == NULL);
+    ENSURE_CONTAINS(row, "rtf 1.00x");
+    ENSURE_CONTAINS(row, "nn (nn 8403737a)");
+    ENSURE_CONTAINS(row, "deliver 2/3");
+    grid_fini(&g);
+    // a long scenario name: rtf, then speed, then the hash give way; the state stays
+    setup_scn = "a-scenario-with-a-very-long-name";
+    draw_screen(true, 80, 24, flown_by_network, &g, &the_ui);
+    grid_row_text(&g, 0, row, sizeof row);
+    fprintf(stderr, "  [%s]\n", row);
+    ENSURE(strstr(row, "rtf") == NULL);
+    ENSURE(strstr(row, "speed") == NULL);
+    ENSURE_CONTAINS(row, "(nn 8403737a)");
+    ENSURE_CONTAINS(row, "RUNNING");
+    ENSURE_CONTAINS(row, "t 0.000 s");
+    ENSURE_CONTAINS(row, "a-scenario-with-a-very-long-name 2/3");
+    grid_fini(&g);
+    // wide: everything, with the config path
+    draw_screen(true, 160, 30, flown_by_network, &g, &the_ui);
+    grid_row_text(&g, 0, row, sizeof row);
+    ENSURE_CONTAINS(row,
+                    " quadtether  t 0.000 s  speed 1x  rtf 1.00x   RUNNING   nn (nn 8403737a)");
+    ENSURE_CONTAINS(row, "config.yaml");
+    grid_fini(&g);
+    setup_sha = setup_scn = NULL;
 }
 
 static void test_screen_too_small(void) {
@@ -877,6 +997,9 @@ static const TestCase cases[] = {
     {"screen_diverged", test_screen_diverged},
     {"screen_crashed_aborted", test_screen_crashed_aborted},
     {"screen_slack", test_screen_slack},
+    {"screen_wind", test_screen_wind},
+    {"screen_sensors", test_screen_sensors},
+    {"header_drop_order", test_header_drop_order},
     {"screen_absurd_values", test_screen_absurd_values},
     {"screen_help", test_screen_help},
     {"keys_send_commands", test_keys_send_commands},

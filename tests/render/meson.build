@@ -21,3 +21,10 @@ test_recorder = executable('test_recorder', 'test_recorder.c', scenecfg_src,
 )
 test('recorder', test_recorder, env: render_test_env, suite: ['render', 'threads'],
   timeout: 300)
+
+# the label placer: pure geometry, no GL
+test_labels = executable('test_labels', 'test_labels.c',
+  include_directories: inc,
+  dependencies: [render_dep, m_dep],
+)
+test('labels', test_labels, suite: 'render')

@@ -6,6 +6,7 @@
 #include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
+#include <math.h>
 #include <signal.h>
 #include <stdbool.h>
 #include <stdint.h>
@@ -135,11 +136,10 @@ static RunResult run_qt(const char *const *args, const char *env_path, long fsiz
 
 // --- a frame of a known state ---------------------------------------------------------------
 
-// the shipped config's scene with a state of our choosing, drawn into rgba
-static int draw_known(const SceneDesc *desc, const State *s, uint8_t *rgba, char *err,
-                      size_t errsz) {
-    Config cfg;
-    cfg_defaults(&cfg);
+// the scene of cfg with a state of our choosing, drawn into rgba
+static int draw_known_cfg(const Config *cfgp, const SceneDesc *desc, const State *s, uint8_t *rgba,
+                          char *err, size_t errsz) {
+    Config cfg = *cfgp;
     Sim *sim = malloc(sizeof *sim);
     History *h = malloc(sizeof *h);
     SceneFrame *f = malloc(sizeof *f);
@@ -164,6 +164,14 @@ static int draw_known(const SceneDesc *desc, const State *s, uint8_t *rgba, char
     free(h);
     free(f);
     return rc;
+}
+
+// the same with the default config
+static int draw_known(const SceneDesc *desc, const State *s, uint8_t *rgba, char *err,
+                      size_t errsz) {
+    Config cfg;
+    cfg_defaults(&cfg);
+    return draw_known_cfg(&cfg, desc, s, rgba, err, errsz);
 }
 
 static const uint8_t *px_at(const uint8_t *img, int w, int ch, float x, float y) {
@@ -243,6 +251,108 @@ static void test_known_frame_colours(void) {
     fprintf(stderr, "  sky at (%.0f, %.0f): %d %d %d\n", sx, sy, k[0], k[1], k[2]);
     ENSURE(k[2] > k[1] && k[1] > k[0] && k[2] > 180 && k[0] < 150);
     free(img);
+}
+
+// the wind arrow's colour (scene.c WIND: 0.93, 0.30, 0.75)
+static bool is_wind(const uint8_t *p) {
+    return abs(p[0] - 237) < 24 && abs(p[1] - 77) < 24 && abs(p[2] - 191) < 24;
+}
+
+// a hover frame with a steady wind of (wx, wz) [m/s]; the wind-coloured pixels' box and
+// count, and the height of the arrow at its left and right ends (the head is the tall end)
+typedef struct {
+    int n, x0, y0, x1, y1, left_h, right_h;
+    float qx, qy; // the drone's centre [px]
+} WindPixels;
+
+static void wind_frame(double wx, double wz, bool hud, WindPixels *out) {
+    WindPixels wp = {-1, 1 << 30, 1 << 30, -1, -1, 0, 0, 0, 0};
+    *out = wp;
+    wp.n = 0;
+    Config cfg;
+    cfg_defaults(&cfg);
+    cfg.sim.initial.s[ST_XQ] = 0.0;
+    cfg.sim.initial.s[ST_ZQ] = 5.0;
+    cfg.sim.initial.s[ST_L] = 0.6;
+    cfg.sim.ref = (Reference){.x = 0.0, .z = 5.0, .l = 0.6};
+    cfg.sim.disturb.wind[0] = wx;
+    cfg.sim.disturb.wind[1] = wz;
+    SceneDesc desc = scenecfg_desc(&cfg);
+    desc.camera = CAM_FOLLOW;
+    desc.hud = hud;
+    desc.plot = false;
+    desc.trail = 0.0;
+    State s = cfg.sim.initial;
+    int w = desc.width, h = desc.height;
+    uint8_t *rgba = malloc((size_t)w * (size_t)h * 4);
+    char err[4096];
+    ENSURE(rgba != NULL);
+    int rc = draw_known_cfg(&cfg, &desc, &s, rgba, err, sizeof err);
+    if (rc != 0) {
+        fprintf(stderr, "  %s\n", err);
+    }
+    ENSURE(rc == 0);
+    SceneFrame *f = calloc(1, sizeof *f);
+    ENSURE(f != NULL);
+    f->s = s;
+    double fv[2];
+    dyn_payload(&s, f->pay, fv);
+    Camera cam = scene_camera(&desc, f);
+    free(f);
+    camera_project(&cam, s.s[ST_XQ], s.s[ST_ZQ], &wp.qx, &wp.qy);
+    // the HUD's wind figure shares the colour: look only right of the HUD panel
+    int xfrom = hud ? 360 : 0;
+    for (int y = 0; y < h; y++) {
+        for (int x = xfrom; x < w; x++) {
+            if (is_wind(px_at(rgba, w, 4, (float)x, (float)y))) {
+                wp.n++;
+                wp.x0 = x < wp.x0 ? x : wp.x0;
+                wp.x1 = x > wp.x1 ? x : wp.x1;
+                wp.y0 = y < wp.y0 ? y : wp.y0;
+                wp.y1 = y > wp.y1 ? y : wp.y1;
+            }
+        }
+    }
+    // the arrow's height a few pixels in from each end
+    for (int side = 0; side < 2 && wp.n > 0; side++) {
+        int x = side == 0 ? wp.x0 + 9 : wp.x1 - 9, cnt = 0;
+        for (int y = wp.y0; y <= wp.y1; y++) {
+            cnt += is_wind(px_at(rgba, w, 4, (float)x, (float)y));
+        }
+        *(side == 0 ? &wp.left_h : &wp.right_h) = cnt;
+    }
+    free(rgba);
+    *out = wp;
+}
+
+static void test_known_frame_wind(void) {
+    NEED_GL();
+    // a steady 5 m/s wind toward +x: a horizontal arrow over the drone, its head on the right
+    WindPixels e, west, up, calm;
+    wind_frame(5.0, 0.0, false, &e);
+    fprintf(stderr,
+            "  +x wind: %d px in (%d, %d) - (%d, %d), ends %d | %d px, drone at (%.0f, %.0f)\n",
+            e.n, e.x0, e.y0, e.x1, e.y1, e.left_h, e.right_h, e.qx, e.qy);
+    ENSURE(e.n > 150);
+    int len = e.x1 - e.x0;
+    ENSURE(len > 60 && len < 85); // 14 px per m/s, plus the round tail
+    ENSURE(e.y1 - e.y0 < 20);     // along x only
+    ENSURE(e.y1 < e.qy);          // over the drone
+    ENSURE(fabs(0.5 * (e.x0 + e.x1) - e.qx) < 10.0);
+    ENSURE(e.right_h > e.left_h + 4); // the head points downwind
+
+    // toward -x: the same arrow the other way round
+    wind_frame(-5.0, 0.0, false, &west);
+    ENSURE(west.n > 150 && west.left_h > west.right_h + 4);
+    ENSURE(abs((west.x1 - west.x0) - len) <= 2);
+
+    // rising air: a vertical arrow
+    wind_frame(0.0, 5.0, false, &up);
+    ENSURE(up.n > 150 && up.y1 - up.y0 > 60 && up.x1 - up.x0 < 20);
+
+    // no wind: nothing in the wind's colour, in the sky or the HUD
+    wind_frame(0.0, 0.0, true, &calm);
+    ENSURE(calm.n == 0);
 }
 
 static void test_png_round_trip(void) {
@@ -381,14 +491,19 @@ static void test_command_frame_names(void) {
     harness_remove_tree(dir);
 }
 
-static void test_command_deterministic(void) {
-    NEED_GL();
+// two renders with args (and --out) give the same 16 frames byte for byte
+static void check_deterministic(const char *const *extra) {
     char dir[512], a[600], b[600];
     harness_temp_dir(dir, sizeof dir, "render-determinism");
     snprintf(a, sizeof a, "%s/a", dir);
     snprintf(b, sizeof b, "%s/b", dir);
     for (int run = 0; run < 2; run++) {
-        const char *args[] = {"--duration", "1.0", "--fps", "15", "--out", run ? b : a, NULL};
+        const char *args[24] = {"--duration", "1.0", "--fps", "15", "--out", run ? b : a};
+        int na = 6;
+        for (int i = 0; extra[i] != NULL && na < 23; i++) {
+            args[na++] = extra[i];
+        }
+        args[na] = NULL;
         RunResult r = run_qt(args, NULL, 0);
         if (r.status != 0) {
             fprintf(stderr, "%s", r.err);
@@ -414,6 +529,26 @@ static void test_command_deterministic(void) {
         ENSURE(same);
     }
     harness_remove_tree(dir);
+}
+
+static void test_command_deterministic(void) {
+    NEED_GL();
+    const char *none[] = {NULL};
+    check_deterministic(none);
+}
+
+// with wind, gusts and turbulence the streaks, the arrow and the wind trace still repeat
+// exactly, on a small frame too
+static void test_command_deterministic_wind(void) {
+    NEED_GL();
+    const char *gust[] = {"--scenario", "gust",
+                          "--set",      "disturbances.wind.x=5",
+                          "--set",      "disturbances.gusts[0].t=0.3",
+                          NULL};
+    check_deterministic(gust);
+    const char *small[] = {"--scenario", "gust",    "--set", "disturbances.wind.x=5",
+                           "--size",     "640x360", NULL};
+    check_deterministic(small);
 }
 
 static void test_command_shader_error(void) {
@@ -577,10 +712,12 @@ static void test_command_video(void) {
 
 static const TestCase cases[] = {
     {"known_frame_colours", test_known_frame_colours},
+    {"known_frame_wind", test_known_frame_wind},
     {"png_round_trip", test_png_round_trip},
     {"frame_schedule", test_frame_schedule},
     {"command_frame_names", test_command_frame_names},
     {"command_deterministic", test_command_deterministic},
+    {"command_deterministic_wind", test_command_deterministic_wind},
     {"command_shader_error", test_command_shader_error},
     {"command_unwritable_folder", test_command_unwritable_folder},
     {"command_full_disk", test_command_full_disk},
