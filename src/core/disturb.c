@@ -47,24 +47,6 @@ void turb_init(Turbulence *tb, uint64_t seed) {
     tb->v[0] = tb->v[1] = 0.0;
 }
 
-void wind_peek(const Disturb *d, const Turbulence *tb, double t, double w[2]) {
-    w[0] = d->wind[0];
-    w[1] = d->wind[1];
-    for (int k = 0; k < d->ngusts; k++) {
-        const Gust *g = &d->gusts[k];
-        double x = (t - g->t0) / g->duration;
-        if (x >= 0.0 && x <= 1.0) {
-            double shape = 0.5 * (1.0 - cos(2.0 * QT_PI * x));
-            w[0] += g->vx * shape;
-            w[1] += g->vz * shape;
-        }
-    }
-    if (d->turb_sigma > 0.0) {
-        w[0] += tb->v[0];
-        w[1] += tb->v[1];
-    }
-}
-
 int wind_gust_active(const Disturb *d, double t) {
     for (int k = 0; k < d->ngusts; k++) {
         double x = (t - d->gusts[k].t0) / d->gusts[k].duration;

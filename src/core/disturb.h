@@ -53,10 +53,6 @@ void turb_init(Turbulence *tb, uint64_t seed);
 // (an exact discretisation, so the statistics do not depend on dt).
 void wind_sample(const Disturb *d, Turbulence *tb, double t, double dt, double w[2]);
 
-// the wind velocity [m/s] the step from time t will see (what wind_sample gives), without
-// advancing the turbulence: for viewers.
-void wind_peek(const Disturb *d, const Turbulence *tb, double t, double w[2]);
-
 // the scripted gust in force at time t (the first of several), or -1 when none is
 int wind_gust_active(const Disturb *d, double t);
 

@@ -19,9 +19,9 @@ static float to_float(double v) {
 HistSample snap_sample(const Sim *sim) {
     CtrlView cv;
     ctrl_observe(&sim->ctrl, &cv);
-    double p[2], v[2], w[2];
+    double p[2], v[2];
     sim_payload(sim, p, v);
-    wind_peek(&sim->def.disturb, &sim->turb, sim_time(sim), w);
+    const double *w = sim->wind; // set between steps for the step from t
     const double *s = sim->s.s;
     return (HistSample){
         .t = sim_time(sim),
@@ -56,7 +56,8 @@ static SnapWorld snap_world(const Sim *sim) {
         .act_delay = d->actuator_delay,
         .rotor_tau = sim->p.rotor_tau,
     };
-    wind_peek(d, &sim->turb, t, w.wind);
+    w.wind[0] = sim->wind[0];
+    w.wind[1] = sim->wind[1];
     if (w.gust >= 0) {
         const Gust *g = &d->gusts[w.gust];
         w.gust_peak[0] = g->vx;

@@ -91,8 +91,61 @@ static void test_history_interval(void) {
     free(sim);
 }
 
+// the world a viewer sees: the wind a snapshot shows at t is the wind of the step from t
+// (mean + gust + turbulence), and the gust in force with its peak and time left
+static void test_capture_shows_the_world(void) {
+    SimDef d = moving_def();
+    d.disturb.wind[0] = 2.0;
+    d.disturb.turb_sigma = 0.5;
+    d.disturb.turb_tau = 1.0;
+    d.disturb.gusts[0] = (Gust){.t0 = 1.0, .duration = 2.0, .vx = 6.0, .vz = -1.0};
+    d.disturb.gusts[1] = (Gust){.t0 = 5.0, .duration = 1.0, .vx = -3.0, .vz = 0.0};
+    d.disturb.ngusts = 2;
+    d.disturb.sensor_delay = 0.02;
+    d.disturb.noise_q = 0.1;
+    Sim *sim = malloc(sizeof *sim), *twin = malloc(sizeof *twin);
+    Snapshot *sn = calloc(1, sizeof *sn);
+    ENSURE(sim && twin && sn && sim_init(sim, &d) == 0 && sim_init(twin, &d) == 0);
+    int gust_seen = 0;
+    long steps = (long)ceil(4.0 / d.dt);
+    for (long k = 0; k < steps; k++) {
+        snap_capture(sn, sim, NULL);
+        ENSURE(sn->world.windy && sn->world.ngusts == 2 && sn->world.noise);
+        ENSURE(sn->world.sensor_delay == 0.02 && sn->world.rotor_tau == 0.0);
+        ENSURE(sn->world.wind[0] == sim->wind[0] && sn->world.wind[1] == sim->wind[1]);
+        ENSURE(sn->now.wx == (float)sim->wind[0] && sn->now.wz == (float)sim->wind[1]);
+        ENSURE(sim_step(sim) == SIM_OK);
+        double t = sn->t;
+        if (t >= 1.0 && t <= 3.0) {
+            gust_seen++;
+            ENSURE(sn->world.gust == 0 && sn->world.gust_peak[0] == 6.0);
+            // the 1 - cos bump over the mean, within the turbulence (a few sigma)
+            double bump = 6.0 * 0.5 * (1.0 - cos(2.0 * QT_PI * (t - 1.0) / 2.0));
+            ENSURE(fabs(sn->world.wind[0] - 2.0 - bump) < 2.5);
+            ENSURE_NEAR(sn->world.gust_left, 3.0 - t, 1e-9);
+            ENSURE(sn->world.gust_next == 5.0);
+        } else if (t < 1.0) {
+            ENSURE(sn->world.gust == -1 && sn->world.gust_next == 1.0);
+        }
+        // looking does not change the run: the twin, never captured, flies the same
+        ENSURE(sim_step(twin) == SIM_OK);
+        ENSURE(memcmp(&twin->s, &sim->s, sizeof twin->s) == 0);
+    }
+    ENSURE(gust_seen > 100);
+    // calm air: nothing to show
+    SimDef calm = moving_def();
+    ENSURE(sim_init(sim, &calm) == 0);
+    snap_capture(sn, sim, NULL);
+    ENSURE(!sn->world.windy && sn->world.gust == -1 && sn->world.gust_next < 0.0);
+    ENSURE(sn->world.wind[0] == 0.0 && sn->world.wind[1] == 0.0 && !sn->world.noise);
+    free(sn);
+    free(sim);
+    free(twin);
+}
+
 static const TestCase cases[] = {
     {"capture_copies_the_sim", test_capture_copies_the_sim},
+    {"capture_shows_the_world", test_capture_shows_the_world},
     {"history_interval", test_history_interval},
     {0},
 };
