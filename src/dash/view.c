@@ -765,18 +765,12 @@ static void draw_side(View *v, const Ui *ui, Grid *g) {
 
     // fit quad, payload and the reference (with the payload's place under it), the ground
     // below them and a released package
-    // (and room over the drone for the wind arrow)
     bool windy = hypot(s->world.wind[0], s->world.wind[1]) >= 0.05;
-    double xs[7] = {xq, pos[0], xr, xr, xq, s->package[0], xq};
-    double zs[7] = {zq,
-                    pos[1],
-                    zr,
-                    zr - lr,
-                    p->ground ? p->ground_z : NAN,
-                    s->released ? s->package[1] : NAN,
-                    windy ? zq + fmax(1.0, 10.0 * v->side_m * canvas_aspect(c)) : NAN};
+    double xs[6] = {xq, pos[0], xr, xr, xq, s->package[0]};
+    double zs[6] = {
+        zq, pos[1], zr, zr - lr, p->ground ? p->ground_z : NAN, s->released ? s->package[1] : NAN};
     double x0 = INFINITY, x1 = -INFINITY, z0 = INFINITY, z1 = -INFINITY;
-    for (int i = 0; i < 7; i++) {
+    for (int i = 0; i < 6; i++) {
         if (isfinite(xs[i]) && isfinite(zs[i])) {
             x0 = fmin(x0, xs[i]);
             x1 = fmax(x1, xs[i]);
@@ -847,7 +841,8 @@ static void draw_side(View *v, const Ui *ui, Grid *g) {
     canvas_line_f(c, ax - ex, az - ez, ax - ex + ux, az - ez + uz, 5, 0);
     canvas_line_f(c, ax + ex, az + ez, ax + ex + ux, az + ez + uz, 5, 0);
 
-    // the wind at the drone: an arrow above it, along the wind, longer for more
+    // the wind at the drone: an arrow along it, longer for more, above the drone, or on its
+    // upwind side pointing at it where the title row leaves no room above
     double wx = s->world.wind[0], wz = s->world.wind[1], ws = hypot(wx, wz);
     if (windy) {
         double len = fmin(fmax(1.5 * ws, 3.0), 14.0);
@@ -855,8 +850,12 @@ static void draw_side(View *v, const Ui *ui, Grid *g) {
         double n = hypot(dx, dy);
         dx /= n;
         dy /= n;
-        // (clear of the title row)
-        double cx = ax, cy = fmax(az - fmax(6.0, 3.0 / asp), (double)c->dh + 1.0);
+        double cx = ax, cy = az - fmax(6.0, 3.0 / asp);
+        if (cy < (double)c->dh + 1.0) {
+            double side = wx >= 0.0 ? -1.0 : 1.0;
+            cx = ax + side * (fabs(ex) + 2.0 + 0.5 * len * fabs(dx));
+            cy = fmax(az - 1.0, (double)c->dh + 1.0);
+        }
         double hx0 = cx + 0.5 * len * dx, hy0 = cy + 0.5 * len * dy;
         canvas_line_f(c, cx - 0.5 * len * dx, cy - 0.5 * len * dy, hx0, hy0, 6, 0);
         // the head: two strokes back from the tip, 35 degrees off the shaft
