@@ -99,7 +99,7 @@ void camera_project(const Camera *cam, double x, double z, float *px, float *py)
 // the frame), the world's background (ground, grid, tick labels, target and reference
 // markers: it changes only with the camera and the references) and what moves (with the
 // wind streaks and arrow, and the marker labels, placed clear of the drone, package and
-// rope each frame); all three are cleared first. Returns 0, or -1 with a reason when the frame holds a non-finite value
-// (nothing is drawn then) or memory ran out.
+// rope each frame); all three are cleared first. Returns 0, or -1 with a reason when the
+// frame holds a non-finite value (nothing is drawn then) or memory ran out.
 int scene_build(const SceneDesc *desc, const Font *font, const SceneFrame *f, Batch *sky, Batch *bg,
                 Batch *fg, char *err, size_t errsz);
