@@ -966,6 +966,17 @@ static float hud_row(Ctx *c, float by, const char *label, const char *value, Rgb
     return ux;
 }
 
+// a note at the right end of a HUD row whose unit ends at x0 [px]; left out (false) when
+// it would run into the unit
+static bool hud_note(Ctx *c, float by, float x0, const char *note) {
+    float tu = c->tu, small = 14.5f * tu, right = (HUD_X + HUD_W - 14.0f) * tu;
+    if (right - font_text_width(c->font, note, small) < x0 + 8.0f * tu) {
+        return false;
+    }
+    batch_text(c->b, c->font, right, by, small, note, ALIGN_RIGHT, LABEL, 0, HALO);
+    return true;
+}
+
 static void draw_hud(Ctx *c) {
     Batch *b = c->b;
     const SceneFrame *f = c->f;
@@ -1043,7 +1054,10 @@ static void draw_hud(Ctx *c) {
         fmt_num(wx, sizeof wx, wv[0], 1);
         fmt_num(wz, sizeof wz, wv[1], 1);
         snprintf(comp, sizeof comp, "x %s z %s", wx, wz);
-        batch_text(b, font, ux + 38.0f * tu, by, small, comp, ALIGN_LEFT, LABEL, 0, HALO);
+        if (!hud_note(c, by, ux + font_text_width(font, "m/s", 18.0f * tu), comp)) {
+            snprintf(comp, sizeof comp, "%s, %s", wx, wz); // the short form
+            hud_note(c, by, ux + font_text_width(font, "m/s", 18.0f * tu), comp);
+        }
         by += line;
     }
     if (c->row[HR_GUST]) {
@@ -1057,7 +1071,7 @@ static void draw_hud(Ctx *c) {
             char name[32];
             snprintf(name, sizeof name, "gust %d/%d peak", wd->gust + 1, wd->ngusts);
             float ux = hud_row(c, by, name, v, WIND, "m/s");
-            batch_text(b, font, ux + 38.0f * tu, by, small, note, ALIGN_LEFT, LABEL, 0, HALO);
+            hud_note(c, by, ux + font_text_width(font, "m/s", 18.0f * tu), note);
         } else {
             if (wd->gust_next >= 0.0) {
                 fmt_num(left, sizeof left, wd->gust_next, 1);
@@ -1066,7 +1080,7 @@ static void draw_hud(Ctx *c) {
                 snprintf(note, sizeof note, "none left");
             }
             hud_row(c, by, "gust", "-", rgba(1, 1, 1, 0.6f), "");
-            batch_text(b, font, (HUD_X + 196.0f) * tu, by, small, note, ALIGN_LEFT, LABEL, 0, HALO);
+            hud_note(c, by, (HUD_X + 190.0f) * tu, note);
         }
         by += line;
     }
