@@ -24,6 +24,9 @@ typedef struct {
     double fps;            // frames per second of simulation time
     CameraMode camera;     // fixed window or following the drone
     bool hud, plot;        // overlays
+    bool plot_wind;        // the strip plot has a wind-speed trace
+    bool windy;            // any wind is configured: the HUD has a wind line
+    bool gusts;            // scripted gusts are configured: the HUD has a gust line
     double trail;          // payload trail length [s]
     double tension_max;    // overload limit [N]
     Params params;         // model (arm, masses for the hover thrust, the ground)
@@ -48,6 +51,7 @@ typedef struct {
     bool released;                   // the package lies at package; pay is the empty hook
     double package[2];               // [m]
     Reference ref;                   // references in force
+    SnapWorld world;                 // wind, gusts and sensor effects at t
     CtrlView ctrl;                   // what the controller shows (name, loops)
     unsigned long nevents;           // events so far
     int nev;                         // entries in ev
@@ -92,9 +96,10 @@ Camera scene_camera(const SceneDesc *desc, const SceneFrame *f);
 void camera_project(const Camera *cam, double x, double z, float *px, float *py);
 
 // the whole frame as shapes, in three layers drawn one over the other: the sky (fixed in
-// the frame), the world's background (ground, grid, labels, target and reference markers:
-// it changes only with the camera and the references) and what moves; all three are
-// cleared first. Returns 0, or -1 with a reason when the frame holds a non-finite value
-// (nothing is drawn then) or memory ran out.
+// the frame), the world's background (ground, grid, tick labels, target and reference
+// markers: it changes only with the camera and the references) and what moves (with the
+// wind streaks and arrow, and the marker labels, placed clear of the drone, package and
+// rope each frame); all three are cleared first. Returns 0, or -1 with a reason when the
+// frame holds a non-finite value (nothing is drawn then) or memory ran out.
 int scene_build(const SceneDesc *desc, const Font *font, const SceneFrame *f, Batch *sky, Batch *bg,
                 Batch *fg, char *err, size_t errsz);
