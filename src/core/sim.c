@@ -119,14 +119,24 @@ const Event *sim_event(const Sim *sim, unsigned long seq) {
 
 // --- stopping -------------------------------------------------------------------------------
 
+// the larger of a and b, for values known to be numbers (fmax is a call into libm)
+static inline double max_num(double a, double b) {
+    return a > b ? a : b;
+}
+
 // a NaN or Inf anywhere makes the sum NaN or Inf (so would finite values near DBL_MAX,
 // which are a blow-up all the same)
-static bool finite_all(const double *v, int n) {
+static inline bool finite_all(const double *v, int n) {
     double sum = 0.0;
     for (int i = 0; i < n; i++) {
         sum += v[i];
     }
     return isfinite(sum);
+}
+
+// finite_all for the sizes a step has, with the common one (the ten seed states) unrolled
+static inline bool finite_state(const double *v, int n) {
+    return n == ST_COUNT ? finite_all(v, ST_COUNT) : finite_all(v, n);
 }
 
 void sim_stop(Sim *sim, SimStatus status, EventKind k, double peak, const char *what,
@@ -151,7 +161,10 @@ static bool apply_limits(const Params *p, const State *s, Input *u, bool *cut) {
         limited |= c != t;
         u->u[i] = c;
     }
-    double ul = fmin(fmax(u->u[IN_UL], -p->winch_rate_max), p->winch_rate_max);
+    // the command is finite here, so plain comparisons do what fmin and fmax would
+    double ul = u->u[IN_UL], rmax = p->winch_rate_max;
+    ul = ul < -rmax ? -rmax : ul;
+    ul = ul > rmax ? rmax : ul;
     *cut = false;
     if ((s->s[ST_L] >= p->length_max && ul > 0.0) || (s->s[ST_L] <= p->length_min && ul < 0.0)) {
         *cut = fabs(ul) > 1e-6;
@@ -229,17 +242,16 @@ static void measure(Sim *sim, State *meas) {
 
 static void control_update(Sim *sim, double t) {
     const Params *p = &sim->p;
-    State meas;
-    measure(sim, &meas);
+    State *meas = &sim->meas;
+    measure(sim, meas);
     double mq = sim->q;
     if (sim->def.disturb.noise_q > 0.0) {
         mq += sim->def.disturb.noise_q * rng_gauss(&sim->noise);
     }
     CtrlIn in = {
-        .t = t, .dt = sim->def.control_dt, .p = p, .meas = &meas, .ref = &sim->ref, .q = mq};
+        .t = t, .dt = sim->def.control_dt, .p = p, .meas = meas, .ref = &sim->ref, .q = mq};
     Input cmd;
     sim->ctrl.ops->update(sim->ctrl.self, &in, &cmd);
-    sim->meas = meas;
     sim->meas_q = mq;
     if (!finite_all(cmd.u, IN_COUNT)) {
         sim_stop(sim, SIM_DIVERGED, EV_DIVERGED, 0.0, "controller output is not finite", &sim->s);
@@ -339,7 +351,8 @@ static SimStatus stage_tension(Sim *sim, double t, double *q_taut, bool *pushes)
     sim->q = sim->tether == TETHER_TAUT ? q : 0.0;
     *q_taut = q;
     *pushes = rope_pushes;
-    if (!isfinite(q) || !finite_all(sim->k1, X_COUNT)) {
+    // past dyn_size the derivative is zeros, which cannot change the sum
+    if (!isfinite(q) || !finite_state(sim->k1, dyn_size(&ctx))) {
         sim_stop(sim, SIM_DIVERGED, EV_DIVERGED, 0.0, "state derivative is not finite", s);
         return sim->status;
     }
@@ -363,8 +376,8 @@ static void stage_statistics(Sim *sim, double t, double q, bool rope_pushes) {
     bool slack = !sim->released && (sim->tether == TETHER_FREE || rope_pushes);
     event_track(&sim->log, EV_SLACK, slack, t, q);
     st->slack_count = sim->log.per_kind[EV_SLACK];
-    double tmax =
-        fmax(fmax(sim->u.u[IN_T1], sim->u.u[IN_T2]), fmax(sim->u.u[IN_T3], sim->u.u[IN_T4]));
+    double tmax = max_num(max_num(sim->u.u[IN_T1], sim->u.u[IN_T2]),
+                          max_num(sim->u.u[IN_T3], sim->u.u[IN_T4]));
     event_track(&sim->log, EV_SATURATION, sim->saturated, t, tmax);
     sim->sat_run = sim->saturated ? sim->sat_run + (sim->step > 0 ? sim->def.dt : 0.0) : 0.0;
     if (sim->step == 0 || sim->q < st->q_min) {
@@ -373,7 +386,7 @@ static void stage_statistics(Sim *sim, double t, double q, bool rope_pushes) {
     if (sim->step == 0 || sim->q > st->q_max) {
         st->q_max = sim->q;
     }
-    st->phi_absmax = fmax(st->phi_absmax, fabs(phi));
+    st->phi_absmax = max_num(st->phi_absmax, fabs(phi));
     double err[LOOP_COUNT] = {
         [LOOP_X] = s->s[ST_XQ] - sim->ref.x, [LOOP_Z] = s->s[ST_ZQ] - sim->ref.z,
         [LOOP_THETA] = s->s[ST_TH],          [LOOP_PHI] = phi,
@@ -400,7 +413,7 @@ static SimStatus sim_prepare(Sim *sim) {
     safety_touchdown_detect(sim, t);
     scenario_update(sim, t);
 
-    if (sim->step % sim->ctrl_every == 0) {
+    if (sim->ctrl_every == 1 || sim->step % sim->ctrl_every == 0) {
         control_update(sim, t);
         if (sim->status != SIM_OK) {
             return sim->status;
@@ -436,13 +449,18 @@ SimStatus sim_step(Sim *sim) {
     double vx_before = sim->x[X_VXP];
     sim->touchdown_now = -1.0;
     int n = dyn_size(&ctx);
-    rk4_step(dyn_derivs_x_rk4, &ctx, sim->x, sim->k1, n, sim->def.dt);
+    if (n == ST_COUNT) {
+        // the common size, as a constant so that the stages unroll
+        rk4_step(dyn_derivs_x_rk4, &ctx, sim->x, sim->k1, ST_COUNT, sim->def.dt);
+    } else {
+        rk4_step(dyn_derivs_x_rk4, &ctx, sim->x, sim->k1, n, sim->def.dt);
+    }
     if (sim->saturated) {
         sim->stats.sat_time += sim->def.dt;
     }
     sim->step++;
     double t = sim_time(sim);
-    if (!finite_all(sim->x, n)) {
+    if (!finite_state(sim->x, n)) {
         char what[96];
         snprintf(what, sizeof what, "state became NaN or Inf in the step from t=%.6g s",
                  (double)(sim->step - 1) * sim->def.dt);
