@@ -8,6 +8,7 @@
 #include <time.h>
 
 #include "cli.h"
+#include "core/simbare.h"
 
 // the target on a 2-core machine [steps/s]
 #define BENCH_TARGET 5e6
@@ -19,7 +20,9 @@ static const char bench_usage[] =
     "usage: " PROG " bench [--steps N] [--repeat R] [--controller TYPE] [--config FILE]\n"
     "                      [--scenario NAME] [--set KEY=VALUE]\n"
     "Time N RK4 steps (default 2000000) of model plus controller on the config's scenario,\n"
-    "R times (default 5), and print steps/s and ns/step of the best and median runs.\n"
+    "R times (default 5), and print steps/s and ns/step of the best and median runs, and the\n"
+    "ratio to a bare loop of the same model and controller without the per-step bookkeeping\n"
+    "(alternated with the full step in the same run).\n"
     "--controller TYPE flies pid, open_loop or nn (controller.type). With a network configured\n"
     "(controller.nn.model) it also times one network evaluation alone, e.g.\n"
     "  " PROG " bench --scenario controllers/mlp_bench.yaml   (a 10-64-64-5 tanh network)\n";
@@ -104,7 +107,9 @@ int cmd_bench(int argc, char **argv) {
         cfg_fini(&cfg);
         return 2;
     }
-    double secs[100];
+    // the full step and the bare loop of the same model and controller, alternated so that
+    // both see the same machine
+    double secs[100], bare[100], sink = 0.0;
     for (long r = 0; r < repeat; r++) {
         sim_reset(sim);
         double t0 = cli_now();
@@ -117,8 +122,14 @@ int cmd_bench(int argc, char **argv) {
             }
         }
         secs[r] = cli_now() - t0;
+        sim_reset(sim);
+        t0 = cli_now();
+        sink += sim_bare_run(sim, steps);
+        bare[r] = cli_now() - t0;
     }
+    sim_reset(sim);
     qsort(secs, (size_t)repeat, sizeof secs[0], cmp_double);
+    qsort(bare, (size_t)repeat, sizeof bare[0], cmp_double);
     double best = secs[0], median = secs[repeat / 2];
     printf("bench: %ld steps x %ld runs, model + %s controller, dt %g s, %s tension, %s winch\n",
            steps, repeat, sim->ctrl.ops->name, cfg.sim.dt,
@@ -129,6 +140,11 @@ int cmd_bench(int argc, char **argv) {
     printf("median  %.3f Msteps/s  %.1f ns/step\n", (double)steps / median / 1e6,
            median / (double)steps * 1e9);
     printf("ratio   %.2fx the 5 Msteps/s target (median)\n", (double)steps / median / BENCH_TARGET);
+    printf("bare    best %.1f ns/step  median %.1f ns/step: model, RK4 and controller alone%s\n",
+           bare[0] / (double)steps * 1e9, bare[repeat / 2] / (double)steps * 1e9,
+           isfinite(sink) ? "" : " (state not finite)");
+    printf("full    %.2fx the bare loop (best to best), %.2fx (median to median); target 1.25\n",
+           best / bare[0], median / bare[repeat / 2]);
     free(sim);
     cfg_fini(&cfg);
     return 0;
