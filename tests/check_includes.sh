@@ -19,7 +19,7 @@ posix='dirent.h fcntl.h langinfo.h spawn.h strings.h unistd.h sys/stat.h sys/typ
 # row names single headers; each of them may itself include only what that row allows (checked
 # below, through every include it makes), so an allowed header cannot open a way to the rest.
 #   core: libc and libm, and nn/net.h (a controller evaluates a network; nothing in net.h
-#         reads a file). nn: libc, libm and the libraries its row names; its loaders read files.
+#         reads a file); immintrin.h for the batch's vector path. nn: libc, libm and the libraries its row names; its loaders read files.
 #   io: libc and POSIX only.
 #   config: the core's model (it fills a SimDef), io (saving gains, writing outputs) and nn/
 #         (it loads the network controller.nn.model names).
@@ -46,7 +46,7 @@ declare -A sees=(
 )
 # module: the system headers it may include beyond C11
 declare -A sys=(
-    [core]=''
+    [core]='immintrin.h'
     [nn]="$posix immintrin.h cpuid.h sleef.h protobuf-c/protobuf-c.h nettle/sha2.h"
     [io]="$posix"
     [config]="$posix yaml.h"

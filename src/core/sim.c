@@ -433,18 +433,45 @@ static SimStatus sim_prepare(Sim *sim) {
     return sim->status;
 }
 
+// the context of the step from the current state (what the integration holds fixed)
+static inline void step_ctx(const Sim *sim, DynCtx *ctx) {
+    *ctx = (DynCtx){.p = &sim->p,
+                    .c = &sim->dc,
+                    .u = &sim->u,
+                    .q_frozen = sim->q,
+                    .wind = {sim->wind[0], sim->wind[1]},
+                    .mode = sim->tether};
+    dyn_ctx_finish(ctx);
+}
+
+// after the integration of n entries of x: the clock, the divergence check (back to before
+// on a NaN or Inf), the contacts and everything up to the next step
+static inline SimStatus step_after(Sim *sim, const State *before, double vx_before, int n) {
+    if (sim->saturated) {
+        sim->stats.sat_time += sim->def.dt;
+    }
+    sim->step++;
+    double t = sim_time(sim);
+    if (!finite_state(sim->x, n)) {
+        char what[96];
+        snprintf(what, sizeof what, "state became NaN or Inf in the step from t=%.6g s",
+                 (double)(sim->step - 1) * sim->def.dt);
+        sim->s = *before;
+        sim_stop(sim, SIM_DIVERGED, EV_DIVERGED, 0.0, what, before);
+        return sim->status;
+    }
+    if (!contact_resolve(sim, t, vx_before)) {
+        return sim->status;
+    }
+    return sim_prepare(sim);
+}
+
 SimStatus sim_step(Sim *sim) {
     if (sim->status != SIM_OK) {
         return sim->status;
     }
-    const Params *p = &sim->p;
-    DynCtx ctx = {.p = p,
-                  .c = &sim->dc,
-                  .u = &sim->u,
-                  .q_frozen = sim->q,
-                  .wind = {sim->wind[0], sim->wind[1]},
-                  .mode = sim->tether};
-    dyn_ctx_finish(&ctx);
+    DynCtx ctx;
+    step_ctx(sim, &ctx);
     State before = sim->s;
     double vx_before = sim->x[X_VXP];
     sim->touchdown_now = -1.0;
@@ -455,23 +482,21 @@ SimStatus sim_step(Sim *sim) {
     } else {
         rk4_step(dyn_derivs_x_rk4, &ctx, sim->x, sim->k1, n, sim->def.dt);
     }
-    if (sim->saturated) {
-        sim->stats.sat_time += sim->def.dt;
-    }
-    sim->step++;
-    double t = sim_time(sim);
-    if (!finite_state(sim->x, n)) {
-        char what[96];
-        snprintf(what, sizeof what, "state became NaN or Inf in the step from t=%.6g s",
-                 (double)(sim->step - 1) * sim->def.dt);
-        sim->s = before;
-        sim_stop(sim, SIM_DIVERGED, EV_DIVERGED, 0.0, what, &before);
-        return sim->status;
-    }
-    if (!contact_resolve(sim, t, vx_before)) {
-        return sim->status;
-    }
-    return sim_prepare(sim);
+    return step_after(sim, &before, vx_before, n);
+}
+
+bool sim_step_plain(const Sim *sim) {
+    const Params *p = &sim->p;
+    DynCtx ctx;
+    step_ctx(sim, &ctx);
+    return sim->status == SIM_OK && sim->tether == TETHER_TAUT && !ctx.aero &&
+           dyn_size(&ctx) == ST_COUNT && p->tension == TENSION_EXACT &&
+           p->winch == WINCH_FIRST_ORDER && p->rope_damping == 0.0;
+}
+
+SimStatus sim_step_integrated(Sim *sim, const State *before) {
+    sim->touchdown_now = -1.0;
+    return step_after(sim, before, sim->x[X_VXP], ST_COUNT);
 }
 
 // --- set-up ------------------------------------------------------------------------------

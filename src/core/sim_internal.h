@@ -7,3 +7,13 @@
 // the state s
 void sim_stop(Sim *sim, SimStatus status, EventKind k, double peak, const char *what,
               const State *s);
+
+// the step from the current state is the plain case a batch integrates in its vector path:
+// running, taut rope, no drag or wind, no rotor lag, closed-form tension, first-order winch,
+// no rope damping (dynamics.c's taut_derivs with those terms zero)
+bool sim_step_plain(const Sim *sim);
+
+// finish a plain step whose RK4 integration of the ten seed states the caller has done in
+// sim->x (from before, the state at the start of the step): everything sim_step does after
+// its integration. Returns the status.
+SimStatus sim_step_integrated(Sim *sim, const State *before);

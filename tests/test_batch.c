@@ -1,0 +1,182 @@
+// The batch (core/batch.h) against the scalar Sim: random batches of 37 flights (not a
+// multiple of the vector width) with mixed parameters, some going slack, some on the ground,
+// some with wind and noise, flown 10 s together and one by one, compared bit for bit at every
+// step: state, status, events and statistics.
+#include <stdlib.h>
+#include <string.h>
+
+#include "config/config.h"
+#include "core/batch.h"
+#include "core/disturb.h"
+#include "harness.h"
+
+#define FLIGHTS 37
+
+// the base definitions the flights vary: the shipped config and three scenarios
+static const char *const families[] = {NULL, "delivery", "slack", "gust"};
+#define NFAM 4
+
+static int load_family(int f, SimDef *def) {
+    Config cfg;
+    char err[1024], path[512];
+    cfg_defaults(&cfg);
+    int rc = cfg_load(&cfg, QT_SOURCE_DIR "/config.yaml", err, sizeof err);
+    if (rc == 0 && families[f] != NULL) {
+        snprintf(path, sizeof path, "%s/scenarios/%s.yaml", QT_SOURCE_DIR, families[f]);
+        rc = cfg_load_scenario(&cfg, path, err, sizeof err);
+    }
+    if (rc == 0) {
+        rc = cfg_finish(&cfg, err, sizeof err);
+    }
+    if (rc != 0) {
+        fprintf(stderr, "  %s\n", err);
+        return -1;
+    }
+    *def = cfg.sim;
+    cfg_fini(&cfg);
+    return 0;
+}
+
+// uniform in [lo, hi)
+static double uni(Rng *r, double lo, double hi) {
+    return lo + (hi - lo) * rng_uniform(r);
+}
+
+// flight k of a batch drawn with seed: a family and its parameters varied
+static void draw(Rng *r, const SimDef base[NFAM], SimDef *d, int *fam) {
+    int f = (int)(rng_uniform(r) * NFAM);
+    *fam = f;
+    *d = base[f];
+    d->duration = 10.0;
+    d->seed = (uint64_t)(rng_uniform(r) * 1e9);
+    d->params.m_p *= uni(r, 0.6, 1.6);
+    d->params.m_q *= uni(r, 0.8, 1.2);
+    d->params.winch_omega *= uni(r, 0.7, 1.3);
+    d->gains[LOOP_X].kp *= uni(r, 0.8, 1.2);
+    d->gains[LOOP_Z].kd *= uni(r, 0.8, 1.2);
+    d->ref.x += uni(r, -1.0, 1.0);
+    d->initial.s[ST_PHI] += uni(r, -0.2, 0.2);
+    double u = rng_uniform(r);
+    if (u < 0.2) {
+        d->disturb.wind[0] = uni(r, -3.0, 3.0); // wind: drag terms, the scalar path
+        d->params.drag_q_lin = 0.1;
+    } else if (u < 0.35) {
+        d->disturb.noise[ST_XQ] = 0.01; // sensor noise: vector path, noisy controller
+        d->disturb.noise_q = 0.05;
+    } else if (u < 0.45) {
+        d->initial.s[ST_LD] = -1.5; // reeling in fast: slack at once
+    }
+}
+
+// a and b bit for bit: state, status, statistics and every event
+static int same(const Sim *a, const Sim *b, int flight, long step) {
+    bool ok = memcmp(a->x, b->x, sizeof a->x) == 0 && a->status == b->status &&
+              a->tether == b->tether && a->log.count == b->log.count &&
+              memcmp(&a->stats, &b->stats, sizeof a->stats) == 0 && a->q == b->q;
+    for (unsigned long e = 0; ok && e < a->log.count; e++) {
+        const Event *ea = sim_event(a, e), *eb = sim_event(b, e);
+        ok = (ea == NULL) == (eb == NULL) &&
+             (ea == NULL || (ea->kind == eb->kind && ea->t0 == eb->t0 && ea->t1 == eb->t1 &&
+                             ea->peak == eb->peak && ea->open == eb->open));
+    }
+    if (!ok) {
+        fprintf(stderr, "  flight %d differs after step %ld: x_q %.17g / %.17g, events %lu / %lu\n",
+                flight, step, a->x[ST_XQ], b->x[ST_XQ], a->log.count, b->log.count);
+    }
+    return ok;
+}
+
+// fly one random batch on path against the flights alone; *share gets the vector share
+static int fly_batch(uint64_t seed, BatchPath path, double *share, int fam_seen[NFAM],
+                     bool *slack_seen, bool *ground_seen) {
+    SimDef base[NFAM];
+    for (int f = 0; f < NFAM; f++) {
+        if (load_family(f, &base[f]) != 0) {
+            return -1;
+        }
+    }
+    Rng r;
+    rng_seed(&r, seed, 7);
+    static SimDef defs[FLIGHTS];
+    for (int k = 0; k < FLIGHTS; k++) {
+        int f;
+        draw(&r, base, &defs[k], &f);
+        fam_seen[f]++;
+    }
+    Batch b;
+    char err[256];
+    if (batch_init(&b, defs, FLIGHTS, path, err, sizeof err) != 0) {
+        fprintf(stderr, "  %s\n", err);
+        return -1;
+    }
+    Sim *alone = calloc(FLIGHTS, sizeof *alone);
+    int rc = alone == NULL ? -1 : 0;
+    for (int k = 0; rc == 0 && k < FLIGHTS; k++) {
+        rc = sim_init(&alone[k], &defs[k]);
+    }
+    long steps = sim_steps_total(&alone[0]);
+    for (long s = 0; rc == 0 && s < steps; s++) {
+        batch_step(&b);
+        for (int k = 0; rc == 0 && k < FLIGHTS; k++) {
+            sim_step(&alone[k]);
+            rc = same(batch_sim(&b, k), &alone[k], k, s) ? 0 : -1;
+            *slack_seen |= alone[k].tether == TETHER_FREE;
+            *ground_seen |= alone[k].landed || alone[k].tether == TETHER_RESTING;
+        }
+    }
+    *share = batch_vector_share(&b);
+    free(alone);
+    batch_free(&b);
+    return rc;
+}
+
+// the vector path gives each flight exactly its scalar trajectory, events and results
+static void test_vector_matches_scalar(void) {
+    if (!batch_vector_available()) {
+        h_skipped = 1;
+        return;
+    }
+    int fam[NFAM] = {0};
+    bool slack = false, ground = false;
+    for (uint64_t seed = 1; seed <= 2; seed++) {
+        double share = 0.0;
+        ENSURE(fly_batch(seed, BATCH_PATH_VECTOR, &share, fam, &slack, &ground) == 0);
+        ENSURE(share > 0.3 && share < 1.0); // both paths took part
+    }
+    ENSURE(slack && ground); // the mix did go slack and touch the ground
+    for (int f = 0; f < NFAM; f++) {
+        ENSURE(fam[f] > 0);
+    }
+}
+
+// the scalar path is sim_step itself
+static void test_scalar_path_matches(void) {
+    int fam[NFAM] = {0};
+    bool slack = false, ground = false;
+    double share = 1.0;
+    ENSURE(fly_batch(3, BATCH_PATH_SCALAR, &share, fam, &slack, &ground) == 0);
+    ENSURE(share == 0.0);
+}
+
+// a bad flight is named; nothing is left to free
+static void test_init_errors(void) {
+    SimDef d[2] = {simdef_defaults(), simdef_defaults()};
+    d[1].control_dt = 1.5e-3;
+    Batch b;
+    char err[256];
+    ENSURE(batch_init(&b, d, 2, BATCH_PATH_AUTO, err, sizeof err) == -1);
+    ENSURE_CONTAINS(err, "flight 1");
+    ENSURE(batch_init(&b, d, 0, BATCH_PATH_AUTO, err, sizeof err) == -1);
+    ENSURE(b.sims == NULL);
+}
+
+static const TestCase cases[] = {
+    {"vector_matches_scalar", test_vector_matches_scalar},
+    {"scalar_path_matches", test_scalar_path_matches},
+    {"init_errors", test_init_errors},
+    {0},
+};
+
+int main(int argc, char **argv) {
+    return harness_main(argc, argv, cases);
+}
