@@ -14,7 +14,7 @@ core_suites = {
   'scenarios': [config_dep],
   'outputs': [config_dep],
   'network': [config_dep],
-  'batch': [config_dep],
+  'simbatch': [config_dep],
 }
 foreach name, deps : core_suites
   exe = executable('test_' + name, 'test_' + name + '.c',

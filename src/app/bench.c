@@ -2,12 +2,14 @@
 #include "commands.h"
 
 #include <math.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
 
 #include "cli.h"
+#include "core/simbatch.h"
 #include "core/simbare.h"
 
 // the target on a 2-core machine [steps/s]
@@ -25,11 +27,122 @@ static const char bench_usage[] =
     "(alternated with the full step in the same run).\n"
     "--controller TYPE flies pid, open_loop or nn (controller.type). With a network configured\n"
     "(controller.nn.model) it also times one network evaluation alone, e.g.\n"
-    "  " PROG " bench --scenario controllers/mlp_bench.yaml   (a 10-64-64-5 tanh network)\n";
+    "  " PROG " bench --scenario controllers/mlp_bench.yaml   (a 10-64-64-5 tanh network)\n"
+    "--batch N times N flights of the config stepped together (core/simbatch.h) instead: each\n"
+    "flight its own seed and x reference, --steps steps of each (default 2000), on the scalar\n"
+    "path, the vector path and the vector path on --threads T threads (default 2).\n";
 
 static int cmp_double(const void *a, const void *b) {
     double x = *(const double *)a, y = *(const double *)b;
     return x < y ? -1 : x > y;
+}
+
+// one thread's share of a batch: its flights stepped the whole run
+typedef struct {
+    SimBatch *b;
+    int from, to;
+    long steps;
+    unsigned long long vec, sca;
+} BenchShare;
+
+static void *bench_share_run(void *arg) {
+    BenchShare *sh = arg;
+    simbatch_run_range(sh->b, sh->from, sh->to, sh->steps, &sh->vec, &sh->sca);
+    return NULL;
+}
+
+// seconds for steps steps of every flight of b from t = 0, the flights split over threads;
+// *share gets the vector path's share of the flight-steps
+static double bench_batch_once(SimBatch *b, long steps, int threads, double *share) {
+    enum { THREADS_MAX = 64 };
+    BenchShare sh[THREADS_MAX];
+    pthread_t th[THREADS_MAX];
+    simbatch_reset(b);
+    double t0 = cli_now();
+    int started = 0;
+    for (int k = 0; k < threads; k++) {
+        sh[k] = (BenchShare){.b = b,
+                             .from = (int)((long)b->n * k / threads),
+                             .to = (int)((long)b->n * (k + 1) / threads),
+                             .steps = steps};
+        if (k > 0 && pthread_create(&th[k], NULL, bench_share_run, &sh[k]) == 0) {
+            started |= 1 << k;
+        } else if (k > 0) {
+            bench_share_run(&sh[k]); // no thread: this one does it
+        }
+    }
+    bench_share_run(&sh[0]);
+    unsigned long long vec = sh[0].vec, sca = sh[0].sca;
+    for (int k = 1; k < threads; k++) {
+        if (started & (1 << k)) {
+            pthread_join(th[k], NULL);
+        }
+        vec += sh[k].vec;
+        sca += sh[k].sca;
+    }
+    double secs = cli_now() - t0;
+    *share = vec + sca > 0 ? (double)vec / (double)(vec + sca) : 0.0;
+    return secs;
+}
+
+// bench --batch: flights of cfg stepped together on each path, best and median of repeat
+static int bench_batch(const Config *cfg, int n, long steps, long repeat, int threads) {
+    SimDef *defs = malloc((size_t)n * sizeof *defs);
+    SimBatch b = {0};
+    char err[256];
+    if (defs == NULL) {
+        fprintf(stderr, PROG " bench: out of memory\n");
+        return 1;
+    }
+    for (int i = 0; i < n; i++) {
+        defs[i] = cfg->sim;
+        defs[i].seed = cfg->sim.seed + (uint64_t)i;
+        defs[i].ref.x += 0.001 * (i % 100); // each flight its own reference
+    }
+    // the scalar path, the vector path on one thread and on threads, and with SLEEF's trig
+    SimBatchPath paths[4] = {SIMBATCH_PATH_SCALAR, SIMBATCH_PATH_VECTOR, SIMBATCH_PATH_VECTOR,
+                             SIMBATCH_PATH_VECTOR};
+    int nthreads[4] = {1, 1, threads, 1};
+    printf("batch: %d flights x %ld steps x %ld runs, model + %s controller, dt %g s\n", n, steps,
+           repeat, ctrl_kinds[cfg->sim.nn.net != NULL ? CTRL_NN : cfg->sim.controller].ops->name,
+           cfg->sim.dt);
+    double one_core = 0.0;
+    for (int pk = 0; pk < 4; pk++) {
+        if (paths[pk] == SIMBATCH_PATH_VECTOR && !simbatch_vector_available()) {
+            printf("vector  (no AVX2 on this machine)\n");
+            break;
+        }
+        if (simbatch_init(&b, defs, n, paths[pk], err, sizeof err) != 0) {
+            fprintf(stderr, PROG " bench: %s\n", err);
+            free(defs);
+            return 2;
+        }
+        if (pk == 3 && simbatch_set_fast_trig(&b, true) != 0) {
+            simbatch_free(&b);
+            printf("sleef   (built without SLEEF)\n");
+            break;
+        }
+        double secs[100], share = 0.0;
+        for (long r = 0; r < repeat; r++) {
+            secs[r] = bench_batch_once(&b, steps, nthreads[pk], &share);
+        }
+        simbatch_free(&b);
+        qsort(secs, (size_t)repeat, sizeof secs[0], cmp_double);
+        double fs = (double)n * (double)steps;
+        double best = fs / secs[0] / 1e6, median = fs / secs[repeat / 2] / 1e6;
+        if (pk == 1) {
+            one_core = median;
+        }
+        printf("%-7s %d thread%s  best %.3f  median %.3f M flight-steps/s, vector share %.1f %%",
+               pk == 3 ? "sleef" : simbatch_path_names[paths[pk]], nthreads[pk],
+               nthreads[pk] > 1 ? "s" : "", best, median, 100.0 * share);
+        if ((pk == 2 || pk == 3) && one_core > 0.0) {
+            printf(", %.2fx the vector path on one thread", median / one_core);
+        }
+        printf("\n");
+    }
+    free(defs);
+    return 0;
 }
 
 // time one evaluation of cfg's network on inputs that change every call, best and median of
@@ -68,16 +181,24 @@ static void bench_network(const Config *cfg, long repeat) {
 
 int cmd_bench(int argc, char **argv) {
     CliCommon common = {0};
-    const char *steps_s = NULL, *repeat_s = NULL, *ctrl = NULL;
-    const CliOpt opts[] = {{"--steps", &steps_s, NULL},
-                           {"--repeat", &repeat_s, NULL},
-                           {"--controller", &ctrl, NULL},
-                           {0}};
+    const char *steps_s = NULL, *repeat_s = NULL, *ctrl = NULL, *batch_s = NULL, *threads_s = NULL;
+    const CliOpt opts[] = {{"--steps", &steps_s, NULL},     {"--repeat", &repeat_s, NULL},
+                           {"--controller", &ctrl, NULL},   {"--batch", &batch_s, NULL},
+                           {"--threads", &threads_s, NULL}, {0}};
     int pr = cli_parse(argc, argv, "bench", bench_usage, &common, opts);
     if (pr != 0) {
         return pr == 1 ? 0 : 2;
     }
-    long steps = 2000000, repeat = 5;
+    long steps = batch_s != NULL ? 2000 : 2000000, repeat = 5, nbatch = 0, threads = 2;
+    if (batch_s && (cli_long("--batch", batch_s, &nbatch) != 0 || nbatch < 1 || nbatch > 100000)) {
+        fprintf(stderr, PROG " bench: --batch needs a whole number of flights in 1..100000\n");
+        return 2;
+    }
+    if (threads_s &&
+        (cli_long("--threads", threads_s, &threads) != 0 || threads < 1 || threads > 64)) {
+        fprintf(stderr, PROG " bench: --threads needs a whole number in 1..64\n");
+        return 2;
+    }
     if (steps_s && (cli_long("--steps", steps_s, &steps) != 0 || steps < 1)) {
         fprintf(stderr, PROG " bench: --steps needs a positive whole number\n");
         return 2;
@@ -95,6 +216,11 @@ int cmd_bench(int argc, char **argv) {
     Config cfg;
     int rc = cli_load_config(&common, extra, NULL, &cfg);
     if (rc != 0) {
+        return rc;
+    }
+    if (nbatch > 0) {
+        rc = bench_batch(&cfg, (int)nbatch, steps, repeat, (int)threads);
+        cfg_fini(&cfg);
         return rc;
     }
     if (cfg.net != NULL) {

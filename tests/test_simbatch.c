@@ -1,4 +1,4 @@
-// The batch (core/batch.h) against the scalar Sim: random batches of 37 flights (not a
+// The batch (core/simbatch.h) against the scalar Sim: random batches of 37 flights (not a
 // multiple of the vector width) with mixed parameters, some going slack, some on the ground,
 // some with wind and noise, flown 10 s together and one by one, compared bit for bit at every
 // step: state, status, events and statistics.
@@ -6,7 +6,7 @@
 #include <string.h>
 
 #include "config/config.h"
-#include "core/batch.h"
+#include "core/simbatch.h"
 #include "core/disturb.h"
 #include "harness.h"
 
@@ -87,7 +87,7 @@ static int same(const Sim *a, const Sim *b, int flight, long step) {
 }
 
 // fly one random batch on path against the flights alone; *share gets the vector share
-static int fly_batch(uint64_t seed, BatchPath path, double *share, int fam_seen[NFAM],
+static int fly_batch(uint64_t seed, SimBatchPath path, double *share, int fam_seen[NFAM],
                      bool *slack_seen, bool *ground_seen) {
     SimDef base[NFAM];
     for (int f = 0; f < NFAM; f++) {
@@ -103,9 +103,9 @@ static int fly_batch(uint64_t seed, BatchPath path, double *share, int fam_seen[
         draw(&r, base, &defs[k], &f);
         fam_seen[f]++;
     }
-    Batch b;
+    SimBatch b;
     char err[256];
-    if (batch_init(&b, defs, FLIGHTS, path, err, sizeof err) != 0) {
+    if (simbatch_init(&b, defs, FLIGHTS, path, err, sizeof err) != 0) {
         fprintf(stderr, "  %s\n", err);
         return -1;
     }
@@ -116,23 +116,23 @@ static int fly_batch(uint64_t seed, BatchPath path, double *share, int fam_seen[
     }
     long steps = sim_steps_total(&alone[0]);
     for (long s = 0; rc == 0 && s < steps; s++) {
-        batch_step(&b);
+        simbatch_step(&b);
         for (int k = 0; rc == 0 && k < FLIGHTS; k++) {
             sim_step(&alone[k]);
-            rc = same(batch_sim(&b, k), &alone[k], k, s) ? 0 : -1;
+            rc = same(simbatch_sim(&b, k), &alone[k], k, s) ? 0 : -1;
             *slack_seen |= alone[k].tether == TETHER_FREE;
             *ground_seen |= alone[k].landed || alone[k].tether == TETHER_RESTING;
         }
     }
-    *share = batch_vector_share(&b);
+    *share = simbatch_vector_share(&b);
     free(alone);
-    batch_free(&b);
+    simbatch_free(&b);
     return rc;
 }
 
 // the vector path gives each flight exactly its scalar trajectory, events and results
 static void test_vector_matches_scalar(void) {
-    if (!batch_vector_available()) {
+    if (!simbatch_vector_available()) {
         h_skipped = 1;
         return;
     }
@@ -140,7 +140,7 @@ static void test_vector_matches_scalar(void) {
     bool slack = false, ground = false;
     for (uint64_t seed = 1; seed <= 2; seed++) {
         double share = 0.0;
-        ENSURE(fly_batch(seed, BATCH_PATH_VECTOR, &share, fam, &slack, &ground) == 0);
+        ENSURE(fly_batch(seed, SIMBATCH_PATH_VECTOR, &share, fam, &slack, &ground) == 0);
         ENSURE(share > 0.3 && share < 1.0); // both paths took part
     }
     ENSURE(slack && ground); // the mix did go slack and touch the ground
@@ -154,25 +154,72 @@ static void test_scalar_path_matches(void) {
     int fam[NFAM] = {0};
     bool slack = false, ground = false;
     double share = 1.0;
-    ENSURE(fly_batch(3, BATCH_PATH_SCALAR, &share, fam, &slack, &ground) == 0);
+    ENSURE(fly_batch(3, SIMBATCH_PATH_SCALAR, &share, fam, &slack, &ground) == 0);
     ENSURE(share == 0.0);
+}
+
+// with SLEEF's trig the vector path stays within 1e-9 of the scalar Sim over 10 s
+static void test_fast_trig_close(void) {
+    if (!simbatch_fast_trig_available()) {
+        h_skipped = 1;
+        return;
+    }
+    SimDef base;
+    ENSURE(load_family(0, &base) == 0);
+    Rng r;
+    rng_seed(&r, 11, 7);
+    static SimDef defs[FLIGHTS];
+    for (int k = 0; k < FLIGHTS; k++) {
+        defs[k] = base;
+        defs[k].duration = 10.0;
+        defs[k].params.m_p *= uni(&r, 0.6, 1.6);
+        defs[k].ref.x += uni(&r, -1.0, 1.0);
+        defs[k].initial.s[ST_PHI] += uni(&r, -0.2, 0.2);
+    }
+    SimBatch b;
+    char err[256];
+    ENSURE(simbatch_init(&b, defs, FLIGHTS, SIMBATCH_PATH_VECTOR, err, sizeof err) == 0);
+    ENSURE(simbatch_set_fast_trig(&b, true) == 0);
+    Sim *alone = calloc(FLIGHTS, sizeof *alone);
+    ENSURE(alone != NULL);
+    for (int k = 0; k < FLIGHTS; k++) {
+        ENSURE(sim_init(&alone[k], &defs[k]) == 0);
+    }
+    double worst = 0.0;
+    bool differs = false;
+    for (long s = 0; s < sim_steps_total(&alone[0]); s++) {
+        simbatch_step(&b);
+        for (int k = 0; k < FLIGHTS; k++) {
+            sim_step(&alone[k]);
+            for (int i = 0; i < ST_COUNT; i++) {
+                double d = fabs(simbatch_sim(&b, k)->x[i] - alone[k].x[i]);
+                worst = d > worst ? d : worst;
+                differs |= d != 0.0;
+            }
+        }
+    }
+    free(alone);
+    simbatch_free(&b);
+    ENSURE(differs);       // it is another trig
+    ENSURE(worst <= 1e-9); // and the same physics
 }
 
 // a bad flight is named; nothing is left to free
 static void test_init_errors(void) {
     SimDef d[2] = {simdef_defaults(), simdef_defaults()};
     d[1].control_dt = 1.5e-3;
-    Batch b;
+    SimBatch b;
     char err[256];
-    ENSURE(batch_init(&b, d, 2, BATCH_PATH_AUTO, err, sizeof err) == -1);
+    ENSURE(simbatch_init(&b, d, 2, SIMBATCH_PATH_AUTO, err, sizeof err) == -1);
     ENSURE_CONTAINS(err, "flight 1");
-    ENSURE(batch_init(&b, d, 0, BATCH_PATH_AUTO, err, sizeof err) == -1);
+    ENSURE(simbatch_init(&b, d, 0, SIMBATCH_PATH_AUTO, err, sizeof err) == -1);
     ENSURE(b.sims == NULL);
 }
 
 static const TestCase cases[] = {
     {"vector_matches_scalar", test_vector_matches_scalar},
     {"scalar_path_matches", test_scalar_path_matches},
+    {"fast_trig_close", test_fast_trig_close},
     {"init_errors", test_init_errors},
     {0},
 };

@@ -1,4 +1,4 @@
-#include "batch.h"
+#include "simbatch.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -15,13 +15,13 @@
 #define BATCH_X86 0
 #endif
 
-const char *const batch_path_names[BATCH_PATH_COUNT] = {
-    [BATCH_PATH_AUTO] = "auto",
-    [BATCH_PATH_SCALAR] = "scalar",
-    [BATCH_PATH_VECTOR] = "vector",
+const char *const simbatch_path_names[SIMBATCH_PATH_COUNT] = {
+    [SIMBATCH_PATH_AUTO] = "auto",
+    [SIMBATCH_PATH_SCALAR] = "scalar",
+    [SIMBATCH_PATH_VECTOR] = "vector",
 };
 
-bool batch_vector_available(void) {
+bool simbatch_vector_available(void) {
 #if BATCH_X86
     return __builtin_cpu_supports("avx2");
 #else
@@ -39,6 +39,15 @@ bool batch_vector_available(void) {
 #define BATCH_AVX2   __attribute__((target("avx2")))
 #define BATCH_INLINE static inline __attribute__((always_inline, target("avx2")))
 
+#if defined(QT_HAVE_SLEEF)
+// SLEEF's vector sincos (1 ulp), declared here as sleef.h declares it only to a file built for
+// AVX: the pair it returns is two vectors, as Sleef___m256d_2 is
+typedef struct {
+    __m256d x, y;
+} SleefPair4;
+__attribute__((target("avx2"))) SleefPair4 Sleef_sincosd4_u10avx2(__m256d);
+#endif
+
 // four flights' plain step: the state and its derivative at the start, the inputs and the
 // constants, one lane each
 typedef struct {
@@ -51,10 +60,21 @@ typedef struct {
 // the constants of a plain step, loaded once per step
 typedef struct {
     __m256d t[4], ul, d, omega, g, mu, inv_mq, inv_mp, inv_iq;
+    bool fast_trig; // SLEEF's vector sincos in place of libm's per lane
 } LaneConst;
 
 // sin and cos of each lane of v by libm, as dynamics.c takes them
-BATCH_INLINE void sincos4(__m256d v, __m256d *s, __m256d *c) {
+BATCH_INLINE void sincos4(bool fast, __m256d v, __m256d *s, __m256d *c) {
+#if defined(QT_HAVE_SLEEF)
+    if (fast) {
+        SleefPair4 r = Sleef_sincosd4_u10avx2(v);
+        *s = r.x;
+        *c = r.y;
+        return;
+    }
+#else
+    (void)fast;
+#endif
     double a[BATCH_W], sa[BATCH_W], ca[BATCH_W];
     _mm256_storeu_pd(a, v);
     for (int j = 0; j < BATCH_W; j++) {
@@ -76,13 +96,13 @@ BATCH_INLINE void derivs4(const LaneConst *c, const __m256d *x, __m256d *dx) {
     __m256d l = x[ST_L], ld = x[ST_LD], phid = x[ST_PHID];
     __m256d inv_l = _mm256_div_pd(_mm256_set1_pd(1.0), l);
     __m256d sth, cth, sph, cph;
-    sincos4(x[ST_TH], &sth, &cth);
+    sincos4(c->fast_trig, x[ST_TH], &sth, &cth);
     // mixer_unmix
     __m256d t01 = ADD(c->t[0], c->t[1]), t23 = ADD(c->t[2], c->t[3]);
     __m256d ttot = ADD(t01, t23), tau = MUL(c->d, SUB(t23, t01));
     __m256d fqx = MUL(_mm256_xor_pd(ttot, neg), sth), fqz = MUL(ttot, cth);
     __m256d fpx = zero, fpz = zero;
-    sincos4(x[ST_PHI], &sph, &cph);
+    sincos4(c->fast_trig, x[ST_PHI], &sph, &cph);
     __m256d ux = sph, uz = _mm256_xor_pd(cph, neg), tx = cph, tz = sph;
 
     __m256d ldd = MUL(c->omega, SUB(c->ul, ld));
@@ -110,9 +130,10 @@ BATCH_INLINE void derivs4(const LaneConst *c, const __m256d *x, __m256d *dx) {
 }
 
 // rk4.h's rk4_step over four lanes, k1 given
-static BATCH_AVX2 void rk4_lanes(Lanes *ln) {
+static BATCH_AVX2 void rk4_lanes(Lanes *ln, bool fast_trig) {
     static const double a[4] = RK4_A, b[4] = RK4_B;
     LaneConst c;
+    c.fast_trig = fast_trig;
     for (int i = 0; i < 4; i++) {
         c.t[i] = _mm256_loadu_pd(ln->t[i]);
     }
@@ -169,14 +190,14 @@ static void lane_load(Lanes *ln, int j, const Sim *sim) {
 
 // the vector path over flights idx[0..m-1] (all plain): integrate four at a time (the last
 // group filled up with copies of its first flight), then each flight's own end of the step
-static void step_vector(Batch *b, const int *idx, int m) {
+static void step_vector(SimBatch *b, const int *idx, int m) {
     Lanes ln;
     for (int g = 0; g < m; g += BATCH_W) {
         int w = m - g < BATCH_W ? m - g : BATCH_W;
         for (int j = 0; j < BATCH_W; j++) {
             lane_load(&ln, j, &b->sims[idx[g + (j < w ? j : 0)]]);
         }
-        rk4_lanes(&ln);
+        rk4_lanes(&ln, b->fast_trig);
         for (int j = 0; j < w; j++) {
             Sim *sim = &b->sims[idx[g + j]];
             State before = sim->s;
@@ -190,7 +211,8 @@ static void step_vector(Batch *b, const int *idx, int m) {
 
 #endif
 
-int batch_step_range(Batch *b, int from, int to, unsigned long long *vec, unsigned long long *sca) {
+int simbatch_step_range(SimBatch *b, int from, int to, unsigned long long *vec,
+                        unsigned long long *sca) {
     int running = 0;
 #if BATCH_X86
     enum { CHUNK = 64 };
@@ -227,21 +249,49 @@ int batch_step_range(Batch *b, int from, int to, unsigned long long *vec, unsign
     return running;
 }
 
-int batch_step(Batch *b) {
+int simbatch_run_range(SimBatch *b, int from, int to, long steps, unsigned long long *vec,
+                       unsigned long long *sca) {
+    // a few flights at a time through all the steps, so that their data stays in cache
+    enum { GROUP = 8 };
+    for (int g = from; g < to; g += GROUP) {
+        int end = to - g < GROUP ? to : g + GROUP;
+        for (long k = 0; k < steps; k++) {
+            if (simbatch_step_range(b, g, end, vec, sca) == 0) {
+                break;
+            }
+        }
+    }
+    int running = 0;
+    for (int i = from; i < to; i++) {
+        running += b->sims[i].status == SIM_OK;
+    }
+    return running;
+}
+
+int simbatch_run(SimBatch *b, long steps) {
     unsigned long long vec = 0, sca = 0;
-    int running = batch_step_range(b, 0, b->n, &vec, &sca);
+    int running = simbatch_run_range(b, 0, b->n, steps, &vec, &sca);
     b->steps_vec += vec;
     b->steps_sca += sca;
     return running;
 }
 
-int batch_init(Batch *b, const SimDef *defs, int n, BatchPath path, char *err, size_t errsz) {
-    *b = (Batch){0};
+int simbatch_step(SimBatch *b) {
+    unsigned long long vec = 0, sca = 0;
+    int running = simbatch_step_range(b, 0, b->n, &vec, &sca);
+    b->steps_vec += vec;
+    b->steps_sca += sca;
+    return running;
+}
+
+int simbatch_init(SimBatch *b, const SimDef *defs, int n, SimBatchPath path, char *err,
+                  size_t errsz) {
+    *b = (SimBatch){0};
     if (n < 1) {
         snprintf(err, errsz, "a batch needs at least one flight (got %d)", n);
         return -1;
     }
-    if (path == BATCH_PATH_VECTOR && !batch_vector_available()) {
+    if (path == SIMBATCH_PATH_VECTOR && !simbatch_vector_available()) {
         snprintf(err, errsz, "the vector path needs AVX2, which this machine does not have");
         return -1;
     }
@@ -257,30 +307,46 @@ int batch_init(Batch *b, const SimDef *defs, int n, BatchPath path, char *err, s
             return -1;
         }
     }
-    *b = (Batch){.sims = sims,
-                 .n = n,
-                 .vector = path == BATCH_PATH_VECTOR ||
-                           (path == BATCH_PATH_AUTO && batch_vector_available())};
+    *b = (SimBatch){.sims = sims,
+                    .n = n,
+                    .vector = path == SIMBATCH_PATH_VECTOR ||
+                              (path == SIMBATCH_PATH_AUTO && simbatch_vector_available())};
     return 0;
 }
 
-void batch_free(Batch *b) {
+void simbatch_free(SimBatch *b) {
     free(b->sims);
-    *b = (Batch){0};
+    *b = (SimBatch){0};
 }
 
-void batch_reset(Batch *b) {
+void simbatch_reset(SimBatch *b) {
     for (int i = 0; i < b->n; i++) {
         sim_reset(&b->sims[i]);
     }
     b->steps_vec = b->steps_sca = 0;
 }
 
-Sim *batch_sim(Batch *b, int i) {
+bool simbatch_fast_trig_available(void) {
+#if defined(QT_HAVE_SLEEF)
+    return simbatch_vector_available();
+#else
+    return false;
+#endif
+}
+
+int simbatch_set_fast_trig(SimBatch *b, bool on) {
+    if (on && !(b->vector && simbatch_fast_trig_available())) {
+        return -1;
+    }
+    b->fast_trig = on;
+    return 0;
+}
+
+Sim *simbatch_sim(SimBatch *b, int i) {
     return &b->sims[i];
 }
 
-double batch_vector_share(const Batch *b) {
+double simbatch_vector_share(const SimBatch *b) {
     unsigned long long all = b->steps_vec + b->steps_sca;
     return all > 0 ? (double)b->steps_vec / (double)all : 0.0;
 }
