@@ -204,6 +204,37 @@ static void test_fast_trig_close(void) {
     ENSURE(worst <= 1e-9); // and the same physics
 }
 
+// simbatch_run (groups of flights through all the steps) ends where stepping all does
+static void test_run_matches_steps(void) {
+    SimDef base[NFAM];
+    for (int f = 0; f < NFAM; f++) {
+        ENSURE(load_family(f, &base[f]) == 0);
+    }
+    Rng r;
+    rng_seed(&r, 5, 7);
+    static SimDef defs[FLIGHTS];
+    for (int k = 0; k < FLIGHTS; k++) {
+        int f;
+        draw(&r, base, &defs[k], &f);
+    }
+    SimBatch a, b;
+    char err[256];
+    ENSURE(simbatch_init(&a, defs, FLIGHTS, SIMBATCH_PATH_AUTO, err, sizeof err) == 0);
+    ENSURE(simbatch_init(&b, defs, FLIGHTS, SIMBATCH_PATH_AUTO, err, sizeof err) == 0);
+    long steps = 3000;
+    simbatch_run(&a, steps);
+    for (long s = 0; s < steps; s++) {
+        simbatch_step(&b);
+    }
+    bool ok = a.steps_vec == b.steps_vec && a.steps_sca == b.steps_sca;
+    for (int k = 0; ok && k < FLIGHTS; k++) {
+        ok = same(simbatch_sim(&a, k), simbatch_sim(&b, k), k, steps);
+    }
+    simbatch_free(&a);
+    simbatch_free(&b);
+    ENSURE(ok);
+}
+
 // a bad flight is named; nothing is left to free
 static void test_init_errors(void) {
     SimDef d[2] = {simdef_defaults(), simdef_defaults()};
@@ -220,6 +251,7 @@ static const TestCase cases[] = {
     {"vector_matches_scalar", test_vector_matches_scalar},
     {"scalar_path_matches", test_scalar_path_matches},
     {"fast_trig_close", test_fast_trig_close},
+    {"run_matches_steps", test_run_matches_steps},
     {"init_errors", test_init_errors},
     {0},
 };
