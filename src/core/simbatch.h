@@ -12,8 +12,19 @@
 // order as dynamics.c (no FMA contraction) with the same trig (libm's sin and cos, per lane),
 // so a flight's trajectory, events and results are bit for bit those of its Sim stepped alone.
 //
-// Threads: simbatch_step_range on disjoint ranges may run on different threads at once (the
-// flights share nothing); everything else from one thread at a time.
+// Threads: simbatch_step_range and simbatch_run_range on disjoint ranges may run on different
+// threads at once (the flights share nothing); everything else from one thread at a time.
+//
+// Use (a VecEnv steps one step at a time and reads each flight between steps; a campaign runs
+// whole flights):
+//   SimDef defs[64];                       // each from one config, varied per flight
+//   SimBatch b;
+//   if (simbatch_init(&b, defs, 64, SIMBATCH_PATH_AUTO, err, sizeof err) != 0) { ... }
+//   simbatch_step(&b);                     // one step of every running flight
+//   Sim *s = simbatch_sim(&b, 3);          // read s->s, s->q, events; sim_set_reference(s, ..)
+//   simbatch_run(&b, sim_steps_total(s));  // or whole flights at once
+//   simbatch_free(&b);
+// A flight that stops (crash, divergence, abort) stays stopped until simbatch_reset.
 #pragma once
 
 #include <stdbool.h>
