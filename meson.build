@@ -50,11 +50,13 @@ subdir('src/core')
 subdir('src/io')
 subdir('src/config')
 subdir('src/sim')
+subdir('src/assure')
 if ncurses_dep.found()
   subdir('src/dash')
 endif
 subdir('src/app')
 app_deps += io_dep
+app_deps += assure_dep
 if ncurses_dep.found()
   app_deps += dash_dep
   app_args += '-DQT_HAVE_DASH=1'

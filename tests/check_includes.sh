@@ -31,6 +31,8 @@ posix='dirent.h fcntl.h langinfo.h spawn.h strings.h unistd.h sys/stat.h sys/typ
 #     core/numfmt.h    (dash) a gain is shown in the same shortest form the config file gets
 #     config/settings.h  DashSettings, RenderSettings: plain data, no yaml, no functions
 #     io/              (render) frames and videos are written through the output registry
+#   assure: the config (it lays sampled values over one and finishes it), the core (it flies
+#         and judges the flights), io/ and nn/ (what config.h brings); NLopt in falsify.c alone.
 #   app: everything; it wires the config, the Sim and the viewers together.
 declare -A sees=(
     [core]='nn/net.h'
@@ -42,7 +44,8 @@ declare -A sees=(
             core/ctrlview.h core/numfmt.h config/settings.h'
     [render]='sim/snapshot.h core/types.h core/events.h core/status.h core/ctrlview.h
               config/settings.h io/'
-    [app]='core/ io/ config/ sim/ dash/ render/ nn/'
+    [assure]='core/ config/ io/ nn/'
+    [app]='core/ io/ config/ sim/ dash/ render/ nn/ assure/'
 )
 # module: the system headers it may include beyond C11
 declare -A sys=(
@@ -53,6 +56,7 @@ declare -A sys=(
     [sim]="$posix"
     [dash]="$posix curses.h"
     [render]="$posix png.h GL/osmesa.h GL/glcorearb.h"
+    [assure]="$posix nlopt.h"
     [app]="$posix"
 )
 # third-party headers that belong to one file of their module (the walls inside a module)
@@ -61,6 +65,7 @@ declare -A only_in=(
     [protobuf-c/protobuf-c.h]='nn/onnx.c'
     [nettle/sha2.h]='nn/load.c'
     [sleef.h]='nn/kernels.c'
+    [nlopt.h]='assure/falsify.c'
     [curses.h]='dash/term.c'
     [png.h]='render/pngio.c'
     [GL/osmesa.h]='render/gl_osmesa.c'

@@ -60,3 +60,6 @@ endif
 if have_render
   subdir('render')
 endif
+
+# safety assurance: statistics, sampling, campaigns and their command line
+subdir('assure')

@@ -112,7 +112,7 @@ double cli_now(void) {
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-int cli_load_config(const CliCommon *c, const char *const *extra, const char *inputs, Config *cfg) {
+int cli_load_base(const CliCommon *c, Config *cfg) {
     char err[1600];
     cfg_defaults(cfg);
     const char *path = c->config ? c->config : "config.yaml";
@@ -144,6 +144,15 @@ int cli_load_config(const CliCommon *c, const char *const *extra, const char *in
             fprintf(stderr, "%s\n", err);
             return 2;
         }
+    }
+    return 0;
+}
+
+int cli_load_config(const CliCommon *c, const char *const *extra, const char *inputs, Config *cfg) {
+    char err[1600];
+    int brc = cli_load_base(c, cfg);
+    if (brc != 0) {
+        return brc;
     }
     for (int k = 0; extra && extra[k]; k++) {
         if (cfg_set_plain(cfg, extra[k], err, sizeof err) != 0) {

@@ -52,6 +52,11 @@ double cli_now(void);
 // success.
 int cli_load_config(const CliCommon *c, const char *const *extra, const char *inputs, Config *cfg);
 
+// the first part of cli_load_config: defaults, the file, the scenarios and the --set overrides,
+// not finished (no checks across keys, no open-loop CSV or network read yet). Prints the error
+// and returns 2 on failure, 0 on success.
+int cli_load_base(const CliCommon *c, Config *cfg);
+
 // parse a number option value; prints an error naming the option and returns -1 on failure
 int cli_double(const char *opt, const char *text, double *out);
 int cli_long(const char *opt, const char *text, long *out);

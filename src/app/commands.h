@@ -12,3 +12,9 @@ int cmd_live(int argc, char **argv, volatile sig_atomic_t *stop);
 
 // draw the scenario into PNG frames or a video (built when the render feature is on)
 int cmd_render(int argc, char **argv);
+
+// Monte Carlo campaigns over sampled parameters, and merge of their shards
+int cmd_campaign(int argc, char **argv);
+
+// search the box of varied parameters for a flight that breaks a rule (built with NLopt)
+int cmd_falsify(int argc, char **argv);

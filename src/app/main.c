@@ -20,6 +20,13 @@ static const char usage[] =
     "           when no command is given)\n"
     "  run      run the scenario headless, write telemetry CSV and a summary\n"
     "  bench    time model + controller steps\n"
+    "  campaign fly many randomised flights: violation rates with confidence intervals,\n"
+    "           the worst flight of each rule (campaign merge: shards into one result)\n"
+#if defined(QT_HAVE_NLOPT)
+    "  falsify  search parameter ranges for a flight that breaks a rule\n"
+#else
+    "  falsify  (not built: needs NLopt)\n"
+#endif
 #if defined(QT_HAVE_RENDER)
     "  render   draw the scenario headless into PNG frames or an MP4 video\n"
 #else
@@ -98,6 +105,18 @@ static int command(const char *cmd, int argc, char **argv) {
     if (strcmp(cmd, "bench") == 0) {
         return cmd_bench(argc, argv);
     }
+    if (strcmp(cmd, "campaign") == 0) {
+        return cmd_campaign(argc, argv);
+    }
+    if (strcmp(cmd, "falsify") == 0) {
+#if defined(QT_HAVE_NLOPT)
+        return cmd_falsify(argc, argv);
+#else
+        fprintf(stderr, PROG ": falsify was not built (it needs NLopt; reconfigure with "
+                             "-Dnlopt=enabled)\n");
+        return 2;
+#endif
+    }
 #if defined(QT_HAVE_RENDER)
     return cmd_render(argc, argv);
 #else
@@ -129,7 +148,8 @@ int main(int argc, char **argv) {
     if (strcmp(cmd, "live") == 0) {
         return live(argc - 2, argv + 2);
     }
-    if (strcmp(cmd, "run") == 0 || strcmp(cmd, "bench") == 0 || strcmp(cmd, "render") == 0) {
+    if (strcmp(cmd, "run") == 0 || strcmp(cmd, "bench") == 0 || strcmp(cmd, "render") == 0 ||
+        strcmp(cmd, "campaign") == 0 || strcmp(cmd, "falsify") == 0) {
         return finish(command(cmd, argc - 2, argv + 2));
     }
     fprintf(stderr, PROG ": unknown command '%s' (see " PROG " --help)\n", cmd);

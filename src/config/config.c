@@ -1386,6 +1386,41 @@ int cfg_set(Config *cfg, const char *assign, char *err, size_t errsz) {
     return rc;
 }
 
+bool cfg_key_numeric(const char *path) {
+    char base[256];
+    const char *br = strchr(path, '[');
+    size_t n = br ? (size_t)(br - path) : strlen(path);
+    if (n >= sizeof base) {
+        return false;
+    }
+    memcpy(base, path, n);
+    base[n] = '\0';
+    int k = key_find(base);
+    if (k < 0) {
+        return false;
+    }
+    if (br == NULL) {
+        return keys[k].type == KT_DOUBLE || keys[k].type == KT_INT;
+    }
+    // LIST[N].name, a number of an item
+    char *end;
+    long index = strtol(br + 1, &end, 10);
+    if (end == br + 1 || !isdigit((unsigned char)br[1]) || index < 0 || *end != ']' ||
+        end[1] != '.') {
+        return false;
+    }
+    static const char *const gust[] = {"t", "duration", "x", "z", NULL};
+    static const char *const step[] = {"x", "z", "l", "wait", "move", NULL};
+    const char *const *names =
+        keys[k].type == KT_GUSTS ? gust : keys[k].type == KT_STEPS ? step : NULL;
+    for (int i = 0; names && names[i]; i++) {
+        if (strcmp(end + 2, names[i]) == 0) {
+            return true;
+        }
+    }
+    return false;
+}
+
 // --- checks across keys ------------------------------------------------------------------
 
 // the schema index of a key named in the checks below; -1 (reported by key_err as a message

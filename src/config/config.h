@@ -69,6 +69,10 @@ int cfg_find_scenario(const Config *cfg, const char *name, const char *const *di
 // one at the end), LIST[N].key replaces one key of it. assign must outlive cfg.
 int cfg_set(Config *cfg, const char *assign, char *err, size_t errsz);
 
+// true when path names a number of the schema: a number key, or LIST[N].name naming a number
+// of a list item (disturbances.gusts[0].x); whether item N exists is for cfg_set to say
+bool cfg_key_numeric(const char *path);
+
 // apply one "key.path=value" whose value is taken literally as a plain scalar (not parsed as
 // YAML): for values a program fills in, such as a folder named by an option.
 int cfg_set_plain(Config *cfg, const char *assign, char *err, size_t errsz);

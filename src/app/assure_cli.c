@@ -1,0 +1,115 @@
+#include "assure_cli.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+int assure_cli_vary(int argc, char **argv, AssureVary *vary, int *nvary, char **rest, int *nrest) {
+    *nvary = 0;
+    *nrest = 0;
+    for (int i = 0; i < argc; i++) {
+        const char *v;
+        int r = cli_value(argc, argv, &i, "--vary", &v);
+        if (r < 0) {
+            return 2;
+        }
+        if (r == 0) {
+            rest[(*nrest)++] = argv[i];
+            continue;
+        }
+        if (*nvary == ASSURE_VARY_MAX) {
+            fprintf(stderr, PROG ": too many --vary options (at most %d)\n", ASSURE_VARY_MAX);
+            return 2;
+        }
+        char err[512];
+        if (assure_vary_parse(v, &vary[*nvary], err, sizeof err) != 0) {
+            fprintf(stderr, PROG ": %s\n", err);
+            return 2;
+        }
+        (*nvary)++;
+    }
+    rest[*nrest] = NULL;
+    return 0;
+}
+
+// a value the distribution can give, for the check of its key
+static double typical(const AssureDist *d) {
+    switch (d->kind) {
+    case ASSURE_NORMAL:
+        return d->p[0];
+    case ASSURE_LOGNORMAL:
+        return exp(d->p[0]);
+    case ASSURE_CHOICE:
+        return d->p[0];
+    case ASSURE_INT:
+        return floor(0.5 * (d->p[0] + d->p[1]));
+    default:
+        return 0.5 * (d->p[0] + d->p[1]);
+    }
+}
+
+int assure_cli_base(const CliCommon *c, const AssureVary *vary, int nvary, Config *base,
+                    uint64_t *hash) {
+    int rc = cli_load_base(c, base);
+    if (rc != 0) {
+        return rc;
+    }
+    Config *copy = malloc(sizeof *copy);
+    AssureAssign *keep = malloc(sizeof *keep);
+    if (copy == NULL || keep == NULL) {
+        fprintf(stderr, PROG ": out of memory\n");
+        free(copy);
+        free(keep);
+        return 1;
+    }
+    char err[1600];
+    rc = 0;
+    // each key on its own: the message names the one at fault
+    for (int j = 0; j < nvary && rc == 0; j++) {
+        double v = typical(&vary[j].dist);
+        *copy = *base;
+        snprintf(keep->text[0], sizeof keep->text[0], "%s=%.17g", vary[j].key, v);
+        if (cfg_set(copy, keep->text[0], err, sizeof err) != 0) {
+            fprintf(stderr, PROG ": --vary %s: %s\n", vary[j].text, err);
+            rc = 2;
+        }
+    }
+    // the base itself, finished, and its effective text for the hash
+    if (rc == 0) {
+        *copy = *base;
+        char *text = NULL;
+        size_t len = 0;
+        if (cfg_finish(copy, err, sizeof err) != 0 ||
+            cfg_effective_text(copy, &text, &len, err, sizeof err) != 0) {
+            fprintf(stderr, "%s\n", err);
+            rc = 2;
+        } else {
+            uint64_t h = assure_hash(ASSURE_HASH_INIT, text, len);
+            for (int j = 0; j < nvary; j++) {
+                h = assure_hash(h, vary[j].text, strlen(vary[j].text) + 1);
+            }
+            *hash = h;
+        }
+        free(text);
+        cfg_fini(copy);
+    }
+    free(keep);
+    free(copy);
+    return rc;
+}
+
+int assure_cli_mkdir(const char *dir) {
+    if (mkdir(dir, 0777) != 0 && errno != EEXIST) {
+        fprintf(stderr, PROG ": %s: cannot make the folder: %s\n", dir, strerror(errno));
+        return 1;
+    }
+    struct stat st;
+    if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode)) {
+        fprintf(stderr, PROG ": %s: not a folder\n", dir);
+        return 1;
+    }
+    return 0;
+}

@@ -1,0 +1,126 @@
+#!/bin/bash
+# Campaigns and falsification end to end: the same rows for any --jobs and --shard, merge
+# equal to one run, the worst flight replayed by run, every refusal, and falsify's search.
+#   test_campaign.sh QUADTETHER SOURCE_DIR [nlopt]
+set -u
+Q=$1
+SRC=$2
+NLOPT=${3:-}
+CFG=$SRC/config.yaml
+QT_TEST_NAME=campaign
+# shellcheck source=../cli_lib.sh
+. "$(dirname "$0")/../cli_lib.sh"
+
+# a short gust campaign: the gust at 10 s, the swing's peak before 13 s
+camp() { # out, then more options
+    local out=$1
+    shift
+    "$Q" campaign --config "$CFG" --scenario gust --set sim.duration=14 --seed 7 --runs 6 \
+        --vary 'disturbances.gusts[0].x=uniform(7,10)' \
+        --vary 'disturbances.gusts[0].duration=uniform(1.5,4)' --out "$out" "$@"
+}
+
+# summary.json without its wall-time lines
+steady() { grep -v -e '"wall_s"' -e '"runs_per_second"' "$1"; }
+
+t_jobs() {
+    status 0 camp "$T/j1" --jobs 1 && status 0 camp "$T/j2" --jobs 2 || return 1
+    cmp "$T/j1/runs.csv" "$T/j2/runs.csv" || return 1
+    [ "$(grep -c '^[0-9]' "$T/j1/runs.csv")" = 6 ] || return 1
+    head -1 "$T/j1/runs.csv" | grep -q '^# quadtether campaign runs 1, config [0-9a-f]*, runs 6, seed 7, shard 1/1$'
+}
+
+t_shards_merge() {
+    status 0 camp "$T/one" --jobs 2 || return 1
+    for k in 1 2 3; do
+        status 0 camp "$T/s$k" --shard $k/3 --jobs 1 || return 1
+    done
+    [ "$(grep -c '^[0-9]' "$T/s2/runs.csv")" = 2 ] || return 1
+    status 0 "$Q" campaign merge "$T/s3" "$T/s1" "$T/s2" --out "$T/merged" || return 1
+    cmp "$T/one/runs.csv" "$T/merged/runs.csv" || return 1
+    diff <(steady "$T/one/summary.json") <(steady "$T/merged/summary.json") || return 1
+    local n=0
+    for f in "$T"/one/worst_*.yaml; do
+        cmp "$f" "$T/merged/$(basename "$f")" || return 1
+        n=$((n + 1))
+    done
+    [ "$n" -ge 1 ] && [ "$(ls "$T"/merged/worst_*.yaml | wc -l)" = "$n" ]
+}
+
+t_worst_replays() {
+    status 0 camp "$T/w" --summary json || return 1
+    has '"all_safe": false' "$T/out" && [ -f "$T/w/worst_swing_limit.yaml" ] || return 1
+    local run
+    run=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["rules"]["swing_limit"]["worst_run"])' "$T/w/summary.json")
+    status 0 "$Q" run --config "$CFG" --scenario "$T/w/worst_swing_limit.yaml" --summary json ||
+        return 1
+    python3 - "$T/w/runs.csv" "$run" "$T/out" <<'PY'
+import csv, json, sys
+rows = [l for l in open(sys.argv[1]) if not l.startswith('#')]
+row = [r for r in csv.DictReader(rows) if r['index'] == sys.argv[2]][0]
+s = json.load(open(sys.argv[3]))
+ok = (float(row['max_tension']) == s['tension']['max']
+      and float(row['max_swing']) == s['safety']['swing_limit']['worst']
+      and int(row['swing_limit_violations']) == s['safety']['swing_limit']['count'])
+if not ok:
+    print('  runs.csv', row, 'run', s['tension'], s['safety']['swing_limit'], file=sys.stderr)
+sys.exit(0 if ok else 1)
+PY
+}
+
+t_rerun_drops_stale() {
+    status 0 camp "$T/r" && [ -f "$T/r/worst_swing_limit.yaml" ] || return 1
+    # gentle gusts break nothing: the old overlay goes
+    status 0 "$Q" campaign --config "$CFG" --scenario gust --set sim.duration=14 --runs 2 \
+        --vary 'disturbances.gusts[0].x=uniform(0,1)' --out "$T/r" --summary json &&
+        has '"all_safe": true' "$T/out" && [ ! -e "$T/r/worst_swing_limit.yaml" ]
+}
+
+# refused: one line naming what is wrong, exit 2, no output folder
+refused() { # message, then the arguments after campaign
+    local msg=$1
+    shift
+    status 2 "$Q" campaign --config "$CFG" --runs 3 --out "$T/no" "$@" && one_line "$T/err" &&
+        has "$msg" "$T/err" && [ ! -e "$T/no" ]
+}
+
+t_refusals() {
+    refused 'model.nope: not a numeric key' --vary 'model.nope=uniform(0,1)' &&
+        refused 'unknown distribution' --vary 'model.m_p=beta(1,2)' &&
+        refused 'expected a number inside' --vary 'model.m_p=uniform(a,1)' &&
+        refused 'a range with a > b' --vary 'model.m_p=uniform(2,1)' &&
+        refused 'controller.type: not a numeric key' --vary 'controller.type=choice(1,2)' &&
+        refused 'scenario.name: not a numeric key' --vary 'scenario.name=uniform(0,1)' &&
+        refused 'no such item' --vary 'disturbances.gusts[3].x=uniform(0,1)' &&
+        refused 'range(a,b) is for falsify' --vary 'model.m_p=range(0.3,1)' &&
+        refused '--shard: expected K/N with 1 <= K <= N' --shard 4/3 &&
+        refused '--shard: expected K/N' --shard 0/3 &&
+        refused '--shard: expected K/N' --shard 3 &&
+        refused '--runs: expected 1 to' --runs 0 &&
+        refused '--jobs: expected 1 to 1024' --jobs 0 &&
+        refused 'unknown key' --set model.nope=1 &&
+        status 2 "$Q" campaign --config "$CFG" --out "$T/no" && has '--runs N is needed' "$T/err" &&
+        [ ! -e "$T/no" ]
+}
+
+t_merge_refusals() {
+    status 0 camp "$T/m1" --shard 1/2 && status 0 camp "$T/m2" --shard 2/2 || return 1
+    status 0 camp "$T/other" --shard 2/2 --set model.m_p=0.6 || return 1
+    status 2 "$Q" campaign merge "$T/m1" "$T/other" --out "$T/no" && one_line "$T/err" &&
+        has 'from a different campaign' "$T/err" && [ ! -e "$T/no" ] || return 1
+    status 2 "$Q" campaign merge "$T/m1" --out "$T/no" && has 'shard 2/2 is missing' "$T/err" &&
+        [ ! -e "$T/no" ] || return 1
+    status 2 "$Q" campaign merge "$T/m1" "$T/m1" --out "$T/no" && has 'is also in' "$T/err" ||
+        return 1
+    status 2 "$Q" campaign merge "$T/nowhere" --out "$T/no" && has 'cannot read' "$T/err" &&
+        [ ! -e "$T/no" ] || return 1
+    status 0 "$Q" campaign merge "$T/m2" "$T/m1" --out "$T/no"
+}
+
+check jobs_invariance t_jobs
+check shards_merge_equal_one_run t_shards_merge
+check worst_overlay_replays t_worst_replays
+check rerun_drops_stale_overlay t_rerun_drops_stale
+check refusals t_refusals
+check merge_refusals t_merge_refusals
+finish
