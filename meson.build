@@ -57,6 +57,10 @@ endif
 subdir('src/app')
 app_deps += io_dep
 app_deps += assure_dep
+if have_nlopt
+  app_src += files('src/app/falsify_cmd.c')
+  app_args += '-DQT_HAVE_NLOPT=1'
+endif
 if ncurses_dep.found()
   app_deps += dash_dep
   app_args += '-DQT_HAVE_DASH=1'
@@ -88,4 +92,5 @@ subdir('tests')
 summary({
   'dashboard': ncurses_dep.found(),
   'render': have_render,
+  'nlopt': have_nlopt,
 }, section: 'features')

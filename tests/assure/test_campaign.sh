@@ -114,7 +114,7 @@ t_merge_refusals() {
         return 1
     status 2 "$Q" campaign merge "$T/nowhere" --out "$T/no" && has 'cannot read' "$T/err" &&
         [ ! -e "$T/no" ] || return 1
-    status 0 "$Q" campaign merge "$T/m2" "$T/m1" --out "$T/no"
+    status 0 "$Q" campaign merge "$T/m2" "$T/m1" --out "$T/mm"
 }
 
 check jobs_invariance t_jobs
@@ -123,4 +123,52 @@ check worst_overlay_replays t_worst_replays
 check rerun_drops_stale_overlay t_rerun_drops_stale
 check refusals t_refusals
 check merge_refusals t_merge_refusals
+fals() { # out, then more options
+    local out=$1
+    shift
+    "$Q" falsify --config "$CFG" --scenario gust --set sim.duration=14 --out "$out" \
+        --vary 'disturbances.gusts[0].x=range(0,10)' \
+        --vary 'disturbances.gusts[0].duration=range(0.5,4)' "$@"
+}
+
+t_falsify_finds() {
+    [ "$NLOPT" = nlopt ] || return 77
+    status 0 fals "$T/f" --budget 300 --seed 3 --summary json && has '"found": true' "$T/out" ||
+        return 1
+    [ -f "$T/f/counterexample.yaml" ] && head -1 "$T/f/search.csv" | grep -q '^sim,phase,' ||
+        return 1
+    local sims
+    sims=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["sims"])' "$T/out")
+    [ "$(($(wc -l <"$T/f/search.csv") - 1))" = "$sims" ] || return 1
+    # the overlay replays the broken flight
+    status 0 "$Q" run --config "$CFG" --scenario "$T/f/counterexample.yaml" --summary json &&
+        python3 -c 'import json,sys; sys.exit(json.load(open(sys.argv[1]))["safety"]["swing_limit"]["count"] < 1)' "$T/out"
+}
+
+t_falsify_none() {
+    [ "$NLOPT" = nlopt ] || return 77
+    # gentle gusts cannot break the swing limit: the budget ends the search, exit 0
+    status 0 "$Q" falsify --config "$CFG" --scenario gust --set sim.duration=14 --out "$T/g" \
+        --vary 'disturbances.gusts[0].x=range(0,2)' --budget 12 --summary json &&
+        has '"found": false' "$T/out" && has '"sims": 12' "$T/out" &&
+        [ ! -e "$T/g/counterexample.yaml" ]
+}
+
+t_falsify_refusals() {
+    [ "$NLOPT" = nlopt ] || return 77
+    local a=(--config "$CFG" --out "$T/no")
+    status 2 "$Q" falsify "${a[@]}" --vary 'model.m_p=uniform(0.1,1)' && one_line "$T/err" &&
+        has 'give range(a,b)' "$T/err" || return 1
+    status 2 "$Q" falsify "${a[@]}" --vary 'model.m_p=range(1,0.1)' && has 'a > b' "$T/err" ||
+        return 1
+    status 2 "$Q" falsify "${a[@]}" --vary 'model.m_p=range(0.1,1)' --rule nope &&
+        has "no rule 'nope'" "$T/err" || return 1
+    status 2 "$Q" falsify "${a[@]}" && has 'give the box' "$T/err" || return 1
+    status 2 "$Q" falsify "${a[@]}" --vary 'model.m_p=range(0.1,1)' --budget 0 &&
+        has 'expected 1 to' "$T/err" && [ ! -e "$T/no" ]
+}
+
+check falsify_finds_gust t_falsify_finds
+check falsify_budget_ends t_falsify_none
+check falsify_refusals t_falsify_refusals
 finish
