@@ -51,12 +51,46 @@ static double typical(const AssureDist *d) {
     }
 }
 
-int assure_cli_base(const CliCommon *c, const AssureVary *vary, int nvary, Config *base,
-                    uint64_t *hash) {
+// campaign.vary: "KEY=DIST; KEY=DIST ..." into vary
+static int config_vary(const Config *base, AssureVary *vary, int *nvary) {
+    char list[sizeof base->campaign_vary];
+    snprintf(list, sizeof list, "%s", base->campaign_vary);
+    char *save = NULL;
+    for (char *item = strtok_r(list, ";", &save); item; item = strtok_r(NULL, ";", &save)) {
+        while (*item == ' ') {
+            item++;
+        }
+        size_t n = strlen(item);
+        while (n > 0 && item[n - 1] == ' ') {
+            item[--n] = '\0';
+        }
+        if (n == 0) {
+            continue;
+        }
+        char err[512];
+        if (*nvary == ASSURE_VARY_MAX) {
+            fprintf(stderr, PROG ": campaign.vary: too many keys (at most %d)\n", ASSURE_VARY_MAX);
+            return 2;
+        }
+        if (assure_vary_parse(item, &vary[*nvary], err, sizeof err) != 0) {
+            fprintf(stderr, PROG ": campaign.vary: %s\n", err);
+            return 2;
+        }
+        (*nvary)++;
+    }
+    return 0;
+}
+
+int assure_cli_base(const CliCommon *c, AssureVary *vary, int *nvary_p, bool from_config,
+                    Config *base, uint64_t *hash) {
     int rc = cli_load_base(c, base);
     if (rc != 0) {
         return rc;
     }
+    if (from_config && *nvary_p == 0 && (rc = config_vary(base, vary, nvary_p)) != 0) {
+        return rc;
+    }
+    int nvary = *nvary_p;
     Config *copy = malloc(sizeof *copy);
     AssureAssign *keep = malloc(sizeof *keep);
     if (copy == NULL || keep == NULL) {

@@ -190,14 +190,10 @@ static int campaign(int argc, char **argv) {
     }
     rc = 2;
     long nruns = 0, njobs = sysconf(_SC_NPROCESSORS_ONLN);
-    if (runs == NULL) {
-        fprintf(stderr, PROG " campaign: --runs N is needed (see " PROG " campaign --help)\n");
+    if (runs && cli_long("--runs", runs, &nruns) != 0) {
         goto out;
     }
-    if (cli_long("--runs", runs, &nruns) != 0) {
-        goto out;
-    }
-    if (nruns < 1 || nruns > 100000000) {
+    if (runs && (nruns < 1 || nruns > 100000000)) {
         fprintf(stderr, PROG ": --runs: expected 1 to 100000000, got %ld\n", nruns);
         goto out;
     }
@@ -216,6 +212,12 @@ static int campaign(int argc, char **argv) {
         fprintf(stderr, PROG ": --summary: expected text or json, got '%s'\n", summary);
         goto out;
     }
+    rc = assure_cli_base(&common, c->vary, &c->nvary, true, base, &c->hash);
+    loaded = true;
+    if (rc != 0) {
+        goto out;
+    }
+    rc = 2;
     for (int j = 0; j < c->nvary; j++) {
         if (c->vary[j].dist.kind == ASSURE_RANGE) {
             fprintf(stderr,
@@ -225,13 +227,16 @@ static int campaign(int argc, char **argv) {
             goto out;
         }
     }
-    rc = assure_cli_base(&common, c->vary, c->nvary, base, &c->hash);
-    loaded = rc != 2;
-    if (rc != 0) {
+    // the command line, else the config's campaign: section
+    nruns = runs ? nruns : base->campaign_runs;
+    if (nruns < 1) {
+        fprintf(stderr,
+                PROG " campaign: --runs N is needed, or campaign.runs in the config (see " PROG
+                     " campaign --help)\n");
         goto out;
     }
     c->runs = nruns;
-    c->seed = base->sim.seed;
+    c->seed = cfg_key_given(base, "campaign.seed") ? base->campaign_seed : base->sim.seed;
     if (seed) {
         char *end;
         errno = 0;

@@ -134,8 +134,8 @@ int cmd_falsify(int argc, char **argv) {
         }
     }
     uint64_t hash;
-    rc = assure_cli_base(&common, vary, nvary, base, &hash);
-    loaded = rc != 2;
+    rc = assure_cli_base(&common, vary, &nvary, false, base, &hash);
+    loaded = true;
     if (rc != 0) {
         goto out;
     }

@@ -193,6 +193,9 @@ static const Key keys[] = {
     BOOL("render.hud", render.hud),
     BOOL("render.plot", render.plot),
     DBL("render.trail", render.trail, R_GE | R_LE, 0, 600),
+    INT("campaign.runs", campaign_runs, R_GE | R_LE, 0, 100000000),
+    U64("campaign.seed", campaign_seed),
+    STR("campaign.vary", campaign_vary),
 };
 
 enum { KEY_COUNT = sizeof keys / sizeof keys[0] };
@@ -1411,8 +1414,9 @@ bool cfg_key_numeric(const char *path) {
     }
     static const char *const gust[] = {"t", "duration", "x", "z", NULL};
     static const char *const step[] = {"x", "z", "l", "wait", "move", NULL};
-    const char *const *names =
-        keys[k].type == KT_GUSTS ? gust : keys[k].type == KT_STEPS ? step : NULL;
+    const char *const *names = keys[k].type == KT_GUSTS   ? gust
+                               : keys[k].type == KT_STEPS ? step
+                                                          : NULL;
     for (int i = 0; names && names[i]; i++) {
         if (strcmp(end + 2, names[i]) == 0) {
             return true;
@@ -1433,6 +1437,10 @@ static int K(const char *path) {
 static bool from_default(const Config *cfg, const char *path) {
     int k = key_find(path);
     return k < 0 || cfg->origin[k].src == CFG_SRC_DEFAULT;
+}
+
+bool cfg_key_given(const Config *cfg, const char *path) {
+    return !from_default(cfg, path);
 }
 
 // a path value of key k relative to the folder of the file that set it; a --set path to the

@@ -33,6 +33,9 @@ typedef struct {
     char scenario_path[CFG_PATH_MAX]; // the last scenario file laid over it ("" for none)
     char scenario_name[64];           // scenario.name
     char scenario_text[256];          // scenario.description
+    int campaign_runs;                // campaign.runs (0: none given)
+    uint64_t campaign_seed;           // campaign.seed (sim.seed unless given)
+    char campaign_vary[2048];         // campaign.vary: KEY=DIST; KEY=DIST ...
     char inputs[CFG_PATH_MAX];        // controller.inputs as written
     char inputs_path[CFG_PATH_MAX];   // file actually read; set it before cfg_finish to override
     InputRow *rows;                   // open-loop commands, owned
@@ -68,6 +71,9 @@ int cfg_find_scenario(const Config *cfg, const char *name, const char *const *di
 // key.path may name a list item as messages do: LIST[N] replaces item N (N = the count adds
 // one at the end), LIST[N].key replaces one key of it. assign must outlive cfg.
 int cfg_set(Config *cfg, const char *assign, char *err, size_t errsz);
+
+// true when key path has a value from a file or --set (not its default)
+bool cfg_key_given(const Config *cfg, const char *path);
 
 // true when path names a number of the schema: a number key, or LIST[N].name naming a number
 // of a list item (disturbances.gusts[0].x); whether item N exists is for cfg_set to say

@@ -103,6 +103,21 @@ t_refusals() {
         [ ! -e "$T/no" ]
 }
 
+t_config_section() {
+    cat >"$T/camp.yaml" <<'YAML'
+campaign:
+  runs: 6
+  seed: 7
+  vary: "disturbances.gusts[0].x=uniform(7,10); disturbances.gusts[0].duration=uniform(1.5,4)"
+YAML
+    status 0 camp "$T/cl" && status 0 "$Q" campaign --config "$CFG" --scenario gust \
+        --scenario "$T/camp.yaml" --set sim.duration=14 --out "$T/cs" || return 1
+    # the same flights; the first line's hash differs, the config holding the section
+    diff <(tail -n +2 "$T/cl/runs.csv") <(tail -n +2 "$T/cs/runs.csv") || return 1
+    refused 'campaign.vary: --vary model.m_p=uniform(2,1): a range with a > b' \
+        --set 'campaign.vary=model.m_p=uniform(2,1)'
+}
+
 t_merge_refusals() {
     status 0 camp "$T/m1" --shard 1/2 && status 0 camp "$T/m2" --shard 2/2 || return 1
     status 0 camp "$T/other" --shard 2/2 --set model.m_p=0.6 || return 1
@@ -123,6 +138,7 @@ check worst_overlay_replays t_worst_replays
 check rerun_drops_stale_overlay t_rerun_drops_stale
 check refusals t_refusals
 check merge_refusals t_merge_refusals
+check config_section t_config_section
 fals() { # out, then more options
     local out=$1
     shift
