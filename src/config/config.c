@@ -1422,7 +1422,8 @@ bool cfg_key_numeric(const char *path) {
             return true;
         }
     }
-    return false;
+    // a gain a step sets: scenario.steps[N].set.phi.kd
+    return names == step && strncmp(end + 2, "set.", 4) == 0;
 }
 
 // --- checks across keys ------------------------------------------------------------------

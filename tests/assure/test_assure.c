@@ -67,6 +67,9 @@ static void test_vary_parse(void) {
     ENSURE(v.dist.np == 3);
     ENSURE(assure_vary_parse("safety.swing_max=lognormal(-1.6,0.1)", &v, err, sizeof err) == 0);
     ENSURE(assure_vary_parse("render.width=int(100,200)", &v, err, sizeof err) == 0);
+    ENSURE(assure_vary_parse("scenario.steps[1].l=uniform(2,4)", &v, err, sizeof err) == 0);
+    ENSURE(assure_vary_parse("scenario.steps[0].set.phi.kd=uniform(0,1)", &v, err, sizeof err) ==
+           0);
     static const struct {
         const char *text, *msg;
     } bad[] = {
@@ -74,6 +77,8 @@ static void test_vary_parse(void) {
         {"model.nope=uniform(0,1)", "model.nope: not a numeric key of the config"},
         {"controller.type=uniform(0,1)", "not a numeric key"},
         {"disturbances.gusts[0].q=uniform(0,1)", "not a numeric key"},
+        {"scenario.steps[0].until=uniform(0,1)", "not a numeric key"},
+        {"disturbances.gusts[x].x=uniform(0,1)", "not a numeric key"},
         {"model.m_p=uniform(0.5,0.3)", "a range with a > b"},
         {"model.m_p=uniform(0.5)", "expected two numbers"},
         {"model.m_p=gamma(1,2)", "unknown distribution"},
