@@ -67,13 +67,15 @@ static int config_vary(const Config *base, AssureVary *vary, int *nvary) {
         if (n == 0) {
             continue;
         }
-        char err[512];
+        char err[512], where[CFG_PATH_MAX + 512];
+        cfg_key_where(base, "campaign.vary", where, sizeof where);
         if (*nvary == ASSURE_VARY_MAX) {
-            fprintf(stderr, PROG ": campaign.vary: too many keys (at most %d)\n", ASSURE_VARY_MAX);
+            fprintf(stderr, "%s: too many keys (at most %d)\n", where, ASSURE_VARY_MAX);
             return 2;
         }
         if (assure_vary_parse(item, &vary[*nvary], err, sizeof err) != 0) {
-            fprintf(stderr, PROG ": campaign.vary: %s\n", err);
+            // the item as written, not as an option
+            fprintf(stderr, "%s: %s\n", where, err + (strncmp(err, "--vary ", 7) ? 0 : 7));
             return 2;
         }
         (*nvary)++;

@@ -1444,6 +1444,15 @@ bool cfg_key_given(const Config *cfg, const char *path) {
     return !from_default(cfg, path);
 }
 
+void cfg_key_where(const Config *cfg, const char *path, char *buf, size_t n) {
+    int k = key_find(path);
+    if (k < 0) {
+        snprintf(buf, n, "%s", path);
+        return;
+    }
+    origin_prefix(cfg, k, buf, n);
+}
+
 // a path value of key k relative to the folder of the file that set it; a --set path to the
 // working folder. Returns what snprintf returns.
 static int path_where(const Config *cfg, int k, const char *value, char *out, size_t n) {

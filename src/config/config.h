@@ -75,6 +75,10 @@ int cfg_set(Config *cfg, const char *assign, char *err, size_t errsz);
 // true when key path has a value from a file or --set (not its default)
 bool cfg_key_given(const Config *cfg, const char *path);
 
+// where key path got its value, for a message about it: "FILE:LINE:COL: path", "--set ARG:
+// path" or "FILE: path (built-in default)"
+void cfg_key_where(const Config *cfg, const char *path, char *buf, size_t n);
+
 // true when path names a number of the schema: a number key, or LIST[N].name naming a number
 // of a list item (disturbances.gusts[0].x); whether item N exists is for cfg_set to say
 bool cfg_key_numeric(const char *path);

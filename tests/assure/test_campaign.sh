@@ -114,8 +114,12 @@ YAML
         --scenario "$T/camp.yaml" --set sim.duration=14 --out "$T/cs" || return 1
     # the same flights; the first line's hash differs, the config holding the section
     diff <(tail -n +2 "$T/cl/runs.csv") <(tail -n +2 "$T/cs/runs.csv") || return 1
-    refused 'campaign.vary: --vary model.m_p=uniform(2,1): a range with a > b' \
-        --set 'campaign.vary=model.m_p=uniform(2,1)'
+    refused 'campaign.vary: model.m_p=uniform(2,1): a range with a > b' \
+        --set 'campaign.vary=model.m_p=uniform(2,1)' || return 1
+    # from a file: where it is
+    printf 'campaign:\n  vary: "model.m_p=uniform(0.3,0.7); model.q=uniform(0,1)"\n' >"$T/bad.yaml"
+    refused "$T/bad.yaml:2:9: campaign.vary: model.q=uniform(0,1): model.q: not a numeric key" \
+        --scenario "$T/bad.yaml"
 }
 
 t_merge_refusals() {
