@@ -50,11 +50,17 @@ subdir('src/core')
 subdir('src/io')
 subdir('src/config')
 subdir('src/sim')
+subdir('src/assure')
 if ncurses_dep.found()
   subdir('src/dash')
 endif
 subdir('src/app')
 app_deps += io_dep
+app_deps += assure_dep
+if have_nlopt
+  app_src += files('src/app/falsify_cmd.c')
+  app_args += '-DQT_HAVE_NLOPT=1'
+endif
 if ncurses_dep.found()
   app_deps += dash_dep
   app_args += '-DQT_HAVE_DASH=1'
@@ -98,4 +104,5 @@ summary({
   'dashboard': ncurses_dep.found(),
   'render': have_render,
   'python': have_python,
+  'nlopt': have_nlopt,
 }, section: 'features')

@@ -33,6 +33,8 @@ posix='dirent.h fcntl.h langinfo.h spawn.h strings.h unistd.h sys/stat.h sys/typ
 #     io/              (render) frames and videos are written through the output registry
 #   api: the core, the config and what the config's header includes (nn/): the library's
 #        environments (qtapi.h) are a config and a Sim, stepped on threads.
+#   assure: the config (it lays sampled values over one and finishes it), the core (it flies
+#         and judges the flights), io/ and nn/ (what config.h brings); NLopt in falsify.c alone.
 #   app: everything; it wires the config, the Sim and the viewers together.
 declare -A sees=(
     [core]='nn/net.h'
@@ -45,7 +47,8 @@ declare -A sees=(
     [render]='sim/snapshot.h core/types.h core/events.h core/status.h core/ctrlview.h
               config/settings.h io/'
     [api]='core/ config/ nn/'
-    [app]='core/ io/ config/ sim/ dash/ render/ nn/'
+    [assure]='core/ config/ io/ nn/'
+    [app]='core/ io/ config/ sim/ dash/ render/ nn/ assure/'
 )
 # module: the system headers it may include beyond C11
 declare -A sys=(
@@ -57,6 +60,7 @@ declare -A sys=(
     [dash]="$posix curses.h"
     [render]="$posix png.h GL/osmesa.h GL/glcorearb.h"
     [api]="$posix"
+    [assure]="$posix nlopt.h"
     [app]="$posix"
 )
 # third-party headers that belong to one file of their module (the walls inside a module)
@@ -65,6 +69,7 @@ declare -A only_in=(
     [protobuf-c/protobuf-c.h]='nn/onnx.c'
     [nettle/sha2.h]='nn/load.c'
     [sleef.h]='nn/kernels.c'
+    [nlopt.h]='assure/falsify.c'
     [curses.h]='dash/term.c'
     [png.h]='render/pngio.c'
     [GL/osmesa.h]='render/gl_osmesa.c'

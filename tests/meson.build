@@ -107,3 +107,5 @@ if have_python
     endif
   endif
 endif
+# safety assurance: statistics, sampling, campaigns and their command line
+subdir('assure')

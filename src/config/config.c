@@ -200,6 +200,9 @@ static const Key keys[] = {
     DBL("env.reward.l", reward[CFG_REWARD_L], R_GE, 0, 0),
     DBL("env.reward.phi", reward[CFG_REWARD_PHI], R_GE, 0, 0),
     DBL("env.reward.effort", reward[CFG_REWARD_EFFORT], R_GE, 0, 0),
+    INT("campaign.runs", campaign_runs, R_GE | R_LE, 0, 100000000),
+    U64("campaign.seed", campaign_seed),
+    STR("campaign.vary", campaign_vary),
 };
 
 enum { KEY_COUNT = sizeof keys / sizeof keys[0] };
@@ -1397,6 +1400,43 @@ int cfg_set(Config *cfg, const char *assign, char *err, size_t errsz) {
     return rc;
 }
 
+bool cfg_key_numeric(const char *path) {
+    char base[256];
+    const char *br = strchr(path, '[');
+    size_t n = br ? (size_t)(br - path) : strlen(path);
+    if (n >= sizeof base) {
+        return false;
+    }
+    memcpy(base, path, n);
+    base[n] = '\0';
+    int k = key_find(base);
+    if (k < 0) {
+        return false;
+    }
+    if (br == NULL) {
+        return keys[k].type == KT_DOUBLE || keys[k].type == KT_INT;
+    }
+    // LIST[N].name, a number of an item
+    char *end;
+    long index = strtol(br + 1, &end, 10);
+    if (end == br + 1 || !isdigit((unsigned char)br[1]) || index < 0 || *end != ']' ||
+        end[1] != '.') {
+        return false;
+    }
+    static const char *const gust[] = {"t", "duration", "x", "z", NULL};
+    static const char *const step[] = {"x", "z", "l", "wait", "move", NULL};
+    const char *const *names = keys[k].type == KT_GUSTS   ? gust
+                               : keys[k].type == KT_STEPS ? step
+                                                          : NULL;
+    for (int i = 0; names && names[i]; i++) {
+        if (strcmp(end + 2, names[i]) == 0) {
+            return true;
+        }
+    }
+    // a gain a step sets: scenario.steps[N].set.phi.kd
+    return names == step && strncmp(end + 2, "set.", 4) == 0;
+}
+
 // --- checks across keys ------------------------------------------------------------------
 
 // the schema index of a key named in the checks below; -1 (reported by key_err as a message
@@ -1409,6 +1449,19 @@ static int K(const char *path) {
 static bool from_default(const Config *cfg, const char *path) {
     int k = key_find(path);
     return k < 0 || cfg->origin[k].src == CFG_SRC_DEFAULT;
+}
+
+bool cfg_key_given(const Config *cfg, const char *path) {
+    return !from_default(cfg, path);
+}
+
+void cfg_key_where(const Config *cfg, const char *path, char *buf, size_t n) {
+    int k = key_find(path);
+    if (k < 0) {
+        snprintf(buf, n, "%s", path);
+        return;
+    }
+    origin_prefix(cfg, k, buf, n);
 }
 
 // a path value of key k relative to the folder of the file that set it; a --set path to the
