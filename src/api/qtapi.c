@@ -102,14 +102,8 @@ static Config *config_build(const QtSource *src, const char *const *sets, int ns
     }
     if (src->scenario != NULL) {
         // beside the config, then $QUADTETHER_DATA, the installed data, the source tree
-        const char *env = getenv("QUADTETHER_DATA");
-        const char *dirs[4] = {0};
-        int nd = 0;
-        if (env && env[0]) {
-            dirs[nd++] = env;
-        }
-        dirs[nd++] = QT_DATA_DIR;
-        dirs[nd++] = QT_SOURCE_DIR;
+        const char *dirs[4];
+        cfg_data_dirs(dirs);
         char spath[CFG_PATH_MAX];
         if (cfg_find_scenario(cfg, src->scenario, dirs, spath, sizeof spath, err, errsz) != 0 ||
             cfg_load_scenario(cfg, spath, err, errsz) != 0) {

@@ -122,14 +122,8 @@ int cli_load_base(const CliCommon *c, Config *cfg) {
     }
     // each scenario over the one before: beside the config, then $QUADTETHER_DATA, the
     // installed data, the source tree
-    const char *env = getenv("QUADTETHER_DATA");
-    const char *dirs[4] = {0};
-    int nd = 0;
-    if (env && env[0]) {
-        dirs[nd++] = env;
-    }
-    dirs[nd++] = QT_DATA_DIR;
-    dirs[nd++] = QT_SOURCE_DIR;
+    const char *dirs[4];
+    cfg_data_dirs(dirs);
     for (int k = 0; k < c->nscenarios; k++) {
         char spath[CFG_PATH_MAX];
         if (cfg_find_scenario(cfg, c->scenarios[k], dirs, spath, sizeof spath, err, sizeof err) !=

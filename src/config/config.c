@@ -1185,6 +1185,17 @@ int cfg_load_scenario(Config *cfg, const char *path, char *err, size_t errsz) {
     return load_into(cfg, path, cfg->nfiles++, err, errsz);
 }
 
+void cfg_data_dirs(const char *dirs[4]) {
+    const char *env = getenv("QUADTETHER_DATA");
+    int nd = 0;
+    if (env && env[0]) {
+        dirs[nd++] = env;
+    }
+    dirs[nd++] = QT_DATA_DIR;
+    dirs[nd++] = QT_SOURCE_DIR;
+    dirs[nd] = NULL;
+}
+
 int cfg_find_scenario(const Config *cfg, const char *name, const char *const *dirs, char *out,
                       size_t outsz, char *err, size_t errsz) {
     size_t n = strlen(name);

@@ -71,6 +71,10 @@ int cfg_load(Config *cfg, const char *path, char *err, size_t errsz);
 // for further scenario files (up to CFG_FILES_MAX - 1), each over the one before.
 int cfg_load_scenario(Config *cfg, const char *path, char *err, size_t errsz);
 
+// the data folders a scenario name is looked for in after the config's own folder, in order:
+// $QUADTETHER_DATA (when set), the installed data, the source tree; into dirs, NULL-terminated
+void cfg_data_dirs(const char *dirs[4]);
+
 // the scenario file for name: name itself when it holds a '/' or ends in .yaml, else
 // name.yaml in the scenarios/ folder beside the config file, then in each of dirs
 // (NULL-terminated; the data directories). Returns 0 with the path in out, or -1 with err.
