@@ -13,6 +13,7 @@
 #include "assure/campaign.h"
 #include "assure_cli.h"
 #include "cli.h"
+#include "config/util.h"
 #include "io/outfile.h"
 
 static const char campaign_usage[] =
@@ -346,37 +347,6 @@ static double shard_wall(const char *dir) {
     return p ? strtod(p + 10, NULL) : 0.0;
 }
 
-// the bytes of a file (malloc'd), or NULL with err
-static char *slurp(const char *path, size_t *len, char *err, size_t errsz) {
-    FILE *f = fopen(path, "rb");
-    if (f == NULL) {
-        snprintf(err, errsz, "%s: cannot read: %s", path, strerror(errno));
-        return NULL;
-    }
-    size_t cap = 1 << 16, n = 0;
-    char *buf = malloc(cap);
-    while (buf) {
-        n += fread(buf + n, 1, cap - n, f);
-        if (n < cap) {
-            break;
-        }
-        char *g = realloc(buf, cap *= 2);
-        if (g == NULL) {
-            free(buf);
-        }
-        buf = g;
-    }
-    bool bad = ferror(f);
-    fclose(f);
-    if (buf == NULL || bad) {
-        snprintf(err, errsz, "%s: cannot read", path);
-        free(buf);
-        return NULL;
-    }
-    *len = n;
-    return buf;
-}
-
 static int merge(int argc, char **argv) {
     const char *dir = "campaign", *summary = "text";
     const char **dirs = calloc((size_t)argc + 1, sizeof *dirs);
@@ -526,7 +496,7 @@ static int merge(int argc, char **argv) {
         char path[CFG_PATH_MAX + 64];
         snprintf(path, sizeof path, "%s/worst_%s.yaml", dirs[owner[shard - 1]],
                  assure_rule_name(k));
-        worst[k] = slurp(path, &worst_len[k], err, sizeof err);
+        worst[k] = cfg_read_all(path, &worst_len[k], err, sizeof err);
         if (worst[k] == NULL) {
             fprintf(stderr, PROG ": %s\n", err);
             rc = 1;
