@@ -68,11 +68,39 @@ static void draw(Rng *r, const SimDef base[NFAM], SimDef *d, int *fam) {
     }
 }
 
-// a and b bit for bit: state, status, statistics and every event
+// the cascades of a and b bit for bit: every loop's memory and last terms
+static bool same_cascade(const Sim *a, const Sim *b) {
+    if (a->kind != CTRL_PID) {
+        return true;
+    }
+    const Cascade *ca = &a->store.cascade, *cb = &b->store.cascade;
+    bool ok = ca->theta_ref == cb->theta_ref && ca->ttot == cb->ttot && ca->tau == cb->tau &&
+              ca->mixer_limited == cb->mixer_limited;
+    for (int k = 0; ok && k < LOOP_COUNT; k++) {
+        const Pid *pa = &ca->loop[k], *pb = &cb->loop[k];
+        ok = pa->iterm == pb->iterm && pa->dterm == pb->dterm && pa->primed == pb->primed &&
+             pa->last.ref == pb->last.ref && pa->last.meas == pb->last.meas &&
+             pa->last.p == pb->last.p && pa->last.i == pb->last.i && pa->last.d == pb->last.d &&
+             pa->last.out == pb->last.out && pa->last.saturated == pb->last.saturated &&
+             pa->last.frozen == pb->last.frozen;
+    }
+    return ok;
+}
+
+// a and b bit for bit: state, input, what the controller saw, the controller, status,
+// statistics, the monitor's memory and every event
 static int same(const Sim *a, const Sim *b, int flight, long step) {
-    bool ok = memcmp(a->x, b->x, sizeof a->x) == 0 && a->status == b->status &&
-              a->tether == b->tether && a->log.count == b->log.count &&
-              memcmp(&a->stats, &b->stats, sizeof a->stats) == 0 && a->q == b->q;
+    bool ok =
+        memcmp(a->x, b->x, sizeof a->x) == 0 && a->status == b->status && a->tether == b->tether &&
+        a->log.count == b->log.count && memcmp(&a->stats, &b->stats, sizeof a->stats) == 0 &&
+        a->q == b->q && memcmp(a->k1, b->k1, sizeof a->k1) == 0 && a->step == b->step &&
+        memcmp(&a->u, &b->u, sizeof a->u) == 0 && memcmp(&a->cmd, &b->cmd, sizeof a->cmd) == 0 &&
+        a->saturated == b->saturated && a->winch_cut == b->winch_cut && a->sat_run == b->sat_run &&
+        a->r == b->r && a->rdot == b->rdot && a->landed == b->landed &&
+        memcmp(&a->meas, &b->meas, sizeof a->meas) == 0 && a->meas_q == b->meas_q &&
+        memcmp(&a->ref, &b->ref, sizeof a->ref) == 0 &&
+        memcmp(a->log.worst, b->log.worst, sizeof a->log.worst) == 0 &&
+        memcmp(a->log.open_seq, b->log.open_seq, sizeof a->log.open_seq) == 0 && same_cascade(a, b);
     for (unsigned long e = 0; ok && e < a->log.count; e++) {
         const Event *ea = sim_event(a, e), *eb = sim_event(b, e);
         ok = (ea == NULL) == (eb == NULL) &&
@@ -86,9 +114,11 @@ static int same(const Sim *a, const Sim *b, int flight, long step) {
     return ok;
 }
 
-// fly one random batch on path against the flights alone; *share gets the vector share
-static int fly_batch(uint64_t seed, SimBatchPath path, double *share, int fam_seen[NFAM],
-                     bool *slack_seen, bool *ground_seen) {
+// fly one random batch on path (kernels isa) against the flights alone, reading the batch's
+// flights every every steps and at the end; *share gets the vector share, *pack the share
+// run whole in packs
+static int fly_batch(uint64_t seed, SimBatchPath path, SimBatchIsa isa, long every, double *share,
+                     double *pack, int fam_seen[NFAM], bool *slack_seen, bool *ground_seen) {
     SimDef base[NFAM];
     for (int f = 0; f < NFAM; f++) {
         if (load_family(f, &base[f]) != 0) {
@@ -110,38 +140,40 @@ static int fly_batch(uint64_t seed, SimBatchPath path, double *share, int fam_se
         return -1;
     }
     Sim *alone = calloc(FLIGHTS, sizeof *alone);
-    int rc = alone == NULL ? -1 : 0;
+    int rc =
+        alone == NULL || (path == SIMBATCH_PATH_VECTOR && simbatch_set_isa(&b, isa) != 0) ? -1 : 0;
     for (int k = 0; rc == 0 && k < FLIGHTS; k++) {
         rc = sim_init(&alone[k], &defs[k]);
     }
     long steps = sim_steps_total(&alone[0]);
     for (long s = 0; rc == 0 && s < steps; s++) {
         simbatch_step(&b);
+        bool look = (s + 1) % every == 0 || s == steps - 1;
         for (int k = 0; rc == 0 && k < FLIGHTS; k++) {
             sim_step(&alone[k]);
-            rc = same(simbatch_sim(&b, k), &alone[k], k, s) ? 0 : -1;
+            rc = !look || same(simbatch_sim(&b, k), &alone[k], k, s) ? 0 : -1;
             *slack_seen |= alone[k].tether == TETHER_FREE;
             *ground_seen |= alone[k].landed || alone[k].tether == TETHER_RESTING;
         }
     }
     *share = simbatch_vector_share(&b);
+    *pack = simbatch_pack_share(&b);
     free(alone);
     simbatch_free(&b);
     return rc;
 }
 
-// the vector path gives each flight exactly its scalar trajectory, events and results
+// the vector path gives each flight exactly its scalar trajectory, events and results, read
+// at every step (each flight leaves its pack and comes back every step)
 static void test_vector_matches_scalar(void) {
-    if (!simbatch_vector_available()) {
-        h_skipped = 1;
-        return;
-    }
     int fam[NFAM] = {0};
     bool slack = false, ground = false;
     for (uint64_t seed = 1; seed <= 2; seed++) {
-        double share = 0.0;
-        ENSURE(fly_batch(seed, SIMBATCH_PATH_VECTOR, &share, fam, &slack, &ground) == 0);
-        ENSURE(share > 0.3 && share < 1.0); // both paths took part
+        double share = 0.0, pack = 0.0;
+        ENSURE(fly_batch(seed, SIMBATCH_PATH_VECTOR, simbatch_isa_best(), 1, &share, &pack, fam,
+                         &slack, &ground) == 0);
+        ENSURE(share > 0.3 && share < 1.0);  // both paths took part
+        ENSURE(pack > 0.02 && pack < share); // and the packs, not for every vector step
     }
     ENSURE(slack && ground); // the mix did go slack and touch the ground
     for (int f = 0; f < NFAM; f++) {
@@ -149,13 +181,31 @@ static void test_vector_matches_scalar(void) {
     }
 }
 
+// read only now and then, flights stay in their packs for hundreds of steps: the packs'
+// arrays are their state of record, and what comes back out is still the scalar Sim's, on
+// every kernel this machine runs
+static void test_packs_keep_state(void) {
+    for (int isa = 0; isa < SIMBATCH_ISA_COUNT; isa++) {
+        if (isa > (int)simbatch_isa_best()) {
+            continue;
+        }
+        int fam[NFAM] = {0};
+        bool slack = false, ground = false;
+        double share = 0.0, pack = 0.0;
+        ENSURE(fly_batch(7 + (uint64_t)isa, SIMBATCH_PATH_VECTOR, (SimBatchIsa)isa, 997, &share,
+                         &pack, fam, &slack, &ground) == 0);
+        ENSURE(pack > 0.1 && pack < share);
+    }
+}
+
 // the scalar path is sim_step itself
 static void test_scalar_path_matches(void) {
     int fam[NFAM] = {0};
     bool slack = false, ground = false;
-    double share = 1.0;
-    ENSURE(fly_batch(3, SIMBATCH_PATH_SCALAR, &share, fam, &slack, &ground) == 0);
-    ENSURE(share == 0.0);
+    double share = 1.0, pack = 1.0;
+    ENSURE(fly_batch(3, SIMBATCH_PATH_SCALAR, SIMBATCH_ISA_GENERIC, 1, &share, &pack, fam, &slack,
+                     &ground) == 0);
+    ENSURE(share == 0.0 && pack == 0.0);
 }
 
 // with SLEEF's trig the vector path stays within 1e-9 of the scalar Sim over 10 s
@@ -226,7 +276,8 @@ static void test_run_matches_steps(void) {
     for (long s = 0; s < steps; s++) {
         simbatch_step(&b);
     }
-    bool ok = a.steps_vec == b.steps_vec && a.steps_sca == b.steps_sca;
+    bool ok =
+        a.steps_vec == b.steps_vec && a.steps_sca == b.steps_sca && a.steps_pack == b.steps_pack;
     for (int k = 0; ok && k < FLIGHTS; k++) {
         ok = same(simbatch_sim(&a, k), simbatch_sim(&b, k), k, steps);
     }
@@ -244,11 +295,12 @@ static void test_init_errors(void) {
     ENSURE(simbatch_init(&b, d, 2, SIMBATCH_PATH_AUTO, err, sizeof err) == -1);
     ENSURE_CONTAINS(err, "flight 1");
     ENSURE(simbatch_init(&b, d, 0, SIMBATCH_PATH_AUTO, err, sizeof err) == -1);
-    ENSURE(b.sims == NULL);
+    ENSURE(b.sims == NULL && b.packs == NULL);
 }
 
 static const TestCase cases[] = {
     {"vector_matches_scalar", test_vector_matches_scalar},
+    {"packs_keep_state", test_packs_keep_state},
     {"scalar_path_matches", test_scalar_path_matches},
     {"fast_trig_close", test_fast_trig_close},
     {"run_matches_steps", test_run_matches_steps},

@@ -30,41 +30,44 @@ static const char bench_usage[] =
     "  " PROG " bench --scenario controllers/mlp_bench.yaml   (a 10-64-64-5 tanh network)\n"
     "--batch N times N flights of the config stepped together (core/simbatch.h) instead: each\n"
     "flight its own seed and x reference, --steps steps of each (default 2000), on the scalar\n"
-    "path, the vector path and the vector path on --threads T threads (default 2).\n";
+    "path; the vector path (AVX2 kernels) on one thread and on --threads T threads (default\n"
+    "2); with SLEEF's vector trig on both; with no trig at all (a ceiling: not the model); and\n"
+    "on the SSE2 and generic kernels. The rows alternate run by run; each prints M\n"
+    "flight-steps/s, the ratio to the scalar path (and to one thread), and the shares of\n"
+    "flight-steps integrated on the vector path and run whole in packs.\n";
 
 static int cmp_double(const void *a, const void *b) {
     double x = *(const double *)a, y = *(const double *)b;
     return x < y ? -1 : x > y;
 }
 
-// one thread's share of a batch: its flights stepped the whole run
+// one thread's share of a batch: its flights stepped the whole run (a cache line of its own,
+// so that the threads share no line they write)
 typedef struct {
-    SimBatch *b;
+    _Alignas(64) SimBatch *b;
     int from, to;
     long steps;
-    unsigned long long vec, sca;
+    SimBatchCount cnt;
 } BenchShare;
 
 static void *bench_share_run(void *arg) {
     BenchShare *sh = arg;
-    simbatch_run_range(sh->b, sh->from, sh->to, sh->steps, &sh->vec, &sh->sca);
+    simbatch_run_range(sh->b, sh->from, sh->to, sh->steps, &sh->cnt);
     return NULL;
 }
 
-// seconds for steps steps of every flight of b from t = 0, the flights split over threads;
-// *share gets the vector path's share of the flight-steps
-static double bench_batch_once(SimBatch *b, long steps, int threads, double *share) {
+// seconds for steps steps of every flight of b from t = 0, the flights split over threads at
+// packs; *cnt gets the flight-steps by path
+static double bench_batch_once(SimBatch *b, long steps, int threads, SimBatchCount *cnt) {
     enum { THREADS_MAX = 64 };
-    BenchShare sh[THREADS_MAX];
+    static BenchShare sh[THREADS_MAX];
     pthread_t th[THREADS_MAX];
     simbatch_reset(b);
     double t0 = cli_now();
     int started = 0;
     for (int k = 0; k < threads; k++) {
-        sh[k] = (BenchShare){.b = b,
-                             .from = (int)((long)b->n * k / threads),
-                             .to = (int)((long)b->n * (k + 1) / threads),
-                             .steps = steps};
+        sh[k] = (BenchShare){.b = b, .steps = steps};
+        simbatch_share(b, k, threads, &sh[k].from, &sh[k].to);
         if (k > 0 && pthread_create(&th[k], NULL, bench_share_run, &sh[k]) == 0) {
             started |= 1 << k;
         } else if (k > 0) {
@@ -72,23 +75,46 @@ static double bench_batch_once(SimBatch *b, long steps, int threads, double *sha
         }
     }
     bench_share_run(&sh[0]);
-    unsigned long long vec = sh[0].vec, sca = sh[0].sca;
+    *cnt = sh[0].cnt;
     for (int k = 1; k < threads; k++) {
         if (started & (1 << k)) {
             pthread_join(th[k], NULL);
         }
-        vec += sh[k].vec;
-        sca += sh[k].sca;
+        cnt->vec += sh[k].cnt.vec;
+        cnt->sca += sh[k].cnt.sca;
+        cnt->pack += sh[k].cnt.pack;
     }
-    double secs = cli_now() - t0;
-    *share = vec + sca > 0 ? (double)vec / (double)(vec + sca) : 0.0;
-    return secs;
+    return cli_now() - t0;
 }
 
-// bench --batch: flights of cfg stepped together on each path, best and median of repeat
+// one row of bench --batch: a path, its kernels, its trig and its threads
+typedef struct {
+    const char *label;
+    SimBatchPath path;
+    SimBatchIsa isa;
+    SimBatchTrig trig;
+    int threads; // 0: --threads
+} BenchBatchRow;
+
+// bench --batch: flights of cfg stepped together on each path, best and median of repeat;
+// the rows alternate run by run (the machine's load falls on all of them alike)
 static int bench_batch(const Config *cfg, int n, long steps, long repeat, int threads) {
+    const BenchBatchRow rows[] = {
+        {"scalar", SIMBATCH_PATH_SCALAR, SIMBATCH_ISA_AVX2, SIMBATCH_TRIG_LIBM, 1},
+        {"vector", SIMBATCH_PATH_VECTOR, SIMBATCH_ISA_AVX2, SIMBATCH_TRIG_LIBM, 1},
+        {"vector", SIMBATCH_PATH_VECTOR, SIMBATCH_ISA_AVX2, SIMBATCH_TRIG_LIBM, 0},
+        {"sleef", SIMBATCH_PATH_VECTOR, SIMBATCH_ISA_AVX2, SIMBATCH_TRIG_SLEEF, 1},
+        {"sleef", SIMBATCH_PATH_VECTOR, SIMBATCH_ISA_AVX2, SIMBATCH_TRIG_SLEEF, 0},
+        {"no-trig", SIMBATCH_PATH_VECTOR, SIMBATCH_ISA_AVX2, SIMBATCH_TRIG_NONE, 1},
+        {"vector", SIMBATCH_PATH_VECTOR, SIMBATCH_ISA_SSE2, SIMBATCH_TRIG_LIBM, 1},
+        {"vector", SIMBATCH_PATH_VECTOR, SIMBATCH_ISA_GENERIC, SIMBATCH_TRIG_LIBM, 1},
+    };
+    enum { NROWS = sizeof rows / sizeof rows[0] };
     SimDef *defs = malloc((size_t)n * sizeof *defs);
-    SimBatch b = {0};
+    SimBatch b;
+    bool ok[NROWS] = {0};
+    double secs[NROWS][100];
+    SimBatchCount cnt[NROWS] = {0};
     char err[256];
     if (defs == NULL) {
         fprintf(stderr, PROG " bench: out of memory\n");
@@ -99,47 +125,56 @@ static int bench_batch(const Config *cfg, int n, long steps, long repeat, int th
         defs[i].seed = cfg->sim.seed + (uint64_t)i;
         defs[i].ref.x += 0.001 * (i % 100); // each flight its own reference
     }
-    // the scalar path, the vector path on one thread and on threads, and with SLEEF's trig
-    SimBatchPath paths[4] = {SIMBATCH_PATH_SCALAR, SIMBATCH_PATH_VECTOR, SIMBATCH_PATH_VECTOR,
-                             SIMBATCH_PATH_VECTOR};
-    int nthreads[4] = {1, 1, threads, 1};
-    printf("batch: %d flights x %ld steps x %ld runs, model + %s controller, dt %g s\n", n, steps,
-           repeat, ctrl_kinds[cfg->sim.nn.net != NULL ? CTRL_NN : cfg->sim.controller].ops->name,
+    printf("batch: %d flights x %ld steps x %ld runs, model + %s controller, dt %g s; rows "
+           "alternate run by run\n",
+           n, steps, repeat,
+           ctrl_kinds[cfg->sim.nn.net != NULL ? CTRL_NN : cfg->sim.controller].ops->name,
            cfg->sim.dt);
-    double one_core = 0.0;
-    for (int pk = 0; pk < 4; pk++) {
-        if (paths[pk] == SIMBATCH_PATH_VECTOR && !simbatch_vector_available()) {
-            printf("vector  (no AVX2 on this machine)\n");
-            break;
-        }
-        if (simbatch_init(&b, defs, n, paths[pk], err, sizeof err) != 0) {
-            fprintf(stderr, PROG " bench: %s\n", err);
-            free(defs);
-            return 2;
-        }
-        if (pk == 3 && simbatch_set_fast_trig(&b, true) != 0) {
+    // one batch at a time (1024 flights are some 130 MB), set up outside the timing
+    for (long k = 0; k < repeat; k++) {
+        for (int r = 0; r < NROWS; r++) {
+            if (simbatch_init(&b, defs, n, rows[r].path, err, sizeof err) != 0) {
+                fprintf(stderr, PROG " bench: %s\n", err);
+                free(defs);
+                return 2;
+            }
+            ok[r] =
+                rows[r].path == SIMBATCH_PATH_SCALAR || (simbatch_set_isa(&b, rows[r].isa) == 0 &&
+                                                         simbatch_set_trig(&b, rows[r].trig) == 0);
+            if (ok[r]) {
+                int th = rows[r].threads > 0 ? rows[r].threads : threads;
+                secs[r][k] = bench_batch_once(&b, steps, th, &cnt[r]);
+            }
             simbatch_free(&b);
-            printf("sleef   (built without SLEEF)\n");
-            break;
         }
-        double secs[100], share = 0.0;
-        for (long r = 0; r < repeat; r++) {
-            secs[r] = bench_batch_once(&b, steps, nthreads[pk], &share);
+    }
+    double fs = (double)n * (double)steps, med[NROWS] = {0};
+    for (int r = 0; r < NROWS; r++) {
+        int th = rows[r].threads > 0 ? rows[r].threads : threads;
+        const char *isa =
+            rows[r].path == SIMBATCH_PATH_SCALAR ? "-" : simbatch_isa_names[rows[r].isa];
+        if (!ok[r]) {
+            printf("%-7s %-7s %d thread%s  (not on this machine or build)\n", rows[r].label, isa,
+                   th, th > 1 ? "s" : " ");
+            continue;
         }
-        simbatch_free(&b);
-        qsort(secs, (size_t)repeat, sizeof secs[0], cmp_double);
-        double fs = (double)n * (double)steps;
-        double best = fs / secs[0] / 1e6, median = fs / secs[repeat / 2] / 1e6;
-        if (pk == 1) {
-            one_core = median;
+        qsort(secs[r], (size_t)repeat, sizeof secs[r][0], cmp_double);
+        double best = fs / secs[r][0] / 1e6;
+        med[r] = fs / secs[r][repeat / 2] / 1e6;
+        unsigned long long all = cnt[r].vec + cnt[r].sca;
+        printf("%-7s %-7s %d thread%s  best %6.3f  median %6.3f M flight-steps/s  %5.2fx scalar",
+               rows[r].label, isa, th, th > 1 ? "s" : " ", best, med[r],
+               med[0] > 0.0 ? med[r] / med[0] : 0.0);
+        // the same row on one thread, for the threaded ones
+        for (int o = 0; o < r && th > 1; o++) {
+            if (rows[o].trig == rows[r].trig && rows[o].isa == rows[r].isa &&
+                rows[o].threads == 1 && rows[o].path == rows[r].path && med[o] > 0.0) {
+                printf("  %4.2fx one thread", med[r] / med[o]);
+            }
         }
-        printf("%-7s %d thread%s  best %.3f  median %.3f M flight-steps/s, vector share %.1f %%",
-               pk == 3 ? "sleef" : simbatch_path_names[paths[pk]], nthreads[pk],
-               nthreads[pk] > 1 ? "s" : "", best, median, 100.0 * share);
-        if ((pk == 2 || pk == 3) && one_core > 0.0) {
-            printf(", %.2fx the vector path on one thread", median / one_core);
-        }
-        printf("\n");
+        printf("  vector %.1f %%  in packs %.1f %%\n",
+               all > 0 ? 100.0 * (double)cnt[r].vec / (double)all : 0.0,
+               all > 0 ? 100.0 * (double)cnt[r].pack / (double)all : 0.0);
     }
     free(defs);
     return 0;

@@ -1,6 +1,7 @@
 #include "simbatch.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -9,7 +10,6 @@
 #include "sim_internal.h"
 
 #if defined(__x86_64__) || defined(__i386__)
-#include <immintrin.h>
 #define BATCH_X86 1
 #else
 #define BATCH_X86 0
@@ -21,6 +21,18 @@ const char *const simbatch_path_names[SIMBATCH_PATH_COUNT] = {
     [SIMBATCH_PATH_VECTOR] = "vector",
 };
 
+const char *const simbatch_isa_names[SIMBATCH_ISA_COUNT] = {
+    [SIMBATCH_ISA_GENERIC] = "generic",
+    [SIMBATCH_ISA_SSE2] = "sse2",
+    [SIMBATCH_ISA_AVX2] = "avx2",
+};
+
+const char *const simbatch_trig_names[SIMBATCH_TRIG_COUNT] = {
+    [SIMBATCH_TRIG_LIBM] = "libm",
+    [SIMBATCH_TRIG_SLEEF] = "sleef",
+    [SIMBATCH_TRIG_NONE] = "none",
+};
+
 bool simbatch_vector_available(void) {
 #if BATCH_X86
     return __builtin_cpu_supports("avx2");
@@ -29,238 +41,834 @@ bool simbatch_vector_available(void) {
 #endif
 }
 
-// lanes of the vector path
-#define BATCH_W 4
+SimBatchIsa simbatch_isa_best(void) {
+#if defined(__x86_64__)
+    return simbatch_vector_available() ? SIMBATCH_ISA_AVX2 : SIMBATCH_ISA_SSE2;
+#elif BATCH_X86
+    if (simbatch_vector_available()) {
+        return SIMBATCH_ISA_AVX2;
+    }
+    return __builtin_cpu_supports("sse2") ? SIMBATCH_ISA_SSE2 : SIMBATCH_ISA_GENERIC;
+#else
+    return SIMBATCH_ISA_GENERIC;
+#endif
+}
 
-#if BATCH_X86
+// --- four flights to a pack ----------------------------------------------------------------
+//
+// The kernels are written once with the compiler's vector types and built three times: for
+// AVX2 (one register a pack), for SSE2 (two) and for no particular machine (the compiler's
+// own lowering); the run picks one. No FMA in any of them, so that every operation rounds as
+// dynamics.c's, control.c's and sim.c's do in the baseline build.
 
-// avx2 alone: without fma the compiler cannot contract a * b + c, so every operation rounds
-// as dynamics.c's do in the baseline build
-#define BATCH_AVX2   __attribute__((target("avx2")))
-#define BATCH_INLINE static inline __attribute__((always_inline, target("avx2")))
+#define W 4 // flights in a pack
 
-#if defined(QT_HAVE_SLEEF)
+typedef double v4d __attribute__((vector_size(32)));
+typedef long long v4m __attribute__((vector_size(32))); // masks: all ones or zero per lane
+
+#define KINLINE static inline __attribute__((always_inline))
+
+// the helpers below pass vectors by value, but every one of them inlines into a kernel, so no
+// call between code built for different machines passes one: the ABI note does not apply
+#pragma GCC diagnostic ignored "-Wpsabi"
+
+// the state of record of up to four flights while their steps are plain and quiet (see
+// pack_eligible): the model, the cascade, the references, the limits and the statistics the
+// step reads and writes, one lane a flight. A lane out of the pack (in[j] false) holds
+// numbers that are computed but never kept.
+typedef struct __attribute__((aligned(64))) SimBatchPack {
+    // the state at the start of the step, its derivative, the input over it, the tension
+    double x[ST_COUNT][W], k1[ST_COUNT][W], t[4][W], ul[W], q[W], meas_q[W], step[W];
+    // the model and the step
+    double d[W], omega[W], g[W], h[W], mu[W], inv_mq[W], inv_mp[W], inv_iq[W], mg[W], d4[W];
+    double tmax[W], tmax2[W], rmax[W], lmin[W], lmax[W], ground[W], floor_z[W], ground_z[W];
+    // references, gains and the cascade's memory (per loop)
+    double rx[W], rz[W], rl[W];
+    double kp[LOOP_COUNT][W], ki[LOOP_COUNT][W], kd[LOOP_COUNT][W], omin[LOOP_COUNT][W],
+        omax[LOOP_COUNT][W], tf[LOOP_COUNT][W], alpha[LOOP_COUNT][W], cdt[W];
+    double iterm[LOOP_COUNT][W], dterm[LOOP_COUNT][W], primed[LOOP_COUNT][W];
+    double l_ref[LOOP_COUNT][W], l_meas[LOOP_COUNT][W], l_p[LOOP_COUNT][W], l_i[LOOP_COUNT][W],
+        l_d[LOOP_COUNT][W], l_out[LOOP_COUNT][W], l_sat[LOOP_COUNT][W], l_frozen[LOOP_COUNT][W];
+    double theta_ref[W], ttot[W], tau[W], mixer_lim[W];
+    // an actuator at a limit: the flag, its times, and the open saturation event's end, peak
+    // and the worst of its kind (while the flag is on)
+    double sat_on[W], sat_time[W], sat_run[W], ev_t1[W], ev_peak[W], ev_worst[W];
+    // statistics and the safety limits
+    double q_min[W], q_max[W], phi_absmax[W], settle[LOOP_COUNT][W], settled[LOOP_COUNT][W];
+    double swing_max[W], tension_min[W], tension_max[W], tilt_max[W], alt_min[W], pad_x[W],
+        pad_r[W], sat_max[W], attached[W];
+    bool in[W];    // the lane's flight is in the pack (its Sim is behind)
+    long nstep[W]; // steps taken in the pack since it came in
+} Pack;
+
+KINLINE v4d vld(const double *p) {
+    v4d v;
+    memcpy(&v, p, sizeof v);
+    return v;
+}
+
+KINLINE void vst(double *p, v4d v) {
+    memcpy(p, &v, sizeof v);
+}
+
+KINLINE v4d vset(double a) {
+    return (v4d){a, a, a, a};
+}
+
+KINLINE v4d vsel(v4m m, v4d a, v4d b) { // m ? a : b
+    return (v4d)(((v4m)a & m) | ((v4m)b & ~m));
+}
+
+KINLINE v4d vabs(v4d a) {
+    return (v4d)((v4m)a & (v4m){INT64_MAX, INT64_MAX, INT64_MAX, INT64_MAX});
+}
+
+KINLINE v4d vneg(v4d a) {
+    return (v4d)((v4m)a ^ (v4m){INT64_MIN, INT64_MIN, INT64_MIN, INT64_MIN});
+}
+
+KINLINE v4m vfinite(v4d a) { // a - a is zero exactly for a finite a
+    return (v4m)((a - a) == vset(0.0));
+}
+
+KINLINE v4d vflag(v4m m) { // 1.0 where m, else 0.0
+    return (v4d)(m & (v4m)vset(1.0));
+}
+
+KINLINE v4m vtrue(const double *p) {
+    return (v4m)(vld(p) != vset(0.0));
+}
+
+// which trig a kernel takes
+typedef enum { TRIG_LIBM, TRIG_SLEEF, TRIG_NONE } Trig;
+
+#if defined(QT_HAVE_SLEEF) && BATCH_X86
+#include <immintrin.h>
 // SLEEF's vector sincos (1 ulp), declared here as sleef.h declares it only to a file built for
 // AVX: the pair it returns is two vectors, as Sleef___m256d_2 is
 typedef struct {
     __m256d x, y;
 } SleefPair4;
 __attribute__((target("avx2"))) SleefPair4 Sleef_sincosd4_u10avx2(__m256d);
+#define BATCH_SLEEF 1
+#else
+#define BATCH_SLEEF 0
 #endif
 
-// four flights' plain step: the state and its derivative at the start, the inputs and the
-// constants, one lane each
-typedef struct {
-    double x[ST_COUNT][BATCH_W], k1[ST_COUNT][BATCH_W];
-    double t[4][BATCH_W], ul[BATCH_W];
-    double d[BATCH_W], omega[BATCH_W], g[BATCH_W], h[BATCH_W];
-    double mu[BATCH_W], inv_mq[BATCH_W], inv_mp[BATCH_W], inv_iq[BATCH_W];
-} Lanes;
-
-// the constants of a plain step, loaded once per step
-typedef struct {
-    __m256d t[4], ul, d, omega, g, mu, inv_mq, inv_mp, inv_iq;
-    bool fast_trig; // SLEEF's vector sincos in place of libm's per lane
-} LaneConst;
-
-// sin and cos of each lane of v by libm, as dynamics.c takes them
-BATCH_INLINE void sincos4(bool fast, __m256d v, __m256d *s, __m256d *c) {
-#if defined(QT_HAVE_SLEEF)
-    if (fast) {
-        SleefPair4 r = Sleef_sincosd4_u10avx2(v);
-        *s = r.x;
-        *c = r.y;
+// sin and cos of every lane of v: libm's per lane (as dynamics.c takes them), SLEEF's vector
+// sincos (in the AVX2 kernels), or none at all (sin v = v, cos v = 1 - v^2/2: for measuring
+// what the trig costs, not for flying)
+KINLINE void vsincos(Trig trig, bool avx2, v4d v, v4d *s, v4d *c) {
+    if (trig == TRIG_NONE) {
+        *s = v;
+        *c = vset(1.0) - vset(0.5) * v * v;
+        return;
+    }
+#if BATCH_SLEEF
+    if (trig == TRIG_SLEEF && avx2) {
+        SleefPair4 r = Sleef_sincosd4_u10avx2((__m256d)v);
+        *s = (v4d)r.x;
+        *c = (v4d)r.y;
         return;
     }
 #else
-    (void)fast;
+    (void)avx2;
 #endif
-    double a[BATCH_W], sa[BATCH_W], ca[BATCH_W];
-    _mm256_storeu_pd(a, v);
-    for (int j = 0; j < BATCH_W; j++) {
-        sa[j] = sin(a[j]);
-        ca[j] = cos(a[j]);
+    for (int j = 0; j < W; j++) {
+        (*s)[j] = sin(v[j]);
+        (*c)[j] = cos(v[j]);
     }
-    *s = _mm256_loadu_pd(sa);
-    *c = _mm256_loadu_pd(ca);
 }
 
-#define ADD _mm256_add_pd
-#define SUB _mm256_sub_pd
-#define MUL _mm256_mul_pd
+// the model's constants of a pack, loaded once a step
+typedef struct {
+    v4d t[4], ul, d, omega, g, mu, inv_mq, inv_mp, inv_iq;
+} PackConst;
 
 // dynamics.c's taut_derivs with thrusts from the command, no drag, no rope damping, the
-// closed-form tension and the first-order winch: the same operations in the same order
-BATCH_INLINE void derivs4(const LaneConst *c, const __m256d *x, __m256d *dx) {
-    __m256d zero = _mm256_setzero_pd(), neg = _mm256_set1_pd(-0.0);
-    __m256d l = x[ST_L], ld = x[ST_LD], phid = x[ST_PHID];
-    __m256d inv_l = _mm256_div_pd(_mm256_set1_pd(1.0), l);
-    __m256d sth, cth, sph, cph;
-    sincos4(c->fast_trig, x[ST_TH], &sth, &cth);
+// closed-form tension and the first-order winch: the same operations in the same order, with
+// the trig of theta and phi given. Returns the tension.
+KINLINE v4d derivs(const PackConst *c, const v4d *x, v4d sth, v4d cth, v4d sph, v4d cph, v4d *dx) {
+    v4d zero = vset(0.0);
+    v4d l = x[ST_L], ld = x[ST_LD], phid = x[ST_PHID];
+    v4d inv_l = vset(1.0) / l;
     // mixer_unmix
-    __m256d t01 = ADD(c->t[0], c->t[1]), t23 = ADD(c->t[2], c->t[3]);
-    __m256d ttot = ADD(t01, t23), tau = MUL(c->d, SUB(t23, t01));
-    __m256d fqx = MUL(_mm256_xor_pd(ttot, neg), sth), fqz = MUL(ttot, cth);
-    __m256d fpx = zero, fpz = zero;
-    sincos4(c->fast_trig, x[ST_PHI], &sph, &cph);
-    __m256d ux = sph, uz = _mm256_xor_pd(cph, neg), tx = cph, tz = sph;
+    v4d t01 = c->t[0] + c->t[1], t23 = c->t[2] + c->t[3];
+    v4d ttot = t01 + t23, tau = c->d * (t23 - t01);
+    v4d fqx = vneg(ttot) * sth, fqz = ttot * cth;
+    v4d fpx = zero, fpz = zero;
+    v4d ux = sph, uz = vneg(cph), tx = cph, tz = sph;
 
-    __m256d ldd = MUL(c->omega, SUB(c->ul, ld));
-    __m256d fpu = ADD(MUL(fpx, ux), MUL(fpz, uz)), fqu = ADD(MUL(fqx, ux), MUL(fqz, uz));
-    __m256d q =
-        MUL(c->mu,
-            SUB(ADD(SUB(MUL(fpu, c->inv_mp), MUL(fqu, c->inv_mq)), MUL(MUL(l, phid), phid)), ldd));
-    __m256d ax = MUL(ADD(fqx, MUL(q, ux)), c->inv_mq);
-    __m256d az = SUB(MUL(ADD(fqz, MUL(q, uz)), c->inv_mq), c->g);
-    __m256d fpt = ADD(MUL(fpx, tx), MUL(fpz, tz)), fqt = ADD(MUL(fqx, tx), MUL(fqz, tz));
-    __m256d phidd = MUL(
-        SUB(SUB(MUL(fpt, c->inv_mp), MUL(fqt, c->inv_mq)), MUL(MUL(_mm256_set1_pd(2.0), ld), phid)),
-        inv_l);
+    v4d ldd = c->omega * (c->ul - ld);
+    v4d fpu = fpx * ux + fpz * uz, fqu = fqx * ux + fqz * uz;
+    v4d q = c->mu * (fpu * c->inv_mp - fqu * c->inv_mq + l * phid * phid - ldd);
+    v4d ax = (fqx + q * ux) * c->inv_mq;
+    v4d az = (fqz + q * uz) * c->inv_mq - c->g;
+    v4d fpt = fpx * tx + fpz * tz, fqt = fqx * tx + fqz * tz;
+    v4d phidd = (fpt * c->inv_mp - fqt * c->inv_mq - vset(2.0) * ld * phid) * inv_l;
 
     dx[ST_XQ] = x[ST_XQD];
     dx[ST_ZQ] = x[ST_ZQD];
     dx[ST_TH] = x[ST_THD];
     dx[ST_XQD] = ax;
     dx[ST_ZQD] = az;
-    dx[ST_THD] = MUL(tau, c->inv_iq);
+    dx[ST_THD] = tau * c->inv_iq;
     dx[ST_L] = ld;
     dx[ST_PHI] = phid;
     dx[ST_LD] = ldd;
     dx[ST_PHID] = phidd;
+    return q;
 }
 
-// rk4.h's rk4_step over four lanes, k1 given
-static BATCH_AVX2 void rk4_lanes(Lanes *ln, bool fast_trig) {
-    static const double a[4] = RK4_A, b[4] = RK4_B;
-    LaneConst c;
-    c.fast_trig = fast_trig;
+KINLINE void pack_const(const Pack *pk, PackConst *c) {
     for (int i = 0; i < 4; i++) {
-        c.t[i] = _mm256_loadu_pd(ln->t[i]);
+        c->t[i] = vld(pk->t[i]);
     }
-    c.ul = _mm256_loadu_pd(ln->ul);
-    c.d = _mm256_loadu_pd(ln->d);
-    c.omega = _mm256_loadu_pd(ln->omega);
-    c.g = _mm256_loadu_pd(ln->g);
-    c.mu = _mm256_loadu_pd(ln->mu);
-    c.inv_mq = _mm256_loadu_pd(ln->inv_mq);
-    c.inv_mp = _mm256_loadu_pd(ln->inv_mp);
-    c.inv_iq = _mm256_loadu_pd(ln->inv_iq);
-    __m256d h = _mm256_loadu_pd(ln->h);
-    __m256d x[ST_COUNT], k[ST_COUNT], acc[ST_COUNT], xs[ST_COUNT];
+    c->ul = vld(pk->ul);
+    c->d = vld(pk->d);
+    c->omega = vld(pk->omega);
+    c->g = vld(pk->g);
+    c->mu = vld(pk->mu);
+    c->inv_mq = vld(pk->inv_mq);
+    c->inv_mp = vld(pk->inv_mp);
+    c->inv_iq = vld(pk->inv_iq);
+}
+
+// rk4.h's rk4_step over the pack's lanes from x with k1: the state after the step in xn
+KINLINE void rk4_pack(const Pack *pk, const PackConst *c, Trig trig, bool avx2, v4d *xn) {
+    static const double a[4] = RK4_A, b[4] = RK4_B;
+    v4d h = vld(pk->h);
+    v4d x[ST_COUNT], k[ST_COUNT], acc[ST_COUNT], xs[ST_COUNT];
     for (int i = 0; i < ST_COUNT; i++) {
-        x[i] = _mm256_loadu_pd(ln->x[i]);
-        k[i] = _mm256_loadu_pd(ln->k1[i]);
-        acc[i] = MUL(_mm256_set1_pd(b[0]), k[i]);
+        x[i] = vld(pk->x[i]);
+        k[i] = vld(pk->k1[i]);
+        acc[i] = vset(b[0]) * k[i];
     }
     for (int st = 1; st < 4; st++) {
-        __m256d ah = MUL(_mm256_set1_pd(a[st]), h);
+        v4d ah = vset(a[st]) * h;
         for (int i = 0; i < ST_COUNT; i++) {
-            xs[i] = ADD(x[i], MUL(ah, k[i]));
+            xs[i] = x[i] + ah * k[i];
         }
-        derivs4(&c, xs, k);
-        __m256d bs = _mm256_set1_pd(b[st]);
+        v4d sth, cth, sph, cph;
+        vsincos(trig, avx2, xs[ST_TH], &sth, &cth);
+        vsincos(trig, avx2, xs[ST_PHI], &sph, &cph);
+        derivs(c, xs, sth, cth, sph, cph, k);
         for (int i = 0; i < ST_COUNT; i++) {
-            acc[i] = ADD(acc[i], MUL(bs, k[i]));
+            acc[i] = acc[i] + vset(b[st]) * k[i];
         }
     }
     for (int i = 0; i < ST_COUNT; i++) {
-        _mm256_storeu_pd(ln->x[i], ADD(x[i], MUL(h, acc[i])));
+        xn[i] = x[i] + h * acc[i];
     }
 }
 
-// flight sim into lane j
-static void lane_load(Lanes *ln, int j, const Sim *sim) {
+// what pid.c's pid_update computes for one loop of the pack, to keep or not
+typedef struct {
+    v4d ref, meas, p, iterm, dterm, out, inext;
+    v4m sat, frozen;
+} PidStep;
+
+// pid.c's pid_update on loop k of the pack; returns the output, the rest in *o
+KINLINE v4d pid_pack(const Pack *pk, int k, v4d ref, v4d meas, v4d rate, PidStep *o) {
+    v4d e = ref - meas;
+    v4d draw = vneg(vld(pk->kd[k])) * rate;
+    v4d dterm = vld(pk->dterm[k]), iterm = vld(pk->iterm[k]);
+    v4m filt = (v4m)(vld(pk->tf[k]) > vset(0.0)) & vtrue(pk->primed[k]);
+    dterm = vsel(filt, dterm + vld(pk->alpha[k]) * (draw - dterm), draw);
+    v4d p = vld(pk->kp[k]) * e;
+    v4d u = p + iterm + dterm;
+    v4d omax = vld(pk->omax[k]), omin = vld(pk->omin[k]);
+    v4m above = (v4m)(u > omax), below = (v4m)(u < omin);
+    v4m frozen = (above & (v4m)(e > vset(0.0))) | (below & (v4m)(e < vset(0.0)));
+    v4d out = vsel(above, omax, vsel(below, omin, u));
+    *o = (PidStep){.ref = ref,
+                   .meas = meas,
+                   .p = p,
+                   .iterm = iterm,
+                   .dterm = dterm,
+                   .out = out,
+                   .inext = vsel(frozen, iterm, iterm + vld(pk->ki[k]) * e * vld(pk->cdt)),
+                   .sat = above | below,
+                   .frozen = frozen};
+    return out;
+}
+
+// loop k's update o kept in the lanes of keep
+KINLINE void pid_keep(Pack *pk, int k, v4m keep, const PidStep *o) {
+#define KEEP(f, v) vst(pk->f[k], vsel(keep, (v), vld(pk->f[k])))
+    KEEP(l_ref, o->ref);
+    KEEP(l_meas, o->meas);
+    KEEP(l_p, o->p);
+    KEEP(l_i, o->iterm);
+    KEEP(l_d, o->dterm);
+    KEEP(l_out, o->out);
+    KEEP(l_sat, vflag(o->sat));
+    KEEP(l_frozen, vflag(o->frozen));
+    KEEP(dterm, o->dterm);
+    KEEP(iterm, o->inext);
+    KEEP(primed, vset(1.0));
+#undef KEEP
+}
+
+// one whole step of the pack's lanes: the integration, then everything sim_step does after
+// it, vectorised for the quiet case. A lane whose step is not quiet (anything that would
+// change the tether, touch the ground, hit a limit, start or end an event, or is not finite)
+// keeps nothing: its bit in the result is set, and xn holds its state after the integration
+// for the scalar code to finish the step from. Returns the lanes to hand to the scalar code.
+KINLINE unsigned pack_step(Pack *pk, Trig trig, bool avx2, double xn_out[ST_COUNT][W]) {
+    PackConst c;
+    pack_const(pk, &c);
+    v4d x[ST_COUNT];
+    rk4_pack(pk, &c, trig, avx2, x);
     for (int i = 0; i < ST_COUNT; i++) {
-        ln->x[i][j] = sim->x[i];
-        ln->k1[i][j] = sim->k1[i];
+        vst(xn_out[i], x[i]);
+    }
+    v4m in = {pk->in[0] ? -1 : 0, pk->in[1] ? -1 : 0, pk->in[2] ? -1 : 0, pk->in[3] ? -1 : 0};
+    v4d zero = vset(0.0);
+
+    // step_after: the clock and the divergence check
+    v4m sat_on = vtrue(pk->sat_on);
+    v4d h = vld(pk->h);
+    v4d sat_time = vsel(sat_on, vld(pk->sat_time) + h, vld(pk->sat_time));
+    v4d step = vld(pk->step) + vset(1.0);
+    v4d t = step * h;
+    v4d sum = zero;
+    for (int i = 0; i < ST_COUNT; i++) {
+        sum = sum + x[i];
+    }
+    v4m ok = vfinite(sum);
+
+    // contact: the quad above its floor and the payload above the ground where there is one
+    v4d sth, cth, sph, cph;
+    vsincos(trig, avx2, x[ST_TH], &sth, &cth);
+    vsincos(trig, avx2, x[ST_PHI], &sph, &cph);
+    v4d l = x[ST_L];
+    v4m ground = vtrue(pk->ground);
+    v4d payz = x[ST_ZQ] - l * cph;
+    ok &= ~ground | ((v4m)(x[ST_ZQ] > vld(pk->floor_z)) & (v4m)(payz >= vld(pk->ground_z)));
+    // the rope inside its length limits (so neither they nor the winch cut act)
+    v4d lmin = vld(pk->lmin), lmax = vld(pk->lmax);
+    ok &= (v4m)(l < lmax) & (v4m)(l > lmin);
+
+    // the cascade (control.c's cascade_fly, no values given) on the true state
+    PidStep ps[LOOP_COUNT];
+    v4d tilt_x = pid_pack(pk, LOOP_X, vld(pk->rx), x[ST_XQ], x[ST_XQD], &ps[LOOP_X]);
+    v4d tilt_phi = pid_pack(pk, LOOP_PHI, zero, x[ST_PHI], x[ST_PHID], &ps[LOOP_PHI]);
+    v4d tilt = tilt_x - tilt_phi, gxmin = vld(pk->omin[LOOP_X]), gxmax = vld(pk->omax[LOOP_X]);
+    tilt = vsel((v4m)(tilt < gxmin), gxmin, vsel((v4m)(tilt > gxmax), gxmax, tilt));
+    v4d theta_ref = vneg(tilt);
+    v4d uz = pid_pack(pk, LOOP_Z, vld(pk->rz), x[ST_ZQ], x[ST_ZQD], &ps[LOOP_Z]);
+    v4d ct = vsel((v4m)(cth > vset(0.5)), cth, vset(0.5));
+    v4d ttot = (vld(pk->mg) + uz) / ct;
+    v4d tau = pid_pack(pk, LOOP_THETA, theta_ref, x[ST_TH], x[ST_THD], &ps[LOOP_THETA]);
+    v4d ul = pid_pack(pk, LOOP_L, vld(pk->rl), l, x[ST_LD], &ps[LOOP_L]);
+
+    // mixer.c's mixer_mix
+    v4d tmax = vld(pk->tmax), tmax2 = vld(pk->tmax2);
+    v4d mean = ttot / vset(4.0), diff = tau / vld(pk->d4);
+    v4m lim = (v4m)(vabs(diff) > tmax2);
+    diff = vsel(lim, (v4d)(((v4m)tmax2 & ~(v4m)vset(-0.0)) | ((v4m)diff & (v4m)vset(-0.0))), diff);
+    v4d lo = vabs(diff), hi = tmax - vabs(diff);
+    v4m mlo = (v4m)(mean < lo), mhi = (v4m)(mean > hi) & ~mlo;
+    lim |= mlo | mhi;
+    mean = vsel(mlo, lo, vsel(mhi, hi, mean));
+    v4d t01 = mean - diff, t23 = mean + diff;
+
+    // sim.c's control_apply: a finite command, then the actuator limits
+    v4d csum = zero + t01 + t01 + t23 + t23 + ul;
+    ok &= vfinite(csum);
+    v4m mixer_lim = lim;
+    v4m c01lo = (v4m)(t01 < zero), c01hi = (v4m)(t01 > tmax), c23lo = (v4m)(t23 < zero),
+        c23hi = (v4m)(t23 > tmax);
+    v4m sat = lim | c01lo | c01hi | c23lo | c23hi;
+    t01 = vsel(c01lo, zero, vsel(c01hi, tmax, t01));
+    t23 = vsel(c23lo, zero, vsel(c23hi, tmax, t23));
+    v4d rmax = vld(pk->rmax);
+    ul = vsel((v4m)(ul < vneg(rmax)), vneg(rmax), ul);
+    ul = vsel((v4m)(ul > rmax), rmax, ul);
+    // saturation going on or off starts or ends an event: the scalar code's
+    ok &= ~(sat ^ sat_on);
+    // stage_statistics: the open saturation event goes on (its end, its peak, the worst)
+    v4d tmaxu = vsel((v4m)(t01 > t23), t01, t23);
+    v4d peak = vld(pk->ev_peak), worst = vld(pk->ev_worst);
+    peak = vsel((v4m)(tmaxu > peak), tmaxu, peak);
+    worst = vsel((v4m)(peak > worst), peak, worst);
+    v4d sat_run = vsel(sat, vld(pk->sat_run) + h, zero);
+
+    // the tension at the new state: a rope that would push goes to the scalar code
+    PackConst cn = c;
+    cn.t[0] = cn.t[1] = t01;
+    cn.t[2] = cn.t[3] = t23;
+    cn.ul = ul;
+    v4d k1[ST_COUNT];
+    v4d q = derivs(&cn, x, sth, cth, sph, cph, k1);
+    v4d ksum = zero;
+    for (int i = 0; i < ST_COUNT; i++) {
+        ksum = ksum + k1[i];
+    }
+    ok &= vfinite(q) & vfinite(ksum) & (v4m)(q >= zero);
+
+    // the safety rules that apply, each broken when its margin is negative
+    v4d phi = x[ST_PHI], aphi = vabs(phi);
+    v4m attached = vtrue(pk->attached);
+    v4m off_pad = (v4m)(vabs(x[ST_XQ] - vld(pk->pad_x)) > vld(pk->pad_r));
+    v4m broken = attached &
+                 ((v4m)(vld(pk->swing_max) - aphi < zero) | (v4m)(q - vld(pk->tension_min) < zero));
+    broken |= (v4m)(vld(pk->tension_max) - q < zero);
+    broken |= (v4m)(vld(pk->tilt_max) - vabs(x[ST_TH]) < zero);
+    broken |= ground & off_pad & (v4m)((x[ST_ZQ] - vld(pk->ground_z)) - vld(pk->alt_min) < zero);
+    broken |= (v4m)(vld(pk->sat_max) - sat_run < zero);
+    ok &= ~broken;
+
+    // keep the quiet lanes' step
+    v4m keep = in & ok;
+    for (int k = 0; k < LOOP_COUNT; k++) {
+        pid_keep(pk, k, keep, &ps[k]);
+    }
+#define KEEPV(f, v) vst(pk->f, vsel(keep, (v), vld(pk->f)))
+    v4d qold = vld(pk->q);
+    KEEPV(meas_q, qold);
+    KEEPV(q, q);
+    KEEPV(step, step);
+    KEEPV(t[0], t01);
+    KEEPV(t[1], t01);
+    KEEPV(t[2], t23);
+    KEEPV(t[3], t23);
+    KEEPV(ul, ul);
+    KEEPV(theta_ref, theta_ref);
+    KEEPV(ttot, ttot);
+    KEEPV(tau, tau);
+    KEEPV(mixer_lim, vflag(mixer_lim));
+    KEEPV(sat_time, sat_time);
+    KEEPV(sat_run, sat_run);
+    v4m ev = keep & sat_on;
+    vst(pk->ev_t1, vsel(ev, t, vld(pk->ev_t1)));
+    vst(pk->ev_peak, vsel(ev, peak, vld(pk->ev_peak)));
+    vst(pk->ev_worst, vsel(ev, worst, vld(pk->ev_worst)));
+    for (int i = 0; i < ST_COUNT; i++) {
+        KEEPV(x[i], x[i]);
+        KEEPV(k1[i], k1[i]);
+    }
+    // stage_statistics
+    v4d qmin = vld(pk->q_min), qmax = vld(pk->q_max), pmax = vld(pk->phi_absmax);
+    KEEPV(q_min, vsel((v4m)(q < qmin), q, qmin));
+    KEEPV(q_max, vsel((v4m)(q > qmax), q, qmax));
+    KEEPV(phi_absmax, vsel((v4m)(pmax > aphi), pmax, aphi));
+    v4d err[LOOP_COUNT] = {
+        [LOOP_X] = x[ST_XQ] - vld(pk->rx), [LOOP_Z] = x[ST_ZQ] - vld(pk->rz),
+        [LOOP_THETA] = x[ST_TH],           [LOOP_PHI] = phi,
+        [LOOP_L] = l - vld(pk->rl),
+    };
+    for (int k = 0; k < LOOP_COUNT; k++) {
+        v4m settled = (v4m)(vabs(err[k]) <= vset(sim_settle_band[k]));
+        KEEPV(settled[k], vflag(settled));
+        vst(pk->settle[k], vsel(keep & ~settled, t, vld(pk->settle[k])));
+    }
+#undef KEEPV
+    unsigned out = 0;
+    for (int j = 0; j < W; j++) {
+        out |= pk->in[j] && ok[j] == 0 ? 1u << j : 0u;
+        pk->nstep[j] += pk->in[j] && ok[j] != 0;
+    }
+    return out;
+}
+
+// rk4_pack alone, for flights whose step is plain but not quiet: the state after the step
+KINLINE void pack_integrate(const Pack *pk, Trig trig, bool avx2, double xn_out[ST_COUNT][W]) {
+    PackConst c;
+    pack_const(pk, &c);
+    v4d x[ST_COUNT];
+    rk4_pack(pk, &c, trig, avx2, x);
+    for (int i = 0; i < ST_COUNT; i++) {
+        vst(xn_out[i], x[i]);
+    }
+}
+
+// the kernels for each machine
+#define KERNELS(sfx, attr, avx2)                                                                   \
+    static attr unsigned pack_step_##sfx(Pack *pk, Trig trig, double xn[ST_COUNT][W]) {            \
+        return pack_step(pk, trig, avx2, xn);                                                      \
+    }                                                                                              \
+    static attr void pack_integrate_##sfx(const Pack *pk, Trig trig, double xn[ST_COUNT][W]) {     \
+        pack_integrate(pk, trig, avx2, xn);                                                        \
+    }
+KERNELS(generic, , false)
+#if defined(__x86_64__)
+KERNELS(sse2, , false) // the baseline x86-64 build is SSE2
+#elif BATCH_X86
+KERNELS(sse2, __attribute__((target("sse2"))), false)
+#endif
+#if BATCH_X86
+KERNELS(avx2, __attribute__((target("avx2"))), true)
+#endif
+
+static unsigned kern_step(const SimBatch *b, Pack *pk, double xn[ST_COUNT][W]) {
+    Trig trig = (Trig)b->trig;
+    switch (b->isa) {
+#if BATCH_X86
+    case SIMBATCH_ISA_AVX2:
+        return pack_step_avx2(pk, trig, xn);
+    case SIMBATCH_ISA_SSE2:
+        return pack_step_sse2(pk, trig, xn);
+#endif
+    default:
+        return pack_step_generic(pk, trig, xn);
+    }
+}
+
+static void kern_integrate(const SimBatch *b, const Pack *pk, double xn[ST_COUNT][W]) {
+    Trig trig = (Trig)b->trig;
+    switch (b->isa) {
+#if BATCH_X86
+    case SIMBATCH_ISA_AVX2:
+        pack_integrate_avx2(pk, trig, xn);
+        return;
+    case SIMBATCH_ISA_SSE2:
+        pack_integrate_sse2(pk, trig, xn);
+        return;
+#endif
+    default:
+        pack_integrate_generic(pk, trig, xn);
+    }
+}
+
+// --- between a Sim and a lane --------------------------------------------------------------
+
+// the open saturation event (NULL: none open, or pushed out of the log)
+static Event *sat_event(Sim *sim) {
+    unsigned long seq1 = sim->log.open_seq[EV_SATURATION];
+    return seq1 == 0 ? NULL : (Event *)sim_event(sim, seq1 - 1);
+}
+
+// no event is open but the saturation event while the actuators are at a limit (a quiet
+// step does not start or end one)
+static bool events_quiet(const Sim *sim) {
+    for (int k = 0; k < EV_KIND_COUNT; k++) {
+        if (k != EV_SATURATION && sim->log.open_seq[k] != 0) {
+            return false;
+        }
+    }
+    bool open = sim->log.open_seq[EV_SATURATION] != 0;
+    return open == sim->saturated && (!open || sat_event((Sim *)sim) != NULL);
+}
+
+// the flight's steps are plain and the pack's vector step can do all that sim_step does
+// after the integration: its own cascade at every step, no delay, noise, wind or scenario at
+// work, nothing held open, nothing that pauses
+static bool pack_eligible(const Sim *sim) {
+    const Disturb *d = &sim->def.disturb;
+    const Scenario *sc = &sim->def.scenario;
+    bool scenario_idle =
+        sc->nsteps == 0 || sim->manual || sim->hold || sim->player.step >= sc->nsteps;
+    bool armed = !sim->released && !sim->manual && sim->player.step < sc->nsteps &&
+                 sc->steps[sim->player.step].until == SCN_UNTIL_TOUCHDOWN;
+    return sim->kind == CTRL_PID && sim->ctrl.ops == &cascade_ops &&
+           sim->ctrl.self == (void *)&sim->store && sim->ctrl_every == 1 && sim->delay_s == 0 &&
+           sim->delay_u == 0 && !sim->noisy && d->noise_q == 0.0 && d->wind[0] == 0.0 &&
+           d->wind[1] == 0.0 && d->ngusts == 0 && d->turb_sigma == 0.0 && !sim->pause_control &&
+           !sim->paused && !sim->def.tension_check && scenario_idle && !armed && !sim->winch_cut &&
+           sim->touchdown_now < 0.0 && sim->low_q_time == 0.0 && !sim->touchdown_seen &&
+           events_quiet(sim) && sim_step_plain(sim);
+}
+
+// flight sim into lane j: what the integration needs (all a plain step needs)
+static void lane_load_model(Pack *pk, int j, const Sim *sim) {
+    for (int i = 0; i < ST_COUNT; i++) {
+        pk->x[i][j] = sim->x[i];
+        pk->k1[i][j] = sim->k1[i];
     }
     for (int i = 0; i < 4; i++) {
-        ln->t[i][j] = sim->u.u[IN_T1 + i];
+        pk->t[i][j] = sim->u.u[IN_T1 + i];
     }
-    ln->ul[j] = sim->u.u[IN_UL];
-    ln->d[j] = sim->p.d;
-    ln->omega[j] = sim->p.winch_omega;
-    ln->g[j] = sim->p.g;
-    ln->h[j] = sim->def.dt;
-    ln->mu[j] = sim->dc.mu;
-    ln->inv_mq[j] = sim->dc.inv_mq;
-    ln->inv_mp[j] = sim->dc.inv_mp;
-    ln->inv_iq[j] = sim->dc.inv_iq;
+    pk->ul[j] = sim->u.u[IN_UL];
+    pk->d[j] = sim->p.d;
+    pk->omega[j] = sim->p.winch_omega;
+    pk->g[j] = sim->p.g;
+    pk->h[j] = sim->def.dt;
+    pk->mu[j] = sim->dc.mu;
+    pk->inv_mq[j] = sim->dc.inv_mq;
+    pk->inv_mp[j] = sim->dc.inv_mp;
+    pk->inv_iq[j] = sim->dc.inv_iq;
 }
 
-// the vector path over flights idx[0..m-1] (all plain): integrate four at a time (the last
-// group filled up with copies of its first flight), then each flight's own end of the step
-static void step_vector(SimBatch *b, const int *idx, int m) {
-    Lanes ln;
-    for (int g = 0; g < m; g += BATCH_W) {
-        int w = m - g < BATCH_W ? m - g : BATCH_W;
-        for (int j = 0; j < BATCH_W; j++) {
-            lane_load(&ln, j, &b->sims[idx[g + (j < w ? j : 0)]]);
+// flight sim into lane j as its state of record (pack_eligible(sim))
+static void lane_enter(Pack *pk, int j, Sim *sim) {
+    const Params *p = &sim->p;
+    const SafetyLimits *sl = &sim->def.safety;
+    const Cascade *cs = &sim->store.cascade;
+    lane_load_model(pk, j, sim);
+    pk->q[j] = sim->q;
+    pk->meas_q[j] = sim->meas_q;
+    pk->step[j] = (double)sim->step;
+    pk->mg[j] = (p->m_q + p->m_p) * p->g;
+    pk->d4[j] = 4.0 * p->d;
+    pk->tmax[j] = p->thrust_max;
+    pk->tmax2[j] = p->thrust_max / 2.0;
+    pk->rmax[j] = p->winch_rate_max;
+    pk->lmin[j] = p->length_min;
+    pk->lmax[j] = p->length_max;
+    pk->ground[j] = p->ground ? 1.0 : 0.0;
+    pk->floor_z[j] = p->ground_z + p->gear;
+    pk->ground_z[j] = p->ground_z;
+    pk->rx[j] = sim->ref.x;
+    pk->rz[j] = sim->ref.z;
+    pk->rl[j] = sim->ref.l;
+    pk->cdt[j] = sim->def.control_dt;
+    for (int k = 0; k < LOOP_COUNT; k++) {
+        const Pid *pid = &cs->loop[k];
+        const PidGains *g = &pid->g;
+        pk->kp[k][j] = g->kp;
+        pk->ki[k][j] = g->ki;
+        pk->kd[k][j] = g->kd;
+        pk->omin[k][j] = g->out_min;
+        pk->omax[k][j] = g->out_max;
+        pk->tf[k][j] = g->tf;
+        pk->alpha[k][j] = sim->def.control_dt / (g->tf + sim->def.control_dt);
+        pk->iterm[k][j] = pid->iterm;
+        pk->dterm[k][j] = pid->dterm;
+        pk->primed[k][j] = pid->primed ? 1.0 : 0.0;
+        pk->l_ref[k][j] = pid->last.ref;
+        pk->l_meas[k][j] = pid->last.meas;
+        pk->l_p[k][j] = pid->last.p;
+        pk->l_i[k][j] = pid->last.i;
+        pk->l_d[k][j] = pid->last.d;
+        pk->l_out[k][j] = pid->last.out;
+        pk->l_sat[k][j] = pid->last.saturated ? 1.0 : 0.0;
+        pk->l_frozen[k][j] = pid->last.frozen ? 1.0 : 0.0;
+        pk->settle[k][j] = sim->stats.settle[k];
+        pk->settled[k][j] = sim->stats.settled[k] ? 1.0 : 0.0;
+    }
+    pk->theta_ref[j] = cs->theta_ref;
+    pk->ttot[j] = cs->ttot;
+    pk->tau[j] = cs->tau;
+    pk->mixer_lim[j] = cs->mixer_limited ? 1.0 : 0.0;
+    pk->sat_on[j] = sim->saturated ? 1.0 : 0.0;
+    pk->sat_time[j] = sim->stats.sat_time;
+    pk->sat_run[j] = sim->sat_run;
+    const Event *e = sat_event(sim);
+    pk->ev_t1[j] = e != NULL ? e->t1 : 0.0;
+    pk->ev_peak[j] = e != NULL ? e->peak : 0.0;
+    pk->ev_worst[j] = sim->log.worst[EV_SATURATION];
+    pk->q_min[j] = sim->stats.q_min;
+    pk->q_max[j] = sim->stats.q_max;
+    pk->phi_absmax[j] = sim->stats.phi_absmax;
+    pk->swing_max[j] = sl->swing_max;
+    pk->tension_min[j] = sl->tension_min;
+    pk->tension_max[j] = sl->tension_max;
+    pk->tilt_max[j] = sl->tilt_max;
+    pk->alt_min[j] = sl->altitude_min;
+    pk->pad_x[j] = sim->def.pad_x;
+    pk->pad_r[j] = sl->pad_radius;
+    pk->sat_max[j] = sl->saturation_time_max;
+    pk->attached[j] = sim->released ? 0.0 : 1.0;
+    pk->in[j] = true;
+    pk->nstep[j] = 0;
+}
+
+// lane j back into its flight sim, which is then its state of record again: exactly what
+// sim_step would have left after the quiet steps the lane took
+static void lane_leave(Pack *pk, int j, Sim *sim) {
+    pk->in[j] = false;
+    if (pk->nstep[j] == 0) {
+        return; // nothing happened since it came in
+    }
+    Cascade *cs = &sim->store.cascade;
+    for (int i = 0; i < ST_COUNT; i++) {
+        sim->x[i] = pk->x[i][j];
+        sim->k1[i] = pk->k1[i][j];
+    }
+    for (int i = ST_COUNT; i < X_COUNT; i++) {
+        sim->k1[i] = 0.0;
+    }
+    dyn_payload_to_x(&sim->s, sim->x + X_XP);
+    sim->step = (long)pk->step[j];
+    for (int i = 0; i < 4; i++) {
+        sim->u.u[IN_T1 + i] = pk->t[i][j];
+    }
+    sim->u.u[IN_UL] = pk->ul[j];
+    sim->cmd = sim->u;
+    sim->q = pk->q[j];
+    sim->meas = sim->s;
+    sim->meas_q = pk->meas_q[j];
+    sim->r = sim->s.s[ST_L];
+    sim->rdot = sim->s.s[ST_LD];
+    sim->landed = false;
+    sim->wind[0] = sim->wind[1] = 0.0;
+    for (int k = 0; k < LOOP_COUNT; k++) {
+        Pid *pid = &cs->loop[k];
+        pid->iterm = pk->iterm[k][j];
+        pid->dterm = pk->dterm[k][j];
+        pid->primed = pk->primed[k][j] != 0.0;
+        pid->last = (PidTerms){
+            .ref = pk->l_ref[k][j],
+            .meas = pk->l_meas[k][j],
+            .p = pk->l_p[k][j],
+            .i = pk->l_i[k][j],
+            .d = pk->l_d[k][j],
+            .out = pk->l_out[k][j],
+            .saturated = pk->l_sat[k][j] != 0.0,
+            .frozen = pk->l_frozen[k][j] != 0.0,
+        };
+        sim->stats.settle[k] = pk->settle[k][j];
+        sim->stats.settled[k] = pk->settled[k][j] != 0.0;
+    }
+    cs->theta_ref = pk->theta_ref[j];
+    cs->ttot = pk->ttot[j];
+    cs->tau = pk->tau[j];
+    cs->mixer_limited = pk->mixer_lim[j] != 0.0;
+    sim->saturated = pk->sat_on[j] != 0.0;
+    sim->stats.sat_time = pk->sat_time[j];
+    sim->sat_run = pk->sat_run[j];
+    Event *e = sat_event(sim);
+    if (e != NULL) {
+        e->t1 = pk->ev_t1[j];
+        e->peak = pk->ev_peak[j];
+        sim->log.worst[EV_SATURATION] = pk->ev_worst[j];
+    }
+    sim->stats.q_min = pk->q_min[j];
+    sim->stats.q_max = pk->q_max[j];
+    sim->stats.phi_absmax = pk->phi_absmax[j];
+}
+
+// --- stepping ------------------------------------------------------------------------------
+
+// the lane's flight, or NULL past the end of the batch
+static Sim *lane_sim(SimBatch *b, int p, int j) {
+    int i = p * W + j;
+    return i < b->n ? &b->sims[i] : NULL;
+}
+
+// finish the step of sim, integrated into xn's lane j, by the scalar code
+static void finish_scalar(Sim *sim, double xn[ST_COUNT][W], int j) {
+    State before = sim->s;
+    for (int i = 0; i < ST_COUNT; i++) {
+        sim->x[i] = xn[i][j];
+    }
+    sim_step_integrated(sim, &before);
+}
+
+// one step of pack p's running flights: the quiet ones in the pack, the other plain ones
+// integrated together and finished by the scalar code, the rest by sim_step
+static void step_pack(SimBatch *b, int p, SimBatchCount *cnt) {
+    Pack *pk = &b->packs[p];
+    unsigned plain = 0, scalar = 0; // lanes out of the pack
+    for (int j = 0; j < W; j++) {
+        Sim *sim = lane_sim(b, p, j);
+        if (sim == NULL || sim->status != SIM_OK || pk->in[j]) {
+            continue;
         }
-        rk4_lanes(&ln, b->fast_trig);
-        for (int j = 0; j < w; j++) {
-            Sim *sim = &b->sims[idx[g + j]];
-            State before = sim->s;
-            for (int i = 0; i < ST_COUNT; i++) {
-                sim->x[i] = ln.x[i][j];
+        if (b->vector && pack_eligible(sim)) {
+            lane_enter(pk, j, sim);
+        } else if (b->vector && sim_step_plain(sim)) {
+            plain |= 1u << j;
+        } else {
+            scalar |= 1u << j;
+        }
+    }
+    double xn[ST_COUNT][W];
+    if (pk->in[0] || pk->in[1] || pk->in[2] || pk->in[3]) {
+        unsigned back = kern_step(b, pk, xn);
+        for (int j = 0; j < W; j++) {
+            if (back >> j & 1u) {
+                // not quiet: the scalar code finishes this step from the integrated state
+                Sim *sim = lane_sim(b, p, j);
+                lane_leave(pk, j, sim);
+                finish_scalar(sim, xn, j);
+                cnt->vec++;
+            } else if (pk->in[j]) {
+                cnt->vec++;
+                cnt->pack++;
             }
-            sim_step_integrated(sim, &before);
+        }
+    }
+    if (plain != 0) {
+        // the plain flights out of the pack: integrated together in a scratch pack (the lanes
+        // without one carry a copy)
+        Pack scratch;
+        int first = __builtin_ctz(plain);
+        for (int j = 0; j < W; j++) {
+            lane_load_model(&scratch, j, lane_sim(b, p, (plain >> j & 1u) ? j : first));
+        }
+        kern_integrate(b, &scratch, xn);
+        for (int j = 0; j < W; j++) {
+            if (plain >> j & 1u) {
+                finish_scalar(lane_sim(b, p, j), xn, j);
+                cnt->vec++;
+            }
+        }
+    }
+    for (int j = 0; j < W; j++) {
+        if (scalar >> j & 1u) {
+            sim_step(lane_sim(b, p, j));
+            cnt->sca++;
         }
     }
 }
 
-#endif
+// one step of flight i alone (its pack is not wholly in the caller's range): out of its pack,
+// integrated on the vector path when plain
+static void step_one(SimBatch *b, int i, SimBatchCount *cnt) {
+    Sim *sim = &b->sims[i];
+    Pack *pk = &b->packs[i / W];
+    if (pk->in[i % W]) {
+        lane_leave(pk, i % W, sim);
+    }
+    if (sim->status != SIM_OK) {
+        return;
+    }
+    if (b->vector && sim_step_plain(sim)) {
+        Pack scratch;
+        double xn[ST_COUNT][W];
+        for (int j = 0; j < W; j++) {
+            lane_load_model(&scratch, j, sim);
+        }
+        kern_integrate(b, &scratch, xn);
+        finish_scalar(sim, xn, 0);
+        cnt->vec++;
+        return;
+    }
+    sim_step(sim);
+    cnt->sca++;
+}
 
-int simbatch_step_range(SimBatch *b, int from, int to, unsigned long long *vec,
-                        unsigned long long *sca) {
+int simbatch_step_range(SimBatch *b, int from, int to, SimBatchCount *out) {
+    SimBatchCount c = {0}, *cnt = &c; // counted here, not in the caller's (shared) line
+    int i = from;
+    while (i < to) {
+        int p = i / W, end = p * W + W < b->n ? p * W + W : b->n;
+        if (i == p * W && end <= to) {
+            step_pack(b, p, cnt);
+            i = end;
+        } else {
+            step_one(b, i, cnt);
+            i++;
+        }
+    }
+    out->vec += c.vec;
+    out->sca += c.sca;
+    out->pack += c.pack;
     int running = 0;
-#if BATCH_X86
-    enum { CHUNK = 64 };
-    int idx[CHUNK], m = 0;
-#endif
-    for (int i = from; i < to; i++) {
-        Sim *sim = &b->sims[i];
-        if (sim->status != SIM_OK) {
-            continue;
-        }
-#if BATCH_X86
-        if (b->vector && sim_step_plain(sim)) {
-            idx[m++] = i;
-            if (m == CHUNK) {
-                step_vector(b, idx, m);
-                *vec += (unsigned long long)m;
-                m = 0;
-            }
-            continue;
-        }
-#endif
-        sim_step(sim);
-        *sca += 1;
-    }
-#if BATCH_X86
-    if (m > 0) {
-        step_vector(b, idx, m);
-        *vec += (unsigned long long)m;
-    }
-#endif
-    for (int i = from; i < to; i++) {
-        running += b->sims[i].status == SIM_OK;
+    for (int k = from; k < to; k++) {
+        running += b->sims[k].status == SIM_OK;
     }
     return running;
 }
 
-int simbatch_run_range(SimBatch *b, int from, int to, long steps, unsigned long long *vec,
-                       unsigned long long *sca) {
-    // a few flights at a time through all the steps, so that their data stays in cache
-    enum { GROUP = 8 };
+int simbatch_run_range(SimBatch *b, int from, int to, long steps, SimBatchCount *out) {
+    SimBatchCount c = {0}, *cnt = &c;
+    // a few packs at a time through all the steps, so that their data stays in cache
+    enum { GROUP = 2 * W };
     for (int g = from; g < to; g += GROUP) {
         int end = to - g < GROUP ? to : g + GROUP;
         for (long k = 0; k < steps; k++) {
-            if (simbatch_step_range(b, g, end, vec, sca) == 0) {
+            if (simbatch_step_range(b, g, end, cnt) == 0) {
                 break;
             }
         }
     }
+    out->vec += c.vec;
+    out->sca += c.sca;
+    out->pack += c.pack;
     int running = 0;
     for (int i = from; i < to; i++) {
         running += b->sims[i].status == SIM_OK;
@@ -268,20 +876,31 @@ int simbatch_run_range(SimBatch *b, int from, int to, long steps, unsigned long 
     return running;
 }
 
+static void count_add(SimBatch *b, const SimBatchCount *c) {
+    b->steps_vec += c->vec;
+    b->steps_sca += c->sca;
+    b->steps_pack += c->pack;
+}
+
 int simbatch_run(SimBatch *b, long steps) {
-    unsigned long long vec = 0, sca = 0;
-    int running = simbatch_run_range(b, 0, b->n, steps, &vec, &sca);
-    b->steps_vec += vec;
-    b->steps_sca += sca;
+    SimBatchCount c = {0};
+    int running = simbatch_run_range(b, 0, b->n, steps, &c);
+    count_add(b, &c);
     return running;
 }
 
 int simbatch_step(SimBatch *b) {
-    unsigned long long vec = 0, sca = 0;
-    int running = simbatch_step_range(b, 0, b->n, &vec, &sca);
-    b->steps_vec += vec;
-    b->steps_sca += sca;
+    SimBatchCount c = {0};
+    int running = simbatch_step_range(b, 0, b->n, &c);
+    count_add(b, &c);
     return running;
+}
+
+void simbatch_share(const SimBatch *b, int k, int parts, int *from, int *to) {
+    int npacks = (b->n + W - 1) / W;
+    int p0 = (int)((long)npacks * k / parts), p1 = (int)((long)npacks * (k + 1) / parts);
+    *from = p0 * W < b->n ? p0 * W : b->n;
+    *to = p1 * W < b->n ? p1 * W : b->n;
 }
 
 int simbatch_init(SimBatch *b, const SimDef *defs, int n, SimBatchPath path, char *err,
@@ -291,24 +910,35 @@ int simbatch_init(SimBatch *b, const SimDef *defs, int n, SimBatchPath path, cha
         snprintf(err, errsz, "a batch needs at least one flight (got %d)", n);
         return -1;
     }
-    if (path == SIMBATCH_PATH_VECTOR && !simbatch_vector_available()) {
-        snprintf(err, errsz, "the vector path needs AVX2, which this machine does not have");
-        return -1;
-    }
+    int npacks = (n + W - 1) / W;
     Sim *sims = calloc((size_t)n, sizeof *sims);
-    if (sims == NULL) {
+    Pack *packs = aligned_alloc(_Alignof(Pack), (size_t)npacks * sizeof *packs);
+    if (sims == NULL || packs == NULL) {
         snprintf(err, errsz, "out of memory for %d flights", n);
+        free(sims);
+        free(packs);
         return -1;
     }
+    memset(packs, 0, (size_t)npacks * sizeof *packs);
     for (int i = 0; i < n; i++) {
         if (sim_init(&sims[i], &defs[i]) != 0) {
             snprintf(err, errsz, "flight %d: %s", i, sims[i].reason);
             free(sims);
+            free(packs);
             return -1;
         }
     }
+    // lanes out of a pack compute on numbers too: start them all from the pack's first flight
+    for (int p = 0; p < npacks; p++) {
+        for (int j = 0; j < W; j++) {
+            lane_enter(&packs[p], j, &sims[p * W]);
+            packs[p].in[j] = false;
+        }
+    }
     *b = (SimBatch){.sims = sims,
+                    .packs = packs,
                     .n = n,
+                    .isa = simbatch_isa_best(),
                     .vector = path == SIMBATCH_PATH_VECTOR ||
                               (path == SIMBATCH_PATH_AUTO && simbatch_vector_available())};
     return 0;
@@ -316,37 +946,77 @@ int simbatch_init(SimBatch *b, const SimDef *defs, int n, SimBatchPath path, cha
 
 void simbatch_free(SimBatch *b) {
     free(b->sims);
+    free(b->packs);
     *b = (SimBatch){0};
+}
+
+void simbatch_sync(SimBatch *b) {
+    for (int i = 0; i < b->n; i++) {
+        Pack *pk = &b->packs[i / W];
+        if (pk->in[i % W]) {
+            lane_leave(pk, i % W, &b->sims[i]);
+        }
+    }
 }
 
 void simbatch_reset(SimBatch *b) {
     for (int i = 0; i < b->n; i++) {
+        b->packs[i / W].in[i % W] = false; // the Sim starts over: nothing to keep
         sim_reset(&b->sims[i]);
     }
-    b->steps_vec = b->steps_sca = 0;
+    b->steps_vec = b->steps_sca = b->steps_pack = 0;
 }
 
 bool simbatch_fast_trig_available(void) {
-#if defined(QT_HAVE_SLEEF)
-    return simbatch_vector_available();
-#else
-    return false;
-#endif
+    return BATCH_SLEEF && simbatch_vector_available();
+}
+
+int simbatch_set_trig(SimBatch *b, SimBatchTrig trig) {
+    if (trig == SIMBATCH_TRIG_SLEEF &&
+        !(b->vector && simbatch_fast_trig_available() && b->isa == SIMBATCH_ISA_AVX2)) {
+        return -1;
+    }
+    if (trig != SIMBATCH_TRIG_LIBM && !b->vector) {
+        return -1;
+    }
+    b->trig = trig;
+    b->fast_trig = trig == SIMBATCH_TRIG_SLEEF;
+    return 0;
 }
 
 int simbatch_set_fast_trig(SimBatch *b, bool on) {
-    if (on && !(b->vector && simbatch_fast_trig_available())) {
+    return simbatch_set_trig(b, on ? SIMBATCH_TRIG_SLEEF : SIMBATCH_TRIG_LIBM);
+}
+
+int simbatch_set_isa(SimBatch *b, SimBatchIsa isa) {
+    bool ok = isa == SIMBATCH_ISA_GENERIC;
+#if defined(__x86_64__)
+    ok |= isa == SIMBATCH_ISA_SSE2;
+#elif BATCH_X86
+    ok |= isa == SIMBATCH_ISA_SSE2 && __builtin_cpu_supports("sse2");
+#endif
+    ok |= isa == SIMBATCH_ISA_AVX2 && simbatch_vector_available();
+    if (!ok || (b->trig == SIMBATCH_TRIG_SLEEF && isa != SIMBATCH_ISA_AVX2)) {
         return -1;
     }
-    b->fast_trig = on;
+    b->isa = isa;
     return 0;
 }
 
 Sim *simbatch_sim(SimBatch *b, int i) {
+    Pack *pk = &b->packs[i / W];
+    if (pk->in[i % W]) {
+        lane_leave(pk, i % W, &b->sims[i]);
+    }
     return &b->sims[i];
 }
 
 double simbatch_vector_share(const SimBatch *b) {
     unsigned long long all = b->steps_vec + b->steps_sca;
     return all > 0 ? (double)b->steps_vec / (double)all : 0.0;
+}
+
+double simbatch_pack_share(const SimBatch *b) {
+    unsigned long long all = b->steps_vec + b->steps_sca;
+    return all > 0 ? (double)b->steps_pack / (double)all : 0.0;
 }

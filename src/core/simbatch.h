@@ -1,19 +1,30 @@
 // Many flights stepped together: N runs of one config, each with its own SimDef (parameters,
 // initial state, references, seed), for campaigns, training and reinforcement learning.
 //
-// One physics, two speeds. Each flight is a whole Sim, and everything but the integration of
-// the common case is the Sim's own code: controller, limits, events, safety, statistics,
-// scenario and contacts run per flight exactly as sim_step runs them. The integration of a
-// step is vectorised, four flights to an AVX2 register (chosen at run time, so the baseline
-// x86-64 build runs everywhere), for the flights whose step is plain (sim_internal.h
-// sim_step_plain: taut rope, no drag or wind, no rotor lag, closed-form tension, first-order
-// winch, no rope damping); the rest take sim_step itself, the scalar path, for that step, and
-// come back when they are plain again. The vector path does the same operations in the same
-// order as dynamics.c (no FMA contraction) with the same trig (libm's sin and cos, per lane),
-// so a flight's trajectory, events and results are bit for bit those of its Sim stepped alone.
+// One physics, two speeds. Each flight is a whole Sim, and the common case is vectorised four
+// flights to a pack:
+//  - a flight whose step is plain and quiet (sim_internal.h sim_step_plain, and besides: its
+//    own PID cascade at every step, no delay, noise, wind or scenario at work, no event open)
+//    lives in its pack: the pack's arrays (structure of arrays, four lanes) are its state of
+//    record across steps, and the whole step (RK4, contact and length checks, the cascade,
+//    the mixer, the actuator limits, the tension, the statistics, the safety margins and the
+//    divergence checks) runs on the four lanes at once with its Sim left behind;
+//  - a lane whose step turns out not quiet (it would touch the ground, go slack, saturate, hit
+//    a limit or a safety rule, or is not finite) keeps nothing of the vector step's end: its
+//    Sim is brought up to date, takes the integrated state and finishes the step with the
+//    scalar code (sim.c), which owns every event; it comes back into its pack at the first
+//    step that is quiet again;
+//  - a flight that is plain but not quiet (a scenario playing, noise, delays, a network) is
+//    integrated in a scratch pack and finished by the scalar code; any other takes sim_step.
+// The kernels do the same operations in the same order as dynamics.c, pid.c, mixer.c and
+// sim.c (no FMA contraction) with the same trig (libm's sin and cos, per lane), so a flight's
+// trajectory, events and results are bit for bit those of its Sim stepped alone. They are
+// built for AVX2, SSE2 and no particular machine, chosen at run time (simbatch_set_isa).
 //
 // Threads: simbatch_step_range and simbatch_run_range on disjoint ranges may run on different
-// threads at once (the flights share nothing); everything else from one thread at a time.
+// threads at once when the ranges split no pack of four (simbatch_share gives such ranges;
+// each thread then writes only its own packs and Sims); everything else from one thread at a
+// time.
 //
 // Use (a VecEnv steps one step at a time and reads each flight between steps; a campaign runs
 // whole flights):
@@ -25,6 +36,8 @@
 //   simbatch_run(&b, sim_steps_total(s));  // or whole flights at once
 //   simbatch_free(&b);
 // A flight that stops (crash, divergence, abort) stays stopped until simbatch_reset.
+// simbatch_sim brings the flight's Sim up to date (and takes it out of its pack until the next
+// step): read flights through it, not through b->sims.
 #pragma once
 
 #include <stdbool.h>
@@ -36,27 +49,65 @@
 typedef enum {
     SIMBATCH_PATH_AUTO,   // the vector path where the machine has AVX2, else scalar
     SIMBATCH_PATH_SCALAR, // sim_step for every flight
-    SIMBATCH_PATH_VECTOR, // the vector path (simbatch_init fails without AVX2)
+    SIMBATCH_PATH_VECTOR, // the vector path (on the best kernels the machine runs)
     SIMBATCH_PATH_COUNT
 } SimBatchPath;
 
 // "auto", "scalar", "vector"
 extern const char *const simbatch_path_names[SIMBATCH_PATH_COUNT];
 
+// the kernels of the vector path: the same code built for no particular machine, for SSE2
+// (every x86-64) and for AVX2
+typedef enum {
+    SIMBATCH_ISA_GENERIC,
+    SIMBATCH_ISA_SSE2,
+    SIMBATCH_ISA_AVX2,
+    SIMBATCH_ISA_COUNT
+} SimBatchIsa;
+
+// "generic", "sse2", "avx2"
+extern const char *const simbatch_isa_names[SIMBATCH_ISA_COUNT];
+
+// the trig of the vector path: libm's per lane (bit for bit the Sim's, the default), SLEEF's
+// vector sincos (AVX2 kernels; close, not equal), or none (sin v = v, cos v = 1 - v^2/2: a
+// bench-only ceiling that shows what the trig costs, not a model to fly)
+typedef enum {
+    SIMBATCH_TRIG_LIBM,
+    SIMBATCH_TRIG_SLEEF,
+    SIMBATCH_TRIG_NONE,
+    SIMBATCH_TRIG_COUNT
+} SimBatchTrig;
+
+// "libm", "sleef", "none"
+extern const char *const simbatch_trig_names[SIMBATCH_TRIG_COUNT];
+
 typedef struct {
-    Sim *sims;                    // the flights, n of them (owned)
-    int n;                        // number of flights
-    bool vector;                  // the vector path is in use
-    bool fast_trig;               // the vector path takes SLEEF's trig (not bit-identical)
-    unsigned long long steps_vec; // flight-steps integrated on the vector path
-    unsigned long long steps_sca; // flight-steps taken on the scalar path
+    Sim *sims;                     // the flights, n of them (owned; read through simbatch_sim)
+    struct SimBatchPack *packs;    // their packs of four (owned, simbatch.c)
+    int n;                         // number of flights
+    bool vector;                   // the vector path is in use
+    bool fast_trig;                // trig is SIMBATCH_TRIG_SLEEF
+    SimBatchIsa isa;               // the kernels in use
+    SimBatchTrig trig;             // the trig in use
+    unsigned long long steps_vec;  // flight-steps integrated on the vector path
+    unsigned long long steps_sca;  // flight-steps taken on the scalar path
+    unsigned long long steps_pack; // of steps_vec, those run whole in a pack
 } SimBatch;
+
+// flight-steps by path, one thread's share (simbatch_step_range)
+typedef struct {
+    unsigned long long vec, sca, pack;
+} SimBatchCount;
+
+// the best kernels this machine runs; any thread
+SimBatchIsa simbatch_isa_best(void);
 
 // the machine can run the vector path (AVX2); any thread.
 bool simbatch_vector_available(void);
 
 // set up n >= 1 flights from defs[0..n-1] (copied; what they point to, such as open-loop rows
-// or a network, must outlive the batch) on the given path. Allocates about 130 kB a flight.
+// or a network, must outlive the batch) on the given path, with the best kernels of the
+// machine. Allocates about 130 kB a flight.
 // Returns 0, or -1 with a reason in err (naming the flight) and nothing to free.
 int simbatch_init(SimBatch *b, const SimDef *defs, int n, SimBatchPath path, char *err,
                   size_t errsz);
@@ -72,10 +123,13 @@ void simbatch_reset(SimBatch *b);
 int simbatch_step(SimBatch *b);
 
 // one step of the running flights from..to-1 (0 <= from <= to <= n), for one thread's share;
-// the path counters are added to *vec and *sca (the caller sums them into b). Returns the
-// number of those flights still SIM_OK.
-int simbatch_step_range(SimBatch *b, int from, int to, unsigned long long *vec,
-                        unsigned long long *sca);
+// the path counters are added to *cnt (the caller sums them into b). Returns the number of
+// those flights still SIM_OK.
+int simbatch_step_range(SimBatch *b, int from, int to, SimBatchCount *cnt);
+
+// part k of parts (0 <= k < parts) of the batch's flights, [*from, *to), split at packs so
+// that the parts may step on different threads at once
+void simbatch_share(const SimBatch *b, int k, int parts, int *from, int *to);
 
 // steps steps of every running flight, a few flights at a time through all the steps (their
 // data stays in cache: much faster than simbatch_step in a loop for a large batch, and the same
@@ -84,12 +138,22 @@ int simbatch_run(SimBatch *b, long steps);
 
 // simbatch_run over flights from..to-1, for one thread's share (counters as
 // simbatch_step_range)
-int simbatch_run_range(SimBatch *b, int from, int to, long steps, unsigned long long *vec,
-                       unsigned long long *sca);
+int simbatch_run_range(SimBatch *b, int from, int to, long steps, SimBatchCount *cnt);
 
 // SLEEF's vector sincos can replace libm's on the vector path (built with SLEEF, AVX2); any
 // thread.
 bool simbatch_fast_trig_available(void);
+
+// the vector path's trig (see SimBatchTrig). Returns 0, or -1 when the path or the kernels
+// cannot take it (SLEEF: the AVX2 kernels built with SLEEF; none: the vector path).
+int simbatch_set_trig(SimBatch *b, SimBatchTrig trig);
+
+// the vector path's kernels. Returns 0, or -1 when the machine cannot run them (or SLEEF's
+// trig is on and they are not AVX2).
+int simbatch_set_isa(SimBatch *b, SimBatchIsa isa);
+
+// every flight's Sim brought up to date (as simbatch_sim does for one)
+void simbatch_sync(SimBatch *b);
 
 // the vector path takes SLEEF's vector sincos (on) or libm's per lane (off, the default).
 // SLEEF's is within an ulp of libm's but not equal to it, so with it on a flight's trajectory
@@ -104,3 +168,6 @@ Sim *simbatch_sim(SimBatch *b, int i);
 
 // share of flight-steps on the vector path so far, 0..1 (0 before any step)
 double simbatch_vector_share(const SimBatch *b);
+
+// share of flight-steps run whole in a pack (the state of record in its arrays) so far
+double simbatch_pack_share(const SimBatch *b);
