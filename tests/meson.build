@@ -14,7 +14,7 @@ core_suites = {
   'scenarios': [config_dep],
   'outputs': [config_dep],
   'network': [config_dep],
-  'simbatch': [config_dep],
+  'simbatch': [config_dep, dependency('threads')],
 }
 foreach name, deps : core_suites
   exe = executable('test_' + name, 'test_' + name + '.c',
@@ -24,6 +24,15 @@ foreach name, deps : core_suites
   )
   test(name, exe, suite: 'core', timeout: 120)
 endforeach
+# the batch's parts on threads at once (the case alone, for the threads suite under TSan)
+test('simbatch_threads', executable('test_simbatch_threads', 'test_simbatch.c',
+    include_directories: inc,
+    c_args: test_args,
+    dependencies: [config_dep, dependency('threads')],
+  ),
+  args: ['threads_match'],
+  suite: ['core', 'threads'],
+)
 
 # the module walls: every #include against the table in check_includes.sh
 test('check_includes', find_program('check_includes.sh'),

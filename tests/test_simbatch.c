@@ -2,6 +2,7 @@
 // multiple of the vector width) with mixed parameters, some going slack, some on the ground,
 // some with wind and noise, flown 10 s together and one by one, compared bit for bit at every
 // step: state, status, events and statistics.
+#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -208,14 +209,13 @@ static void test_scalar_path_matches(void) {
     ENSURE(share == 0.0 && pack == 0.0);
 }
 
-// with SLEEF's trig the vector path stays within 1e-9 of the scalar Sim over 10 s
-static void test_fast_trig_close(void) {
-    if (!simbatch_fast_trig_available()) {
-        h_skipped = 1;
-        return;
-    }
+// with SLEEF's trig, or the stages' trig by rotation, the vector path stays within 1e-9 of
+// the scalar Sim over 10 s (the flights read now and then, so they stay in their packs)
+static int trig_close(SimBatchTrig trig) {
     SimDef base;
-    ENSURE(load_family(0, &base) == 0);
+    if (load_family(0, &base) != 0) {
+        return -1;
+    }
     Rng r;
     rng_seed(&r, 11, 7);
     static SimDef defs[FLIGHTS];
@@ -228,20 +228,22 @@ static void test_fast_trig_close(void) {
     }
     SimBatch b;
     char err[256];
-    ENSURE(simbatch_init(&b, defs, FLIGHTS, SIMBATCH_PATH_VECTOR, err, sizeof err) == 0);
-    ENSURE(simbatch_set_fast_trig(&b, true) == 0);
+    if (simbatch_init(&b, defs, FLIGHTS, SIMBATCH_PATH_VECTOR, err, sizeof err) != 0) {
+        return -1;
+    }
     Sim *alone = calloc(FLIGHTS, sizeof *alone);
-    ENSURE(alone != NULL);
-    for (int k = 0; k < FLIGHTS; k++) {
-        ENSURE(sim_init(&alone[k], &defs[k]) == 0);
+    int rc = alone != NULL && simbatch_set_trig(&b, trig) == 0 ? 0 : -1;
+    for (int k = 0; rc == 0 && k < FLIGHTS; k++) {
+        rc = sim_init(&alone[k], &defs[k]);
     }
     double worst = 0.0;
     bool differs = false;
-    for (long s = 0; s < sim_steps_total(&alone[0]); s++) {
+    long steps = rc == 0 ? sim_steps_total(&alone[0]) : 0;
+    for (long s = 0; s < steps; s++) {
         simbatch_step(&b);
         for (int k = 0; k < FLIGHTS; k++) {
             sim_step(&alone[k]);
-            for (int i = 0; i < ST_COUNT; i++) {
+            for (int i = 0; (s + 1) % 500 == 0 && i < ST_COUNT; i++) {
                 double d = fabs(simbatch_sim(&b, k)->x[i] - alone[k].x[i]);
                 worst = d > worst ? d : worst;
                 differs |= d != 0.0;
@@ -250,8 +252,21 @@ static void test_fast_trig_close(void) {
     }
     free(alone);
     simbatch_free(&b);
-    ENSURE(differs);       // it is another trig
-    ENSURE(worst <= 1e-9); // and the same physics
+    fprintf(stderr, "  %s: largest difference %.3g\n", simbatch_trig_names[trig], worst);
+    // another trig, and the same physics
+    return rc == 0 && differs && worst <= 1e-9 ? 0 : -1;
+}
+
+static void test_fast_trig_close(void) {
+    if (!simbatch_fast_trig_available()) {
+        h_skipped = 1;
+        return;
+    }
+    ENSURE(trig_close(SIMBATCH_TRIG_SLEEF) == 0);
+}
+
+static void test_rotate_trig_close(void) {
+    ENSURE(trig_close(SIMBATCH_TRIG_ROTATE) == 0);
 }
 
 // simbatch_run (groups of flights through all the steps) ends where stepping all does
@@ -286,6 +301,64 @@ static void test_run_matches_steps(void) {
     ENSURE(ok);
 }
 
+// one thread's part of a batch (test_threads_match)
+typedef struct {
+    SimBatch *b;
+    int from, to;
+    SimBatchCount cnt;
+} Part;
+
+static void *run_part(void *arg) {
+    Part *pt = arg;
+    simbatch_run_range(pt->b, pt->from, pt->to, 3000, &pt->cnt);
+    return NULL;
+}
+
+// the batch split at packs over three threads (one part not a whole number of groups) ends
+// where one thread does
+static void test_threads_match(void) {
+    SimDef base[NFAM];
+    for (int f = 0; f < NFAM; f++) {
+        ENSURE(load_family(f, &base[f]) == 0);
+    }
+    Rng r;
+    rng_seed(&r, 13, 7);
+    static SimDef defs[FLIGHTS];
+    for (int k = 0; k < FLIGHTS; k++) {
+        int f;
+        draw(&r, base, &defs[k], &f);
+    }
+    SimBatch a, b;
+    char err[256];
+    ENSURE(simbatch_init(&a, defs, FLIGHTS, SIMBATCH_PATH_VECTOR, err, sizeof err) == 0);
+    ENSURE(simbatch_init(&b, defs, FLIGHTS, SIMBATCH_PATH_VECTOR, err, sizeof err) == 0);
+    simbatch_run(&a, 3000);
+    enum { PARTS = 3 };
+    Part pt[PARTS];
+    pthread_t th[PARTS];
+    int started = 0;
+    for (int k = 0; k < PARTS; k++) {
+        pt[k] = (Part){.b = &b};
+        simbatch_share(&b, k, PARTS, &pt[k].from, &pt[k].to);
+        ENSURE(pt[k].from % 4 == 0 && pt[k].from < pt[k].to);
+        started += pthread_create(&th[k], NULL, run_part, &pt[k]) == 0;
+    }
+    ENSURE(started == PARTS);
+    unsigned long long vec = 0, pack = 0;
+    for (int k = 0; k < PARTS; k++) {
+        pthread_join(th[k], NULL);
+        vec += pt[k].cnt.vec;
+        pack += pt[k].cnt.pack;
+    }
+    bool ok = vec == a.steps_vec && pack == a.steps_pack && pt[PARTS - 1].to == FLIGHTS;
+    for (int k = 0; ok && k < FLIGHTS; k++) {
+        ok = same(simbatch_sim(&a, k), simbatch_sim(&b, k), k, 3000);
+    }
+    simbatch_free(&a);
+    simbatch_free(&b);
+    ENSURE(ok);
+}
+
 // a bad flight is named; nothing is left to free
 static void test_init_errors(void) {
     SimDef d[2] = {simdef_defaults(), simdef_defaults()};
@@ -303,7 +376,9 @@ static const TestCase cases[] = {
     {"packs_keep_state", test_packs_keep_state},
     {"scalar_path_matches", test_scalar_path_matches},
     {"fast_trig_close", test_fast_trig_close},
+    {"rotate_trig_close", test_rotate_trig_close},
     {"run_matches_steps", test_run_matches_steps},
+    {"threads_match", test_threads_match},
     {"init_errors", test_init_errors},
     {0},
 };

@@ -31,7 +31,8 @@ static const char bench_usage[] =
     "--batch N times N flights of the config stepped together (core/simbatch.h) instead: each\n"
     "flight its own seed and x reference, --steps steps of each (default 2000), on the scalar\n"
     "path; the vector path (AVX2 kernels) on one thread and on --threads T threads (default\n"
-    "2); with SLEEF's vector trig on both; with no trig at all (a ceiling: not the model); and\n"
+    "2); with SLEEF's vector trig and with the stages' trig by rotation (rotate) on both; with no "
+    "trig at all (a ceiling: not the model); and\n"
     "on the SSE2 and generic kernels. The rows alternate run by run; each prints M\n"
     "flight-steps/s, the ratio to the scalar path (and to one thread), and the shares of\n"
     "flight-steps integrated on the vector path and run whole in packs.\n";
@@ -105,6 +106,8 @@ static int bench_batch(const Config *cfg, int n, long steps, long repeat, int th
         {"vector", SIMBATCH_PATH_VECTOR, SIMBATCH_ISA_AVX2, SIMBATCH_TRIG_LIBM, 0},
         {"sleef", SIMBATCH_PATH_VECTOR, SIMBATCH_ISA_AVX2, SIMBATCH_TRIG_SLEEF, 1},
         {"sleef", SIMBATCH_PATH_VECTOR, SIMBATCH_ISA_AVX2, SIMBATCH_TRIG_SLEEF, 0},
+        {"rotate", SIMBATCH_PATH_VECTOR, SIMBATCH_ISA_AVX2, SIMBATCH_TRIG_ROTATE, 1},
+        {"rotate", SIMBATCH_PATH_VECTOR, SIMBATCH_ISA_AVX2, SIMBATCH_TRIG_ROTATE, 0},
         {"no-trig", SIMBATCH_PATH_VECTOR, SIMBATCH_ISA_AVX2, SIMBATCH_TRIG_NONE, 1},
         {"vector", SIMBATCH_PATH_VECTOR, SIMBATCH_ISA_SSE2, SIMBATCH_TRIG_LIBM, 1},
         {"vector", SIMBATCH_PATH_VECTOR, SIMBATCH_ISA_GENERIC, SIMBATCH_TRIG_LIBM, 1},

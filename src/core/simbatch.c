@@ -31,6 +31,7 @@ const char *const simbatch_trig_names[SIMBATCH_TRIG_COUNT] = {
     [SIMBATCH_TRIG_LIBM] = "libm",
     [SIMBATCH_TRIG_SLEEF] = "sleef",
     [SIMBATCH_TRIG_NONE] = "none",
+    [SIMBATCH_TRIG_ROTATE] = "rotate",
 };
 
 bool simbatch_vector_available(void) {
@@ -90,6 +91,8 @@ typedef struct __attribute__((aligned(64))) SimBatchPack {
     double l_ref[LOOP_COUNT][W], l_meas[LOOP_COUNT][W], l_p[LOOP_COUNT][W], l_i[LOOP_COUNT][W],
         l_d[LOOP_COUNT][W], l_out[LOOP_COUNT][W], l_sat[LOOP_COUNT][W], l_frozen[LOOP_COUNT][W];
     double theta_ref[W], ttot[W], tau[W], mixer_lim[W];
+    // sin and cos of theta and phi at the state (for TRIG_ROTATE)
+    double sth[W], cth[W], sph[W], cph[W];
     // an actuator at a limit: the flag, its times, and the open saturation event's end, peak
     // and the worst of its kind (while the flag is on)
     double sat_on[W], sat_time[W], sat_run[W], ev_t1[W], ev_peak[W], ev_worst[W];
@@ -140,7 +143,7 @@ KINLINE v4m vtrue(const double *p) {
 }
 
 // which trig a kernel takes
-typedef enum { TRIG_LIBM, TRIG_SLEEF, TRIG_NONE } Trig;
+typedef enum { TRIG_LIBM, TRIG_SLEEF, TRIG_NONE, TRIG_ROTATE } Trig;
 
 #if defined(QT_HAVE_SLEEF) && BATCH_X86
 #include <immintrin.h>
@@ -165,7 +168,7 @@ KINLINE void vsincos(Trig trig, bool avx2, v4d v, v4d *s, v4d *c) {
         return;
     }
 #if BATCH_SLEEF
-    if (trig == TRIG_SLEEF && avx2) {
+    if ((trig == TRIG_SLEEF || trig == TRIG_ROTATE) && avx2) {
         SleefPair4 r = Sleef_sincosd4_u10avx2((__m256d)v);
         *s = (v4d)r.x;
         *c = (v4d)r.y;
@@ -234,8 +237,37 @@ KINLINE void pack_const(const Pack *pk, PackConst *c) {
     c->inv_iq = vld(pk->inv_iq);
 }
 
-// rk4.h's rk4_step over the pack's lanes from x with k1: the state after the step in xn
-KINLINE void rk4_pack(const Pack *pk, const PackConst *c, Trig trig, bool avx2, v4d *xn) {
+// sin and cos of a + d from s = sin a, c = cos a, for a small d (|d| < 0.05: the series'
+// next terms are below 1e-20)
+KINLINE void vrotate(v4d s, v4d c, v4d d, v4d *sd, v4d *cd) {
+    v4d d2 = d * d;
+    v4d sn = d * (vset(1.0) -
+                  d2 * (vset(1.0 / 6.0) - d2 * (vset(1.0 / 120.0) - d2 * vset(1.0 / 5040.0))));
+    v4d cs = vset(1.0) -
+             d2 * (vset(0.5) -
+                   d2 * (vset(1.0 / 24.0) - d2 * (vset(1.0 / 720.0) - d2 * vset(1.0 / 40320.0))));
+    *sd = s * cs + c * sn;
+    *cd = c * cs - s * sn;
+}
+
+// the stage's trig: by rotation from the state's (TRIG_ROTATE, when every lane moved little),
+// else taken
+KINLINE void stage_sincos(Trig trig, bool avx2, const v4d *sc0, v4d v, v4d d, int which, v4d *s,
+                          v4d *c) {
+    if (trig == TRIG_ROTATE && sc0 != NULL) {
+        v4m small = (v4m)(vabs(d) < vset(0.05));
+        if ((small[0] & small[1] & small[2] & small[3]) != 0) {
+            vrotate(sc0[2 * which], sc0[2 * which + 1], d, s, c);
+            return;
+        }
+    }
+    vsincos(trig, avx2, v, s, c);
+}
+
+// rk4.h's rk4_step over the pack's lanes from x with k1: the state after the step in xn;
+// sc0 (NULL: none) the trig of theta and phi at x, for TRIG_ROTATE
+KINLINE void rk4_pack(const Pack *pk, const PackConst *c, Trig trig, bool avx2, const v4d *sc0,
+                      v4d *xn) {
     static const double a[4] = RK4_A, b[4] = RK4_B;
     v4d h = vld(pk->h);
     v4d x[ST_COUNT], k[ST_COUNT], acc[ST_COUNT], xs[ST_COUNT];
@@ -250,8 +282,8 @@ KINLINE void rk4_pack(const Pack *pk, const PackConst *c, Trig trig, bool avx2, 
             xs[i] = x[i] + ah * k[i];
         }
         v4d sth, cth, sph, cph;
-        vsincos(trig, avx2, xs[ST_TH], &sth, &cth);
-        vsincos(trig, avx2, xs[ST_PHI], &sph, &cph);
+        stage_sincos(trig, avx2, sc0, xs[ST_TH], ah * k[ST_TH], 0, &sth, &cth);
+        stage_sincos(trig, avx2, sc0, xs[ST_PHI], ah * k[ST_PHI], 1, &sph, &cph);
         derivs(c, xs, sth, cth, sph, cph, k);
         for (int i = 0; i < ST_COUNT; i++) {
             acc[i] = acc[i] + vset(b[st]) * k[i];
@@ -319,7 +351,8 @@ KINLINE unsigned pack_step(Pack *pk, Trig trig, bool avx2, double xn_out[ST_COUN
     PackConst c;
     pack_const(pk, &c);
     v4d x[ST_COUNT];
-    rk4_pack(pk, &c, trig, avx2, x);
+    v4d sc0[4] = {vld(pk->sth), vld(pk->cth), vld(pk->sph), vld(pk->cph)};
+    rk4_pack(pk, &c, trig, avx2, sc0, x);
     for (int i = 0; i < ST_COUNT; i++) {
         vst(xn_out[i], x[i]);
     }
@@ -439,6 +472,10 @@ KINLINE unsigned pack_step(Pack *pk, Trig trig, bool avx2, double xn_out[ST_COUN
     KEEPV(ttot, ttot);
     KEEPV(tau, tau);
     KEEPV(mixer_lim, vflag(mixer_lim));
+    KEEPV(sth, sth);
+    KEEPV(cth, cth);
+    KEEPV(sph, sph);
+    KEEPV(cph, cph);
     KEEPV(sat_time, sat_time);
     KEEPV(sat_run, sat_run);
     v4m ev = keep & sat_on;
@@ -478,7 +515,7 @@ KINLINE void pack_integrate(const Pack *pk, Trig trig, bool avx2, double xn_out[
     PackConst c;
     pack_const(pk, &c);
     v4d x[ST_COUNT];
-    rk4_pack(pk, &c, trig, avx2, x);
+    rk4_pack(pk, &c, trig, avx2, NULL, x);
     for (int i = 0; i < ST_COUNT; i++) {
         vst(xn_out[i], x[i]);
     }
@@ -642,6 +679,10 @@ static void lane_enter(Pack *pk, int j, Sim *sim) {
     pk->ttot[j] = cs->ttot;
     pk->tau[j] = cs->tau;
     pk->mixer_lim[j] = cs->mixer_limited ? 1.0 : 0.0;
+    pk->sth[j] = sin(sim->x[ST_TH]);
+    pk->cth[j] = cos(sim->x[ST_TH]);
+    pk->sph[j] = sin(sim->x[ST_PHI]);
+    pk->cph[j] = cos(sim->x[ST_PHI]);
     pk->sat_on[j] = sim->saturated ? 1.0 : 0.0;
     pk->sat_time[j] = sim->stats.sat_time;
     pk->sat_run[j] = sim->sat_run;

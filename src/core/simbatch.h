@@ -69,16 +69,20 @@ typedef enum {
 extern const char *const simbatch_isa_names[SIMBATCH_ISA_COUNT];
 
 // the trig of the vector path: libm's per lane (bit for bit the Sim's, the default), SLEEF's
-// vector sincos (AVX2 kernels; close, not equal), or none (sin v = v, cos v = 1 - v^2/2: a
-// bench-only ceiling that shows what the trig costs, not a model to fly)
+// vector sincos (AVX2 kernels; close, not equal), none (sin v = v, cos v = 1 - v^2/2: a
+// bench-only ceiling that shows what the trig costs, not a model to fly), or rotate: in a
+// pack, the RK4 stages' sin and cos by the angle-sum rule from the state's (a short series
+// for the small angle a stage moves), taken only at the state (SLEEF's with the AVX2 kernels
+// built with it, else libm's): a quarter of the trig, close to the Sim's, not equal
 typedef enum {
     SIMBATCH_TRIG_LIBM,
     SIMBATCH_TRIG_SLEEF,
     SIMBATCH_TRIG_NONE,
+    SIMBATCH_TRIG_ROTATE,
     SIMBATCH_TRIG_COUNT
 } SimBatchTrig;
 
-// "libm", "sleef", "none"
+// "libm", "sleef", "none", "rotate"
 extern const char *const simbatch_trig_names[SIMBATCH_TRIG_COUNT];
 
 typedef struct {
