@@ -379,9 +379,14 @@ KINLINE unsigned pack_step(Pack *pk, Trig trig, bool avx2, double xn_out[ST_COUN
     v4m ground = vtrue(pk->ground);
     v4d payz = x[ST_ZQ] - l * cph;
     ok &= ~ground | ((v4m)(x[ST_ZQ] > vld(pk->floor_z)) & (v4m)(payz >= vld(pk->ground_z)));
-    // the rope inside its length limits (so neither they nor the winch cut act)
+    // sim.c's stage_rope_limits: a rope at a length limit is held there; one moving outward
+    // is stopped by an impulse, the scalar code's
     v4d lmin = vld(pk->lmin), lmax = vld(pk->lmax);
-    ok &= (v4m)(l < lmax) & (v4m)(l > lmin);
+    v4m atmax = (v4m)(l >= lmax), atlim = atmax | (v4m)(l <= lmin);
+    v4m outward = (atmax & (v4m)(x[ST_LD] > zero)) | (~atmax & (v4m)(x[ST_LD] < zero));
+    ok &= ~(atlim & outward);
+    l = vsel(atlim, vsel(atmax, lmax, lmin), l);
+    x[ST_L] = l;
 
     // the cascade (control.c's cascade_fly, no values given) on the true state
     PidStep ps[LOOP_COUNT];
@@ -419,6 +424,10 @@ KINLINE unsigned pack_step(Pack *pk, Trig trig, bool avx2, double xn_out[ST_COUN
     v4d rmax = vld(pk->rmax);
     ul = vsel((v4m)(ul < vneg(rmax)), vneg(rmax), ul);
     ul = vsel((v4m)(ul > rmax), rmax, ul);
+    // no feed beyond the length limits; a real command stopped there is an event
+    v4m cut = ((v4m)(l >= lmax) & (v4m)(ul > zero)) | ((v4m)(l <= lmin) & (v4m)(ul < zero));
+    ok &= ~(cut & (v4m)(vabs(ul) > vset(1e-6)));
+    ul = vsel(cut, zero, ul);
     // saturation going on or off starts or ends an event: the scalar code's
     ok &= ~(sat ^ sat_on);
     // stage_statistics: the open saturation event goes on (its end, its peak, the worst)
@@ -590,20 +599,19 @@ static bool events_quiet(const Sim *sim) {
 }
 
 // the flight's steps are plain and the pack's vector step can do all that sim_step does
-// after the integration: its own cascade at every step, no delay, noise, wind or scenario at
-// work, nothing held open, nothing that pauses
+// after the integration: its own cascade at every step, no delay, noise or wind, no scenario
+// step waiting for the touchdown (a scenario's references are lane_scenario's), not resting on
+// the ground (each step there is a contact), nothing held open, nothing that pauses
 static bool pack_eligible(const Sim *sim) {
     const Disturb *d = &sim->def.disturb;
     const Scenario *sc = &sim->def.scenario;
-    bool scenario_idle =
-        sc->nsteps == 0 || sim->manual || sim->hold || sim->player.step >= sc->nsteps;
     bool armed = !sim->released && !sim->manual && sim->player.step < sc->nsteps &&
                  sc->steps[sim->player.step].until == SCN_UNTIL_TOUCHDOWN;
     return sim->kind == CTRL_PID && sim->ctrl.ops == &cascade_ops &&
            sim->ctrl.self == (void *)&sim->store && sim->ctrl_every == 1 && sim->delay_s == 0 &&
            sim->delay_u == 0 && !sim->noisy && d->noise_q == 0.0 && d->wind[0] == 0.0 &&
            d->wind[1] == 0.0 && d->ngusts == 0 && d->turb_sigma == 0.0 && !sim->pause_control &&
-           !sim->paused && !sim->def.tension_check && scenario_idle && !armed && !sim->winch_cut &&
+           !sim->paused && !sim->def.tension_check && !armed && !sim->winch_cut && !sim->landed &&
            sim->touchdown_now < 0.0 && sim->low_q_time == 0.0 && !sim->touchdown_seen &&
            events_quiet(sim) && sim_step_plain(sim);
 }
@@ -734,6 +742,7 @@ static void lane_leave(Pack *pk, int j, Sim *sim) {
     sim->r = sim->s.s[ST_L];
     sim->rdot = sim->s.s[ST_LD];
     sim->landed = false;
+    sim->ref = (Reference){.x = pk->rx[j], .z = pk->rz[j], .l = pk->rl[j]};
     sim->wind[0] = sim->wind[1] = 0.0;
     for (int k = 0; k < LOOP_COUNT; k++) {
         Pid *pid = &cs->loop[k];
@@ -773,6 +782,11 @@ static void lane_leave(Pack *pk, int j, Sim *sim) {
 
 // --- stepping ------------------------------------------------------------------------------
 
+// the flight of a lane known to have one
+static Sim *lane_flight(SimBatch *b, int p, int j) {
+    return &b->sims[p * W + j];
+}
+
 // the lane's flight, or NULL past the end of the batch
 static Sim *lane_sim(SimBatch *b, int p, int j) {
     int i = p * W + j;
@@ -786,6 +800,28 @@ static void finish_scalar(Sim *sim, double xn[ST_COUNT][W], int j) {
         sim->x[i] = xn[i][j];
     }
     sim_step_integrated(sim, &before);
+}
+
+// the references of lane j's scenario at the end of the step the lane is about to take, into
+// the lane (sim's player goes on with them): false when a scenario step begins or ends in
+// that step (its actions are the scalar code's), and nothing is changed
+static bool lane_scenario(Pack *pk, int j, Sim *sim) {
+    const Scenario *sc = &sim->def.scenario;
+    if (sc->nsteps == 0 || sim->manual || sim->hold || sim->player.step >= sc->nsteps) {
+        return true;
+    }
+    ScnPlayer pl = sim->player;
+    Reference ref = {.x = pk->rx[j], .z = pk->rz[j], .l = pk->rl[j]};
+    // sim_time after the step; the touchdown is not armed in a pack (pack_eligible)
+    const ScnStep *st = scn_advance(&pl, sc, (pk->step[j] + 1.0) * pk->h[j], false, &ref);
+    if (st != NULL || pl.step != sim->player.step) {
+        return false;
+    }
+    sim->player = pl;
+    pk->rx[j] = ref.x;
+    pk->rz[j] = ref.z;
+    pk->rl[j] = ref.l;
+    return true;
 }
 
 // one step of pack p's running flights: the quiet ones in the pack, the other plain ones
@@ -806,13 +842,26 @@ static void step_pack(SimBatch *b, int p, SimBatchCount *cnt) {
             scalar |= 1u << j;
         }
     }
+    // a scenario playing: its references for this step, or the lane leaves for a step that
+    // begins or ends
+    for (int j = 0; j < W; j++) {
+        if (pk->in[j] && !lane_scenario(pk, j, lane_flight(b, p, j))) {
+            Sim *sim = lane_flight(b, p, j);
+            lane_leave(pk, j, sim);
+            if (sim_step_plain(sim)) {
+                plain |= 1u << j;
+            } else {
+                scalar |= 1u << j;
+            }
+        }
+    }
     double xn[ST_COUNT][W];
     if (pk->in[0] || pk->in[1] || pk->in[2] || pk->in[3]) {
         unsigned back = kern_step(b, pk, xn);
         for (int j = 0; j < W; j++) {
             if (back >> j & 1u) {
                 // not quiet: the scalar code finishes this step from the integrated state
-                Sim *sim = lane_sim(b, p, j);
+                Sim *sim = lane_flight(b, p, j);
                 lane_leave(pk, j, sim);
                 finish_scalar(sim, xn, j);
                 cnt->vec++;
@@ -828,19 +877,19 @@ static void step_pack(SimBatch *b, int p, SimBatchCount *cnt) {
         Pack scratch;
         int first = __builtin_ctz(plain);
         for (int j = 0; j < W; j++) {
-            lane_load_model(&scratch, j, lane_sim(b, p, (plain >> j & 1u) ? j : first));
+            lane_load_model(&scratch, j, lane_flight(b, p, (plain >> j & 1u) ? j : first));
         }
         kern_integrate(b, &scratch, xn);
         for (int j = 0; j < W; j++) {
             if (plain >> j & 1u) {
-                finish_scalar(lane_sim(b, p, j), xn, j);
+                finish_scalar(lane_flight(b, p, j), xn, j);
                 cnt->vec++;
             }
         }
     }
     for (int j = 0; j < W; j++) {
         if (scalar >> j & 1u) {
-            sim_step(lane_sim(b, p, j));
+            sim_step(lane_flight(b, p, j));
             cnt->sca++;
         }
     }
