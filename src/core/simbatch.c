@@ -325,21 +325,73 @@ KINLINE v4d pid_pack(const Pack *pk, int k, v4d ref, v4d meas, v4d rate, PidStep
     return out;
 }
 
-// loop k's update o kept in the lanes of keep
-KINLINE void pid_keep(Pack *pk, int k, v4m keep, const PidStep *o) {
-#define KEEP(f, v) vst(pk->f[k], vsel(keep, (v), vld(pk->f[k])))
-    KEEP(l_ref, o->ref);
-    KEEP(l_meas, o->meas);
-    KEEP(l_p, o->p);
-    KEEP(l_i, o->iterm);
-    KEEP(l_d, o->dterm);
-    KEEP(l_out, o->out);
-    KEEP(l_sat, vflag(o->sat));
-    KEEP(l_frozen, vflag(o->frozen));
-    KEEP(dterm, o->dterm);
-    KEEP(iterm, o->inext);
-    KEEP(primed, vset(1.0));
-#undef KEEP
+// what a pack's step keeps, in the lanes of keep
+typedef struct {
+    v4m keep, ev; // the lanes kept; of those, the ones whose saturation event goes on
+    v4d q, step, t, t01, t23, ul, theta_ref, ttot, tau, mixer_lim, sc[4], sat_time, sat_run;
+    v4d peak, worst, aphi;
+    const v4d *x, *k1;
+    const PidStep *ps;
+    v4m settled[LOOP_COUNT];
+} PackKeep;
+
+// store v into dst in the lanes of m (masked), or in all of them
+KINLINE void vkeep(double *dst, v4m m, bool masked, v4d v) {
+    vst(dst, masked ? vsel(m, v, vld(dst)) : v);
+}
+
+// the step's end kept (masked: only in the lanes of kv->keep; else in all four)
+KINLINE void pack_keep(Pack *pk, const PackKeep *kv, bool masked) {
+    v4m m = kv->keep;
+    for (int k = 0; k < LOOP_COUNT; k++) {
+        const PidStep *o = &kv->ps[k];
+        vkeep(pk->l_ref[k], m, masked, o->ref);
+        vkeep(pk->l_meas[k], m, masked, o->meas);
+        vkeep(pk->l_p[k], m, masked, o->p);
+        vkeep(pk->l_i[k], m, masked, o->iterm);
+        vkeep(pk->l_d[k], m, masked, o->dterm);
+        vkeep(pk->l_out[k], m, masked, o->out);
+        vkeep(pk->l_sat[k], m, masked, vflag(o->sat));
+        vkeep(pk->l_frozen[k], m, masked, vflag(o->frozen));
+        vkeep(pk->dterm[k], m, masked, o->dterm);
+        vkeep(pk->iterm[k], m, masked, o->inext);
+        vkeep(pk->primed[k], m, masked, vset(1.0));
+    }
+    vkeep(pk->meas_q, m, masked, vld(pk->q));
+    vkeep(pk->q, m, masked, kv->q);
+    vkeep(pk->step, m, masked, kv->step);
+    vkeep(pk->t[0], m, masked, kv->t01);
+    vkeep(pk->t[1], m, masked, kv->t01);
+    vkeep(pk->t[2], m, masked, kv->t23);
+    vkeep(pk->t[3], m, masked, kv->t23);
+    vkeep(pk->ul, m, masked, kv->ul);
+    vkeep(pk->theta_ref, m, masked, kv->theta_ref);
+    vkeep(pk->ttot, m, masked, kv->ttot);
+    vkeep(pk->tau, m, masked, kv->tau);
+    vkeep(pk->mixer_lim, m, masked, kv->mixer_lim);
+    vkeep(pk->sth, m, masked, kv->sc[0]);
+    vkeep(pk->cth, m, masked, kv->sc[1]);
+    vkeep(pk->sph, m, masked, kv->sc[2]);
+    vkeep(pk->cph, m, masked, kv->sc[3]);
+    vkeep(pk->sat_time, m, masked, kv->sat_time);
+    vkeep(pk->sat_run, m, masked, kv->sat_run);
+    // the saturation event only where it is open
+    vst(pk->ev_t1, vsel(kv->ev, kv->t, vld(pk->ev_t1)));
+    vst(pk->ev_peak, vsel(kv->ev, kv->peak, vld(pk->ev_peak)));
+    vst(pk->ev_worst, vsel(kv->ev, kv->worst, vld(pk->ev_worst)));
+    for (int i = 0; i < ST_COUNT; i++) {
+        vkeep(pk->x[i], m, masked, kv->x[i]);
+        vkeep(pk->k1[i], m, masked, kv->k1[i]);
+    }
+    // stage_statistics
+    v4d q = kv->q, qmin = vld(pk->q_min), qmax = vld(pk->q_max), pmax = vld(pk->phi_absmax);
+    vkeep(pk->q_min, m, masked, vsel((v4m)(q < qmin), q, qmin));
+    vkeep(pk->q_max, m, masked, vsel((v4m)(q > qmax), q, qmax));
+    vkeep(pk->phi_absmax, m, masked, vsel((v4m)(pmax > kv->aphi), pmax, kv->aphi));
+    for (int k = 0; k < LOOP_COUNT; k++) {
+        vkeep(pk->settled[k], m, masked, vflag(kv->settled[k]));
+        vst(pk->settle[k], vsel(m & ~kv->settled[k], kv->t, vld(pk->settle[k])));
+    }
 }
 
 // one whole step of the pack's lanes: the integration, then everything sim_step does after
@@ -462,55 +514,42 @@ KINLINE unsigned pack_step(Pack *pk, Trig trig, bool avx2, double xn_out[ST_COUN
     broken |= (v4m)(vld(pk->sat_max) - sat_run < zero);
     ok &= ~broken;
 
-    // keep the quiet lanes' step
+    // keep the quiet lanes' step: every lane's stored whole in the common case
     v4m keep = in & ok;
-    for (int k = 0; k < LOOP_COUNT; k++) {
-        pid_keep(pk, k, keep, &ps[k]);
-    }
-#define KEEPV(f, v) vst(pk->f, vsel(keep, (v), vld(pk->f)))
-    v4d qold = vld(pk->q);
-    KEEPV(meas_q, qold);
-    KEEPV(q, q);
-    KEEPV(step, step);
-    KEEPV(t[0], t01);
-    KEEPV(t[1], t01);
-    KEEPV(t[2], t23);
-    KEEPV(t[3], t23);
-    KEEPV(ul, ul);
-    KEEPV(theta_ref, theta_ref);
-    KEEPV(ttot, ttot);
-    KEEPV(tau, tau);
-    KEEPV(mixer_lim, vflag(mixer_lim));
-    KEEPV(sth, sth);
-    KEEPV(cth, cth);
-    KEEPV(sph, sph);
-    KEEPV(cph, cph);
-    KEEPV(sat_time, sat_time);
-    KEEPV(sat_run, sat_run);
-    v4m ev = keep & sat_on;
-    vst(pk->ev_t1, vsel(ev, t, vld(pk->ev_t1)));
-    vst(pk->ev_peak, vsel(ev, peak, vld(pk->ev_peak)));
-    vst(pk->ev_worst, vsel(ev, worst, vld(pk->ev_worst)));
-    for (int i = 0; i < ST_COUNT; i++) {
-        KEEPV(x[i], x[i]);
-        KEEPV(k1[i], k1[i]);
-    }
-    // stage_statistics
-    v4d qmin = vld(pk->q_min), qmax = vld(pk->q_max), pmax = vld(pk->phi_absmax);
-    KEEPV(q_min, vsel((v4m)(q < qmin), q, qmin));
-    KEEPV(q_max, vsel((v4m)(q > qmax), q, qmax));
-    KEEPV(phi_absmax, vsel((v4m)(pmax > aphi), pmax, aphi));
+    PackKeep kv = {.keep = keep,
+                   .ev = keep & sat_on,
+                   .q = q,
+                   .step = step,
+                   .t = t,
+                   .t01 = t01,
+                   .t23 = t23,
+                   .ul = ul,
+                   .theta_ref = theta_ref,
+                   .ttot = ttot,
+                   .tau = tau,
+                   .mixer_lim = vflag(mixer_lim),
+                   .sc = {sth, cth, sph, cph},
+                   .sat_time = sat_time,
+                   .sat_run = sat_run,
+                   .peak = peak,
+                   .worst = worst,
+                   .aphi = aphi,
+                   .x = x,
+                   .k1 = k1,
+                   .ps = ps};
     v4d err[LOOP_COUNT] = {
         [LOOP_X] = x[ST_XQ] - vld(pk->rx), [LOOP_Z] = x[ST_ZQ] - vld(pk->rz),
         [LOOP_THETA] = x[ST_TH],           [LOOP_PHI] = phi,
         [LOOP_L] = l - vld(pk->rl),
     };
     for (int k = 0; k < LOOP_COUNT; k++) {
-        v4m settled = (v4m)(vabs(err[k]) <= vset(sim_settle_band[k]));
-        KEEPV(settled[k], vflag(settled));
-        vst(pk->settle[k], vsel(keep & ~settled, t, vld(pk->settle[k])));
+        kv.settled[k] = (v4m)(vabs(err[k]) <= vset(sim_settle_band[k]));
     }
-#undef KEEPV
+    if ((keep[0] & keep[1] & keep[2] & keep[3]) != 0) {
+        pack_keep(pk, &kv, false);
+    } else {
+        pack_keep(pk, &kv, true);
+    }
     unsigned out = 0;
     for (int j = 0; j < W; j++) {
         out |= pk->in[j] && ok[j] == 0 ? 1u << j : 0u;
