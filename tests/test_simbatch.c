@@ -69,6 +69,27 @@ static void draw(Rng *r, const SimDef base[NFAM], SimDef *d, int *fam) {
     }
 }
 
+// a random batch of FLIGHTS flights drawn with seed into defs, the families counted into
+// fam_seen (NULL: not counted). Returns 0, or -1 when a family does not load.
+static int draw_batch(uint64_t seed, SimDef *defs, int fam_seen[NFAM]) {
+    SimDef base[NFAM];
+    for (int f = 0; f < NFAM; f++) {
+        if (load_family(f, &base[f]) != 0) {
+            return -1;
+        }
+    }
+    Rng r;
+    rng_seed(&r, seed, 7);
+    for (int k = 0; k < FLIGHTS; k++) {
+        int f;
+        draw(&r, base, &defs[k], &f);
+        if (fam_seen != NULL) {
+            fam_seen[f]++;
+        }
+    }
+    return 0;
+}
+
 // the cascades of a and b bit for bit: every loop's memory and last terms
 static bool same_cascade(const Sim *a, const Sim *b) {
     if (a->kind != CTRL_PID) {
@@ -120,19 +141,9 @@ static int same(const Sim *a, const Sim *b, int flight, long step) {
 // run whole in packs
 static int fly_batch(uint64_t seed, SimBatchPath path, SimBatchIsa isa, long every, double *share,
                      double *pack, int fam_seen[NFAM], bool *slack_seen, bool *ground_seen) {
-    SimDef base[NFAM];
-    for (int f = 0; f < NFAM; f++) {
-        if (load_family(f, &base[f]) != 0) {
-            return -1;
-        }
-    }
-    Rng r;
-    rng_seed(&r, seed, 7);
     static SimDef defs[FLIGHTS];
-    for (int k = 0; k < FLIGHTS; k++) {
-        int f;
-        draw(&r, base, &defs[k], &f);
-        fam_seen[f]++;
+    if (draw_batch(seed, defs, fam_seen) != 0) {
+        return -1;
     }
     SimBatch b;
     char err[256];
@@ -271,17 +282,8 @@ static void test_rotate_trig_close(void) {
 
 // simbatch_run (groups of flights through all the steps) ends where stepping all does
 static void test_run_matches_steps(void) {
-    SimDef base[NFAM];
-    for (int f = 0; f < NFAM; f++) {
-        ENSURE(load_family(f, &base[f]) == 0);
-    }
-    Rng r;
-    rng_seed(&r, 5, 7);
     static SimDef defs[FLIGHTS];
-    for (int k = 0; k < FLIGHTS; k++) {
-        int f;
-        draw(&r, base, &defs[k], &f);
-    }
+    ENSURE(draw_batch(5, defs, NULL) == 0);
     SimBatch a, b;
     char err[256];
     ENSURE(simbatch_init(&a, defs, FLIGHTS, SIMBATCH_PATH_AUTO, err, sizeof err) == 0);
@@ -317,17 +319,8 @@ static void *run_part(void *arg) {
 // the batch split at packs over three threads (one part not a whole number of groups) ends
 // where one thread does
 static void test_threads_match(void) {
-    SimDef base[NFAM];
-    for (int f = 0; f < NFAM; f++) {
-        ENSURE(load_family(f, &base[f]) == 0);
-    }
-    Rng r;
-    rng_seed(&r, 13, 7);
     static SimDef defs[FLIGHTS];
-    for (int k = 0; k < FLIGHTS; k++) {
-        int f;
-        draw(&r, base, &defs[k], &f);
-    }
+    ENSURE(draw_batch(13, defs, NULL) == 0);
     SimBatch a, b;
     char err[256];
     ENSURE(simbatch_init(&a, defs, FLIGHTS, SIMBATCH_PATH_VECTOR, err, sizeof err) == 0);

@@ -960,6 +960,20 @@ static void step_one(SimBatch *b, int i, SimBatchCount *cnt) {
     cnt->sca++;
 }
 
+// the end of a range's stepping: its counts c added to the caller's *out; returns the
+// number of its flights still SIM_OK
+static int range_end(const SimBatch *b, int from, int to, const SimBatchCount *c,
+                     SimBatchCount *out) {
+    out->vec += c->vec;
+    out->sca += c->sca;
+    out->pack += c->pack;
+    int running = 0;
+    for (int i = from; i < to; i++) {
+        running += b->sims[i].status == SIM_OK;
+    }
+    return running;
+}
+
 int simbatch_step_range(SimBatch *b, int from, int to, SimBatchCount *out) {
     SimBatchCount c = {0}, *cnt = &c; // counted here, not in the caller's (shared) line
     int i = from;
@@ -973,14 +987,7 @@ int simbatch_step_range(SimBatch *b, int from, int to, SimBatchCount *out) {
             i++;
         }
     }
-    out->vec += c.vec;
-    out->sca += c.sca;
-    out->pack += c.pack;
-    int running = 0;
-    for (int k = from; k < to; k++) {
-        running += b->sims[k].status == SIM_OK;
-    }
-    return running;
+    return range_end(b, from, to, &c, out);
 }
 
 int simbatch_run_range(SimBatch *b, int from, int to, long steps, SimBatchCount *out) {
@@ -995,14 +1002,7 @@ int simbatch_run_range(SimBatch *b, int from, int to, long steps, SimBatchCount 
             }
         }
     }
-    out->vec += c.vec;
-    out->sca += c.sca;
-    out->pack += c.pack;
-    int running = 0;
-    for (int i = from; i < to; i++) {
-        running += b->sims[i].status == SIM_OK;
-    }
-    return running;
+    return range_end(b, from, to, &c, out);
 }
 
 static void count_add(SimBatch *b, const SimBatchCount *c) {
