@@ -37,6 +37,13 @@ first clamps never act.
 
 The script checks the file with onnx.checker and compares the network, evaluated by the numpy
 reference (python/tools/onnx_ref.py), with a transcription of cascade_update on random inputs.
+
+    /usr/bin/python3 python/tools/make_pd_outer.py --unsafe [--out FILE]
+
+writes controllers/pd_outer_unsafe.onnx instead: the same network with the phi gain's sign
+flipped (weight +kp_phi on phi), so the quad tilts away from the swing and pumps it up: a
+deliberately unsafe controller, the test data of the runtime shield (README "Safety
+assurance"). It is checked against the cascade with kp_phi negated.
 """
 
 import argparse
@@ -65,8 +72,9 @@ def gains(path):
     return x, phi
 
 
-def build(x, phi, source):
+def build(x, phi, source, unsafe=False):
     w = np.array([[-x["kp"], x["kd"], -phi["kp"], -phi["kd"]]], dtype=np.float64)
+    name = "pd_outer_unsafe" if unsafe else "pd_outer"
     b = np.zeros(1, dtype=np.float64)
     lo = np.array(-float(x["out_max"]), dtype=np.float64)
     hi = np.array(-float(x["out_min"]), dtype=np.float64)
@@ -77,18 +85,19 @@ def build(x, phi, source):
         numpy_helper.from_array(hi, "tilt_max"),
     ]
     nodes = [
-        helper.make_node("Gemm", ["x", "W", "B"], ["theta_ref_free"], name="pd_outer",
+        helper.make_node("Gemm", ["x", "W", "B"], ["theta_ref_free"], name=name,
                          alpha=1.0, beta=1.0, transB=1),
         helper.make_node("Clip", ["theta_ref_free", "tilt_min", "tilt_max"], ["theta_ref"],
                          name="tilt_limit"),
     ]
     graph = helper.make_graph(
-        nodes, "pd_outer",
+        nodes, name,
         [helper.make_tensor_value_info("x", TensorProto.DOUBLE, [1, 4])],
         [helper.make_tensor_value_info("theta_ref", TensorProto.DOUBLE, [1, 1])],
         initializer=inits,
         doc_string="the cascade's x and phi loops as one Gemm and a Clip: input [e_x, xdot_q, "
-                   "phi, phidot], output [theta_ref]; gains from %s" % source)
+                   "phi, phidot], output [theta_ref]; gains from %s%s" % (
+            source, ", the phi gain's sign flipped (unsafe on purpose)" if unsafe else ""))
     model = helper.make_model(graph, producer_name="quadtether make_pd_outer.py",
                               producer_version="1",
                               opset_imports=[helper.make_opsetid("", 13)])
@@ -137,10 +146,17 @@ def check(model, x, phi):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--config", default=os.path.join(ROOT, "config.yaml"))
-    ap.add_argument("--out", default=os.path.join(ROOT, "controllers", "pd_outer.onnx"))
+    ap.add_argument("--out")
+    ap.add_argument("--unsafe", action="store_true",
+                    help="flip the sign of the phi gain (the shield's unsafe test network)")
     a = ap.parse_args()
+    if a.out is None:
+        a.out = os.path.join(ROOT, "controllers",
+                             "pd_outer_unsafe.onnx" if a.unsafe else "pd_outer.onnx")
     x, phi = gains(a.config)
-    model = build(x, phi, os.path.basename(a.config))
+    if a.unsafe:
+        phi = dict(phi, kp=-phi["kp"])  # the weight on phi becomes +kp_phi
+    model = build(x, phi, os.path.basename(a.config), a.unsafe)
     onnx.checker.check_model(model)
     n, worst = check(model, x, phi)
     os.makedirs(os.path.dirname(os.path.abspath(a.out)), exist_ok=True)
