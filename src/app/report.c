@@ -59,15 +59,39 @@ void report_csv_row(FILE *f, const Sim *sim) {
     fputc('\n', f);
 }
 
+// the name of what set e off ("" for none)
+static const char *event_cause(const Event *e) {
+    return e->cause >= 0 && e->cause < EV_KIND_COUNT ? event_info[e->cause].name : "";
+}
+
+// the shield has watched in this run (configured on, or toggled on at some time)
+static bool shield_watched(const Sim *sim) {
+    return sim->def.shield.enabled || sim->shield.on || sim->shield.checks > 0;
+}
+
 void report_events_csv(FILE *f, const Sim *sim) {
-    fputs("kind,severity,start,end,peak,unit\n", f);
+    // with the shield, a seventh column names the rule a shield event was predicted to break
+    bool cause = shield_watched(sim);
+    fputs(cause ? "kind,severity,start,end,peak,unit,cause\n"
+                : "kind,severity,start,end,peak,unit\n",
+          f);
     unsigned long n = sim->log.count;
     for (unsigned long seq = n > SIM_EVENT_CAP ? n - SIM_EVENT_CAP : 0; seq < n; seq++) {
         const Event *e = sim_event(sim, seq);
-        fprintf(f, "%s,%s,%.17g,%.17g,%.17g,%s\n", event_info[e->kind].name,
+        fprintf(f, "%s,%s,%.17g,%.17g,%.17g,%s", event_info[e->kind].name,
                 event_severity_names[event_info[e->kind].severity], e->t0, e->t1, e->peak,
                 event_info[e->kind].unit);
+        if (cause) {
+            fprintf(f, ",%s", event_cause(e));
+        }
+        fputc('\n', f);
     }
+}
+
+// the share of the time the shield watched that the primary flew (1 before any time)
+static double shield_share(const Shield *sh) {
+    double all = sh->t_primary + sh->t_fallback;
+    return all > 0.0 ? sh->t_primary / all : 1.0;
 }
 
 // an angle state is shown in degrees
@@ -136,6 +160,16 @@ void report_summary_text(FILE *f, const Sim *sim, const ReportInfo *info) {
     }
     fputs("            (bands: x 5 cm, z 2 cm, theta 1 deg, phi 2 deg, l 2 cm)\n", f);
     fprintf(f, "slack       %lu event%s\n", st->slack_count, st->slack_count == 1 ? "" : "s");
+    if (shield_watched(sim)) {
+        const Shield *sh = &sim->shield;
+        const ShieldDef *sd = &d->shield;
+        fprintf(f,
+                "shield      %s, fallback %s, horizon %g s at margin %g: the primary flew %.1f %% "
+                "of the time, %lu intervention%s, %lu checks%s\n",
+                sh->on ? "on" : "off", shield_fallback_names[sd->fallback], sd->horizon, sd->margin,
+                100.0 * shield_share(sh), sh->interventions, sh->interventions == 1 ? "" : "s",
+                sh->checks, sh->shielded ? ", the fallback flies at the end" : "");
+    }
     unsigned long nviol = 0;
     for (int k = 0; k < EV_KIND_COUNT; k++) {
         nviol += event_info[k].severity == SEV_VIOLATION ? sim->log.per_kind[k] : 0;
@@ -155,8 +189,9 @@ void report_summary_text(FILE *f, const Sim *sim, const ReportInfo *info) {
     unsigned long shown = 0;
     for (unsigned long seq = first; seq < n && shown < 40; seq++, shown++) {
         const Event *e = sim_event(sim, seq);
-        fprintf(f, "  %-16s %10.4f - %-10.4f s  peak %.6g %s%s%s\n", event_info[e->kind].name,
-                e->t0, e->t1, e->peak, event_info[e->kind].unit,
+        fprintf(f, "  %-16s %10.4f - %-10.4f s  peak %.6g %s%s%s%s%s\n", event_info[e->kind].name,
+                e->t0, e->t1, e->peak, event_info[e->kind].unit, e->cause >= 0 ? "  cause " : "",
+                event_cause(e),
                 event_info[e->kind].severity == SEV_VIOLATION ? "  [violation]" : "",
                 e->open ? "  (still on at the end)" : "");
     }
@@ -287,6 +322,23 @@ void report_summary_json(FILE *f, const Sim *sim, const ReportInfo *info) {
         first = false;
     }
     fprintf(f, "},\"violations\":%lu", nviol);
+    if (shield_watched(sim)) {
+        const Shield *sh = &sim->shield;
+        const ShieldDef *sd = &sim->def.shield;
+        fprintf(f, ",\"shield\":{\"on\":%s,\"fallback\":\"%s\",\"horizon\":",
+                sh->on ? "true" : "false", shield_fallback_names[sd->fallback]);
+        json_num(f, sd->horizon);
+        fputs(",\"margin\":", f);
+        json_num(f, sd->margin);
+        fputs(",\"primary_share\":", f);
+        json_num(f, shield_share(sh));
+        fputs(",\"primary_s\":", f);
+        json_num(f, sh->t_primary);
+        fputs(",\"fallback_s\":", f);
+        json_num(f, sh->t_fallback);
+        fprintf(f, ",\"interventions\":%lu,\"checks\":%lu,\"shielded_at_end\":%s}",
+                sh->interventions, sh->checks, sh->shielded ? "true" : "false");
+    }
     fprintf(f, ",\"slack_count\":%lu,\"events_total\":%lu,\"events\":[", st->slack_count,
             sim->log.count);
     unsigned long n = sim->log.count;
@@ -300,8 +352,12 @@ void report_summary_json(FILE *f, const Sim *sim, const ReportInfo *info) {
         json_num(f, e->t1);
         fputs(",\"peak\":", f);
         json_num(f, e->peak);
-        fprintf(f, ",\"unit\":\"%s\",\"severity\":\"%s\",\"open\":%s}", event_info[e->kind].unit,
+        fprintf(f, ",\"unit\":\"%s\",\"severity\":\"%s\",\"open\":%s", event_info[e->kind].unit,
                 event_severity_names[event_info[e->kind].severity], e->open ? "true" : "false");
+        if (e->cause >= 0) {
+            fprintf(f, ",\"cause\":\"%s\"", event_cause(e));
+        }
+        fputc('}', f);
     }
     fputs("]}\n", f);
 }

@@ -84,6 +84,15 @@ static const char *const action_names[] = {"warn", "hold", "abort", NULL};
         DBL("controller.pid." loop ".out_min", sim.gains[idx].out_min, 0, 0, 0),                   \
         DBL("controller.pid." loop ".out_max", sim.gains[idx].out_max, 0, 0, 0),                   \
         DBL("controller.pid." loop ".tf", sim.gains[idx].tf, R_GE, 0, 0)
+#define SHIELD_GAINS(loop, idx)                                                                    \
+    DBL("controller.shield.fallback_gains." loop ".kp", sim.shield.gains[idx].kp, R_GE, 0, 0),     \
+        DBL("controller.shield.fallback_gains." loop ".ki", sim.shield.gains[idx].ki, R_GE, 0, 0), \
+        DBL("controller.shield.fallback_gains." loop ".kd", sim.shield.gains[idx].kd, R_GE, 0, 0), \
+        DBL("controller.shield.fallback_gains." loop ".out_min", sim.shield.gains[idx].out_min, 0, \
+            0, 0),                                                                                 \
+        DBL("controller.shield.fallback_gains." loop ".out_max", sim.shield.gains[idx].out_max, 0, \
+            0, 0),                                                                                 \
+        DBL("controller.shield.fallback_gains." loop ".tf", sim.shield.gains[idx].tf, R_GE, 0, 0)
 
 static const Key keys[] = {
     DBL("model.m_q", sim.params.m_q, R_GT, 0, 0),
@@ -130,6 +139,17 @@ static const Key keys[] = {
     PID("theta", LOOP_THETA),
     PID("phi", LOOP_PHI),
     PID("l", LOOP_L),
+    BOOL("controller.shield.enabled", sim.shield.enabled),
+    ENUM("controller.shield.fallback", sim.shield.fallback, shield_fallback_names),
+    DBL("controller.shield.horizon", sim.shield.horizon, R_GT | R_LE, 0, 60),
+    DBL("controller.shield.margin", sim.shield.margin, R_GT | R_LE, 0, 1),
+    DBL("controller.shield.recover", sim.shield.recover, R_GE | R_LE, 0, 600),
+    DBL("controller.shield.dt", sim.shield.dt, R_GT | R_LE, 0, 0.05),
+    SHIELD_GAINS("x", LOOP_X),
+    SHIELD_GAINS("z", LOOP_Z),
+    SHIELD_GAINS("theta", LOOP_THETA),
+    SHIELD_GAINS("phi", LOOP_PHI),
+    SHIELD_GAINS("l", LOOP_L),
     ENUM("world.tether", sim.params.slack, tether_names),
     SPECIAL("world.ground", KT_GROUND, sim.params.ground_z),
     DBL("world.gear", sim.params.gear, R_GE, 0, 0),
@@ -1661,6 +1681,44 @@ static const struct {
     {needs_rows, load_rows},
 };
 
+// controller.shield: the fallback's gains not given are the cascade's (controller.pid), each
+// pair of limits in order, and the look-ahead's step fits the controller period
+static int shield_finish(Config *cfg, char *err, size_t errsz) {
+    SimDef *d = &cfg->sim;
+    static const char *const field[] = {"kp", "ki", "kd", "out_min", "out_max", "tf"};
+    static const size_t at[] = {offsetof(PidGains, kp),      offsetof(PidGains, ki),
+                                offsetof(PidGains, kd),      offsetof(PidGains, out_min),
+                                offsetof(PidGains, out_max), offsetof(PidGains, tf)};
+    for (int l = 0; l < LOOP_COUNT; l++) {
+        for (size_t f = 0; f < sizeof field / sizeof field[0]; f++) {
+            char path[80];
+            snprintf(path, sizeof path, "controller.shield.fallback_gains.%s.%s", loop_names[l],
+                     field[f]);
+            if (from_default(cfg, path)) {
+                memcpy((char *)&d->shield.gains[l] + at[f], (const char *)&d->gains[l] + at[f],
+                       sizeof(double));
+            }
+        }
+        if (!(d->shield.gains[l].out_min < d->shield.gains[l].out_max)) {
+            char path[80];
+            snprintf(path, sizeof path, "controller.shield.fallback_gains.%s.out_max",
+                     loop_names[l]);
+            return key_err(cfg, K(path), err, errsz, "must be greater than out_min (%g), got %g",
+                           d->shield.gains[l].out_min, d->shield.gains[l].out_max);
+        }
+    }
+    char why[200];
+    if (d->shield.enabled && shield_step_check(d->shield.dt, d->control_dt, why, sizeof why)) {
+        return key_err(cfg, K("controller.shield.dt"), err, errsz, "%s", why);
+    }
+    if (d->shield.enabled && d->shield.horizon < d->shield.dt) {
+        return key_err(cfg, K("controller.shield.horizon"), err, errsz,
+                       "%g s is shorter than one step of controller.shield.dt (%g s)",
+                       d->shield.horizon, d->shield.dt);
+    }
+    return 0;
+}
+
 int cfg_finish(Config *cfg, char *err, size_t errsz) {
     SimDef *d = &cfg->sim;
     Params *p = &d->params;
@@ -1739,6 +1797,9 @@ int cfg_finish(Config *cfg, char *err, size_t errsz) {
             return key_err(cfg, K(path), err, errsz, "must be greater than out_min (%g), got %g",
                            d->gains[l].out_min, d->gains[l].out_max);
         }
+    }
+    if (shield_finish(cfg, err, errsz) != 0) {
+        return -1;
     }
     // the world: a ground needs a rope that can go slack, and nothing may start below it
     if (p->ground) {

@@ -36,6 +36,8 @@ const EventInfo event_info[EV_KIND_COUNT] = {
                     "the network flies", "network flies"},
     [EV_CTRL_PID] = {"controller_pid", "", SEV_INFO, false, false, EV_LEVEL_WARN, 1.0, 2,
                      "the PID cascade flies", "PID flies"},
+    [EV_SHIELD] = {"shield", "", SEV_INFO, true, true, EV_LEVEL_WARN, 1.0, 2,
+                   "SHIELD: fallback flies, # predicted at margin @", "shield, # @"},
     [EV_SAFE_SWING] = {"swing_limit", "rad", SEV_VIOLATION, false, true, EV_LEVEL_WARN, DEG, 1,
                        "LIMIT swing: |phi| up to @ deg", "swing_limit, @ deg"},
     [EV_SAFE_SLACK] = {"tension_low", "N", SEV_VIOLATION, true, true, EV_LEVEL_WARN, 1.0, 2,
@@ -65,12 +67,12 @@ const char *const event_severity_names[SEV_COUNT] = {"info", "violation", "fatal
 
 // --- wording ------------------------------------------------------------------------------
 
-// template with each '@' replaced by val, into buf
-static void fill(char *buf, size_t n, const char *tmpl, const char *val) {
+// template with each '@' replaced by val and each '#' by cause, into buf
+static void fill(char *buf, size_t n, const char *tmpl, const char *val, const char *cause) {
     size_t o = 0;
     for (const char *c = tmpl; *c != '\0' && o + 1 < n; c++) {
-        if (*c == '@') {
-            int w = snprintf(buf + o, n - o, "%s", val);
+        if (*c == '@' || *c == '#') {
+            int w = snprintf(buf + o, n - o, "%s", *c == '@' ? val : cause);
             o += w > 0 ? (size_t)w : 0;
             o = o < n ? o : n - 1;
         } else {
@@ -99,8 +101,9 @@ size_t event_describe(const Event *e, char *buf, size_t n, size_t budget) {
     }
     // the longest wording that fits
     char full[160], brief[160], cand[4][208];
-    fill(full, sizeof full, in->text, val);
-    fill(brief, sizeof brief, in->brief, val);
+    const char *cause = e->cause >= 0 && e->cause < EV_KIND_COUNT ? event_info[e->cause].name : "?";
+    fill(full, sizeof full, in->text, val, cause);
+    fill(brief, sizeof brief, in->brief, val, cause);
     snprintf(cand[0], sizeof cand[0], "%s%s", full, dur);
     snprintf(cand[1], sizeof cand[1], "%s", full);
     snprintf(cand[2], sizeof cand[2], "%s%s", brief, dur);
@@ -156,7 +159,7 @@ static void peak_update(EventLog *log, Event *e, double v) {
 
 Event *event_push(EventLog *log, EventKind k, double t, double value, bool open) {
     Event *e = &log->ev[log->count % SIM_EVENT_CAP];
-    *e = (Event){.kind = k, .t0 = t, .t1 = t, .peak = value, .open = open};
+    *e = (Event){.kind = k, .t0 = t, .t1 = t, .peak = value, .cause = -1, .open = open};
     if (log->per_kind[k] == 0) {
         log->worst[k] = value;
     }

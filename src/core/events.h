@@ -22,6 +22,8 @@ typedef enum {
     EV_HOLD,            // safety hold: references frozen, hovering
     EV_CTRL_NN,         // the network took the controls (a key or a scenario step)
     EV_CTRL_PID,        // the PID cascade took every loop back from the network
+    EV_SHIELD,          // the shield's fallback flies; cause = the rule predicted to break,
+                        // peak = its least predicted normalised margin (shield.h)
     EV_SAFE_SWING,      // |phi| above safety.swing_max; peak = |phi| [rad]
     EV_SAFE_SLACK,      // tension below safety.tension_min; peak = min Q [N]
     EV_SAFE_OVERLOAD,   // tension above safety.tension_max; peak = max Q [N]
@@ -52,7 +54,7 @@ typedef struct {
     EventLevel level;  // the dashboard's level
     double scale;      // the peak is shown times this (180/pi: degrees)
     int digits;        // digits of the shown peak; < 0: -digits significant digits
-    const char *text;  // full wording; '@' stands for the shown peak
+    const char *text;  // full wording; '@' stands for the shown peak, '#' for the cause's name
     const char *brief; // short wording, for narrow places
 } EventInfo;
 
@@ -66,6 +68,7 @@ typedef struct {
     EventKind kind;
     double t0, t1; // start, end (latest time seen while open) [s]
     double peak;   // the extreme value over the interval (meaning per kind)
+    int cause;     // the EventKind that set it off, for the kinds that have one; -1: none
     bool open;     // still going on
 } Event;
 

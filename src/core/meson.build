@@ -1,7 +1,7 @@
 # the model, integrator and control: libc, libm and the network evaluator, no I/O
 core_lib = static_library('qtcore',
   'types.c', 'events.c', 'dynamics.c', 'pid.c', 'mixer.c', 'control.c', 'nnctrl.c',
-  'ctrlreg.c',
+  'ctrlreg.c', 'shield.c',
   'disturb.c', 'scenario.c', 'contact.c', 'safety.c', 'sim.c', 'simbare.c', 'simbatch.c', 'numfmt.c',
   include_directories: inc,
   # errno from libm is never read here; without it sqrt inlines and sin/cos pair up

@@ -32,6 +32,21 @@ typedef enum {
     SAFETY_WHEN_TOUCHDOWN = 1 << 5, // the payload touched the ground in this step
 } SafetyWhen;
 
+// what the rules judge: a state, its tension and the conditions around it. The monitor judges
+// the run's own (safety_margins); a look-ahead (the shield) judges states it predicts.
+typedef struct {
+    const State *s;       // the state
+    double q;             // rope tension [N]
+    double ground_z;      // height of the ground [m]
+    double touchdown_now; // payload speed at a touchdown in this step [m/s] (-1: none)
+    double sat_run;       // how long the actuators have been at a limit without a break [s]
+    double pad_x;         // the pad [m]
+    bool attached;        // the package is on the rope
+    bool airborne;        // the payload is not resting on the ground
+    bool ground;          // the world has a ground
+    bool flying;          // the quad is not resting on the ground
+} SafetyPoint;
+
 // one rule, as data
 typedef struct {
     EventKind kind;  // the event of a violation (its name is the rule's name)
@@ -40,7 +55,7 @@ typedef struct {
     bool upper;      // the limit is a largest value (else a least one)
     unsigned when;   // SafetyWhen flags that must all hold for the rule to apply
     bool at_contact; // judged at the moment of a ground contact, not after every step
-    double (*value)(const Sim *sim); // what the rule measures, in the limit's unit; the peak
+    double (*value)(const SafetyPoint *pt); // what the rule measures, in the limit's unit; the peak
 } SafetyRuleInfo;
 
 extern const SafetyRuleInfo safety_rules[SAFETY_RULE_COUNT];
@@ -52,6 +67,11 @@ extern const SafetyRuleInfo safety_rules[SAFETY_RULE_COUNT];
 // Pure; the thread that owns sim.
 void safety_margins(const Sim *sim, double margin[SAFETY_RULE_COUNT],
                     double norm[SAFETY_RULE_COUNT]);
+
+// the margins of every rule at pt against the limits lim, as safety_margins gives them for a
+// run's state. Pure, any thread.
+void safety_point_margins(const SafetyLimits *lim, const SafetyPoint *pt,
+                          double margin[SAFETY_RULE_COUNT], double norm[SAFETY_RULE_COUNT]);
 
 // the monitor after a step at time t [s]: an event for each rule whose margin is negative
 // (all but the contact rules), then safety.action's hold or abort.

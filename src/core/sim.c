@@ -79,8 +79,14 @@ SimDef simdef_defaults(void) {
         .disturb = {.turb_tau = 1.0},
         .scenario = {.touchdown_fraction = 0.5, .touchdown_time = 0.2, .touchdown_slack = 0.3},
         .hook_mass = 0.05,
+        .shield = {.fallback = SHIELD_FALLBACK_PID,
+                   .horizon = 1.0,
+                   .margin = 0.8,
+                   .recover = 1.0,
+                   .dt = 0.005},
     };
     d.initial.s[ST_L] = d.ref.l;
+    memcpy(d.shield.gains, d.gains, sizeof d.gains);
     return d;
 }
 
@@ -150,10 +156,7 @@ void sim_stop(Sim *sim, SimStatus status, EventKind k, double peak, const char *
 
 // --- pieces of a step ----------------------------------------------------------------------
 
-// the actuator limits of every mode: rotors in [0, thrust_max], |u_l| <= rate_max and no
-// feed beyond the rope-length limits (*cut says those stopped a real command). Returns true
-// when something was limited.
-static bool apply_limits(const Params *p, const State *s, Input *u, bool *cut) {
+bool sim_apply_limits(const Params *p, const State *s, Input *u, bool *cut) {
     bool limited = false;
     for (int i = IN_T1; i <= IN_T4; i++) {
         double t = u->u[i];
@@ -264,15 +267,19 @@ static void control_apply(Sim *sim) {
     const Params *p = &sim->p;
     CtrlIn in = sim_control_in(sim);
     Input cmd;
-    sim->ctrl.ops->update(sim->ctrl.self, &in, &cmd);
+    bool ctrl_limited;
+    if (sim->shield.on) {
+        ctrl_limited = shield_control(sim, &in, &cmd);
+    } else {
+        sim->ctrl.ops->update(sim->ctrl.self, &in, &cmd);
+        ctrl_limited = sim->ctrl.ops->limited != NULL && sim->ctrl.ops->limited(sim->ctrl.self);
+    }
     if (!finite_all(cmd.u, IN_COUNT)) {
         sim_stop(sim, SIM_DIVERGED, EV_DIVERGED, 0.0, "controller output is not finite", &sim->s);
         return;
     }
-    bool limited = apply_limits(p, &sim->s, &cmd, &sim->winch_cut);
-    if (sim->ctrl.ops->limited != NULL) {
-        limited |= sim->ctrl.ops->limited(sim->ctrl.self);
-    }
+    bool limited = sim_apply_limits(p, &sim->s, &cmd, &sim->winch_cut);
+    limited |= ctrl_limited;
     sim->cmd = cmd;
     sim->saturated = limited;
 }
@@ -626,6 +633,7 @@ void sim_reset(Sim *sim) {
     rng_seed(&sim->noise, sim->def.seed, 2);
     scn_start(&sim->player, 0.0, &sim->ref);
     sim->ctrl.ops->reset(sim->ctrl.self);
+    shield_reset(sim);
     for (int l = 0; sim->ctrl.ops->set_gains != NULL && l < LOOP_COUNT; l++) {
         sim->ctrl.ops->set_gains(sim->ctrl.self, (Loop)l, &sim->def.gains[l]);
     }
@@ -679,6 +687,14 @@ int sim_init(Sim *sim, const SimDef *def) {
         return -1;
     }
     sim_set_controller(sim, ctrl);
+    if (def->shield.enabled) {
+        char why[160];
+        if (shield_step_check(def->shield.dt, def->control_dt, why, sizeof why) != 0) {
+            snprintf(sim->reason, sizeof sim->reason, "%s", why);
+            return -1;
+        }
+    }
+    shield_setup(sim);
     sim_reset(sim);
     return 0;
 }

@@ -14,6 +14,7 @@
 #include "dynamics.h"
 #include "events.h"
 #include "scenario.h"
+#include "shield.h"
 #include "status.h"
 #include "types.h"
 
@@ -55,6 +56,7 @@ typedef struct SimDef {
     double target_x;    // delivery target on the ground [m]
     double hook_mass;   // what hangs on the rope once the package is released [kg]
     bool tension_check; // run the seed's iteration beside the exact tension, report it
+    ShieldDef shield;   // the runtime shield (controller.shield)
 } SimDef;
 
 // the default model, gains and step of PHYSICS.md and the shipped config.yaml
@@ -144,6 +146,7 @@ typedef struct {
         SimStatus status;
         char reason[1024]; // what stopped the run, with the time and the state
     };
+    Shield shield; // the runtime shield: who flies, the look-ahead, the hand-overs (shield.h)
     EventLog log;
     SimStats stats;
     // the delay rings
@@ -189,6 +192,11 @@ void sim_set_controller(Sim *sim, Controller ctrl);
 // the network flies (on) or the PID cascade flies every loop (off), from the next controller
 // update, with an event when it changes. Returns 0, or -1 when the controller has no network.
 int sim_set_network(Sim *sim, bool on);
+
+// the shield watches (on) or not, from the next controller update; turned off while the
+// fallback flies, it hands back to the primary at once. Returns 0, or -1 when the definition
+// cannot be shielded (controller.shield.dt and sim.control_dt do not fit).
+int sim_set_shield(Sim *sim, bool on);
 
 // the raw outputs of the network's last evaluation (def.nn.nout of them), or NULL when no
 // network flies now (none configured, or the cascade flies every loop)
