@@ -15,6 +15,7 @@ core_suites = {
   'outputs': [config_dep],
   'network': [config_dep],
   'simbatch': [config_dep],
+  'shield': [config_dep],
 }
 foreach name, deps : core_suites
   exe = executable('test_' + name, 'test_' + name + '.c',
