@@ -30,8 +30,8 @@ static const KeyBind binds[] = {
     {DK_ENTER, ACT_GAIN_EDIT}, {'0', ACT_GAIN_ZERO},     {' ', ACT_PAUSE},
     {'.', ACT_STEP},           {'r', ACT_RESET},         {'a', ACT_AUTO},
     {'<', ACT_SLOWER},         {'>', ACT_FASTER},        {'s', ACT_SAVE},
-    {'f', ACT_RECORD},         {'n', ACT_NETWORK},       {'?', ACT_HELP},
-    {'q', ACT_QUIT},           {DK_CTRL_C, ACT_QUIT},
+    {'f', ACT_RECORD},         {'n', ACT_NETWORK},       {'g', ACT_SHIELD},
+    {'?', ACT_HELP},           {'q', ACT_QUIT},          {DK_CTRL_C, ACT_QUIT},
 };
 
 const ActionHelp ui_action_help[ACT_COUNT] = {
@@ -59,6 +59,7 @@ const ActionHelp ui_action_help[ACT_COUNT] = {
     [ACT_SAVE] = {"s", "s", "save gains in the config"},
     [ACT_RECORD] = {"f", "f", "start / stop PNG recording"},
     [ACT_NETWORK] = {"n", "n", "switch between the network and the PID cascade"},
+    [ACT_SHIELD] = {"g", "g", "runtime shield on / off (controller.shield)"},
     [ACT_HELP] = {"?", "?", "this help"},
     [ACT_QUIT] = {"q Ctrl-C", "q Ctrl-C", "quit"},
 };
@@ -67,8 +68,8 @@ const FooterItem ui_footer[] = {
     {"←→↑↓", "arrows", "ref", 1}, {"[]", "[]", "rope", 2},       {"Tab", "Tab", "gain", 2},
     {"+-", "+-", "x1.2", 2},      {"Enter", "Enter", "type", 6}, {"Space", "Space", "pause", 3},
     {"r", "r", "reset", 5},       {"<>", "<>", "speed", 7},      {"s", "s", "save", 3},
-    {"f", "f", "rec", 8},         {"n", "n", "nn/pid", 9},       {"?", "?", "help", 1},
-    {"q", "q", "quit", 1},
+    {"f", "f", "rec", 8},         {"n", "n", "nn/pid", 9},       {"g", "g", "shield", 9},
+    {"?", "?", "help", 1},        {"q", "q", "quit", 1},
 };
 const int ui_footer_count = (int)(sizeof ui_footer / sizeof ui_footer[0]);
 
@@ -470,6 +471,19 @@ unsigned ui_key(Ui *ui, int key) {
         if (send(ui, &c)) {
             ui_flash(ui, c.network ? "the network takes the controls"
                                    : "the PID cascade takes every loop");
+        }
+        break;
+    }
+    case ACT_SHIELD: {
+        const SnapShield *sh = &ui->snap.shield;
+        if (!sh->can) {
+            ui_flash(ui, "no shield: controller.shield.dt does not fit sim.control_dt");
+            break;
+        }
+        SimCmd c = {.kind = CMD_SHIELD, .shield = !sh->on};
+        if (send(ui, &c)) {
+            ui_flash(ui, c.shield ? "the shield watches the controller"
+                                  : "the shield is off: the primary flies alone");
         }
         break;
     }

@@ -51,6 +51,7 @@ typedef enum {
     ACT_SAVE,
     ACT_RECORD,
     ACT_NETWORK,
+    ACT_SHIELD,
     ACT_HELP,
     ACT_QUIT,
     ACT_COUNT

@@ -162,6 +162,12 @@ static void draw_header(View *v, const Ui *ui, Grid *g) {
         head_add(f, &n, STY_BAR, HR_HASH, b);
     }
     head_add(f, &n, STY_BAR, HR_CTRL, "  ");
+    // with the shield watching: who flies, the primary or (after '>') the fallback
+    if (s->shield.on) {
+        snprintf(b, sizeof b, " %s ", s->shield.who);
+        head_add(f, &n, s->shield.shielded ? STY_ALERT : STY_GOOD, HR_KEEP, b);
+        head_add(f, &n, STY_BAR, HR_KEEP, "  ");
+    }
     // who has the references: the scenario, a person, or the safety hold
     if (s->hold) {
         head_add(f, &n, STY_ALERT, HR_KEEP, " HOLD ");

@@ -48,6 +48,7 @@ void scene_capture(SceneFrame *f, const Snapshot *snap, const History *h) {
     f->ref = snap->ref;
     f->world = snap->world;
     f->ctrl = snap->ctrl;
+    f->shield = snap->shield;
     f->pay[0] = snap->pay[0];
     f->pay[1] = snap->pay[1];
     f->tether = snap->tether;
@@ -926,7 +927,7 @@ static void hud_layout(Ctx *c) {
     for (int i = 0; i < HR_COUNT; i++) {
         c->row[i] = true;
     }
-    c->row[HR_CONTROL] = d->model_sha256[0] != '\0';
+    c->row[HR_CONTROL] = d->model_sha256[0] != '\0' || c->f->shield.on;
     c->row[HR_WIND] = d->windy;
     c->row[HR_GUST] = d->gusts;
     c->hud_nev = c->f->nev;
@@ -1039,9 +1040,13 @@ static void draw_hud(Ctx *c) {
     }
     if (c->row[HR_CONTROL]) {
         // who flies, and which network file: the start of its SHA-256
-        char sha[32];
-        snprintf(sha, sizeof sha, "sha %.8s", c->desc->model_sha256);
-        float ux = hud_row(c, by, "control", f->ctrl.name ? f->ctrl.name : "", WHITE, "");
+        // with the shield watching, who flies: "NN", or "NN>PID" while the fallback does
+        char sha[32] = "";
+        if (c->desc->model_sha256[0] != '\0') {
+            snprintf(sha, sizeof sha, "sha %.8s", c->desc->model_sha256);
+        }
+        const char *who = f->shield.on ? f->shield.who : (f->ctrl.name ? f->ctrl.name : "");
+        float ux = hud_row(c, by, "control", who, f->shield.shielded ? ROPE_OVER : WHITE, "");
         batch_text(b, font, ux, by, small, sha, ALIGN_LEFT, LABEL, 0, HALO);
         by += line;
     }

@@ -53,6 +53,7 @@ typedef struct {
     Reference ref;                   // references in force
     SnapWorld world;                 // wind, gusts and sensor effects at t
     CtrlView ctrl;                   // what the controller shows (name, loops)
+    SnapShield shield;               // the runtime shield: who flies
     unsigned long nevents;           // events so far
     int nev;                         // entries in ev
     Event ev[SCENE_EVENTS];          // the latest events, newest first

@@ -34,6 +34,7 @@ typedef enum {
     CMD_HOOK_OFF,  // stop calling it
     CMD_RESUME,    // give the references back to the scenario (sim_resume_scenario)
     CMD_NETWORK,   // the network flies, or the PID cascade (sim_set_network)
+    CMD_SHIELD,    // the runtime shield watches, or not (sim_set_shield)
     CMD_KIND_COUNT
 } SimCmdKind;
 
@@ -48,6 +49,7 @@ typedef struct {
         } gains;      // CMD_GAINS
         bool paused;  // CMD_PAUSE
         bool network; // CMD_NETWORK: the network flies (false: the PID cascade)
+        bool shield;  // CMD_SHIELD: the shield watches
         double speed; // CMD_SPEED: 0.1..10, or SPEED_MAX
         struct {
             FrameHookFn fn;

@@ -221,6 +221,9 @@ static void apply(SimThread *st, const SimCmd *c) {
     case CMD_NETWORK:
         sim_set_network(sim, c->network);
         break;
+    case CMD_SHIELD:
+        sim_set_shield(sim, c->shield);
+        break;
     case CMD_KIND_COUNT:
         break;
     }

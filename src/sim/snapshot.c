@@ -1,5 +1,6 @@
 #include "capture.h"
 
+#include <ctype.h>
 #include <float.h>
 #include <math.h>
 #include <stdio.h>
@@ -43,6 +44,31 @@ HistSample snap_sample(const Sim *sim) {
 }
 
 // the disturbances of sim at its current time, as a viewer shows them
+// the shield: whether it watches and who flies, the primary's name in capitals ("NN", "PID")
+// and, while the fallback flies, ">" and the fallback's ("NN>PID", "NN>HOLD")
+static SnapShield snap_shield(const Sim *sim, const CtrlView *v) {
+    const Shield *sh = &sim->shield;
+    SnapShield out = {
+        .can = sh->ok, .on = sh->on, .shielded = sh->shielded, .interventions = sh->interventions};
+    if (!sh->on) {
+        return out;
+    }
+    char prim[16];
+    const char *name = v->name != NULL ? v->name : "?";
+    size_t i = 0;
+    for (; name[i] != '\0' && i + 1 < sizeof prim; i++) {
+        prim[i] = (char)toupper((unsigned char)name[i]);
+    }
+    prim[i] = '\0';
+    if (sh->shielded) {
+        snprintf(out.who, sizeof out.who, "%s>%s", prim,
+                 sim->def.shield.fallback == SHIELD_FALLBACK_HOLD ? "HOLD" : "PID");
+    } else {
+        snprintf(out.who, sizeof out.who, "%s", prim);
+    }
+    return out;
+}
+
 static SnapWorld snap_world(const Sim *sim) {
     const Disturb *d = &sim->def.disturb;
     double t = sim_time(sim);
@@ -121,6 +147,7 @@ void snap_capture(Snapshot *out, const Sim *sim, const SnapHistory *h) {
     out->hold = sim->hold;
     out->now = snap_sample(sim);
     out->world = snap_world(sim);
+    out->shield = snap_shield(sim, &out->ctrl);
 
     // the latest events, oldest first
     unsigned long count = sim->log.count;

@@ -45,6 +45,15 @@ typedef struct {
     double rotor_tau;    // rotor thrust lag [s]
 } SnapWorld;
 
+// the runtime shield as a viewer shows it
+typedef struct {
+    bool can;      // the run can be shielded (a key may turn it on)
+    bool on;       // it watches
+    bool shielded; // the fallback flies
+    char who[24];  // who flies: "NN", "NN>PID", "PID>HOLD" ("" when it does not watch)
+    unsigned long interventions; // take-overs so far
+} SnapShield;
+
 // the live plot history: a sample every `every` steps, the latest SNAP_HISTORY kept
 typedef struct {
     double interval;     // nominal time between samples [s]
@@ -89,6 +98,7 @@ typedef struct {
     bool hold;                 // safety hold engaged
     HistSample now;            // the sample of this very state
     SnapWorld world;           // wind, gusts and sensor effects
+    SnapShield shield;         // the runtime shield
     unsigned long event_count; // events since the last reset
     int nevents;               // events[0..nevents) are the latest, oldest first
     Event events[SNAP_EVENTS]; // events[i] has sequence number event_count - nevents + i
