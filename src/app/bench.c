@@ -30,7 +30,12 @@ static const char bench_usage[] =
     "  " PROG " bench --scenario controllers/mlp_bench.yaml   (a 10-64-64-5 tanh network)\n"
     "--batch N times N flights of the config stepped together (core/simbatch.h) instead: each\n"
     "flight its own seed and x reference, --steps steps of each (default 2000), on the scalar\n"
-    "path, the vector path and the vector path on --threads T threads (default 2).\n";
+    "path, the vector path and the vector path on --threads T threads (default 2).\n"
+    "--shield times the runtime shield (controller.shield, turned on): the run with and without\n"
+    "it, alternated, over --steps steps (default 20000), and prints what one check costs and\n"
+    "the share of one core it takes at 1x, e.g.\n"
+    "  " PROG
+    " bench --shield --scenario controllers/mlp_bench.yaml --set controller.nn.period=0.02\n";
 
 static int cmp_double(const void *a, const void *b) {
     double x = *(const double *)a, y = *(const double *)b;
@@ -179,17 +184,73 @@ static void bench_network(const Config *cfg, long repeat) {
            BENCH_NN_TARGET / median);
 }
 
+// seconds for steps steps of sim from t = 0 with the shield on or off; -1 when it stopped
+static double bench_shield_once(Sim *sim, long steps, bool on) {
+    sim_reset(sim);
+    sim_set_shield(sim, on);
+    double t0 = cli_now();
+    for (long k = 0; k < steps; k++) {
+        if (sim_step(sim) != SIM_OK) {
+            return -1.0;
+        }
+    }
+    return cli_now() - t0;
+}
+
+// the shield's cost: the same flight with and without it, alternated so that both see the
+// same machine; the difference over the checks is what one check costs (the look-ahead and
+// the fallback's shadow update)
+static int bench_shield(Sim *sim, long steps, long repeat) {
+    double on[100], off[100];
+    for (long r = 0; r < repeat; r++) {
+        on[r] = bench_shield_once(sim, steps, true);
+        off[r] = bench_shield_once(sim, steps, false);
+        if (on[r] < 0.0 || off[r] < 0.0) {
+            fprintf(stderr, PROG " bench: run stopped: %s\n", sim->reason);
+            return 1;
+        }
+    }
+    bench_shield_once(sim, steps, true); // for the counts of one run with the shield
+    const Shield *sh = &sim->shield;
+    const ShieldDef *d = &sim->def.shield;
+    qsort(on, (size_t)repeat, sizeof on[0], cmp_double);
+    qsort(off, (size_t)repeat, sizeof off[0], cmp_double);
+    double flight = (double)steps * sim->def.dt, checks = (double)sh->checks;
+    double per = checks > 0 ? (on[repeat / 2] - off[repeat / 2]) / checks : 0.0;
+    double best = checks > 0 ? (on[0] - off[0]) / checks : 0.0;
+    printf("shield: %ld steps (%g s of flight) x %ld runs, model + %s controller, a check every "
+           "%g s, horizon %g s at dt %g s, fallback %s\n",
+           steps, flight, repeat, sim->ctrl.ops->name, (double)sh->every * sim->def.control_dt,
+           d->horizon, d->dt, shield_fallback_names[d->fallback]);
+    printf("checks  %lu in a run, %lu intervention%s, the primary flew %.1f %% of the time\n",
+           sh->checks, sh->interventions, sh->interventions == 1 ? "" : "s",
+           100.0 * sh->t_primary / fmax(sh->t_primary + sh->t_fallback, 1e-12));
+    printf("check   best %.1f us  median %.1f us per check (the run with the shield less the run "
+           "without, over the checks)\n",
+           best * 1e6, per * 1e6);
+    printf("core    the shield %.2f %% of one core at 1x (median), the whole run with it %.2f %%; "
+           "target under 10 %%\n",
+           100.0 * per * checks / flight, 100.0 * on[repeat / 2] / flight);
+    return 0;
+}
+
 int cmd_bench(int argc, char **argv) {
     CliCommon common = {0};
     const char *steps_s = NULL, *repeat_s = NULL, *ctrl = NULL, *batch_s = NULL, *threads_s = NULL;
-    const CliOpt opts[] = {{"--steps", &steps_s, NULL},     {"--repeat", &repeat_s, NULL},
-                           {"--controller", &ctrl, NULL},   {"--batch", &batch_s, NULL},
-                           {"--threads", &threads_s, NULL}, {0}};
+    bool shield = false;
+    const CliOpt opts[] = {{"--steps", &steps_s, NULL},
+                           {"--repeat", &repeat_s, NULL},
+                           {"--controller", &ctrl, NULL},
+                           {"--batch", &batch_s, NULL},
+                           {"--threads", &threads_s, NULL},
+                           {"--shield", NULL, &shield},
+                           {0}};
     int pr = cli_parse(argc, argv, "bench", bench_usage, &common, opts);
     if (pr != 0) {
         return pr == 1 ? 0 : 2;
     }
-    long steps = batch_s != NULL ? 2000 : 2000000, repeat = 5, nbatch = 0, threads = 2;
+    long steps = batch_s != NULL ? 2000 : (shield ? 20000 : 2000000), repeat = 5, nbatch = 0,
+         threads = 2;
     if (batch_s && (cli_long("--batch", batch_s, &nbatch) != 0 || nbatch < 1 || nbatch > 100000)) {
         fprintf(stderr, PROG " bench: --batch needs a whole number of flights in 1..100000\n");
         return 2;
@@ -208,10 +269,14 @@ int cmd_bench(int argc, char **argv) {
         return 2;
     }
     char ctrl_set[96];
-    const char *extra[2] = {NULL, NULL};
+    const char *extra[3] = {NULL, NULL, NULL};
+    int nextra = 0;
     if (ctrl != NULL) {
         snprintf(ctrl_set, sizeof ctrl_set, "controller.type=%.60s", ctrl);
-        extra[0] = ctrl_set;
+        extra[nextra++] = ctrl_set;
+    }
+    if (shield) {
+        extra[nextra++] = "controller.shield.enabled=true";
     }
     Config cfg;
     int rc = cli_load_config(&common, extra, NULL, &cfg);
@@ -223,7 +288,7 @@ int cmd_bench(int argc, char **argv) {
         cfg_fini(&cfg);
         return rc;
     }
-    if (cfg.net != NULL) {
+    if (cfg.net != NULL && !shield) {
         bench_network(&cfg, repeat);
     }
     Sim *sim = malloc(sizeof *sim);
@@ -232,6 +297,12 @@ int cmd_bench(int argc, char **argv) {
         free(sim);
         cfg_fini(&cfg);
         return 2;
+    }
+    if (shield) {
+        rc = bench_shield(sim, steps, repeat);
+        free(sim);
+        cfg_fini(&cfg);
+        return rc;
     }
     // the full step and the bare loop of the same model and controller, alternated so that
     // both see the same machine
