@@ -113,6 +113,16 @@ controller:
       out_min: -1.0
       out_max: 1.0
       tf: 0.0
+  shield:                  # the runtime shield (README "Safety assurance"): the controller
+                           # flies while a look-ahead says it keeps within the limits; the
+                           # fallback takes over before a rule would break, and hands back
+    enabled: false         # g toggles it in the dashboard
+    fallback: pid          # pid (the cascade) | hold (the cascade holding the position)
+    horizon: 1.0           # look-ahead [s]
+    margin: 0.8            # the prediction must keep within this share of each safety limit
+    recover: 1.0           # predicted safe this long before the controller flies again [s]
+    dt: 0.005              # step of the look-ahead [s]; it or control_dt a multiple of the other
+    fallback_gains: {}     # the fallback's PID gains, as controller.pid (default: those)
 
 disturbances:              # all off here; the gust scenario turns some on
   wind:

@@ -1709,7 +1709,10 @@ static int shield_finish(Config *cfg, char *err, size_t errsz) {
     }
     char why[200];
     if (d->shield.enabled && shield_step_check(d->shield.dt, d->control_dt, why, sizeof why)) {
-        return key_err(cfg, K("controller.shield.dt"), err, errsz, "%s", why);
+        return key_err(cfg, K("controller.shield.dt"), err, errsz,
+                       "%g s does not fit sim.control_dt (%g s): one must be a whole multiple of "
+                       "the other",
+                       d->shield.dt, d->control_dt);
     }
     if (d->shield.enabled && d->shield.horizon < d->shield.dt) {
         return key_err(cfg, K("controller.shield.horizon"), err, errsz,
