@@ -250,6 +250,47 @@ EOF2
 
 check help t_help
 check run_shipped t_run_shipped
+# the runtime shield: the unsafe network flies under it; its events name their cause, the
+# summary its share and interventions, the events file its cause column; bad keys refused
+t_shield() {
+    local U=$SRC/controllers/pd_outer_unsafe.yaml
+    "$Q" run --config "$CFG" --scenario "$U" --duration 0.01 --quiet 2>"$T/err" ||
+        { has "reads no network files" "$T/err" && return 77; }
+    status 0 "$Q" run --config "$CFG" --scenario "$U" --set controller.shield.enabled=true \
+        --events "$T/ev.csv" --summary json || return 1
+    python3 - "$T/out" "$T/ev.csv" <<'EOF2'
+import csv, json, sys
+j = json.load(open(sys.argv[1]))
+s = j['shield']
+assert s['on'] is True and s['fallback'] == 'pid' and s['horizon'] == 1, s
+assert 0.5 < s['primary_share'] < 1 and s['interventions'] >= 1 and s['checks'] > 0, s
+assert abs(s['primary_s'] + s['fallback_s'] - j['t']) < 2e-3, s
+assert j['violations'] == 0, j['safety']
+ev = [e for e in j['events'] if e['kind'] == 'shield']
+assert len(ev) == s['interventions'] and all(e['cause'] == 'swing_limit' for e in ev), ev
+assert all(e['peak'] < 0.2 and e['end'] > e['start'] for e in ev), ev
+assert all('cause' not in e for e in j['events'] if e['kind'] != 'shield')
+rows = list(csv.DictReader(open(sys.argv[2])))
+assert list(rows[0].keys()) == ['kind', 'severity', 'start', 'end', 'peak', 'unit', 'cause']
+assert [r['cause'] for r in rows if r['kind'] == 'shield'] == ['swing_limit'] * len(ev)
+EOF2
+    [ $? -eq 0 ] || return 1
+    status 0 "$Q" run --config "$CFG" --scenario "$U" --set controller.shield.enabled=true &&
+        has "^shield .*the primary flew .* of the time, [0-9]* interventions" "$T/out" &&
+        has "^safety      0 violations" "$T/out" || return 1
+    # without it: no shield line, no cause column, and the swing limit breaks
+    status 0 "$Q" run --config "$CFG" --scenario "$U" --events "$T/ev0.csv" &&
+        ! grep -q "^shield" "$T/out" && has "swing_limit x" "$T/out" &&
+        [ "$(head -1 "$T/ev0.csv")" = "kind,severity,start,end,peak,unit" ] || return 1
+    status 2 "$Q" run --config "$CFG" --set controller.shield.fallback=net &&
+        has "controller.shield.fallback: expected pid | hold" "$T/err" &&
+        status 2 "$Q" run --config "$CFG" --set controller.shield.enabled=true \
+            --set controller.shield.dt=0.0007 &&
+        has "controller.shield.dt: 0.0007 s does not fit sim.control_dt" "$T/err" &&
+        status 2 "$Q" run --config "$CFG" --set controller.shield.fallback_gains.x.kq=1 &&
+        has "controller.shield.fallback_gains.x.kq: unknown key" "$T/err"
+}
+
 check csv_header_and_time t_csv_header_and_time
 check log_every_and_stdout t_log_every_and_stdout
 check json_and_set t_json_and_set
@@ -269,4 +310,5 @@ check step_count t_step_count
 check overlays t_overlays
 check save_config t_save_config
 check network t_network
+check shield t_shield
 finish
