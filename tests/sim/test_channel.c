@@ -229,6 +229,14 @@ static void test_pause_step_reset(void) {
     send_sync(st, (SimCmd){.kind = CMD_GAINS, .gains = {.loop = LOOP_Z, .g = g}});
     ENSURE_NEAR(snap.gains[LOOP_Z].kp, 30.0, 0.0);
 
+    // the shield: off as defined, on and off by command; who flies in the snapshot
+    ENSURE(snap.shield.can && !snap.shield.on && snap.shield.who[0] == '\0');
+    send_sync(st, (SimCmd){.kind = CMD_SHIELD, .shield = true});
+    ENSURE(snap.shield.on && !snap.shield.shielded);
+    ENSURE_STR(snap.shield.who, "PID");
+    send_sync(st, (SimCmd){.kind = CMD_SHIELD, .shield = false});
+    ENSURE(!snap.shield.on);
+
     // running: the quad heads for the new x reference
     send_sync(st, (SimCmd){.kind = CMD_SPEED, .speed = SPEED_MAX});
     send_sync(st, (SimCmd){.kind = CMD_PAUSE, .paused = false});
