@@ -59,7 +59,7 @@ const ActionHelp ui_action_help[ACT_COUNT] = {
     [ACT_SAVE] = {"s", "s", "save gains in the config"},
     [ACT_RECORD] = {"f", "f", "start / stop PNG recording"},
     [ACT_NETWORK] = {"n", "n", "switch between the network and the PID cascade"},
-    [ACT_SHIELD] = {"g", "g", "runtime shield on / off (controller.shield)"},
+    [ACT_SHIELD] = {"g", "g", "runtime shield on / off"},
     [ACT_HELP] = {"?", "?", "this help"},
     [ACT_QUIT] = {"q Ctrl-C", "q Ctrl-C", "quit"},
 };
