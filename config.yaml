@@ -171,6 +171,8 @@ dashboard:
   rope_step: 0.1           # rope reference step per [ or ] [m]
   refresh_hz: 30           # screen refresh [Hz]
   speed: 1.0               # initial real-time factor, 0.1..10
+  record_session: true     # write sessions/<config>-<UTC time>.yaml beside this file as it
+                           # flies (README, Sessions): replay with run/render/live --replay
 
 render:
   width: 1280              # frame width [px], even

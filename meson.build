@@ -50,12 +50,14 @@ subdir('src/core')
 subdir('src/io')
 subdir('src/config')
 subdir('src/sim')
+subdir('src/session')
 subdir('src/assure')
 if ncurses_dep.found()
   subdir('src/dash')
 endif
 subdir('src/app')
 app_deps += io_dep
+app_deps += session_dep
 app_deps += assure_dep
 if have_nlopt
   app_src += files('src/app/falsify_cmd.c')

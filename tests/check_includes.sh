@@ -35,6 +35,8 @@ posix='dirent.h fcntl.h langinfo.h spawn.h strings.h unistd.h sys/stat.h sys/typ
 #        environments (qtapi.h) are a config and a Sim, stepped on threads.
 #   assure: the config (it lays sampled values over one and finishes it), the core (it flies
 #         and judges the flights), io/ and nn/ (what config.h brings); NLopt in falsify.c alone.
+#   session: the core and sim/ (a session's commands are the channel's, applied through the
+#         command table cmd.h); nettle for the SHA-256 of the embedded texts, in hash.c alone.
 #   app: everything; it wires the config, the Sim and the viewers together.
 declare -A sees=(
     [core]='nn/net.h'
@@ -42,13 +44,14 @@ declare -A sees=(
     [io]=''
     [config]='core/ io/ nn/'
     [sim]='core/'
+    [session]='core/ sim/'
     [dash]='sim/channel.h sim/snapshot.h core/types.h core/events.h core/status.h
             core/ctrlview.h core/numfmt.h config/settings.h'
     [render]='sim/snapshot.h core/types.h core/events.h core/status.h core/ctrlview.h
               config/settings.h io/'
     [api]='core/ config/ nn/'
     [assure]='core/ config/ io/ nn/'
-    [app]='core/ io/ config/ sim/ dash/ render/ nn/ assure/'
+    [app]='core/ io/ config/ sim/ session/ dash/ render/ nn/ assure/'
 )
 # module: the system headers it may include beyond C11
 declare -A sys=(
@@ -57,6 +60,7 @@ declare -A sys=(
     [io]="$posix"
     [config]="$posix yaml.h"
     [sim]="$posix"
+    [session]="$posix nettle/sha2.h"
     [dash]="$posix curses.h"
     [render]="$posix png.h GL/osmesa.h GL/glcorearb.h"
     [api]="$posix"
@@ -67,7 +71,7 @@ declare -A sys=(
 declare -A only_in=(
     [yaml.h]='config/config.c'
     [protobuf-c/protobuf-c.h]='nn/onnx.c'
-    [nettle/sha2.h]='nn/load.c'
+    [nettle/sha2.h]='nn/load.c session/hash.c'
     [sleef.h]='nn/kernels.c'
     [nlopt.h]='assure/falsify.c'
     [curses.h]='dash/term.c'

@@ -11,6 +11,7 @@
 #include "cli.h"
 #include "io/outfile.h"
 #include "report.h"
+#include "session_cli.h"
 
 static const char run_usage[] =
     "usage: " PROG " run [options]\n"
@@ -30,6 +31,10 @@ static const char run_usage[] =
     "                     messages do: --set disturbances.gusts[0].x=8\n"
     "  --save-config FILE write the effective config (every key, lists in full, absolute paths)\n"
     "                     to FILE ('-' for stdout); --config FILE alone replays the run\n"
+    "  --replay FILE      replay a live session (sessions/*.yaml): its config and every\n"
+    "                     command at the step it was applied; --csv gives the telemetry the\n"
+    "                     dashboard's --csv wrote, byte for byte\n"
+    "  --replay-config F  replay the session's commands over config F instead of its own\n"
     "  --summary FORMAT   text (default) or json\n"
     "  --quiet            no summary\n"
     "  --help             this text\n"
@@ -46,6 +51,20 @@ static void events_name(const char *csv, char *out, size_t n) {
     snprintf(out, n, "%.*s.events.csv", (int)stem, csv);
 }
 
+// a replayed session's telemetry: a row for every new state (after each step and each reset)
+typedef struct {
+    IoOut *tel;
+    bool failed;
+} ReplayRows;
+
+static void replay_row(void *user, const Sim *sim) {
+    ReplayRows *rr = user;
+    if (rr->tel->f && !rr->failed) {
+        report_csv_row(rr->tel->f, sim);
+        rr->failed = io_out_failed(rr->tel);
+    }
+}
+
 // --- the command -------------------------------------------------------------------------
 
 int cmd_run(int argc, char **argv) {
@@ -53,7 +72,10 @@ int cmd_run(int argc, char **argv) {
     const char *csv = NULL, *inputs = NULL, *duration = NULL, *summary = "text", *events = NULL;
     const char *every = NULL;
     bool quiet = false;
+    SessCliOpts so = {0};
     const CliOpt opts[] = {
+        {"--replay", &so.replay, NULL},
+        {"--replay-config", &so.config, NULL},
         {"--duration", &duration, NULL},
         {"--inputs", &inputs, NULL},
         {"--csv", &csv, NULL},
@@ -78,6 +100,19 @@ int cmd_run(int argc, char **argv) {
         return 2;
     }
 
+    if (sess_cli_refuse(&so, &common) != 0) {
+        return 2;
+    }
+    if (so.replay && (duration || inputs || every)) {
+        fprintf(stderr,
+                PROG ": --%s does not go with --replay: the session says how long it "
+                     "ran and what flew\n",
+                duration ? "duration"
+                : inputs ? "inputs"
+                         : "log-every");
+        return 2;
+    }
+
     // command-line overrides go through the same checks as the file
     char dur_set[96];
     const char *extra[3] = {NULL, NULL, NULL};
@@ -94,7 +129,9 @@ int cmd_run(int argc, char **argv) {
         extra[ne++] = "controller.type=open_loop";
     }
     Config cfg;
-    int rc = cli_load_config(&common, extra, inputs, &cfg);
+    Session session = {0};
+    int rc = so.replay ? sess_cli_load(&so, NULL, &session, &cfg)
+                       : cli_load_config(&common, extra, inputs, &cfg);
     if (rc != 0) {
         return rc;
     }
@@ -140,7 +177,19 @@ int cmd_run(int argc, char **argv) {
     long total = sim_steps_total(sim);
     double t0 = cli_now();
     bool write_failed = false;
-    for (;;) {
+    if (so.replay) {
+        // the session's steps, its commands applied between them as the dashboard applied them
+        ReplayRows rr = {.tel = &tel};
+        if (tel.f) {
+            report_csv_row(tel.f, sim);
+            rr.failed = io_out_failed(&tel);
+        }
+        SessPlay play;
+        sess_play_init(&play, &session, NULL, replay_row, &rr);
+        sess_play_until(&play, sim, session.end);
+        write_failed = rr.failed;
+    }
+    for (; !so.replay;) {
         if (tel.f && sim->step % log_every == 0) {
             report_csv_row(tel.f, sim);
             if (io_out_failed(&tel)) {
@@ -195,6 +244,11 @@ int cmd_run(int argc, char **argv) {
             report_summary_json(out, sim, &info);
         } else {
             report_summary_text(out, sim, &info);
+            if (so.replay) {
+                char line[2 * SESS_PATH_MAX];
+                sess_cli_describe(&so, &session, line, sizeof line);
+                fprintf(out, "replayed %s\n", line);
+            }
         }
         if (to_stdout && io_out_commit(&sum, err, sizeof err) != 0) {
             fprintf(stderr, PROG ": %s\n", err);
@@ -210,5 +264,6 @@ out_sim:
     free(sim);
 out_cfg:
     cfg_fini(&cfg);
+    sess_free(&session);
     return rc;
 }

@@ -184,6 +184,7 @@ static const Key keys[] = {
     DBL("dashboard.rope_step", dash.rope_step, R_GT, 0, 0),
     DBL("dashboard.refresh_hz", dash.refresh_hz, R_GE | R_LE, 1, 240),
     DBL("dashboard.speed", dash.speed, R_GE | R_LE, 0.1, 10),
+    BOOL("dashboard.record_session", dash.record_session),
     INT("render.width", render.width, R_GE | R_LE, 16, 8192),
     INT("render.height", render.height, R_GE | R_LE, 16, 8192),
     DBL("render.fps", render.fps, R_GT | R_LE, 0, 1000),
@@ -231,7 +232,11 @@ static bool is_section(const char *path) {
 void cfg_defaults(Config *cfg) {
     memset(cfg, 0, sizeof *cfg);
     cfg->sim = simdef_defaults();
-    cfg->dash = (DashSettings){.ref_step = 0.5, .rope_step = 0.1, .refresh_hz = 30.0, .speed = 1.0};
+    cfg->dash = (DashSettings){.ref_step = 0.5,
+                               .rope_step = 0.1,
+                               .refresh_hz = 30.0,
+                               .speed = 1.0,
+                               .record_session = true};
     cfg->render = (RenderSettings){
         .width = 1280,
         .height = 720,
@@ -1159,17 +1164,18 @@ static int load_into(Config *cfg, const char *path, int file_index, char *err, s
     return rc;
 }
 
-int cfg_load(Config *cfg, const char *path, char *err, size_t errsz) {
-    if (strlen(path) >= sizeof cfg->path) {
-        return cfg_errf(err, errsz, "%s: path too long", path);
+// the index path gets among cfg->files as the config file (scenario false) or the next
+// scenario file over it; -1 with err when it cannot
+static int file_slot(Config *cfg, const char *path, bool scenario, char *err, size_t errsz) {
+    if (!scenario) {
+        if (strlen(path) >= sizeof cfg->path) {
+            return cfg_errf(err, errsz, "%s: path too long", path);
+        }
+        snprintf(cfg->path, sizeof cfg->path, "%s", path);
+        snprintf(cfg->files[0], sizeof cfg->files[0], "%s", path);
+        cfg->nfiles = 1;
+        return 0;
     }
-    snprintf(cfg->path, sizeof cfg->path, "%s", path);
-    snprintf(cfg->files[0], sizeof cfg->files[0], "%s", path);
-    cfg->nfiles = 1;
-    return load_into(cfg, path, 0, err, errsz);
-}
-
-int cfg_load_scenario(Config *cfg, const char *path, char *err, size_t errsz) {
     if (strlen(path) >= sizeof cfg->scenario_path) {
         return cfg_errf(err, errsz, "%s: path too long", path);
     }
@@ -1182,7 +1188,23 @@ int cfg_load_scenario(Config *cfg, const char *path, char *err, size_t errsz) {
     }
     snprintf(cfg->scenario_path, sizeof cfg->scenario_path, "%s", path);
     snprintf(cfg->files[cfg->nfiles], sizeof cfg->files[0], "%s", path);
-    return load_into(cfg, path, cfg->nfiles++, err, errsz);
+    return cfg->nfiles++;
+}
+
+int cfg_load(Config *cfg, const char *path, char *err, size_t errsz) {
+    int slot = file_slot(cfg, path, false, err, errsz);
+    return slot < 0 ? -1 : load_into(cfg, path, slot, err, errsz);
+}
+
+int cfg_load_scenario(Config *cfg, const char *path, char *err, size_t errsz) {
+    int slot = file_slot(cfg, path, true, err, errsz);
+    return slot < 0 ? -1 : load_into(cfg, path, slot, err, errsz);
+}
+
+int cfg_load_text(Config *cfg, const char *path, bool scenario, const char *text, size_t len,
+                  char *err, size_t errsz) {
+    int slot = file_slot(cfg, path, scenario, err, errsz);
+    return slot < 0 ? -1 : load_text(cfg, path, text, len, slot, err, errsz);
 }
 
 void cfg_data_dirs(const char *dirs[4]) {

@@ -71,6 +71,12 @@ int cfg_load(Config *cfg, const char *path, char *err, size_t errsz);
 // for further scenario files (up to CFG_FILES_MAX - 1), each over the one before.
 int cfg_load_scenario(Config *cfg, const char *path, char *err, size_t errsz);
 
+// the same as cfg_load (scenario false) or cfg_load_scenario (true) from text already in memory,
+// read as if it were the file at path (a session's embedded config: relative paths in it are
+// relative to path's folder)
+int cfg_load_text(Config *cfg, const char *path, bool scenario, const char *text, size_t len,
+                  char *err, size_t errsz);
+
 // the data folders a scenario name is looked for in after the config's own folder, in order:
 // $QUADTETHER_DATA (when set), the installed data, the source tree; into dirs, NULL-terminated
 void cfg_data_dirs(const char *dirs[4]);

@@ -28,8 +28,9 @@ typedef struct {
 
 // dashboard: the live terminal UI
 typedef struct {
-    double ref_step;   // x / z reference step per key press [m]
-    double rope_step;  // rope-length reference step per key press [m]
-    double refresh_hz; // screen refresh [Hz]
-    double speed;      // initial real-time factor
+    double ref_step;     // x / z reference step per key press [m]
+    double rope_step;    // rope-length reference step per key press [m]
+    double refresh_hz;   // screen refresh [Hz]
+    double speed;        // initial real-time factor
+    bool record_session; // write a session file (sessions/ beside the config) as it flies
 } DashSettings;

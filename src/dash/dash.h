@@ -23,6 +23,13 @@ typedef struct {
 
 enum { DASH_ERR_RUNTIME = -1, DASH_ERR_TERMINAL = -2 };
 
+// one command of a replayed session, as the event list shows it when the replay reaches it
+typedef struct {
+    long tick;        // when (steps since the session started)
+    const char *what; // "x.kd 0.35 -> 0.42"
+    bool physics;     // it changed the physics (else a mark: a save, a speed, a pause)
+} DashScriptLine;
+
 // what the dashboard shows of the run besides the snapshots, and how it saves gains; the app
 // fills it from the config. The strings are the caller's and outlive the dashboard.
 typedef struct {
@@ -38,6 +45,13 @@ typedef struct {
     // or -1 with a message in err. On the UI thread.
     int (*save_gains)(void *user, const PidGains gains[LOOP_COUNT], char *err, size_t errsz);
     void *save_user;
+    const char *session_path; // where the session is recorded (NULL: not recorded)
+    // live --replay: the session played (replay_path NULL: none), its commands in order, the
+    // tick it ended at; the simulation thread plays it (Snapshot.script_*), t takes over
+    const char *replay_path;
+    const DashScriptLine *script;
+    size_t nscript;
+    long script_end;
 } DashSetup;
 
 typedef struct {

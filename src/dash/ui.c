@@ -30,8 +30,8 @@ static const KeyBind binds[] = {
     {DK_ENTER, ACT_GAIN_EDIT}, {'0', ACT_GAIN_ZERO},     {' ', ACT_PAUSE},
     {'.', ACT_STEP},           {'r', ACT_RESET},         {'a', ACT_AUTO},
     {'<', ACT_SLOWER},         {'>', ACT_FASTER},        {'s', ACT_SAVE},
-    {'f', ACT_RECORD},         {'n', ACT_NETWORK},       {'?', ACT_HELP},
-    {'q', ACT_QUIT},           {DK_CTRL_C, ACT_QUIT},
+    {'f', ACT_RECORD},         {'n', ACT_NETWORK},       {'t', ACT_TAKEOVER},
+    {'?', ACT_HELP},           {'q', ACT_QUIT},          {DK_CTRL_C, ACT_QUIT},
 };
 
 const ActionHelp ui_action_help[ACT_COUNT] = {
@@ -59,6 +59,7 @@ const ActionHelp ui_action_help[ACT_COUNT] = {
     [ACT_SAVE] = {"s", "s", "save gains in the config"},
     [ACT_RECORD] = {"f", "f", "start / stop PNG recording"},
     [ACT_NETWORK] = {"n", "n", "switch between the network and the PID cascade"},
+    [ACT_TAKEOVER] = {"t", "t", "replay: take over from here (a new session)"},
     [ACT_HELP] = {"?", "?", "this help"},
     [ACT_QUIT] = {"q Ctrl-C", "q Ctrl-C", "quit"},
 };
@@ -182,6 +183,8 @@ static void save_gains(Ui *ui) {
         return;
     }
     memcpy(ui->saved, s->gains, sizeof ui->saved);
+    SimCmd mark = {.kind = CMD_SAVED}; // a mark in the session file (dropped if the queue is full)
+    chan_send(ui->chan, &mark);
     ui_note(ui, NOTE_GOOD, "gains saved to %s", ui->setup->config_path);
     ui_flash(ui, "gains saved to %s", ui->setup->config_path);
 }
@@ -224,6 +227,20 @@ static void take_events(Ui *ui) {
     }
 }
 
+// a replayed session's commands into the list as the replay reaches them
+static void take_script(Ui *ui) {
+    const DashSetup *d = ui->setup;
+    const Snapshot *s = &ui->snap;
+    for (; ui->script_noted < s->script_done && ui->script_noted < d->nscript; ui->script_noted++) {
+        const DashScriptLine *l = &d->script[ui->script_noted];
+        ui_note(ui, l->physics ? NOTE_GOOD : NOTE_INFO, "replay @%ld: %s", l->tick, l->what);
+    }
+    if (s->script_over && !ui->script_over) {
+        ui->script_over = true;
+        ui_note(ui, NOTE_WARN, "the session ended here (tick %ld): t flies on, q quits", s->tick);
+    }
+}
+
 void ui_sync(Ui *ui) {
     chan_latest(ui->chan, &ui->snap);
     const Snapshot *s = &ui->snap;
@@ -231,6 +248,7 @@ void ui_sync(Ui *ui) {
         adopt(ui); // nothing in flight: the simulation's values are the truth
     }
     take_events(ui);
+    take_script(ui);
     if (ui->save_pending && s->cmd_seq >= ui->save_after) {
         ui->save_pending = false;
         save_gains(ui);
@@ -312,6 +330,13 @@ void ui_stop_recording(Ui *ui) {
             ui->rec_dropped);
 }
 
+// what a key may do while a session replays: watch, not fly
+static const bool replay_allows[ACT_COUNT] = {
+    [ACT_NONE] = true,     [ACT_GAIN_NEXT] = true, [ACT_GAIN_PREV] = true, [ACT_PAUSE] = true,
+    [ACT_STEP] = true,     [ACT_SLOWER] = true,    [ACT_FASTER] = true,    [ACT_RECORD] = true,
+    [ACT_TAKEOVER] = true, [ACT_HELP] = true,      [ACT_QUIT] = true,
+};
+
 static unsigned edit_key(Ui *ui, int key) {
     size_t n = strlen(ui->edit);
     if (key == DK_ESC) {
@@ -354,7 +379,12 @@ unsigned ui_key(Ui *ui, int key) {
     const Params *p = &ui->setup->params;
     const DashSettings *ds = &ui->setup->settings;
     Reference r = ui->ref;
-    switch (ui_action_of(key)) {
+    Action act = ui_action_of(key);
+    if (ui->snap.script_on && !replay_allows[act]) {
+        ui_flash(ui, "replaying %s: t takes over to fly", ui->setup->replay_path);
+        return UI_REDRAW;
+    }
+    switch (act) {
     case ACT_NONE:
         if (key >= 0x20 && key < 0x7f) {
             ui_flash(ui, "'%c' does nothing here; ? lists the keys", key);
@@ -473,6 +503,21 @@ unsigned ui_key(Ui *ui, int key) {
         }
         break;
     }
+    case ACT_TAKEOVER:
+        if (!ui->snap.script_on) {
+            ui_flash(ui, "'t' takes over from a replay ("
+                         "live --replay FILE)");
+            break;
+        } else {
+            SimCmd c = {.kind = CMD_TAKEOVER};
+            if (send(ui, &c)) {
+                const char *sp = ui->setup->session_path;
+                ui_note(ui, NOTE_GOOD, "you have the controls%s%s", sp ? ": recording " : "",
+                        sp ? sp : " (not recorded)");
+                ui_flash(ui, "you have the controls");
+            }
+        }
+        break;
     case ACT_HELP:
         ui->help = true;
         break;

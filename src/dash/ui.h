@@ -51,6 +51,7 @@ typedef enum {
     ACT_SAVE,
     ACT_RECORD,
     ACT_NETWORK,
+    ACT_TAKEOVER,
     ACT_HELP,
     ACT_QUIT,
     ACT_COUNT
@@ -137,6 +138,9 @@ typedef struct {
 
     char flash[UI_NOTE_LEN]; // a short message in the footer until flash_until
     double flash_until;
+
+    size_t script_noted; // live --replay: the session's commands listed so far
+    bool script_over;    // ... and its end has been said
 
     unsigned long epoch;   // of the events taken so far
     unsigned long ev_next; // sequence number of the next sim event to take

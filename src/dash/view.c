@@ -154,6 +154,10 @@ static void draw_header(View *v, const Ui *ui, Grid *g) {
     } else {
         head_add(f, &n, STY_GOOD, HR_KEEP, " RUNNING ");
     }
+    if (s->script_on) {
+        head_add(f, &n, STY_BAR, HR_KEEP, " ");
+        head_add(f, &n, STY_WARN, HR_KEEP, s->script_over ? " REPLAY END " : " REPLAY ");
+    }
     snprintf(b, sizeof b, "  %s", s->ctrl.name ? s->ctrl.name : "");
     head_add(f, &n, STY_BAR, HR_CTRL, b);
     if (s->ctrl.net.present && ui->setup->model_sha256 != NULL) {

@@ -34,6 +34,8 @@ typedef enum {
     CMD_HOOK_OFF,  // stop calling it
     CMD_RESUME,    // give the references back to the scenario (sim_resume_scenario)
     CMD_NETWORK,   // the network flies, or the PID cascade (sim_set_network)
+    CMD_SAVED,     // a mark: the gains were saved into the config file
+    CMD_TAKEOVER,  // a replay's script ends here: the rest is dropped, the user flies on
     CMD_KIND_COUNT
 } SimCmdKind;
 

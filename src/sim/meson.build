@@ -8,7 +8,7 @@ snap_dep = declare_dependency(link_with: snap_lib, dependencies: [core_dep])
 
 # the real-time simulation thread and its channel to the UI: core and pthreads only
 sim_lib = static_library('qtsim',
-  'channel.c', 'simthread.c',
+  'channel.c', 'cmd.c', 'simthread.c',
   include_directories: inc,
   dependencies: [snap_dep, thread_dep],
 )

@@ -47,7 +47,18 @@ struct SimThread {
     Snapshot hook_snap; // what the hook is handed
 
     SnapHistory hist; // the plots' samples
+
+    SimTap tap;
+    int64_t flushed_ns; // when tap.flush was last called
+
+    // a replayed session (simthread_set_script)
+    const TickCmd *script;
+    size_t script_n, script_i;
+    long script_end;
+    bool script_on, script_over;
 };
+
+#define FLUSH_NS 500000000 // the tap is flushed at least this often while running [ns]
 
 static int64_t mono_ns(void) {
     struct timespec ts;
@@ -80,18 +91,29 @@ static void hook_frames(SimThread *st) {
     }
 }
 
-static SimStatus step_once(SimThread *st) {
-    SimStatus status = sim_step(&st->sim);
-    if (status != SIM_OK) {
-        return status;
+static void play_script(SimThread *st);
+
+// one step; false when none was taken (the run stopped, or a replay reached its end)
+static bool step_once(SimThread *st) {
+    play_script(st);
+    if (st->script_on && st->steps_run >= st->script_end) {
+        st->script_over = true;
+        st->paused = true; // a replay stops where the live session was quit
+        return false;
+    }
+    if (sim_step(&st->sim) != SIM_OK) {
+        return false;
     }
     st->steps_run++;
+    if (st->tap.state != NULL) {
+        st->tap.state(st->tap.user, &st->sim);
+    }
     snap_history_step(&st->hist, &st->sim);
     if (st->hook != NULL) {
         st->hook_steps++;
         hook_frames(st);
     }
-    return status;
+    return true;
 }
 
 // --- pacing --------------------------------------------------------------------------------
@@ -146,7 +168,7 @@ static void advance(SimThread *st, int64_t now, int64_t period) {
         int64_t end = now + period;
         do {
             for (int i = 0; i < 256; i++) {
-                if (step_once(st) != SIM_OK) {
+                if (!step_once(st)) {
                     return;
                 }
             }
@@ -158,7 +180,7 @@ static void advance(SimThread *st, int64_t now, int64_t period) {
                              period, &drop);
     int64_t budget_end = now + period * 3 / 4;
     for (long i = 0; i < due; i++) {
-        if (step_once(st) != SIM_OK) {
+        if (!step_once(st)) {
             return;
         }
         st->steps_since_anchor++;
@@ -174,17 +196,23 @@ static void advance(SimThread *st, int64_t now, int64_t period) {
 
 // --- commands and snapshots ----------------------------------------------------------------
 
+// after a reset: the events and the plots start afresh, the observer gets the new state
+static void after_reset(SimThread *st) {
+    st->epoch++;
+    snap_history_clear(&st->hist);
+    snap_history_push(&st->hist, &st->sim);
+}
+
 static void apply(SimThread *st, const SimCmd *c) {
-    Sim *sim = &st->sim;
+    if (st->tap.command != NULL) {
+        st->tap.command(st->tap.user, c, st->steps_run, &st->sim);
+    }
+    // the physics, as every replay applies it (cmd.c)
+    if (cmd_apply(&st->sim, c) && st->tap.state != NULL) {
+        st->tap.state(st->tap.user, &st->sim);
+    }
+    // what the thread itself does
     switch (c->kind) {
-    case CMD_REFERENCE:
-        sim_set_reference(sim, &c->ref);
-        break;
-    case CMD_GAINS:
-        if (c->gains.loop >= 0 && c->gains.loop < LOOP_COUNT) {
-            sim_set_gains(sim, c->gains.loop, &c->gains.g);
-        }
-        break;
     case CMD_PAUSE:
         st->paused = c->paused;
         break;
@@ -194,10 +222,7 @@ static void apply(SimThread *st, const SimCmd *c) {
         }
         break;
     case CMD_RESET:
-        sim_reset(sim);
-        st->epoch++;
-        snap_history_clear(&st->hist);
-        snap_history_push(&st->hist, sim);
+        after_reset(st);
         break;
     case CMD_SPEED:
         st->speed = clamp_speed(c->speed);
@@ -215,15 +240,35 @@ static void apply(SimThread *st, const SimCmd *c) {
         st->hook = NULL;
         st->hook_user = NULL;
         break;
-    case CMD_RESUME:
-        sim_resume_scenario(sim);
+    case CMD_TAKEOVER:
+        st->script_n = st->script_i; // the rest of the session is dropped
+        st->script_on = st->script_over = false;
         break;
-    case CMD_NETWORK:
-        sim_set_network(sim, c->network);
-        break;
-    case CMD_KIND_COUNT:
+    default:
         break;
     }
+}
+
+// the replayed session's commands due at this tick: the physics only (a pause or a speed of
+// the recorded session is the viewer's to choose now)
+static void play_script(SimThread *st) {
+    while (st->script_on && st->script_i < st->script_n &&
+           st->script[st->script_i].tick <= st->steps_run) {
+        const SimCmd *c = &st->script[st->script_i++].cmd;
+        if (cmd_apply(&st->sim, c) && st->tap.state != NULL) {
+            st->tap.state(st->tap.user, &st->sim);
+        }
+        if (c->kind == CMD_RESET) {
+            after_reset(st);
+        }
+    }
+}
+
+static void tap_flush(SimThread *st, int64_t now) {
+    if (st->tap.flush != NULL) {
+        st->tap.flush(st->tap.user);
+    }
+    st->flushed_ns = now;
 }
 
 static void apply_commands(SimThread *st) {
@@ -249,6 +294,10 @@ static void publish(SimThread *st) {
     sn->rtf = st->rtf;
     sn->hook_on = st->hook != NULL;
     sn->hook_frames = st->hook_frames;
+    sn->tick = st->steps_run;
+    sn->script_on = st->script_on;
+    sn->script_over = st->script_over;
+    sn->script_done = st->script_i;
     chan_publish(st->chan);
 }
 
@@ -263,15 +312,22 @@ static void *sim_main(void *arg) {
     const int64_t period = (int64_t)(1e9 / SIMTHREAD_PUBLISH_HZ);
     int64_t next = mono_ns();
     bool was_running = false;
+    if (st->tap.state != NULL) {
+        st->tap.state(st->tap.user, &st->sim); // the first state
+    }
+    st->flushed_ns = next;
     while (!chan_quitting(st->chan)) {
         // commands are applied here, between steps, and nowhere else
         apply_commands(st);
+        play_script(st);
         int64_t now = mono_ns();
         bool running = !st->paused && st->sim.status == SIM_OK;
         if (!running) {
-            // stopped: publish what changed, then sleep until the UI asks for something
+            // stopped: publish what changed, write out what is buffered, then sleep until the
+            // UI asks for something
             rtf_clear(st);
             publish(st);
+            tap_flush(st, now);
             was_running = false;
             chan_wait(st->chan, NULL);
             continue;
@@ -285,6 +341,9 @@ static void *sim_main(void *arg) {
         advance(st, now, period);
         rtf_sample(st, mono_ns());
         publish(st);
+        if (now - st->flushed_ns >= FLUSH_NS) {
+            tap_flush(st, now);
+        }
 
         // the next tick on the monotonic clock; a late tick starts the count afresh
         next += period;
@@ -294,6 +353,10 @@ static void *sim_main(void *arg) {
         }
         sleep_until(next);
     }
+    if (st->tap.end != NULL) {
+        st->tap.end(st->tap.user, st->steps_run);
+    }
+    tap_flush(st, mono_ns());
     // nothing queued will be applied any more: release whoever waits for it
     chan_applied(st->chan, CHAN_SEQ_ALL);
     return NULL;
@@ -352,6 +415,20 @@ void simthread_destroy(SimThread *st) {
     }
     chan_destroy(st->chan);
     free(st);
+}
+
+void simthread_set_tap(SimThread *st, const SimTap *tap) {
+    st->tap = *tap;
+}
+
+void simthread_set_script(SimThread *st, const TickCmd *cmds, size_t n, long end) {
+    st->script = cmds;
+    st->script_n = n;
+    st->script_i = 0;
+    st->script_end = end;
+    st->script_on = true;
+    st->script_over = false;
+    publish(st);
 }
 
 Channel *simthread_channel(SimThread *st) {

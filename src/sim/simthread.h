@@ -9,6 +9,7 @@
 #include <stdint.h>
 
 #include "channel.h"
+#include "cmd.h"
 #include "core/sim.h"
 
 #define SIMTHREAD_PUBLISH_HZ 60.0         // snapshots per wall second while running
@@ -20,6 +21,29 @@ typedef struct SimThread SimThread;
 // and publish its first snapshot. Returns NULL with a message in err when def cannot be run
 // or memory is short. The thread does not run until simthread_start.
 SimThread *simthread_create(const SimDef *def, double speed, bool paused, char *err, size_t errsz);
+
+// what the thread tells an observer (a session recorder, a telemetry writer), on the sim
+// thread; each may be NULL. tick counts the steps since the thread started, on through resets.
+typedef struct {
+    // a command is about to be applied at tick; sim is the state before it
+    void (*command)(void *user, const SimCmd *c, long tick, const Sim *sim);
+    // a new state: the first one, after every step, after every reset
+    void (*state)(void *user, const Sim *sim);
+    // write out what is buffered: about once a second of wall time while running, before the
+    // thread sleeps with nothing to do, and at its end
+    void (*flush)(void *user);
+    // the thread ends at tick (called before the last flush)
+    void (*end)(void *user, long tick);
+    void *user;
+} SimTap;
+
+// before simthread_start: tell tap (copied) what the thread does
+void simthread_set_tap(SimThread *st, const SimTap *tap);
+
+// before simthread_start: play the n commands of a recorded session (sorted by tick; the
+// caller's, they outlive the thread) as the ticks come, then pause at end. Only the commands
+// that change the physics are applied from it; a CMD_TAKEOVER drops the rest.
+void simthread_set_script(SimThread *st, const TickCmd *cmds, size_t n, long end);
 
 // start the thread (signals are blocked in it, so they reach the caller's thread). Returns 0,
 // or -1 with a message in err.

@@ -64,6 +64,10 @@ typedef struct {
     double rtf;       // measured real-time factor (sim s per wall s; 0 while stopped)
     bool hook_on;     // the frame hook is enabled
     long hook_frames; // frames handed to the hook since it was enabled
+    long tick;        // steps since the thread started, on through resets (a session's tick)
+    bool script_on;   // a replayed session's commands are playing (simthread_set_script)
+    bool script_over; // ... and the replay reached the tick its session ended at
+    unsigned long script_done; // the script's commands applied so far
 
     // the Sim, by snap_capture
     double t;  // sim time [s]
