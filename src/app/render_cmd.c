@@ -19,6 +19,7 @@
 #include "render/scene.h"
 #include "render/video.h"
 #include "scenecfg.h"
+#include "session_cli.h"
 #include "sim/capture.h"
 
 static const char render_usage[] =
@@ -38,6 +39,10 @@ static const char render_usage[] =
     "                     VALUE is YAML ('[a, b]', '{t: 1, x: 2}'), KEY may name a list item:\n"
     "                     --set disturbances.gusts[0].x=8\n"
     "  --save-config FILE write the effective config to FILE; --config FILE alone replays it\n"
+    "  --replay FILE      draw a recorded live session (sessions/*.yaml) from its start to\n"
+    "                     where it was quit, frame k at k/fps of session time; the HUD lists\n"
+    "                     each command as it comes (x.kd 0.35 -> 0.42)\n"
+    "  --replay-config F  replay the session's commands over config F instead of its own\n"
     "  --data-dir DIR     folder with shaders/ and assets/ (default: $QUADTETHER_DATA, the\n"
     "                     source tree when run from the build tree, else the installed one)\n"
     "  --quiet            no progress line and no summary\n"
@@ -118,14 +123,55 @@ typedef struct {
     const char *video;    // --video FILE or NULL
     const char *data_dir; // --data-dir or NULL
     bool quiet;
+    const Session *session; // --replay: the session to play (NULL: the scenario)
 } RenderOpts;
+
+// how long a replayed command stays in the HUD [s of session time]
+#define NOTE_SECONDS 4.0
+
+// the latest commands of a replayed session, for the HUD
+typedef struct {
+    double dt;
+    long *tick; // the player's
+    long at[SCENE_NOTES];
+    char text[SCENE_NOTES][112];
+    int n; // entries, newest first
+} Notes;
+
+static void note_cmd(void *user, const TickCmd *tc, const Sim *before) {
+    Notes *nt = user;
+    char what[96], t[32];
+    cmd_describe(&tc->cmd, before, what, sizeof what);
+    if (what[0] == '\0') {
+        return;
+    }
+    memmove(&nt->at[1], &nt->at[0], sizeof nt->at[0] * (SCENE_NOTES - 1));
+    memmove(&nt->text[1], &nt->text[0], sizeof nt->text[0] * (SCENE_NOTES - 1));
+    nt->at[0] = *nt->tick;
+    snprintf(t, sizeof t, "%.2f", sim_time(before));
+    snprintf(nt->text[0], sizeof nt->text[0], "%s s  %s", t, what);
+    nt->n = nt->n < SCENE_NOTES ? nt->n + 1 : SCENE_NOTES;
+}
+
+// the notes still fresh at tick into frame
+static void notes_to_frame(const Notes *nt, long tick, SceneFrame *frame) {
+    frame->nnotes = 0;
+    for (int i = 0; i < nt->n; i++) {
+        if ((double)(tick - nt->at[i]) * nt->dt <= NOTE_SECONDS) {
+            memcpy(frame->notes[frame->nnotes++], nt->text[i], sizeof frame->notes[0]);
+        }
+    }
+}
 
 // the frame loop: simulate to each frame time, draw, hand the pixels to the encoder
 static int render_frames(Config *cfg, const RenderOpts *o, const char *data_dir,
                          const char *ffmpeg) {
     char err[8192];
     const RenderSettings *rs = &cfg->render;
-    long total = frames_count(cfg->sim.duration, rs->fps);
+    const Session *ses = o->session;
+    long total = frames_count(ses ? (double)ses->end * cfg->sim.dt : cfg->sim.duration, rs->fps);
+    SessPlay play;
+    Notes notes = {.dt = cfg->sim.dt, .tick = &play.tick};
 
     // one clean-up ladder at the end: everything below starts empty and is undone there
     int rc = 1;
@@ -179,15 +225,29 @@ static int render_frames(Config *cfg, const RenderOpts *o, const char *data_dir,
     double t0 = cli_now(), last_print = t0;
     long k = 0;
     bool stopped = false, failed = false;
+    if (ses) {
+        sess_play_init(&play, ses, note_cmd, NULL, &notes);
+    }
     for (; k < total; k++) {
-        // the simulation at the frame's time: the last step with t <= k / fps
-        if (snap_advance(sim, frames_time(k, rs->fps) + FRAMES_EPS) != SIM_OK) {
+        // the simulation at the frame's time: the last step with t <= k / fps (of session
+        // time, through resets, for a replay)
+        double tf = frames_time(k, rs->fps) + FRAMES_EPS;
+        if (ses) {
+            long tick = (long)floor(tf / cfg->sim.dt);
+            if (!sess_play_until(&play, sim, tick) && play.tick < tick) {
+                stopped = true;
+                break;
+            }
+        } else if (snap_advance(sim, tf) != SIM_OK) {
             stopped = true;
             break;
         }
         snap_capture(snap, sim, NULL);
         history_add(hist, snap);
         scene_capture(frame, snap, hist);
+        if (ses) {
+            notes_to_frame(&notes, play.tick, frame);
+        }
         int slot;
         uint8_t *px = enc_acquire(enc, &slot);
         if (px == NULL) {
@@ -298,6 +358,8 @@ out:
 int cmd_render(int argc, char **argv) {
     CliCommon common = {0};
     RenderOpts o = {0};
+    SessCliOpts so = {0};
+    Session session = {0};
     const char *duration = NULL, *fps = NULL, *size = NULL, *out = NULL;
     const CliOpt opts[] = {
         {"--duration", &duration, NULL},
@@ -308,11 +370,21 @@ int cmd_render(int argc, char **argv) {
         {"--data-dir", &o.data_dir, NULL},
         {"--quiet", NULL, &o.quiet},
         {"-q", NULL, &o.quiet},
+        {"--replay", &so.replay, NULL},
+        {"--replay-config", &so.config, NULL},
         {0},
     };
     int pr = cli_parse(argc, argv, "render", render_usage, &common, opts);
     if (pr != 0) {
         return pr == 1 ? 0 : 2;
+    }
+    if (sess_cli_refuse(&so, &common) != 0) {
+        return 2;
+    }
+    if (so.replay && duration) {
+        fprintf(stderr, PROG ": --duration does not go with --replay: the session says how long "
+                             "it ran\n");
+        return 2;
     }
 
     // command-line values go through the config's own checks
@@ -372,10 +444,12 @@ int cmd_render(int argc, char **argv) {
         return 1;
     }
     Config cfg;
-    int rc = cli_load_config(&common, extra, NULL, &cfg);
+    int rc = so.replay ? sess_cli_load(&so, extra, &session, &cfg)
+                       : cli_load_config(&common, extra, NULL, &cfg);
     if (rc != 0) {
         return rc;
     }
+    o.session = so.replay ? &session : NULL;
     rc = 1;
     char data_dir[4096];
     if (datadir_find(o.data_dir, data_dir, sizeof data_dir, err, sizeof err) != 0) {
@@ -388,7 +462,13 @@ int cmd_render(int argc, char **argv) {
         goto out_cfg;
     }
     rc = render_frames(&cfg, &o, data_dir, ffmpeg);
+    if (rc == 0 && so.replay && !o.quiet) {
+        char line[2 * SESS_PATH_MAX];
+        sess_cli_describe(&so, &session, line, sizeof line);
+        printf("  replayed %s\n", line);
+    }
 out_cfg:
     cfg_fini(&cfg);
+    sess_free(&session);
     return rc;
 }

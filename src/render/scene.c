@@ -58,6 +58,7 @@ void scene_capture(SceneFrame *f, const Snapshot *snap, const History *h) {
     // the latest events, newest first
     f->nevents = snap->event_count;
     f->nev = 0;
+    f->nnotes = 0;
     for (int k = 0; k < SCENE_EVENTS && k < snap->nevents; k++) {
         f->ev[f->nev++] = snap->events[snap->nevents - 1 - k];
     }
@@ -929,7 +930,7 @@ static void hud_layout(Ctx *c) {
     c->row[HR_CONTROL] = d->model_sha256[0] != '\0';
     c->row[HR_WIND] = d->windy;
     c->row[HR_GUST] = d->gusts;
-    c->hud_nev = c->f->nev;
+    c->hud_nev = c->f->nev + c->f->nnotes; // the session's commands are lines of the list
     c->hud_hidden = 0;
     c->hud_fits = (HUD_X + HUD_W) * tu <= (float)d->width;
     float budget = HUD_MAX_H * (float)d->height / tu - HUD_Y;
@@ -1097,7 +1098,20 @@ static void draw_hud(Ctx *c) {
         if (c->hud_nev == 0) {
             batch_text(b, font, lx, by, small, "none", ALIGN_LEFT, rgba(1, 1, 1, 0.6f), 0, HALO);
         }
-        for (int i = 0; i < c->hud_nev; i++) {
+        for (int i = 0; i < c->hud_nev && i < f->nnotes; i++) {
+            // a replayed command, cut to the width
+            char line_txt[208];
+            snprintf(line_txt, sizeof line_txt, "%s", f->notes[i]);
+            size_t len = strlen(line_txt);
+            while (len > 4 && font_text_width(font, line_txt, small) > x + w - 14.0f * tu - lx) {
+                memcpy(line_txt + len - 4, "...", 4);
+                len--;
+            }
+            batch_text(b, font, lx, by, small, line_txt, ALIGN_LEFT, rgba(0.55f, 0.85f, 1.0f, 1), 0,
+                       HALO);
+            by += 20.0f * tu;
+        }
+        for (int i = 0; i < c->hud_nev - f->nnotes; i++) {
             char line_txt[208];
             event_text(font, &f->ev[i], x + w - 14.0f * tu - lx, small, line_txt, sizeof line_txt);
             Severity sev = event_info[f->ev[i].kind].severity;

@@ -16,6 +16,7 @@
 
 #define SCENE_HIST_MAX    1024 // history samples a frame carries
 #define SCENE_EVENTS      3    // latest events the HUD lists
+#define SCENE_NOTES       2    // a replayed session's latest commands the HUD lists above them
 #define SCENE_PLOT_WINDOW 10.0 // time span of the strip plot [s]
 
 // the run's constants the scene needs; the app fills them from the config (src/app/scenecfg.c)
@@ -56,6 +57,9 @@ typedef struct {
     unsigned long nevents;           // events so far
     int nev;                         // entries in ev
     Event ev[SCENE_EVENTS];          // the latest events, newest first
+    int nnotes;                      // a replayed session's recent commands (render --replay),
+    char notes[SCENE_NOTES][112];    // newest first, "4.20 s  x.kd 0.35 -> 0.42"; set after
+                                     // scene_capture (which clears them)
     int nhist;                       // entries in hist
     HistSample hist[SCENE_HIST_MAX]; // oldest first, ending with the sample at t
 } SceneFrame;
