@@ -2,6 +2,7 @@
 // references and the gains (src/dash), the physics on its own thread (src/sim).
 #include "commands.h"
 
+#include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -240,7 +241,10 @@ int cmd_live(int argc, char **argv, volatile sig_atomic_t *stop) {
         lt->head = replayed;
         lt->head.cmds = NULL;
         lt->head.ncmds = 0;
-        snprintf(lt->head.continues, sizeof lt->head.continues, "%s", so.replay);
+        sess_utc_now(lt->head.started, sizeof lt->head.started, false);
+        char abs[PATH_MAX];
+        snprintf(lt->head.continues, sizeof lt->head.continues, "%s",
+                 realpath(so.replay, abs) ? abs : so.replay);
         lt->from = &replayed;
     } else if (spath[0] && sess_cli_head(&lt->head, &common, &cfg, err, sizeof err) != 0) {
         fprintf(stderr, PROG ": %s\n", err);

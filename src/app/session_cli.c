@@ -4,7 +4,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "config/util.h"
 
@@ -16,10 +15,7 @@ int sess_cli_head(Session *s, const CliCommon *c, const Config *cfg, char *err, 
     memset(s, 0, sizeof *s);
     s->format = SESS_FORMAT;
     snprintf(s->program, sizeof s->program, "quadtether %s", QT_VERSION);
-    time_t now = time(NULL);
-    struct tm tm;
-    gmtime_r(&now, &tm);
-    strftime(s->started, sizeof s->started, "%Y-%m-%dT%H:%M:%SZ", &tm);
+    sess_utc_now(s->started, sizeof s->started, false);
     s->seed = cfg->sim.seed;
     s->dt = cfg->sim.dt;
     for (int i = 0; i < cfg->nfiles; i++) {

@@ -42,6 +42,13 @@ int sess_add_set(Session *s, const char *assign) {
     return 0;
 }
 
+void sess_utc_now(char *buf, size_t n, bool compact) {
+    time_t now = time(NULL);
+    struct tm tm;
+    gmtime_r(&now, &tm);
+    strftime(buf, n, compact ? "%Y%m%dT%H%M%SZ" : "%Y-%m-%dT%H:%M:%SZ", &tm);
+}
+
 void sess_free(Session *s) {
     for (int i = 0; i < s->nfiles; i++) {
         free(s->files[i].text);
@@ -108,11 +115,8 @@ int sess_default_path(const char *config, char *out, size_t n, char *err, size_t
         snprintf(err, errsz, "%s: cannot make the sessions folder: %s", dir, strerror(errno));
         return -1;
     }
-    time_t now = time(NULL);
-    struct tm tm;
-    gmtime_r(&now, &tm);
     char stamp[32];
-    strftime(stamp, sizeof stamp, "%Y%m%dT%H%M%SZ", &tm);
+    sess_utc_now(stamp, sizeof stamp, true);
     int w = snprintf(out, n, "%s/%.*s-%s.yaml", dir, stem, base, stamp);
     if (w < 0 || (size_t)w >= n) {
         snprintf(err, errsz, "%s: session path too long", dir);

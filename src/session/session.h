@@ -57,6 +57,9 @@ bool sess_sha256(const void *data, size_t len, char hex[65]);
 int sess_add_file(Session *s, const char *path, const char *text, size_t len);
 int sess_add_set(Session *s, const char *assign);
 
+// the time now in UTC, ISO 8601: 2026-12-19T19:05:49Z, or 20261219T190549Z (compact, for names)
+void sess_utc_now(char *buf, size_t n, bool compact);
+
 // free what s owns
 void sess_free(Session *s);
 

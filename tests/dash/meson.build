@@ -17,3 +17,12 @@ test('dash_tmux', sh,
   timeout: 60,
   is_parallel: false,
 )
+
+# live sessions recorded in tmux and replayed by run, render and live (issue 15)
+test('session_tmux', sh,
+  args: [files('session_e2e.sh'), quadtether, meson.project_source_root() / 'config.yaml'],
+  suite: 'dash',
+  env: ['LSAN_OPTIONS=' + lsan_options],
+  timeout: 120,
+  is_parallel: false,
+)
