@@ -36,7 +36,7 @@ posix='dirent.h fcntl.h langinfo.h spawn.h strings.h unistd.h sys/stat.h sys/typ
 #   assure: the config (it lays sampled values over one and finishes it), the core (it flies
 #         and judges the flights), io/ and nn/ (what config.h brings); NLopt in falsify.c alone.
 #   session: the core and sim/ (a session's commands are the channel's, applied through the
-#         command table cmd.h); nettle for the SHA-256 of the embedded texts, in hash.c alone.
+#         command table cmd.h); nn/load.h for the SHA-256 of the embedded texts (hash.c).
 #   app: everything; it wires the config, the Sim and the viewers together.
 declare -A sees=(
     [core]='nn/net.h'
@@ -44,7 +44,7 @@ declare -A sees=(
     [io]=''
     [config]='core/ io/ nn/'
     [sim]='core/'
-    [session]='core/ sim/'
+    [session]='core/ sim/ nn/load.h nn/net.h'
     [dash]='sim/channel.h sim/snapshot.h core/types.h core/events.h core/status.h
             core/ctrlview.h core/numfmt.h config/settings.h'
     [render]='sim/snapshot.h core/types.h core/events.h core/status.h core/ctrlview.h
@@ -60,7 +60,7 @@ declare -A sys=(
     [io]="$posix"
     [config]="$posix yaml.h"
     [sim]="$posix"
-    [session]="$posix nettle/sha2.h"
+    [session]="$posix"
     [dash]="$posix curses.h"
     [render]="$posix png.h GL/osmesa.h GL/glcorearb.h"
     [api]="$posix"
@@ -71,7 +71,7 @@ declare -A sys=(
 declare -A only_in=(
     [yaml.h]='config/config.c'
     [protobuf-c/protobuf-c.h]='nn/onnx.c'
-    [nettle/sha2.h]='nn/load.c session/hash.c'
+    [nettle/sha2.h]='nn/load.c'
     [sleef.h]='nn/kernels.c'
     [nlopt.h]='assure/falsify.c'
     [curses.h]='dash/term.c'

@@ -59,7 +59,7 @@ const ActionHelp ui_action_help[ACT_COUNT] = {
     [ACT_SAVE] = {"s", "s", "save gains in the config"},
     [ACT_RECORD] = {"f", "f", "start / stop PNG recording"},
     [ACT_NETWORK] = {"n", "n", "switch between the network and the PID cascade"},
-    [ACT_TAKEOVER] = {"t", "t", "replay: take over from here (a new session)"},
+    [ACT_TAKEOVER] = {"t", "t", "take over a replay (live --replay)"},
     [ACT_HELP] = {"?", "?", "this help"},
     [ACT_QUIT] = {"q Ctrl-C", "q Ctrl-C", "quit"},
 };

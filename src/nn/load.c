@@ -54,8 +54,7 @@ static int has_ext(const char *name, const char *ext) {
     return 1;
 }
 
-// the lowercase hex SHA-256 of data into hex[65]
-static void sha256_hex(const unsigned char *data, size_t len, char hex[65]) {
+void nn_sha256_hex(const void *data, size_t len, char hex[65]) {
     struct sha256_ctx ctx;
     uint8_t digest[SHA256_DIGEST_SIZE];
     sha256_init(&ctx);
@@ -88,7 +87,7 @@ Net *nn_load_bytes(const char *name, const unsigned char *data, size_t len, NnFi
         return nn_fail(err, errsz, "%s: file is too large (more than %zu MiB)", name,
                        NN_FILE_MAX >> 20);
     }
-    sha256_hex(data, len, info->sha256);
+    nn_sha256_hex(data, len, info->sha256);
     if (!onnx) {
         return nn_nnet_read(name, data, len, err, errsz);
     }

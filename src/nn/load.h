@@ -33,5 +33,9 @@ Net *nn_load(const char *path, NnFileInfo *info, char *err, size_t errsz);
 Net *nn_load_bytes(const char *name, const unsigned char *data, size_t len, NnFileInfo *info,
                    char *err, size_t errsz);
 
+// the lowercase hex SHA-256 of len bytes at data into hex[65] (also for a session's embedded
+// config texts, src/session)
+void nn_sha256_hex(const void *data, size_t len, char hex[65]);
+
 // true when this build reads ONNX files (built with protobuf-c and onnx.proto)
 int nn_have_onnx(void);

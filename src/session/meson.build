@@ -1,10 +1,11 @@
 # live sessions that replay: the session file's writer, its strict reader and the replay
-# driver; the core and the sim's command table, and nettle for the embedded texts' SHA-256
+# driver; the core and the sim's command table, and the network loader's SHA-256 (nettle) for
+# the embedded texts when this build has it
 session_deps = [sim_dep]
 session_args = []
-if nettle_dep.found()
-  session_deps += nettle_dep
-  session_args += '-DQT_HAVE_NETTLE=1'
+if is_variable('nn_load_dep')
+  session_deps += nn_load_dep
+  session_args += '-DQT_HAVE_NN=1'
 endif
 session_lib = static_library('qtsession',
   'session.c', 'read.c', 'hash.c',
