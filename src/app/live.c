@@ -196,6 +196,10 @@ int cmd_live(int argc, char **argv, volatile sig_atomic_t *stop) {
     if (sess_cli_refuse(&so, &common) != 0) {
         return 2;
     }
+    if (csv && strcmp(csv, "-") == 0) {
+        fprintf(stderr, PROG ": live --csv -: the dashboard owns the terminal; name a file\n");
+        return 2;
+    }
 #ifndef QT_HAVE_DASH
     (void)stop;
     (void)session_path;
@@ -341,10 +345,15 @@ int cmd_live(int argc, char **argv, volatile sig_atomic_t *stop) {
         fprintf(stderr, PROG ": %s\n", lt->err);
         rc = rc ? rc : 1;
     }
+    bool flew = r != DASH_ERR_TERMINAL; // (a dashboard that never opened leaves no session)
+    if (!flew && lt->w.f != NULL) {
+        sess_write_close(&lt->w, err, sizeof err);
+        remove(lt->w.path);
+    }
     if (sess_write_close(&lt->w, err, sizeof err) != 0) {
         fprintf(stderr, PROG ": %s\n", err);
         rc = rc ? rc : 1;
-    } else if (lt->w.path[0] && rc == 0) {
+    } else if (flew && lt->w.path[0] && rc == 0) {
         printf(PROG ": session recorded in %s (replay: " PROG " live --replay %s)\n", lt->w.path,
                lt->w.path);
     }

@@ -134,13 +134,13 @@ typedef struct {
     double dt;
     long *tick; // the player's
     long at[SCENE_NOTES];
-    char text[SCENE_NOTES][112];
+    char text[SCENE_NOTES][128];
     int n; // entries, newest first
 } Notes;
 
 static void note_cmd(void *user, const TickCmd *tc, const Sim *before) {
     Notes *nt = user;
-    char what[96], t[32];
+    char what[96], t[16];
     cmd_describe(&tc->cmd, before, what, sizeof what);
     if (what[0] == '\0') {
         return;

@@ -58,7 +58,7 @@ typedef struct {
     int nev;                         // entries in ev
     Event ev[SCENE_EVENTS];          // the latest events, newest first
     int nnotes;                      // a replayed session's recent commands (render --replay),
-    char notes[SCENE_NOTES][112];    // newest first, "4.20 s  x.kd 0.35 -> 0.42"; set after
+    char notes[SCENE_NOTES][128];    // newest first, "4.20 s  x.kd 0.35 -> 0.42"; set after
                                      // scene_capture (which clears them)
     int nhist;                       // entries in hist
     HistSample hist[SCENE_HIST_MAX]; // oldest first, ending with the sample at t

@@ -126,6 +126,24 @@ else
     echo "skip: this build reads no networks (the controller-switch session)"
 fi
 
+# SIGTERM: the dashboard ends cleanly, the session gets its end line and still replays the
+# live telemetry byte for byte
+cat >sig.sh <<EOF
+echo \$\$ >pid
+exec '$BIN' live --config config.yaml --session sig.yaml --csv sig.csv
+EOF
+rm -f "$DIR/exit" pid
+t send-keys -t qs -l "clear; sh sig.sh; echo \$? >exit"
+t send-keys -t qs Enter
+poll shows 'RUNNING' || fail "the dashboard did not start (SIGTERM)"
+keys "l k" 0.3
+kill -TERM "$(cat pid)"
+poll exited || fail "SIGTERM did not end the dashboard"
+[ "$(cat exit)" = 143 ] || fail "the status after SIGTERM is $(cat exit), not 143"
+grep -q '^end: {tick: [0-9]*}$' sig.yaml || fail "no end line after SIGTERM"
+replays sig.yaml sig.csv
+ok "SIGTERM: status 143, the session ended and replays byte for byte"
+
 # a session file cut mid-line (a crash while writing): replays up to its last full command,
 # and its telemetry is the live telemetry up to that tick
 lines=$(grep -c '^  - {tick:' s1.yaml)
