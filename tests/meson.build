@@ -47,6 +47,7 @@ test('outputs_cli', find_program('test_outputs.sh'),
 )
 
 subdir('sim')
+subdir('session')
 
 # networks: the loaders and the evaluator against independent references
 subdir('nn')
