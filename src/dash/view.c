@@ -123,7 +123,7 @@ enum {
 
 static void head_add(HeadField *f, int *n, Style st, int rank, const char *text) {
     if (*n < 16) {
-        snprintf(f[*n].text, sizeof f[*n].text, "%s", text);
+        snprintf(f[*n].text, sizeof f[*n].text, "%.*s", (int)sizeof f[*n].text - 1, text);
         f[*n].st = st;
         f[*n].rank = rank;
         (*n)++;

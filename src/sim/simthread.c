@@ -241,7 +241,10 @@ static void apply(SimThread *st, const SimCmd *c) {
         st->hook_user = NULL;
         break;
     case CMD_TAKEOVER:
-        st->script_n = st->script_i; // the rest of the session is dropped
+        // what the session did at this tick is done (a continuation holds every command up
+        // to it), then the rest of the session is dropped
+        play_script(st);
+        st->script_n = st->script_i;
         st->script_on = st->script_over = false;
         break;
     default:

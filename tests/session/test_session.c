@@ -149,7 +149,7 @@ static void spit(const char *p, const char *b, size_t n) {
 static void test_cut_anywhere_in_the_last_line(void) {
     const char *p = tmp_file();
     ENSURE(write_session(p, "a: 1\n", 5, 2) == 0);
-    size_t len;
+    size_t len = 0;
     char *b = slurp(p, &len);
     ENSURE(b != NULL);
     char full[1 << 16];
@@ -188,8 +188,9 @@ static void test_cut_anywhere_in_the_last_line(void) {
 static void refused(const char *from, const char *to, const char *what) {
     const char *p = tmp_file();
     ENSURE(write_session(p, "a: 1\n", 5, 1) == 0);
-    size_t len;
+    size_t len = 0;
     char *b = slurp(p, &len);
+    ENSURE(b != NULL);
     char out[1 << 16];
     char *at = strstr(b, from);
     ENSURE(at != NULL);
