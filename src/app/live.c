@@ -304,7 +304,10 @@ int cmd_live(int argc, char **argv, volatile sig_atomic_t *stop) {
     DashSetup setup;
     dash_setup_of(&setup, &cfg);
     setup.session_path = spath[0] ? spath : NULL;
+    char note[2 * SESS_PATH_MAX];
     if (so.replay) {
+        sess_cli_describe(&so, &replayed, note, sizeof note);
+        setup.replay_note = note;
         setup.replay_path = so.replay;
         setup.script = script;
         setup.nscript = replayed.ncmds;

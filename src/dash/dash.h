@@ -49,6 +49,7 @@ typedef struct {
     // live --replay: the session played (replay_path NULL: none), its commands in order, the
     // tick it ended at; the simulation thread plays it (Snapshot.script_*), t takes over
     const char *replay_path;
+    const char *replay_note; // what is replayed over which config, the event list's first line
     const DashScriptLine *script;
     size_t nscript;
     long script_end;

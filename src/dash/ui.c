@@ -172,6 +172,9 @@ void ui_init(Ui *ui, const DashSetup *setup, Channel *chan, const DashRecorder *
     ui->sent = ui->snap.cmd_seq;
     memcpy(ui->saved, setup->gains, sizeof ui->saved);
     ui->epoch = ui->snap.epoch;
+    if (setup->replay_note != NULL) {
+        ui_note(ui, NOTE_INFO, "%s", setup->replay_note);
+    }
 }
 
 static void save_gains(Ui *ui) {

@@ -178,6 +178,16 @@ grep -q 'cmd: takeover' cont.yaml || fail "the take-over is not marked"
 replays cont.yaml cont.csv
 ok "live --replay: commands listed, stops at the end, t takes over into a continuation that replays byte for byte"
 
+# --replay-config: the same commands over another config, and the summary says so
+sed 's/^\(  *m_p:\) *[0-9.]*/\1 0.6/' config.yaml >other.yaml
+out=$("$BIN" run --replay s1.yaml --replay-config other.yaml --csv other.csv 2>&1) ||
+    fail "--replay-config failed: $out"
+case "$out" in *"over other.yaml, not the session's original config"*) ;;
+*) fail "the summary does not say the config is not the original: $out" ;; esac
+cmp -s other.csv live1.csv && fail "--replay-config other.yaml flew the original config"
+[ "$(wc -l <other.csv)" -eq "$(wc -l <live1.csv)" ] || fail "--replay-config: not the session's ticks"
+ok "--replay-config: the session's ticks over another config, said in the summary"
+
 # render --replay: the same frames twice
 if "$BIN" render --help >/dev/null 2>&1; then
     "$BIN" render --replay s1.yaml --size 64x36 --fps 4 --out fa --quiet || fail "render --replay failed"
