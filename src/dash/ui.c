@@ -31,6 +31,7 @@ static const KeyBind binds[] = {
     {'.', ACT_STEP},           {'r', ACT_RESET},         {'a', ACT_AUTO},
     {'<', ACT_SLOWER},         {'>', ACT_FASTER},        {'s', ACT_SAVE},
     {'f', ACT_RECORD},         {'n', ACT_NETWORK},       {'g', ACT_SHIELD},
+    {'t', ACT_TAKEOVER},
     {'?', ACT_HELP},           {'q', ACT_QUIT},          {DK_CTRL_C, ACT_QUIT},
 };
 
@@ -60,6 +61,7 @@ const ActionHelp ui_action_help[ACT_COUNT] = {
     [ACT_RECORD] = {"f", "f", "start / stop PNG recording"},
     [ACT_NETWORK] = {"n", "n", "switch between the network and the PID cascade"},
     [ACT_SHIELD] = {"g", "g", "runtime shield on / off"},
+    [ACT_TAKEOVER] = {"t", "t", "take over a replay (live --replay)"},
     [ACT_HELP] = {"?", "?", "this help"},
     [ACT_QUIT] = {"q Ctrl-C", "q Ctrl-C", "quit"},
 };
@@ -172,6 +174,9 @@ void ui_init(Ui *ui, const DashSetup *setup, Channel *chan, const DashRecorder *
     ui->sent = ui->snap.cmd_seq;
     memcpy(ui->saved, setup->gains, sizeof ui->saved);
     ui->epoch = ui->snap.epoch;
+    if (setup->replay_note != NULL) {
+        ui_note(ui, NOTE_INFO, "%s", setup->replay_note);
+    }
 }
 
 static void save_gains(Ui *ui) {
@@ -183,6 +188,8 @@ static void save_gains(Ui *ui) {
         return;
     }
     memcpy(ui->saved, s->gains, sizeof ui->saved);
+    SimCmd mark = {.kind = CMD_SAVED}; // a mark in the session file (dropped if the queue is full)
+    chan_send(ui->chan, &mark);
     ui_note(ui, NOTE_GOOD, "gains saved to %s", ui->setup->config_path);
     ui_flash(ui, "gains saved to %s", ui->setup->config_path);
 }
@@ -225,6 +232,20 @@ static void take_events(Ui *ui) {
     }
 }
 
+// a replayed session's commands into the list as the replay reaches them
+static void take_script(Ui *ui) {
+    const DashSetup *d = ui->setup;
+    const Snapshot *s = &ui->snap;
+    for (; ui->script_noted < s->script_done && ui->script_noted < d->nscript; ui->script_noted++) {
+        const DashScriptLine *l = &d->script[ui->script_noted];
+        ui_note(ui, l->physics ? NOTE_GOOD : NOTE_INFO, "replay @%ld: %s", l->tick, l->what);
+    }
+    if (s->script_over && !ui->script_over) {
+        ui->script_over = true;
+        ui_note(ui, NOTE_WARN, "the session ended here (tick %ld): t flies on, q quits", s->tick);
+    }
+}
+
 void ui_sync(Ui *ui) {
     chan_latest(ui->chan, &ui->snap);
     const Snapshot *s = &ui->snap;
@@ -232,6 +253,7 @@ void ui_sync(Ui *ui) {
         adopt(ui); // nothing in flight: the simulation's values are the truth
     }
     take_events(ui);
+    take_script(ui);
     if (ui->save_pending && s->cmd_seq >= ui->save_after) {
         ui->save_pending = false;
         save_gains(ui);
@@ -313,6 +335,13 @@ void ui_stop_recording(Ui *ui) {
             ui->rec_dropped);
 }
 
+// what a key may do while a session replays: watch, not fly
+static const bool replay_allows[ACT_COUNT] = {
+    [ACT_NONE] = true,     [ACT_GAIN_NEXT] = true, [ACT_GAIN_PREV] = true, [ACT_PAUSE] = true,
+    [ACT_STEP] = true,     [ACT_SLOWER] = true,    [ACT_FASTER] = true,    [ACT_RECORD] = true,
+    [ACT_TAKEOVER] = true, [ACT_HELP] = true,      [ACT_QUIT] = true,
+};
+
 static unsigned edit_key(Ui *ui, int key) {
     size_t n = strlen(ui->edit);
     if (key == DK_ESC) {
@@ -355,7 +384,12 @@ unsigned ui_key(Ui *ui, int key) {
     const Params *p = &ui->setup->params;
     const DashSettings *ds = &ui->setup->settings;
     Reference r = ui->ref;
-    switch (ui_action_of(key)) {
+    Action act = ui_action_of(key);
+    if (ui->snap.script_on && !replay_allows[act]) {
+        ui_flash(ui, "replaying %s: t takes over to fly", ui->setup->replay_path);
+        return UI_REDRAW;
+    }
+    switch (act) {
     case ACT_NONE:
         if (key >= 0x20 && key < 0x7f) {
             ui_flash(ui, "'%c' does nothing here; ? lists the keys", key);
@@ -487,6 +521,21 @@ unsigned ui_key(Ui *ui, int key) {
         }
         break;
     }
+    case ACT_TAKEOVER:
+        if (!ui->snap.script_on) {
+            ui_flash(ui, "'t' takes over from a replay ("
+                         "live --replay FILE)");
+            break;
+        } else {
+            SimCmd c = {.kind = CMD_TAKEOVER};
+            if (send(ui, &c)) {
+                const char *sp = ui->setup->session_path;
+                ui_note(ui, NOTE_GOOD, "you have the controls%s%s", sp ? ": recording " : "",
+                        sp ? sp : " (not recorded)");
+                ui_flash(ui, "you have the controls");
+            }
+        }
+        break;
     case ACT_HELP:
         ui->help = true;
         break;

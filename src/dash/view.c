@@ -123,7 +123,7 @@ enum {
 
 static void head_add(HeadField *f, int *n, Style st, int rank, const char *text) {
     if (*n < 16) {
-        snprintf(f[*n].text, sizeof f[*n].text, "%s", text);
+        snprintf(f[*n].text, sizeof f[*n].text, "%.*s", (int)sizeof f[*n].text - 1, text);
         f[*n].st = st;
         f[*n].rank = rank;
         (*n)++;
@@ -153,6 +153,10 @@ static void draw_header(View *v, const Ui *ui, Grid *g) {
         head_add(f, &n, STY_WARN, HR_KEEP, " PAUSED ");
     } else {
         head_add(f, &n, STY_GOOD, HR_KEEP, " RUNNING ");
+    }
+    if (s->script_on) {
+        head_add(f, &n, STY_BAR, HR_KEEP, " ");
+        head_add(f, &n, STY_WARN, HR_KEEP, s->script_over ? " REPLAY END " : " REPLAY ");
     }
     snprintf(b, sizeof b, "  %s", s->ctrl.name ? s->ctrl.name : "");
     head_add(f, &n, STY_BAR, HR_CTRL, b);

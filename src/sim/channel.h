@@ -35,6 +35,8 @@ typedef enum {
     CMD_RESUME,    // give the references back to the scenario (sim_resume_scenario)
     CMD_NETWORK,   // the network flies, or the PID cascade (sim_set_network)
     CMD_SHIELD,    // the runtime shield watches, or not (sim_set_shield)
+    CMD_SAVED,     // a mark: the gains were saved into the config file
+    CMD_TAKEOVER,  // a replay's script ends here: the rest is dropped, the user flies on
     CMD_KIND_COUNT
 } SimCmdKind;
 
