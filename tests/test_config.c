@@ -69,6 +69,17 @@ static void test_bad_files(void) {
     } cases[] = {
         {"model:\n  m_q: 1.5\n  mq: 2\n", "3:3: model.mq: unknown key (did you mean 'model.m_q'?)"},
         {"modle:\n  m_q: 1.5\n", "1:1: modle: unknown key (did you mean 'model'?)"},
+        // campaign.vary: a list of KEY=DIST, each item checked where it is
+        {"campaign:\n  vary: \"model.m_p=uniform(0,1); model.d=uniform(1,2)\"\n",
+         "2:9: campaign.vary: expected a list, one item a line (- ITEM) or [\"ITEM\", ...], got "
+         "one string"},
+        {"campaign:\n  vary:\n    - model.m_p=uniform(0.3,0.7)\n    - model.m_p=uniform(1,0)\n",
+         "4:7: campaign.vary[1]: model.m_p=uniform(1,0): a range with a > b"},
+        {"campaign:\n  vary: [model.m_p=normal(1,0.1)]\n",
+         "2:10: campaign.vary[0]: model.m_p=normal(1: no ')'"},
+        {"campaign:\n  vary: [[1]]\n", "2:10: campaign.vary[0]: expected a string, got a list"},
+        {"campaign:\n  vary: [\"sim.dt=loguniform(0,1)\"]\n",
+         "2:10: campaign.vary[0]: sim.dt=loguniform(0,1): loguniform needs 0 < a"},
         {"model:\n  m_q: heavy\n", "2:8: model.m_q: expected a number, got 'heavy'"},
         {"model:\n  m_q: \"1.5\"\n", "2:8: model.m_q: expected a number"},
         {"model:\n  m_q: [1, 2]\n", "2:8: model.m_q: expected a number, got a list"},
@@ -490,9 +501,10 @@ static void test_effective(void) {
     char cwd[1024];
     ENSURE(getcwd(cwd, sizeof cwd) != NULL);
     write_file("eff.csv", "t,T1,T2,T3,T4,u_l\n0,4.905,4.905,4.905,4.905,0\n1,5,5,5,5,0.1\n");
-    static const char *const sets[][6] = {
+    static const char *const sets[][7] = {
         {"disturbances.gusts[0].x=8", "scenario.steps[1].move=5", "model.m_p=0.6",
-         "render.out_dir=shots", "scenario.description=a \"quoted\" line\twith a tab", NULL},
+         "render.out_dir=shots", "scenario.description=a \"quoted\" line\twith a tab",
+         "campaign.vary=[\"model.m_p=uniform(0.3, 0.7)\", \"initial.phi=normal(0,0.05)\"]", NULL},
         {"controller.type=open_loop", "controller.inputs=eff.csv",
          "disturbances.gusts[1]={t: 12, "
          "duration: 1, z: -1}",
@@ -534,6 +546,9 @@ static void test_effective(void) {
         ENSURE_STR(body, body2); // only the header's list of files differs
         if (v == 0) {
             ENSURE(a.sim.disturb.gusts[0].vx == 8.0 && a.sim.scenario.steps[1].duration == 5.0);
+            ENSURE_CONTAINS(
+                text, "vary: [\"model.m_p=uniform(0.3, 0.7)\", \"initial.phi=normal(0,0.05)\"]");
+            ENSURE(b.campaign_nvary == 2 && strcmp(b.campaign_vary[1], a.campaign_vary[1]) == 0);
             char want[1100];
             snprintf(want, sizeof want, "out_dir: \"%s/shots\"", tmpdir);
             ENSURE_CONTAINS(text, want);

@@ -7,7 +7,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
-int assure_cli_vary(int argc, char **argv, AssureVary *vary, int *nvary, char **rest, int *nrest) {
+int assure_cli_vary(int argc, char **argv, Vary *vary, int *nvary, char **rest, int *nrest) {
     *nvary = 0;
     *nrest = 0;
     for (int i = 0; i < argc; i++) {
@@ -20,13 +20,13 @@ int assure_cli_vary(int argc, char **argv, AssureVary *vary, int *nvary, char **
             rest[(*nrest)++] = argv[i];
             continue;
         }
-        if (*nvary == ASSURE_VARY_MAX) {
-            fprintf(stderr, PROG ": too many --vary options (at most %d)\n", ASSURE_VARY_MAX);
+        if (*nvary == VARY_MAX) {
+            fprintf(stderr, PROG ": too many --vary options (at most %d)\n", VARY_MAX);
             return 2;
         }
         char err[512];
-        if (assure_vary_parse(v, &vary[*nvary], err, sizeof err) != 0) {
-            fprintf(stderr, PROG ": %s\n", err);
+        if (vary_parse(v, &vary[*nvary], false, err, sizeof err) != 0) {
+            fprintf(stderr, PROG ": --vary %s\n", err);
             return 2;
         }
         (*nvary)++;
@@ -36,60 +36,44 @@ int assure_cli_vary(int argc, char **argv, AssureVary *vary, int *nvary, char **
 }
 
 // a value the distribution can give, for the check of its key
-static double typical(const AssureDist *d) {
+static double typical(const VaryDist *d) {
     switch (d->kind) {
-    case ASSURE_NORMAL:
+    case VARY_NORMAL:
         return d->p[0];
-    case ASSURE_LOGNORMAL:
+    case VARY_LOGNORMAL:
         return exp(d->p[0]);
-    case ASSURE_CHOICE:
+    case VARY_CHOICE:
         return d->p[0];
-    case ASSURE_INT:
+    case VARY_INT:
         return floor(0.5 * (d->p[0] + d->p[1]));
     default:
         return 0.5 * (d->p[0] + d->p[1]);
     }
 }
 
-// campaign.vary: "KEY=DIST; KEY=DIST ..." into vary
-static int config_vary(const Config *base, AssureVary *vary, int *nvary) {
-    char list[sizeof base->campaign_vary];
-    snprintf(list, sizeof list, "%s", base->campaign_vary);
-    char *save = NULL;
-    for (char *item = strtok_r(list, ";", &save); item; item = strtok_r(NULL, ";", &save)) {
-        while (*item == ' ') {
-            item++;
-        }
-        size_t n = strlen(item);
-        while (n > 0 && item[n - 1] == ' ') {
-            item[--n] = '\0';
-        }
-        if (n == 0) {
-            continue;
-        }
+// campaign.vary (each item checked as the config was read) into vary
+static int config_vary(const Config *base, Vary *vary, int *nvary) {
+    for (int j = 0; j < base->campaign_nvary; j++) {
         char err[512], where[CFG_PATH_MAX + 512];
-        cfg_key_where(base, "campaign.vary", where, sizeof where);
-        if (*nvary == ASSURE_VARY_MAX) {
-            fprintf(stderr, "%s: too many keys (at most %d)\n", where, ASSURE_VARY_MAX);
+        if (vary_parse(base->campaign_vary[j], &vary[j], true, err, sizeof err) != 0) {
+            cfg_key_where(base, "campaign.vary", where, sizeof where);
+            fprintf(stderr, "%s[%d]: %s\n", where, j, err);
             return 2;
         }
-        if (assure_vary_parse(item, &vary[*nvary], err, sizeof err) != 0) {
-            // the item as written, not as an option
-            fprintf(stderr, "%s: %s\n", where, err + (strncmp(err, "--vary ", 7) ? 0 : 7));
-            return 2;
-        }
-        (*nvary)++;
     }
+    *nvary = base->campaign_nvary;
     return 0;
 }
 
-int assure_cli_base(const CliCommon *c, AssureVary *vary, int *nvary_p, bool from_config,
-                    Config *base, uint64_t *hash) {
+int assure_cli_base(const CliCommon *c, Vary *vary, int *nvary_p, bool from_config, Config *base,
+                    uint64_t *hash) {
     int rc = cli_load_base(c, base);
     if (rc != 0) {
         return rc;
     }
-    if (from_config && *nvary_p == 0 && (rc = config_vary(base, vary, nvary_p)) != 0) {
+    // the varied keys from the command line, else the config's campaign.vary
+    bool from_file = from_config && *nvary_p == 0 && base->campaign_nvary > 0;
+    if (from_file && (rc = config_vary(base, vary, nvary_p)) != 0) {
         return rc;
     }
     int nvary = *nvary_p;
@@ -109,7 +93,13 @@ int assure_cli_base(const CliCommon *c, AssureVary *vary, int *nvary_p, bool fro
         *copy = *base;
         snprintf(keep->text[0], sizeof keep->text[0], "%s=%.17g", vary[j].key, v);
         if (cfg_set(copy, keep->text[0], err, sizeof err) != 0) {
-            fprintf(stderr, PROG ": --vary %s: %s\n", vary[j].text, err);
+            char where[CFG_PATH_MAX + 512];
+            if (from_file) {
+                cfg_key_where(base, "campaign.vary", where, sizeof where);
+                fprintf(stderr, "%s[%d]: %s: %s\n", where, j, vary[j].text, err);
+            } else {
+                fprintf(stderr, PROG ": --vary %s: %s\n", vary[j].text, err);
+            }
             rc = 2;
         }
     }

@@ -220,7 +220,7 @@ static int campaign(int argc, char **argv) {
     }
     rc = 2;
     for (int j = 0; j < c->nvary; j++) {
-        if (c->vary[j].dist.kind == ASSURE_RANGE) {
+        if (c->vary[j].dist.kind == VARY_RANGE) {
             fprintf(stderr,
                     PROG ": --vary %s: range(a,b) is for falsify; a campaign samples "
                          "uniform(a,b)\n",

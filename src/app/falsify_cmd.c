@@ -52,7 +52,7 @@ static void trace_row(long sim, const char *phase, const double *x, int n, doubl
 }
 
 int cmd_falsify(int argc, char **argv) {
-    AssureVary *vary = calloc(ASSURE_VARY_MAX, sizeof *vary);
+    Vary *vary = calloc(VARY_MAX, sizeof *vary);
     char **rest = calloc((size_t)argc + 1, sizeof *rest);
     Config *base = malloc(sizeof *base);
     char *text = NULL;
@@ -127,7 +127,7 @@ int cmd_falsify(int argc, char **argv) {
         goto out;
     }
     for (int j = 0; j < nvary; j++) {
-        if (vary[j].dist.kind != ASSURE_RANGE) {
+        if (vary[j].dist.kind != VARY_RANGE) {
             fprintf(stderr, PROG ": --vary %s: falsify searches a box: give range(a,b)\n",
                     vary[j].text);
             goto out;

@@ -1,6 +1,6 @@
-// Safety assurance: the distributions a campaign samples its parameters from, the seeded
-// sampling of run i, and the evaluation of one flight into its robustness per rule (the worst
-// margin of each rule over the flight, by the rules' own margin functions). Run i draws its
+// Safety assurance: the seeded sampling of run i (the distributions are config/vary.h's), the
+// config of one flight, and the evaluation of the flight into its robustness per rule (the
+// worst margin of each rule over the flight, by the rules' own margin functions). Run i draws its
 // parameters from seed S + i and flies with sim.seed = S + i, so a result depends on i alone.
 // No printing; errors go into the caller's buffer.
 #pragma once
@@ -10,61 +10,22 @@
 #include <stdint.h>
 
 #include "config/config.h"
+#include "config/vary.h"
 #include "core/safety.h"
 
-#define ASSURE_VARY_MAX    16  // varied keys of one campaign or search
-#define ASSURE_CHOICES_MAX 32  // values of one choice(...)
-#define ASSURE_KEY_MAX     128 // longest varied key, with its NUL
-
-typedef enum {
-    ASSURE_UNIFORM,   // uniform(a, b): a + (b - a) u
-    ASSURE_NORMAL,    // normal(mu, sigma)
-    ASSURE_LOGNORMAL, // lognormal(mu, sigma): exp of normal(mu, sigma)
-    ASSURE_CHOICE,    // choice(a, b, ...): one of the values, each as likely
-    ASSURE_INT,       // int(a, b): a whole number in [a, b], each as likely
-    ASSURE_RANGE,     // range(a, b): a box side for falsification (not sampled)
-    ASSURE_DIST_COUNT
-} AssureDistKind;
-
-// one distribution
-typedef struct {
-    AssureDistKind kind;
-    double p[ASSURE_CHOICES_MAX]; // a, b / mu, sigma / the choices
-    int np;
-} AssureDist;
-
-// one varied key: "KEY=DIST" as given
-typedef struct {
-    char key[ASSURE_KEY_MAX]; // a numeric config key, list items as --set names them
-    AssureDist dist;
-    char text[256]; // the argument as given, for files and messages
-} AssureVary;
-
-// distribution names, by kind ("uniform", ...)
-extern const char *const assure_dist_names[ASSURE_DIST_COUNT];
-
-// parse "KEY=DIST" into v: the key must be a numeric key of the config schema. Returns 0, or
-// -1 with "KEY=DIST: what is wrong" in err.
-int assure_vary_parse(const char *text, AssureVary *v, char *err, size_t errsz);
-
-// a value from d for run seed `seed` and varied key number j: uniform draws from the core's
-// generator on a stream of its own, so the run's disturbances (on their own streams) do not
-// see them. Pure.
-double assure_draw(const AssureDist *d, uint64_t seed, int j);
-
-// the values of run i: values[j] = assure_draw(vary[j], seed + i, j)
-void assure_sample(const AssureVary *vary, int nvary, uint64_t seed, long i, double *values);
+// the values of run i of a campaign seeded seed: vary_sample with seed + i
+void assure_sample(const Vary *vary, int nvary, uint64_t seed, long i, double *values);
 
 // the assignments one run lays over the base config (they must outlive the Config)
 typedef struct {
-    char text[ASSURE_VARY_MAX][ASSURE_KEY_MAX + 40];
+    char text[VARY_MAX][VARY_KEY_MAX + 40];
 } AssureAssign;
 
 // the config of one flight into cfg: base (loaded, NOT finished: rows and network not yet
 // read) copied, each vary[j] set to values[j] as --set does, sim.seed = seed, then finished.
 // Returns 0, or -1 with the config's message in err (a value its key refuses); cfg needs
 // cfg_fini in both cases. keep holds the assignment texts and must outlive cfg.
-int assure_config(const Config *base, const AssureVary *vary, int nvary, const double *values,
+int assure_config(const Config *base, const Vary *vary, int nvary, const double *values,
                   uint64_t seed, Config *cfg, AssureAssign *keep, char *err, size_t errsz);
 
 // what one flight came to

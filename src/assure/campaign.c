@@ -262,8 +262,8 @@ int assure_runs_read(const char *path, AssureCampaign *c, AssureRow **rows, long
         line[strcspn(line, "\n")] = '\0';
         if (strncmp(line, "# vary ", 7) == 0) {
             char verr[512];
-            if (c->nvary == ASSURE_VARY_MAX ||
-                assure_vary_parse(line + 7, &c->vary[c->nvary], verr, sizeof verr) != 0) {
+            if (c->nvary == VARY_MAX ||
+                vary_parse(line + 7, &c->vary[c->nvary], false, verr, sizeof verr) != 0) {
                 snprintf(err, errsz, "%s:%ld: a varied key this program cannot read", path, lineno);
                 goto out;
             }

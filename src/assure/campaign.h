@@ -14,7 +14,7 @@
 
 // what defines a campaign (equal in every shard of it)
 typedef struct {
-    AssureVary vary[ASSURE_VARY_MAX];
+    Vary vary[VARY_MAX];
     int nvary;
     uint64_t seed; // run i: seed + i
     long runs;     // N, in all shards together
@@ -27,7 +27,7 @@ typedef struct {
 typedef struct {
     long index;
     uint64_t seed;
-    double values[ASSURE_VARY_MAX];
+    double values[VARY_MAX];
     bool valid;       // the sampled config was accepted and flown
     AssureResult res; // when valid
 } AssureRow;

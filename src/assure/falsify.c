@@ -69,7 +69,7 @@ int assure_falsify(const AssureFalsify *f, AssureFalsified *out, char *err, size
         goto out;
     }
     *s = (Search){.f = f, .out = out, .cfg = cfg, .sim = sim, .phase = "random"};
-    double lo[ASSURE_VARY_MAX], hi[ASSURE_VARY_MAX], x[ASSURE_VARY_MAX];
+    double lo[VARY_MAX], hi[VARY_MAX], x[VARY_MAX];
     for (int j = 0; j < f->nvary; j++) {
         lo[j] = f->vary[j].dist.p[0];
         hi[j] = f->vary[j].dist.p[1];

@@ -26,7 +26,7 @@ typedef void (*AssureTrace)(long sim, const char *phase, const double *x, int n,
 
 typedef struct {
     const Config *base;     // loaded, not finished; flights keep its sim.seed
-    const AssureVary *vary; // each a range(a, b)
+    const Vary *vary; // each a range(a, b)
     int nvary;
     int rule;          // a SafetyRule, or SAFETY_RULE_COUNT for any rule
     long budget;       // most simulations
@@ -39,7 +39,7 @@ typedef struct {
 
 typedef struct {
     bool found;                // robustness < 0
-    double x[ASSURE_VARY_MAX]; // the counterexample, or the least robust point seen
+    double x[VARY_MAX]; // the counterexample, or the least robust point seen
     double robustness;         // at x
     long sims;                 // simulations used
 } AssureFalsified;

@@ -33,6 +33,7 @@ typedef enum {
     KT_GUSTS,  // a list of gusts
     KT_WORDS,  // a list of words from names, stored as unsigned char, its length at count
     KT_NUMS,   // a list of finite numbers, stored as double, its length at count
+    KT_STRS,   // a list of strings, each item char[item] checked by check, its length at count
 } KeyType;
 
 // range flags: which bounds apply and whether they are strict
@@ -45,8 +46,10 @@ typedef struct {
     unsigned range;           // R_* flags
     double lo, hi;            // bounds
     const char *const *names; // KT_ENUM: accepted words, NULL-terminated, stored as int or bool
-    size_t size;              // KT_STRING, KT_ENUM: size of the field; KT_WORDS, KT_NUMS: items
-    size_t count;             // KT_WORDS, KT_NUMS: offset of the int that holds the length
+    size_t size;  // KT_STRING, KT_ENUM: size of the field; KT_WORDS, KT_NUMS, KT_STRS: items
+    size_t count; // KT_WORDS, KT_NUMS, KT_STRS: offset of the int that holds the length
+    size_t item;  // KT_STRS: size of one item, with its NUL
+    int (*check)(const char *text, char *what, size_t n); // KT_STRS: what is wrong with an item
 } Key;
 
 static const char *const tension_names[] = {"exact", "iterate", NULL};
@@ -58,23 +61,28 @@ static const char *const action_names[] = {"warn", "hold", "abort", NULL};
 
 #define OFF(field) offsetof(Config, field)
 #define DBL(p, f, r, lo, hi)                                                                       \
-    { p, KT_DOUBLE, OFF(f), r, lo, hi, NULL, 0, 0 }
+    { p, KT_DOUBLE, OFF(f), r, lo, hi, NULL, 0, 0, 0, NULL }
 #define INT(p, f, r, lo, hi)                                                                       \
-    { p, KT_INT, OFF(f), r, lo, hi, NULL, 0, 0 }
+    { p, KT_INT, OFF(f), r, lo, hi, NULL, 0, 0, 0, NULL }
 #define BOOL(p, f)                                                                                 \
-    { p, KT_BOOL, OFF(f), 0, 0, 0, NULL, 0, 0 }
+    { p, KT_BOOL, OFF(f), 0, 0, 0, NULL, 0, 0, 0, NULL }
 #define ENUM(p, f, n)                                                                              \
-    { p, KT_ENUM, OFF(f), 0, 0, 0, n, sizeof(((Config *)0)->f), 0 }
+    { p, KT_ENUM, OFF(f), 0, 0, 0, n, sizeof(((Config *)0)->f), 0, 0, NULL }
 #define STR(p, f)                                                                                  \
-    { p, KT_STRING, OFF(f), 0, 0, 0, NULL, sizeof(((Config *)0)->f), 0 }
+    { p, KT_STRING, OFF(f), 0, 0, 0, NULL, sizeof(((Config *)0)->f), 0, 0, NULL }
 #define U64(p, f)                                                                                  \
-    { p, KT_U64, OFF(f), 0, 0, 0, NULL, 0, 0 }
+    { p, KT_U64, OFF(f), 0, 0, 0, NULL, 0, 0, 0, NULL }
 #define WORDS(p, f, cnt, n)                                                                        \
-    { p, KT_WORDS, OFF(f), 0, 0, 0, n, NN_IO_MAX, OFF(cnt) }
+    { p, KT_WORDS, OFF(f), 0, 0, 0, n, NN_IO_MAX, OFF(cnt), 0, NULL }
 #define NUMS(p, f, cnt)                                                                            \
-    { p, KT_NUMS, OFF(f), 0, 0, 0, NULL, NN_IO_MAX, OFF(cnt) }
+    { p, KT_NUMS, OFF(f), 0, 0, 0, NULL, NN_IO_MAX, OFF(cnt), 0, NULL }
+#define STRS(p, f, cnt, chk)                                                                       \
+    {                                                                                              \
+        p, KT_STRS, OFF(f), 0, 0, 0, NULL, sizeof(((Config *)0)->f) / sizeof(((Config *)0)->f[0]), \
+            OFF(cnt), sizeof(((Config *)0)->f[0]), chk                                             \
+    }
 #define SPECIAL(p, t, f)                                                                           \
-    { p, t, OFF(f), 0, 0, 0, NULL, 0, 0 }
+    { p, t, OFF(f), 0, 0, 0, NULL, 0, 0, 0, NULL }
 #define NOISE(name, idx)   DBL("disturbances.noise." name, sim.disturb.noise[idx], R_GE, 0, 0)
 #define INITIAL(name, idx) DBL("initial." name, sim.initial.s[idx], 0, 0, 0)
 #define PID(loop, idx)                                                                             \
@@ -84,6 +92,12 @@ static const char *const action_names[] = {"warn", "hold", "abort", NULL};
         DBL("controller.pid." loop ".out_min", sim.gains[idx].out_min, 0, 0, 0),                   \
         DBL("controller.pid." loop ".out_max", sim.gains[idx].out_max, 0, 0, 0),                   \
         DBL("controller.pid." loop ".tf", sim.gains[idx].tf, R_GE, 0, 0)
+
+// campaign.vary: what a campaign samples (vary.h), range(a,b) refused
+static int campaign_vary_check(const char *text, char *what, size_t n) {
+    Vary v;
+    return vary_parse(text, &v, true, what, n);
+}
 
 static const Key keys[] = {
     DBL("model.m_q", sim.params.m_q, R_GT, 0, 0),
@@ -202,7 +216,7 @@ static const Key keys[] = {
     DBL("env.reward.effort", reward[CFG_REWARD_EFFORT], R_GE, 0, 0),
     INT("campaign.runs", campaign_runs, R_GE | R_LE, 0, 100000000),
     U64("campaign.seed", campaign_seed),
-    STR("campaign.vary", campaign_vary),
+    STRS("campaign.vary", campaign_vary, campaign_nvary, campaign_vary_check),
 };
 
 enum { KEY_COUNT = sizeof keys / sizeof keys[0] };
@@ -389,6 +403,7 @@ static const char *type_word(const Key *k) {
     case KT_GUSTS:
     case KT_WORDS:
     case KT_NUMS:
+    case KT_STRS:
         return "a list";
     default:
         return "a string";
@@ -522,6 +537,7 @@ static int value_set(Config *cfg, const Key *k, const char *text, bool quoted, c
         return cfg_errf(what, n, "is a list: give it in a file");
     case KT_WORDS:
     case KT_NUMS:
+    case KT_STRS:
         return cfg_errf(what, n, "is a list: give it as [a, b, ...]");
     case KT_STRING:
         if (strlen(text) >= k->size) {
@@ -853,7 +869,7 @@ static ListKey list_key(Loader *L, int k) {
 
 static int walk(Loader *L, yaml_node_t *map, const char *prefix);
 
-// a flow or block list of words or numbers into key k (KT_WORDS, KT_NUMS)
+// a flow or block list of words, numbers or strings into key k (KT_WORDS, KT_NUMS, KT_STRS)
 static int read_simple_list(Loader *L, const Key *k, yaml_node_t *seq, const char *path) {
     char *base = (char *)L->cfg + k->off;
     int *count = (int *)(void *)((char *)L->cfg + k->count);
@@ -870,6 +886,22 @@ static int read_simple_list(Loader *L, const Key *k, yaml_node_t *seq, const cha
             if (node_number(L, v, ipath, (double *)(void *)base + n) != 0) {
                 return -1;
             }
+            continue;
+        }
+        if (k->type == KT_STRS) {
+            if (v->type != YAML_SCALAR_NODE) {
+                return at(L, v->start_mark, ipath, "expected a string, got %s", node_kind(v));
+            }
+            const char *text = (const char *)v->data.scalar.value;
+            char what[400];
+            if (strlen(text) >= k->item) {
+                return at(L, v->start_mark, ipath, "too long (at most %zu characters)",
+                          k->item - 1);
+            }
+            if (k->check(text, what, sizeof what) != 0) {
+                return at(L, v->start_mark, ipath, "%s", what);
+            }
+            memcpy(base + (size_t)n * k->item, text, strlen(text) + 1);
             continue;
         }
         const char *word = v->type == YAML_SCALAR_NODE ? (const char *)v->data.scalar.value : "";
@@ -898,8 +930,14 @@ static int read_simple_list(Loader *L, const Key *k, yaml_node_t *seq, const cha
 // the value vn of the key at path (its key's mark km, for an unknown key)
 static int walk_value(Loader *L, const char *path, yaml_mark_t km, yaml_node_t *vn) {
     int k = key_find(path);
-    if (k >= 0 && (keys[k].type == KT_WORDS || keys[k].type == KT_NUMS)) {
+    if (k >= 0 &&
+        (keys[k].type == KT_WORDS || keys[k].type == KT_NUMS || keys[k].type == KT_STRS)) {
         if (vn->type != YAML_SEQUENCE_NODE) {
+            if (keys[k].type == KT_STRS && vn->type == YAML_SCALAR_NODE) {
+                return at(L, vn->start_mark, path,
+                          "expected a list, one item a line (- ITEM) or [\"ITEM\", ...], got "
+                          "one string");
+            }
             return at(L, vn->start_mark, path, "expected a list [a, b, ...], got %s",
                       node_kind(vn));
         }
@@ -1351,7 +1389,8 @@ int cfg_set(Config *cfg, const char *assign, char *err, size_t errsz) {
         *br = '\0';
     }
     int k = key_find(path);
-    if (br != NULL && k >= 0 && (keys[k].type == KT_WORDS || keys[k].type == KT_NUMS)) {
+    if (br != NULL && k >= 0 &&
+        (keys[k].type == KT_WORDS || keys[k].type == KT_NUMS || keys[k].type == KT_STRS)) {
         return cfg_errf(err, errsz, "--set %s: %s: give the whole list, e.g. %s=[a, b]", shown,
                         path, path);
     }
@@ -1916,6 +1955,16 @@ static bool key_equal(const Config *a, const Config *b, const Key *k) {
         size_t item = k->type == KT_WORDS ? 1 : sizeof(double);
         return na == nb && memcmp(x, y, (size_t)na * item) == 0;
     }
+    case KT_STRS: {
+        int na = *(const int *)(const void *)((const char *)a + k->count);
+        int nb = *(const int *)(const void *)((const char *)b + k->count);
+        for (int i = 0; i < na && na == nb; i++) {
+            if (strcmp(x + (size_t)i * k->item, y + (size_t)i * k->item) != 0) {
+                return false;
+            }
+        }
+        return na == nb;
+    }
     case KT_GUSTS:
         return a->sim.disturb.ngusts == b->sim.disturb.ngusts &&
                memcmp(a->sim.disturb.gusts, b->sim.disturb.gusts,
@@ -2242,6 +2291,16 @@ static void put_value(FILE *f, const Config *cfg, const Key *k, int depth) {
             } else {
                 put_double(f, ((const double *)(const void *)base)[i]);
             }
+        }
+        fputc(']', f);
+        break;
+    }
+    case KT_STRS: {
+        int n = *(const int *)(const void *)((const char *)cfg + k->count);
+        fputs(" [", f);
+        for (int i = 0; i < n; i++) {
+            fputs(i ? ", " : "", f);
+            put_quoted(f, base + (size_t)i * k->item);
         }
         fputc(']', f);
         break;

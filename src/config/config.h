@@ -10,6 +10,7 @@
 #include "core/sim.h"
 #include "nn/load.h"
 #include "settings.h"
+#include "vary.h"
 
 #define CFG_KEYS_MAX  192
 #define CFG_STEPS_MAX 1e12 // most steps of sim.dt in sim.duration (and in sim.control_dt)
@@ -46,7 +47,8 @@ typedef struct {
     char scenario_text[256];          // scenario.description
     int campaign_runs;                // campaign.runs (0: none given)
     uint64_t campaign_seed;           // campaign.seed (sim.seed unless given)
-    char campaign_vary[2048];         // campaign.vary: KEY=DIST; KEY=DIST ...
+    char campaign_vary[VARY_MAX][VARY_TEXT_MAX]; // campaign.vary: a list of KEY=DIST
+    int campaign_nvary;                          // items of campaign.vary
     char inputs[CFG_PATH_MAX];        // controller.inputs as written
     char inputs_path[CFG_PATH_MAX];   // file actually read; set it before cfg_finish to override
     InputRow *rows;                   // open-loop commands, owned

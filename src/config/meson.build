@@ -11,7 +11,7 @@ if is_variable('nn_load_dep')
   config_args += '-DQT_HAVE_NN=1'
 endif
 config_lib = static_library('qtconfig',
-  'config.c', 'inputs.c', 'util.c',
+  'config.c', 'inputs.c', 'util.c', 'vary.c',
   include_directories: inc,
   c_args: config_args,
   dependencies: config_deps,

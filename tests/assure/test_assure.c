@@ -58,17 +58,17 @@ static void test_quantile(void) {
 }
 
 static void test_vary_parse(void) {
-    AssureVary v;
+    Vary v;
     char err[512];
-    ENSURE(assure_vary_parse("disturbances.gusts[0].x=uniform(0, 10)", &v, err, sizeof err) == 0);
-    ENSURE(v.dist.kind == ASSURE_UNIFORM && v.dist.np == 2 && v.dist.p[1] == 10.0);
+    ENSURE(vary_parse("disturbances.gusts[0].x=uniform(0, 10)", &v, false, err, sizeof err) == 0);
+    ENSURE(v.dist.kind == VARY_UNIFORM && v.dist.np == 2 && v.dist.p[1] == 10.0);
     ENSURE(strcmp(v.key, "disturbances.gusts[0].x") == 0);
-    ENSURE(assure_vary_parse("model.m_p=choice(0.3,0.5,0.9)", &v, err, sizeof err) == 0);
+    ENSURE(vary_parse("model.m_p=choice(0.3,0.5,0.9)", &v, false, err, sizeof err) == 0);
     ENSURE(v.dist.np == 3);
-    ENSURE(assure_vary_parse("safety.swing_max=lognormal(-1.6,0.1)", &v, err, sizeof err) == 0);
-    ENSURE(assure_vary_parse("render.width=int(100,200)", &v, err, sizeof err) == 0);
-    ENSURE(assure_vary_parse("scenario.steps[1].l=uniform(2,4)", &v, err, sizeof err) == 0);
-    ENSURE(assure_vary_parse("scenario.steps[0].set.phi.kd=uniform(0,1)", &v, err, sizeof err) ==
+    ENSURE(vary_parse("safety.swing_max=lognormal(-1.6,0.1)", &v, false, err, sizeof err) == 0);
+    ENSURE(vary_parse("render.width=int(100,200)", &v, false, err, sizeof err) == 0);
+    ENSURE(vary_parse("scenario.steps[1].l=uniform(2,4)", &v, false, err, sizeof err) == 0);
+    ENSURE(vary_parse("scenario.steps[0].set.phi.kd=uniform(0,1)", &v, false, err, sizeof err) ==
            0);
     static const struct {
         const char *text, *msg;
@@ -86,10 +86,13 @@ static void test_vary_parse(void) {
         {"model.m_p=uniform 0.1", "expected a distribution"},
         {"model.m_p=normal(0.5,-1)", "sigma must be >= 0"},
         {"render.width=int(1.5,3)", "two whole numbers"},
+        {"model.m_p=loguniform(0,1)", "loguniform needs 0 < a"},
+        {"model.m_p=loguniform(2,1)", "a range with a > b"},
+        {"model.m_p=uniform(0.3", "no ')': in a [flow, list] quote each item"},
     };
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         err[0] = '\0';
-        int rc = assure_vary_parse(bad[i].text, &v, err, sizeof err);
+        int rc = vary_parse(bad[i].text, &v, false, err, sizeof err);
         if (rc == 0 || strstr(err, bad[i].msg) == NULL) {
             fprintf(stderr, "  %s: got '%s'\n", bad[i].text, err);
         }
@@ -97,13 +100,32 @@ static void test_vary_parse(void) {
     }
 }
 
-static void test_sampling(void) {
-    AssureVary v[4];
+// loguniform(a, b): in [a, b], as likely below the geometric mean as above; range() only
+// where it is not sampled
+static void test_loguniform(void) {
+    Vary v;
     char err[256];
-    ENSURE(assure_vary_parse("model.m_p=uniform(2,3)", &v[0], err, sizeof err) == 0);
-    ENSURE(assure_vary_parse("model.m_q=normal(1,0.1)", &v[1], err, sizeof err) == 0);
-    ENSURE(assure_vary_parse("model.d=choice(1,2,3)", &v[2], err, sizeof err) == 0);
-    ENSURE(assure_vary_parse("render.width=int(10,12)", &v[3], err, sizeof err) == 0);
+    ENSURE(vary_parse("model.m_p=loguniform(0.1,10)", &v, true, err, sizeof err) == 0);
+    ENSURE(v.dist.kind == VARY_LOGUNIFORM);
+    int below = 0;
+    for (uint64_t s = 0; s < 4000; s++) {
+        double x = vary_draw(&v.dist, s, 0);
+        ENSURE(x >= 0.1 && x <= 10.0);
+        below += x < 1.0;
+    }
+    ENSURE(below > 1850 && below < 2150);
+    ENSURE(vary_parse("model.m_p=range(0.1,10)", &v, false, err, sizeof err) == 0);
+    ENSURE(vary_parse("model.m_p=range(0.1,10)", &v, true, err, sizeof err) != 0);
+    ENSURE_CONTAINS(err, "range(a,b) is the box falsify searches");
+}
+
+static void test_sampling(void) {
+    Vary v[4];
+    char err[256];
+    ENSURE(vary_parse("model.m_p=uniform(2,3)", &v[0], false, err, sizeof err) == 0);
+    ENSURE(vary_parse("model.m_q=normal(1,0.1)", &v[1], false, err, sizeof err) == 0);
+    ENSURE(vary_parse("model.d=choice(1,2,3)", &v[2], false, err, sizeof err) == 0);
+    ENSURE(vary_parse("render.width=int(10,12)", &v[3], false, err, sizeof err) == 0);
     double a[4], b[4], c[4];
     assure_sample(v, 4, 100, 7, a);
     assure_sample(v, 4, 100, 7, b);
@@ -152,10 +174,10 @@ static void test_jobs_invariance(void) {
     AssureRow *r1 = calloc(12, sizeof *r1), *r2 = calloc(12, sizeof *r2);
     ENSURE(base && c && r1 && r2 && gust_base(base) == 0);
     char err[512], note[512];
-    ENSURE(assure_vary_parse("disturbances.gusts[0].x=uniform(6,10)", &c->vary[0], err,
-                             sizeof err) == 0);
+    ENSURE(vary_parse("disturbances.gusts[0].x=uniform(6,10)", &c->vary[0], false, err,
+                      sizeof err) == 0);
     // a sampled value the key refuses: that run is invalid, the rest fly
-    ENSURE(assure_vary_parse("model.m_p=normal(0.2,0.4)", &c->vary[1], err, sizeof err) == 0);
+    ENSURE(vary_parse("model.m_p=normal(0.2,0.4)", &c->vary[1], false, err, sizeof err) == 0);
     c->nvary = 2;
     c->seed = 40;
     c->runs = 12;
@@ -194,10 +216,15 @@ static void test_slices(void) {
 }
 
 static const TestCase cases[] = {
-    {"beta_inc", test_beta_inc}, {"clopper_pearson", test_clopper_pearson},
-    {"quantile", test_quantile}, {"vary_parse", test_vary_parse},
-    {"sampling", test_sampling}, {"jobs_invariance", test_jobs_invariance},
-    {"slices", test_slices},     {0},
+    {"beta_inc", test_beta_inc},
+    {"clopper_pearson", test_clopper_pearson},
+    {"quantile", test_quantile},
+    {"vary_parse", test_vary_parse},
+    {"loguniform", test_loguniform},
+    {"sampling", test_sampling},
+    {"jobs_invariance", test_jobs_invariance},
+    {"slices", test_slices},
+    {0},
 };
 
 int main(int argc, char **argv) {

@@ -77,11 +77,14 @@ t_rerun_drops_stale() {
 }
 
 # refused: one line naming what is wrong, exit 2, no output folder
+# has, the text taken as it is (messages hold [N] and parentheses)
+hasf() { grep -qF -- "$1" "$2" || { echo "  '$1' not in $2:" >&2; sed 's/^/  | /' "$2" >&2; return 1; }; }
+
 refused() { # message, then the arguments after campaign
     local msg=$1
     shift
     status 2 "$Q" campaign --config "$CFG" --runs 3 --out "$T/no" "$@" && one_line "$T/err" &&
-        has "$msg" "$T/err" && [ ! -e "$T/no" ]
+        hasf "$msg" "$T/err" && [ ! -e "$T/no" ]
 }
 
 t_refusals() {
@@ -108,17 +111,48 @@ t_config_section() {
 campaign:
   runs: 6
   seed: 7
-  vary: "disturbances.gusts[0].x=uniform(7,10); disturbances.gusts[0].duration=uniform(1.5,4)"
+  vary:
+    - disturbances.gusts[0].x=uniform(7,10)
+    - disturbances.gusts[0].duration=uniform(1.5,4)
 YAML
     status 0 camp "$T/cl" && status 0 "$Q" campaign --config "$CFG" --scenario gust \
         --scenario "$T/camp.yaml" --set sim.duration=14 --out "$T/cs" || return 1
     # the same flights; the first line's hash differs, the config holding the section
     diff <(tail -n +2 "$T/cl/runs.csv") <(tail -n +2 "$T/cs/runs.csv") || return 1
-    refused 'campaign.vary: model.m_p=uniform(2,1): a range with a > b' \
-        --set 'campaign.vary=model.m_p=uniform(2,1)' || return 1
-    # from a file: where it is
-    printf 'campaign:\n  vary: "model.m_p=uniform(0.3,0.7); model.q=uniform(0,1)"\n' >"$T/bad.yaml"
-    refused "$T/bad.yaml:2:9: campaign.vary: model.q=uniform(0,1): model.q: not a numeric key" \
+    # the same as a flow list on the command line, its items quoted
+    status 0 "$Q" campaign --config "$CFG" --scenario gust --set sim.duration=14 \
+        --set campaign.runs=6 --set campaign.seed=7 --set 'campaign.vary=["disturbances.gusts[0].x=uniform(7,10)", "disturbances.gusts[0].duration=uniform(1.5,4)"]' \
+        --out "$T/cf" || return 1
+    diff <(tail -n +2 "$T/cl/runs.csv") <(tail -n +2 "$T/cf/runs.csv") || return 1
+    # the effective config writes the list back: the worst flight's overlay holds it, and a
+    # campaign over that overlay samples the same keys
+    grep -qF 'vary: ["disturbances.gusts[0].x=uniform(7,10)", "disturbances.gusts[0].duration=uniform(1.5,4)"]' \
+        "$T/cs/worst_swing_limit.yaml" || return 1
+    status 0 "$Q" campaign --config "$CFG" --scenario "$T/cs/worst_swing_limit.yaml" \
+        --out "$T/cw" || return 1
+    diff <(tail -n +2 "$T/cl/runs.csv") <(tail -n +2 "$T/cw/runs.csv") || return 1
+    refused '--set campaign.vary=["model.m_p=uniform(2,1)"]: campaign.vary[0]: model.m_p=uniform(2,1): a range with a > b' \
+        --set 'campaign.vary=["model.m_p=uniform(2,1)"]' || return 1
+    # a flow list's comma ends an unquoted item
+    refused "campaign.vary[0]: model.m_p=uniform(0.3: no ')': in a [flow, list] quote each item" \
+        --set 'campaign.vary=[model.m_p=uniform(0.3,0.7)]' || return 1
+    refused 'campaign.vary[0]: model.m_p=range(0.3,0.7): range(a,b) is the box falsify searches' \
+        --set 'campaign.vary=["model.m_p=range(0.3,0.7)"]' || return 1
+    # from a file: where it is, the item's line
+    printf 'campaign:\n  vary:\n    - model.m_p=uniform(0.3,0.7)\n    - model.q=uniform(0,1)\n' \
+        >"$T/bad.yaml"
+    refused "$T/bad.yaml:4:7: campaign.vary[1]: model.q=uniform(0,1): model.q: not a numeric key" \
+        --scenario "$T/bad.yaml" || return 1
+    # every command reads the config strictly
+    status 2 "$Q" run --config "$CFG" --scenario "$T/bad.yaml" && one_line "$T/err" &&
+        hasf "$T/bad.yaml:4:7: campaign.vary[1]" "$T/err" || return 1
+    # an item whose list entry does not exist: the list's place and the item
+    printf 'campaign:\n  vary: ["disturbances.gusts[3].x=uniform(0,1)"]\n' >"$T/bad.yaml"
+    refused "$T/bad.yaml:2:9: campaign.vary[0]: disturbances.gusts[3].x=uniform(0,1): " \
+        --scenario "$T/bad.yaml" && has 'no such item' "$T/err" || return 1
+    # the old "A; B" string is refused, not read as one item
+    printf 'campaign:\n  vary: "model.m_p=uniform(0.3,0.7); model.d=uniform(1,2)"\n' >"$T/bad.yaml"
+    refused "$T/bad.yaml:2:9: campaign.vary: expected a list, one item a line (- ITEM) or [\"ITEM\", ...], got one string" \
         --scenario "$T/bad.yaml"
 }
 
