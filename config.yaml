@@ -195,3 +195,11 @@ env:                       # the Python environments (README "Python and trainin
     l: 1.0                 # weight of the squared rope length error [1/m^2]
     phi: 1.0               # weight of the squared swing angle [1/rad^2]
     effort: 0.001          # weight of the squared raw network outputs y [-]
+
+campaign:                  # quadtether campaign (README "Safety assurance"); its --runs,
+                           # --seed and --vary win over these
+  runs: 0                  # flights (0: none given, --runs is needed)
+                           # seed: run i flies with seed + i (default: sim.seed)
+  vary: []                 # the sampled keys, KEY=DIST as --vary spells them, one a line:
+                           #   - disturbances.gusts[0].x=uniform(0,10)
+                           #   - model.m_p=normal(0.5,0.05)

@@ -56,6 +56,7 @@ qt_env_reason = _proto("qt_env_reason", C.c_char_p, C.c_void_p)
 qt_env_status = _proto("qt_env_status", C.c_char_p, C.c_void_p)
 qt_env_seed = _proto("qt_env_seed", C.c_uint64, C.c_void_p)
 qt_env_expert = _proto("qt_env_expert", None, C.c_void_p, C.c_int)
+qt_vary_draw = _proto("qt_vary_draw", C.c_int, _strs, C.c_int, C.c_uint64, _dp, C.c_char_p, _sz)
 qt_rule_count = _proto("qt_rule_count", C.c_int)
 qt_rule_name = _proto("qt_rule_name", C.c_char_p, C.c_int)
 qt_event_name = _proto("qt_event_name", C.c_char_p, C.c_int)
@@ -78,6 +79,17 @@ def strings(items):
     enc = [s.encode() for s in items]
     arr = (C.c_char_p * max(1, len(enc)))(*enc)
     return arr, enc
+
+
+def vary_draw(items, seed):
+    """The values seed draws for the "KEY=DIST" items (qt_vary_draw), or ValueError with the
+    message of the item at fault."""
+    arr, keep = strings(items)
+    out = (C.c_double * max(1, len(items)))()
+    err = errbuf()
+    if qt_vary_draw(arr, len(items), int(seed), C.addressof(out), err, len(err)) != 0:
+        raise ValueError(err.value.decode())
+    return list(out[:len(items)])
 
 
 def errbuf():

@@ -45,28 +45,46 @@ def overrides_list(overrides):
     return [str(s) for s in overrides]
 
 
-def draw_vary(vary, rng):
-    """One value per key of vary ({key: spec}) drawn with rng: ("uniform", lo, hi),
-    ("normal", mean, sd), ("loguniform", lo, hi), ("choice", [values...]) or a constant."""
-    out = {}
-    for key, spec in (vary or {}).items():
-        if not isinstance(spec, (tuple, list)) or not spec or not isinstance(spec[0], str):
-            out[key] = spec
-            continue
-        kind, args = spec[0], spec[1:]
-        if kind == "uniform" and len(args) == 2:
-            out[key] = float(rng.uniform(args[0], args[1]))
-        elif kind == "normal" and len(args) == 2:
-            out[key] = float(rng.normal(args[0], args[1]))
-        elif kind == "loguniform" and len(args) == 2 and args[0] > 0 and args[1] > 0:
-            out[key] = float(np.exp(rng.uniform(np.log(args[0]), np.log(args[1]))))
-        elif kind == "choice" and len(args) == 1 and len(args[0]) > 0:
-            out[key] = args[0][int(rng.integers(len(args[0])))]
+def vary_items(vary):
+    """vary as the "KEY=DIST" items of `quadtether campaign --vary`, and the constants in it.
+    vary is a list of "KEY=DIST" strings, or {key: spec} with spec a "DIST" string, a tuple
+    (name, a, b, ...) meaning "name(a, b, ...)" (also ("choice", [values])), or a number: a
+    constant, set and not drawn."""
+    if not vary:
+        return [], {}
+    if not isinstance(vary, dict):
+        return [str(s) for s in vary], {}
+    items, const = [], {}
+    for key, spec in vary.items():
+        if isinstance(spec, str):
+            items.append(f"{key}={spec}")
+        elif isinstance(spec, (tuple, list)) and spec and isinstance(spec[0], str):
+            args = list(spec[1:])
+            if len(args) == 1 and isinstance(args[0], (tuple, list, np.ndarray)):
+                args = list(args[0])
+            try:
+                text = ", ".join(repr(float(a)) for a in args)
+            except (TypeError, ValueError):
+                raise ConfigError(f"vary {key}: {spec!r}: expected (name, numbers...)") from None
+            items.append(f"{key}={spec[0]}({text})")
         else:
-            raise ValueError(f"vary {key}: {spec!r} is not (\"uniform\", lo, hi), "
-                             "(\"normal\", mean, sd), (\"loguniform\", lo, hi) or "
-                             "(\"choice\", [values])")
-    return out
+            const[key] = spec
+    return items, const
+
+
+def draw_vary(vary, seed):
+    """What vary sets for seed: ({key: value} of the drawn keys, the "key=value" overrides of
+    all). The k-th drawn item is drawn as the k-th --vary of `quadtether campaign`, by the same
+    C code: an environment reset with seed S + i gets the values of the campaign's run i."""
+    items, const = vary_items(vary)
+    try:
+        values = L.vary_draw(items, seed) if items else []
+    except ValueError as e:
+        raise ConfigError(f"vary {e}") from None
+    drawn = {it.split("=", 1)[0]: v for it, v in zip(items, values)}
+    # as the campaign writes them: whole numbers without a point, for whole-number keys
+    sets = [f"{k}={v:.17g}" for k, v in drawn.items()] + overrides_list(const)
+    return drawn, sets
 
 
 def _events(h, seq):
@@ -149,6 +167,7 @@ class Env:
         self._done = True
         self._configured = False
         self._seed = None
+        self.varied = {}  # {key: value} drawn at the last reset
 
     def _setup(self):
         self._r = _Handle(self._h)
@@ -168,14 +187,16 @@ class Env:
 
     def reset(self, seed=None, options=None):
         """Back to t = 0 with sim.seed = seed (None: the config's seed the first time, then one
-        more each reset). options={"vary": {key: ("uniform", lo, hi) | ("normal", mean, sd) |
-        ...}} draws those keys (with numpy's generator seeded by seed) before the run."""
+        more each reset). options={"vary": ["KEY=DIST", ...]} (or {key: "DIST" | (name, a, b) |
+        constant}) draws those keys before the run as `quadtether campaign --vary` draws its run
+        with this seed; the values drawn are in env.varied."""
         self._check_open()
         if seed is None:
             seed = self._seed + 1 if self._seed is not None else L.qt_env_seed(self._h)
         vary = (options or {}).get("vary")
+        self.varied = {}
         if vary:
-            sets = overrides_list(draw_vary(vary, np.random.default_rng(seed)))
+            self.varied, sets = draw_vary(vary, seed)
             self._configure(sets)
         elif self._configured:
             self._configure([])

@@ -32,6 +32,7 @@ class VecEnv:
         self._b = b
         self._h = [L.qt_batch_env(b, i) for i in range(self.num_envs)]
         self._vary = None
+        self.varied = {}  # {key: array over the environments} drawn at their last reset
         self._setup()
         self._seeds = np.zeros(self.num_envs, dtype=np.uint64)
         self._ended = np.ones(self.num_envs, dtype=bool)
@@ -62,8 +63,9 @@ class VecEnv:
         """Reset the environments of mask with their seeds, drawing vary for each."""
         if self._vary:
             for i in np.flatnonzero(mask):
-                rng = np.random.default_rng(int(self._seeds[i]))
-                sets = overrides_list(draw_vary(self._vary, rng))
+                drawn, sets = draw_vary(self._vary, int(self._seeds[i]))
+                for k, v in drawn.items():
+                    self.varied.setdefault(k, np.full(self.num_envs, np.nan))[i] = v
                 self._configure(i, sets)
         else:
             for i in np.flatnonzero(mask & self._configured):
@@ -88,6 +90,7 @@ class VecEnv:
             seed = L.qt_env_seed(self._h[0]) if not self._started else int(self._seeds[0]) + \
                 self.num_envs
         self._vary = (options or {}).get("vary")
+        self.varied = {}
         self._seeds = np.arange(self.num_envs, dtype=np.uint64) + np.uint64(seed)
         self._reset_some(np.ones(self.num_envs, dtype=bool))
         if self._vary:

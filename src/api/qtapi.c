@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "config/config.h"
+#include "config/vary.h"
 #include "core/safety.h"
 
 // what an environment is made from: kept to build it again (qt_env_configure)
@@ -530,6 +531,26 @@ const char *qt_env_reason(const QtEnv *e) {
 
 const char *qt_env_status(const QtEnv *e) {
     return sim_status_info[e->sim->status].name;
+}
+
+int qt_vary_draw(const char *const *items, int n, uint64_t seed, double *values, char *err,
+                 size_t errsz) {
+    if (n < 0 || n > VARY_MAX) {
+        return errf(err, errsz, "vary: %d keys, at most %d", n, VARY_MAX);
+    }
+    Vary *v = malloc((size_t)(n > 0 ? n : 1) * sizeof *v);
+    if (v == NULL) {
+        return errf(err, errsz, "out of memory");
+    }
+    int rc = 0;
+    for (int j = 0; j < n && rc == 0; j++) {
+        rc = vary_parse(items[j], &v[j], true, err, errsz);
+    }
+    if (rc == 0) {
+        vary_sample(v, n, seed, values);
+    }
+    free(v);
+    return rc;
 }
 
 int qt_rule_count(void) {

@@ -105,6 +105,14 @@ double qt_env_act_scale(const QtEnv *e, int j);
 const char *qt_env_reason(const QtEnv *e);
 const char *qt_env_status(const QtEnv *e);
 
+// domain randomisation: the values that seed draws for the n "KEY=DIST" items, values[j]
+// from item j, with the grammar and generator of `quadtether campaign` (config/vary.h;
+// range(a,b), the box falsify searches, refused): a campaign's run i with seed S draws them
+// with seed S + i. KEY is a numeric config key. Returns 0, or -1 with "item: what is wrong" in
+// err (nothing drawn). Pure; any thread.
+int qt_vary_draw(const char *const *items, int n, uint64_t seed, double *values, char *err,
+                 size_t errsz);
+
 // the number of safety rules and rule k's name ("swing", ...)
 int qt_rule_count(void);
 const char *qt_rule_name(int k);
