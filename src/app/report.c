@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "core/dynamics.h"
+#include "io/json.h"
 
 #define RAD2DEG (180.0 / QT_PI)
 
@@ -181,14 +182,6 @@ static void json_string(FILE *f, const char *s) {
 }
 
 // a number, or null when it is not finite (JSON has no NaN)
-static void json_num(FILE *f, double v) {
-    if (isfinite(v)) {
-        fprintf(f, "%.17g", v);
-    } else {
-        fputs("null", f);
-    }
-}
-
 void report_summary_json(FILE *f, const Sim *sim, const ReportInfo *info) {
     const SimStats *st = &sim->stats;
     fputs("{\"config\":", f);
@@ -214,41 +207,41 @@ void report_summary_json(FILE *f, const Sim *sim, const ReportInfo *info) {
             fprintf(f, "%s\"%s\"", j ? "," : "", nn_output_names[nn->out[j]]);
         }
         fputs("],\"period\":", f);
-        json_num(f, nn->period > 0.0 ? nn->period : sim->def.control_dt);
+        io_json_num(f, IO_JSON_EXACT, nn->period > 0.0 ? nn->period : sim->def.control_dt);
         fprintf(f, ",\"flying_at_end\":%s}", sim_network_outputs(sim) ? "true" : "false");
     }
     fputs(",\"t\":", f);
-    json_num(f, sim_time(sim));
+    io_json_num(f, IO_JSON_EXACT, sim_time(sim));
     fprintf(f, ",\"steps\":%ld,\"dt\":", sim->step);
-    json_num(f, sim->def.dt);
+    io_json_num(f, IO_JSON_EXACT, sim->def.dt);
     fputs(",\"wall_s\":", f);
-    json_num(f, info->wall);
+    io_json_num(f, IO_JSON_EXACT, info->wall);
     fputs(",\"final\":{", f);
     for (int i = 0; i < ST_COUNT; i++) {
         fprintf(f, "%s\"%s\":", i ? "," : "", state_names[i]);
-        json_num(f, sim->s.s[i]);
+        io_json_num(f, IO_JSON_EXACT, sim->s.s[i]);
     }
     fputs("},\"reference\":{\"x\":", f);
-    json_num(f, sim->ref.x);
+    io_json_num(f, IO_JSON_EXACT, sim->ref.x);
     fputs(",\"z\":", f);
-    json_num(f, sim->ref.z);
+    io_json_num(f, IO_JSON_EXACT, sim->ref.z);
     fputs(",\"l\":", f);
-    json_num(f, sim->ref.l);
+    io_json_num(f, IO_JSON_EXACT, sim->ref.l);
     fputs("},\"tension\":{\"min\":", f);
-    json_num(f, st->q_min);
+    io_json_num(f, IO_JSON_EXACT, st->q_min);
     fputs(",\"max\":", f);
-    json_num(f, st->q_max);
+    io_json_num(f, IO_JSON_EXACT, st->q_max);
     fputs(",\"limit\":", f);
-    json_num(f, sim->def.safety.tension_max);
+    io_json_num(f, IO_JSON_EXACT, sim->def.safety.tension_max);
     fputs("},\"phi_absmax_deg\":", f);
-    json_num(f, st->phi_absmax * RAD2DEG);
+    io_json_num(f, IO_JSON_EXACT, st->phi_absmax * RAD2DEG);
     fputs(",\"saturation_s\":", f);
-    json_num(f, st->sat_time);
+    io_json_num(f, IO_JSON_EXACT, st->sat_time);
     fputs(",\"settling_s\":{", f);
     for (int k = 0; k < LOOP_COUNT; k++) {
         fprintf(f, "%s\"%s\":", k ? "," : "", loop_names[k]);
         if (st->settled[k]) {
-            json_num(f, st->settle[k]);
+            io_json_num(f, IO_JSON_EXACT, st->settle[k]);
         } else {
             fputs("null", f);
         }
@@ -256,11 +249,11 @@ void report_summary_json(FILE *f, const Sim *sim, const ReportInfo *info) {
     fputs("},\"touchdown\":", f);
     if (st->touchdown_speed >= 0.0) {
         fputs("{\"x\":", f);
-        json_num(f, st->touchdown_x);
+        io_json_num(f, IO_JSON_EXACT, st->touchdown_x);
         fputs(",\"speed\":", f);
-        json_num(f, st->touchdown_speed);
+        io_json_num(f, IO_JSON_EXACT, st->touchdown_speed);
         fputs(",\"target_x\":", f);
-        json_num(f, sim->def.target_x);
+        io_json_num(f, IO_JSON_EXACT, sim->def.target_x);
         fprintf(f, ",\"released\":%s}", sim->released ? "true" : "false");
     } else {
         fputs("null", f);
@@ -279,7 +272,7 @@ void report_summary_json(FILE *f, const Sim *sim, const ReportInfo *info) {
         fprintf(f, "%s\"%s\":{\"count\":%lu,\"worst\":", first ? "" : ",", event_info[k].name,
                 sim->log.per_kind[k]);
         if (sim->log.per_kind[k] > 0) {
-            json_num(f, sim->log.worst[k]);
+            io_json_num(f, IO_JSON_EXACT, sim->log.worst[k]);
         } else {
             fputs("null", f);
         }
@@ -295,11 +288,11 @@ void report_summary_json(FILE *f, const Sim *sim, const ReportInfo *info) {
         const Event *e = sim_event(sim, seq);
         fprintf(f, "%s{\"kind\":\"%s\",\"start\":", seq > first_seq ? "," : "",
                 event_info[e->kind].name);
-        json_num(f, e->t0);
+        io_json_num(f, IO_JSON_EXACT, e->t0);
         fputs(",\"end\":", f);
-        json_num(f, e->t1);
+        io_json_num(f, IO_JSON_EXACT, e->t1);
         fputs(",\"peak\":", f);
-        json_num(f, e->peak);
+        io_json_num(f, IO_JSON_EXACT, e->peak);
         fprintf(f, ",\"unit\":\"%s\",\"severity\":\"%s\",\"open\":%s}", event_info[e->kind].unit,
                 event_severity_names[event_info[e->kind].severity], e->open ? "true" : "false");
     }

@@ -9,6 +9,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "io/json.h"
 #include "stats.h"
 
 void assure_slice(long runs, int k, int n, long *first, long *last) {
@@ -404,29 +405,24 @@ int assure_summarise(const AssureRow *rows, long n, AssureSummary *s) {
     return 0;
 }
 
-static void json_num(FILE *f, double v) {
-    if (isfinite(v)) {
-        fprintf(f, "%.10g", v);
-    } else {
-        fputs("null", f);
-    }
-}
+// summary.json: ten significant digits, for people and scripts alike
+#define SUMMARY_DIGITS 10
 
 static void json_rule(FILE *f, const AssureRuleSummary *r, int k) {
     fprintf(f, "{\"violated\": %ld, \"rate\": ", r->violated);
-    json_num(f, r->rate);
+    io_json_num(f, SUMMARY_DIGITS, r->rate);
     fputs(", \"ci95\": [", f);
-    json_num(f, r->lo);
+    io_json_num(f, SUMMARY_DIGITS, r->lo);
     fputs(", ", f);
-    json_num(f, r->hi);
+    io_json_num(f, SUMMARY_DIGITS, r->hi);
     fputs("], \"margin\": {\"min\": ", f);
-    json_num(f, r->q[0]);
+    io_json_num(f, SUMMARY_DIGITS, r->q[0]);
     fputs(", \"p01\": ", f);
-    json_num(f, r->q[1]);
+    io_json_num(f, SUMMARY_DIGITS, r->q[1]);
     fputs(", \"p05\": ", f);
-    json_num(f, r->q[2]);
+    io_json_num(f, SUMMARY_DIGITS, r->q[2]);
     fputs(", \"p50\": ", f);
-    json_num(f, r->q[3]);
+    io_json_num(f, SUMMARY_DIGITS, r->q[3]);
     fputs("}, \"worst_run\": ", f);
     if (r->worst >= 0) {
         fprintf(f, "%ld", r->worst);
@@ -463,9 +459,9 @@ void assure_summary_json(FILE *f, const AssureCampaign *c, const AssureSummary *
     fputs("  },\n  \"any\": ", f);
     json_rule(f, &s->rule[SAFETY_RULE_COUNT], SAFETY_RULE_COUNT);
     fputs(",\n  \"wall_s\": ", f);
-    json_num(f, wall);
+    io_json_num(f, SUMMARY_DIGITS, wall);
     fputs(",\n  \"runs_per_second\": ", f);
-    json_num(f, wall > 0.0 ? (double)s->runs / wall : NAN);
+    io_json_num(f, SUMMARY_DIGITS, wall > 0.0 ? (double)s->runs / wall : NAN);
     fputs("\n}\n", f);
 }
 

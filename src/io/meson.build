@@ -1,7 +1,7 @@
 # outputs: temporary file and rename, or in place; the registry a signal handler sweeps.
 # libc only.
 io_lib = static_library('qtio',
-  'outfile.c',
+  'outfile.c', 'json.c',
   include_directories: inc,
 )
 io_dep = declare_dependency(link_with: io_lib, include_directories: inc)
