@@ -1,4 +1,5 @@
 // config.yaml loading, --set, the open-loop CSV and saving gains in place.
+#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -8,6 +9,7 @@
 #include "config/config.h"
 #include "core/numfmt.h"
 #include "config/inputs.h"
+#include "config/util.h"
 #include "harness.h"
 
 static char tmpdir[256];
@@ -913,6 +915,71 @@ static void test_tiny_numbers(void) {
     free(rows);
 }
 
+// paths collapse lexically as a reader writes them, but only where that names the same file
+static void test_path_tidy(void) {
+    static const char *const cases[][2] = {
+        {"./scenarios/../controllers/x.onnx", "controllers/x.onnx"},
+        {"a/./b//c/", "a/b/c"},
+        {"a/b/../../c", "c"},
+        {"a/../..", ".."},
+        {"../a/../../b", "../../b"},
+        {"/x/../../y", "/y"},
+        {"/..", "/"},
+        {"./", "."},
+        {"a/..", "."},
+        {"", ""},
+        {"plain.csv", "plain.csv"},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        char buf[256];
+        snprintf(buf, sizeof buf, "%s", cases[i][0]);
+        cfg_path_tidy(buf);
+        ENSURE_STR(buf, cases[i][1]);
+    }
+    // the open-loop CSV of a scenario one folder down: shown without the "dir/.."
+    char dir[600], link[600], want[700];
+    snprintf(dir, sizeof dir, "%s/tidy", tmpdir);
+    snprintf(link, sizeof link, "%s/tidy_link", tmpdir);
+    ENSURE(mkdir(dir, 0777) == 0 || errno == EEXIST);
+    write_file("tidy.csv", "t,T1,T2,T3,T4,u_l\n0,4.905,4.905,4.905,4.905,0\n");
+    write_file("tidy/tidy.csv", "t,T1,T2,T3,T4,u_l\n0,5,5,5,5,0\n");
+    write_file("tidy/s.yaml", "controller:\n  type: open_loop\n  inputs: ../tidy.csv\n");
+    Config cfg;
+    char err[1024] = "";
+    cfg_defaults(&cfg);
+    int rc = cfg_load(&cfg, QT_SOURCE_DIR "/config.yaml", err, sizeof err);
+    snprintf(want, sizeof want, "%s/s.yaml", dir);
+    rc = rc ? rc : cfg_load_scenario(&cfg, want, err, sizeof err);
+    rc = rc ? rc : cfg_finish(&cfg, err, sizeof err);
+    ENSURE(rc == 0);
+    snprintf(want, sizeof want, "%s/tidy.csv", tmpdir);
+    ENSURE_STR(cfg.inputs_path, want);
+    cfg_fini(&cfg);
+    // through a symlink to a folder, L/.. is the folder above the link's target, not the one
+    // holding the link: the path stays as written and reads the file it names
+    char deep[700];
+    snprintf(deep, sizeof deep, "%s/deep", dir);
+    ENSURE(mkdir(deep, 0777) == 0 || errno == EEXIST);
+    snprintf(deep, sizeof deep, "%s/deep/sub", dir);
+    ENSURE(mkdir(deep, 0777) == 0 || errno == EEXIST);
+    snprintf(link, sizeof link, "%s/L", dir);
+    unlink(link);
+    ENSURE(symlink("deep/sub", link) == 0);
+    write_file("tidy/f.csv", "t,T1,T2,T3,T4,u_l\n0,4.905,4.905,4.905,4.905,0\n");
+    write_file("tidy/deep/f.csv", "t,T1,T2,T3,T4,u_l\n0,5,5,5,5,0\n");
+    write_file("tidy/s2.yaml", "controller:\n  type: open_loop\n  inputs: L/../f.csv\n");
+    cfg_defaults(&cfg);
+    rc = cfg_load(&cfg, QT_SOURCE_DIR "/config.yaml", err, sizeof err);
+    snprintf(want, sizeof want, "%s/s2.yaml", dir);
+    rc = rc ? rc : cfg_load_scenario(&cfg, want, err, sizeof err);
+    rc = rc ? rc : cfg_finish(&cfg, err, sizeof err);
+    ENSURE(rc == 0);
+    snprintf(want, sizeof want, "%s/L/../f.csv", dir);
+    ENSURE_STR(cfg.inputs_path, want);
+    ENSURE(cfg.sim.nrows == 1 && cfg.rows[0].u.u[0] == 5.0);
+    cfg_fini(&cfg);
+}
+
 // a value --set takes literally must still be text a YAML file can hold (the effective config
 // writes it back), and the message shows the bad byte escaped
 static void test_set_plain_utf8(void) {
@@ -939,6 +1006,7 @@ static const TestCase cases[] = {
     {"tiny_numbers", test_tiny_numbers},
     {"overlays_and_paths", test_overlays_and_paths},
     {"effective", test_effective},
+    {"path_tidy", test_path_tidy},
     {"inputs_csv", test_inputs_csv},
     {"open_loop_config", test_open_loop_config},
     {"save_gains", test_save_gains},

@@ -1515,16 +1515,26 @@ void cfg_key_where(const Config *cfg, const char *path, char *buf, size_t n) {
 }
 
 // a path value of key k relative to the folder of the file that set it; a --set path to the
-// working folder. Returns what snprintf returns.
+// working folder; collapsed lexically (scenarios/../controllers/x.onnx: controllers/x.onnx)
+// when that names the same file, so the outputs show the path a reader would write. Returns
+// what snprintf returns.
 static int path_where(const Config *cfg, int k, const char *value, char *out, size_t n) {
     const CfgOrigin *o = k >= 0 ? &cfg->origin[k] : NULL;
     const char *file =
         o && o->src == CFG_SRC_FILE && o->file < cfg->nfiles ? cfg->files[o->file] : "";
     const char *slash = strrchr(file, '/');
-    if (value[0] == '/' || slash == NULL) {
-        return snprintf(out, n, "%s", value);
+    int w = value[0] == '/' || slash == NULL
+                ? snprintf(out, n, "%s", value)
+                : snprintf(out, n, "%.*s/%s", (int)(slash - file), file, value);
+    char tidy[CFG_PATH_MAX];
+    if (w > 0 && (size_t)w < n && (size_t)w < sizeof tidy) {
+        memcpy(tidy, out, (size_t)w + 1);
+        cfg_path_tidy(tidy);
+        if (strcmp(tidy, out) != 0 && cfg_same_file(out, tidy)) {
+            w = snprintf(out, n, "%s", tidy);
+        }
     }
-    return snprintf(out, n, "%.*s/%s", (int)(slash - file), file, value);
+    return w;
 }
 
 static int inputs_where(const Config *cfg, char *out, size_t n) {

@@ -128,3 +128,57 @@ bool cfg_utf8_valid(const char *text, size_t len) {
     }
     return true;
 }
+
+void cfg_path_tidy(char *path) {
+    if (path[0] == '\0') {
+        return; // no path at all
+    }
+    bool abs = path[0] == '/';
+    size_t out = abs ? 1 : 0, kept = 0; // kept: parts written that a ".." may take back
+    const char *p = path;
+    while (*p) {
+        while (*p == '/') {
+            p++;
+        }
+        size_t n = strcspn(p, "/");
+        if (n == 0 || (n == 1 && p[0] == '.')) {
+            p += n;
+            continue;
+        }
+        if (n == 2 && p[0] == '.' && p[1] == '.') {
+            if (kept > 0) {
+                // drop the last part written, and its slash
+                while (out > (abs ? 1 : 0) && path[out - 1] != '/') {
+                    out--;
+                }
+                out -= out > (abs ? 1 : 0);
+                kept--;
+                p += n;
+                continue;
+            }
+            if (abs) {
+                p += n; // "/.." is "/"
+                continue;
+            }
+        } else {
+            kept++;
+        }
+        // memmove: the part may overlap where it goes (out never passes p)
+        if (out > (abs ? 1 : 0)) {
+            path[out++] = '/';
+        }
+        memmove(path + out, p, n);
+        out += n;
+        p += n;
+    }
+    if (out == 0) {
+        path[out++] = '.';
+    }
+    path[out] = '\0';
+}
+
+bool cfg_same_file(const char *a, const char *b) {
+    struct stat sa, sb;
+    return stat(a, &sa) == 0 && stat(b, &sb) == 0 && sa.st_dev == sb.st_dev &&
+           sa.st_ino == sb.st_ino;
+}

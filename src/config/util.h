@@ -28,3 +28,13 @@ bool cfg_utf8_valid(const char *text, size_t len);
 // \xNN, and every byte from 0x80 when text is not UTF-8), a NUL shown as \0 up to len bytes, cut
 // with "..." when longer than buf.
 void cfg_show(const char *text, size_t len, char *buf, size_t n);
+
+// path collapsed lexically in place, as a reader would write it: empty and "." parts go, a
+// "dir/.." pair goes ("./scenarios/../controllers/x.onnx" is "controllers/x.onnx"); a leading
+// "/" stays ("/.." is "/"), leading ".." parts of a relative path stay, nothing left is "." (""
+// stays ""). It names the same file unless a dir it drops is a symlink or missing: see
+// cfg_same_file.
+void cfg_path_tidy(char *path);
+
+// true when a and b both exist and are the same file (device and inode)
+bool cfg_same_file(const char *a, const char *b);
