@@ -915,6 +915,20 @@ static void test_tiny_numbers(void) {
     free(rows);
 }
 
+// the shipped config with scenario dir/name laid over it, finished; 0, or -1 (printed)
+static int shipped_with(Config *cfg, const char *dir, const char *name) {
+    char err[1024] = "", path[1024];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    cfg_defaults(cfg);
+    int rc = cfg_load(cfg, QT_SOURCE_DIR "/config.yaml", err, sizeof err);
+    rc = rc ? rc : cfg_load_scenario(cfg, path, err, sizeof err);
+    rc = rc ? rc : cfg_finish(cfg, err, sizeof err);
+    if (rc != 0) {
+        fprintf(stderr, "  %s\n", err);
+    }
+    return rc;
+}
+
 // paths collapse lexically as a reader writes them, but only where that names the same file
 static void test_path_tidy(void) {
     static const char *const cases[][2] = {
@@ -939,19 +953,12 @@ static void test_path_tidy(void) {
     // the open-loop CSV of a scenario one folder down: shown without the "dir/.."
     char dir[600], link[600], want[700];
     snprintf(dir, sizeof dir, "%s/tidy", tmpdir);
-    snprintf(link, sizeof link, "%s/tidy_link", tmpdir);
     ENSURE(mkdir(dir, 0777) == 0 || errno == EEXIST);
     write_file("tidy.csv", "t,T1,T2,T3,T4,u_l\n0,4.905,4.905,4.905,4.905,0\n");
     write_file("tidy/tidy.csv", "t,T1,T2,T3,T4,u_l\n0,5,5,5,5,0\n");
     write_file("tidy/s.yaml", "controller:\n  type: open_loop\n  inputs: ../tidy.csv\n");
     Config cfg;
-    char err[1024] = "";
-    cfg_defaults(&cfg);
-    int rc = cfg_load(&cfg, QT_SOURCE_DIR "/config.yaml", err, sizeof err);
-    snprintf(want, sizeof want, "%s/s.yaml", dir);
-    rc = rc ? rc : cfg_load_scenario(&cfg, want, err, sizeof err);
-    rc = rc ? rc : cfg_finish(&cfg, err, sizeof err);
-    ENSURE(rc == 0);
+    ENSURE(shipped_with(&cfg, dir, "s.yaml") == 0);
     snprintf(want, sizeof want, "%s/tidy.csv", tmpdir);
     ENSURE_STR(cfg.inputs_path, want);
     cfg_fini(&cfg);
@@ -968,12 +975,7 @@ static void test_path_tidy(void) {
     write_file("tidy/f.csv", "t,T1,T2,T3,T4,u_l\n0,4.905,4.905,4.905,4.905,0\n");
     write_file("tidy/deep/f.csv", "t,T1,T2,T3,T4,u_l\n0,5,5,5,5,0\n");
     write_file("tidy/s2.yaml", "controller:\n  type: open_loop\n  inputs: L/../f.csv\n");
-    cfg_defaults(&cfg);
-    rc = cfg_load(&cfg, QT_SOURCE_DIR "/config.yaml", err, sizeof err);
-    snprintf(want, sizeof want, "%s/s2.yaml", dir);
-    rc = rc ? rc : cfg_load_scenario(&cfg, want, err, sizeof err);
-    rc = rc ? rc : cfg_finish(&cfg, err, sizeof err);
-    ENSURE(rc == 0);
+    ENSURE(shipped_with(&cfg, dir, "s2.yaml") == 0);
     snprintf(want, sizeof want, "%s/L/../f.csv", dir);
     ENSURE_STR(cfg.inputs_path, want);
     ENSURE(cfg.sim.nrows == 1 && cfg.rows[0].u.u[0] == 5.0);

@@ -84,10 +84,11 @@ static const char *check(const VaryDist *d) {
 
 int vary_parse(const char *text, Vary *v, bool sampled, char *err, size_t errsz) {
     memset(v, 0, sizeof *v);
-    if (strlen(text) >= sizeof v->text) {
+    size_t tl = strlen(text);
+    if (tl >= sizeof v->text) {
         return fail(err, errsz, text, "too long (at most 255 characters)");
     }
-    snprintf(v->text, sizeof v->text, "%s", text);
+    memcpy(v->text, text, tl + 1);
     const char *eq = strchr(text, '=');
     if (eq == NULL || eq == text) {
         return fail(err, errsz, text, "expected KEY=DIST, e.g. model.m_p=uniform(0.3,0.7)");
