@@ -951,7 +951,7 @@ static void test_path_tidy(void) {
         ENSURE_STR(buf, cases[i][1]);
     }
     // the open-loop CSV of a scenario one folder down: shown without the "dir/.."
-    char dir[600], link[600], want[700];
+    char dir[600], link[700], want[700];
     snprintf(dir, sizeof dir, "%s/tidy", tmpdir);
     ENSURE(mkdir(dir, 0777) == 0 || errno == EEXIST);
     write_file("tidy.csv", "t,T1,T2,T3,T4,u_l\n0,4.905,4.905,4.905,4.905,0\n");
@@ -964,7 +964,7 @@ static void test_path_tidy(void) {
     cfg_fini(&cfg);
     // through a symlink to a folder, L/.. is the folder above the link's target, not the one
     // holding the link: the path stays as written and reads the file it names
-    char deep[700];
+    char deep[800];
     snprintf(deep, sizeof deep, "%s/deep", dir);
     ENSURE(mkdir(deep, 0777) == 0 || errno == EEXIST);
     snprintf(deep, sizeof deep, "%s/deep/sub", dir);
