@@ -39,6 +39,26 @@ static void test_errors(void) {
     qt_env_free(e);
 }
 
+// the campaign's distributions through the library: seeded, each item on its own stream,
+// refusals in the campaign's words
+static void test_vary_draw(void) {
+    const char *items[] = {"model.m_p=uniform(2,3)", "initial.l=choice(1,2)",
+                           "model.tension_iterations=int(5,7)"};
+    double a[3], b[3], c[1];
+    char err[256] = "";
+    ENSURE(qt_vary_draw(items, 3, 42, a, err, sizeof err) == 0);
+    ENSURE(qt_vary_draw(items, 3, 42, b, err, sizeof err) == 0);
+    ENSURE(qt_vary_draw(items, 1, 42, c, err, sizeof err) == 0);
+    ENSURE(memcmp(a, b, sizeof a) == 0 && c[0] == a[0]);
+    ENSURE(a[0] >= 2.0 && a[0] < 3.0 && (a[1] == 1.0 || a[1] == 2.0));
+    ENSURE(a[2] == 5.0 || a[2] == 6.0 || a[2] == 7.0);
+    ENSURE(qt_vary_draw(items, 3, 43, b, err, sizeof err) == 0 && b[0] != a[0]);
+    const char *bad[] = {"model.m_p=uniform(0,1)", "model.m_p=range(0,1)"};
+    ENSURE(qt_vary_draw(bad, 2, 1, b, err, sizeof err) == -1);
+    ENSURE_CONTAINS(err, "model.m_p=range(0,1): range(a,b) is the box falsify searches");
+    ENSURE(qt_vary_draw(items, 17, 1, b, err, sizeof err) == -1);
+}
+
 static void test_batch_equals_single(void) {
     char err[512];
     QtBatch *b =
@@ -69,6 +89,7 @@ static void test_batch_equals_single(void) {
 
 static const TestCase cases[] = {
     {"errors", test_errors},
+    {"vary_draw", test_vary_draw},
     {"batch_equals_single", test_batch_equals_single},
     {0},
 };
