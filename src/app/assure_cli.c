@@ -7,7 +7,8 @@
 #include <string.h>
 #include <sys/stat.h>
 
-int assure_cli_vary(int argc, char **argv, Vary *vary, int *nvary, char **rest, int *nrest) {
+int assure_cli_vary(int argc, char **argv, bool sampled, Vary *vary, int *nvary, char **rest,
+                    int *nrest) {
     *nvary = 0;
     *nrest = 0;
     for (int i = 0; i < argc; i++) {
@@ -25,7 +26,7 @@ int assure_cli_vary(int argc, char **argv, Vary *vary, int *nvary, char **rest, 
             return 2;
         }
         char err[512];
-        if (vary_parse(v, &vary[*nvary], false, err, sizeof err) != 0) {
+        if (vary_parse(v, &vary[*nvary], sampled, err, sizeof err) != 0) {
             fprintf(stderr, PROG ": --vary %s\n", err);
             return 2;
         }

@@ -9,17 +9,18 @@
 #include "assure/assure.h"
 #include "cli.h"
 
-// take every --vary KEY=DIST out of argv into vary (parsed and checked against the schema),
-// the other arguments into rest (*nrest of them, same order). Prints one line and returns 2
-// on a bad one, else 0.
-int assure_cli_vary(int argc, char **argv, Vary *vary, int *nvary, char **rest, int *nrest);
+// take every --vary KEY=DIST out of argv into vary (parsed and checked against the schema;
+// sampled: range(a,b) refused), the other arguments into rest (*nrest of them, same order).
+// Prints one line and returns 2 on a bad one, else 0.
+int assure_cli_vary(int argc, char **argv, bool sampled, Vary *vary, int *nvary, char **rest,
+                    int *nrest);
 
 // load the base config of c (not finished) into base; with no --vary and from_config, take
 // the varied keys from its campaign.vary; check it whole (finished on a copy) and each varied
 // key with a value from its range on a copy, and hash the effective text with the varied keys
 // into *hash. Prints one line and returns 2 on bad input, 1 out of memory, else 0.
-int assure_cli_base(const CliCommon *c, Vary *vary, int *nvary, bool from_config,
-                    Config *base, uint64_t *hash);
+int assure_cli_base(const CliCommon *c, Vary *vary, int *nvary, bool from_config, Config *base,
+                    uint64_t *hash);
 
 // make folder dir (and no parents) unless it is there; prints and returns 1 on failure
 int assure_cli_mkdir(const char *dir);

@@ -164,7 +164,7 @@ static int campaign(int argc, char **argv) {
         free(base);
         return 1;
     }
-    int nrest = 0, rc = assure_cli_vary(argc, argv, c->vary, &c->nvary, rest, &nrest);
+    int nrest = 0, rc = assure_cli_vary(argc, argv, true, c->vary, &c->nvary, rest, &nrest);
     AssureRow *rows = NULL;
     char *worst[SAFETY_RULE_COUNT] = {0};
     size_t worst_len[SAFETY_RULE_COUNT] = {0};
@@ -219,15 +219,6 @@ static int campaign(int argc, char **argv) {
         goto out;
     }
     rc = 2;
-    for (int j = 0; j < c->nvary; j++) {
-        if (c->vary[j].dist.kind == VARY_RANGE) {
-            fprintf(stderr,
-                    PROG ": --vary %s: range(a,b) is for falsify; a campaign samples "
-                         "uniform(a,b)\n",
-                    c->vary[j].text);
-            goto out;
-        }
-    }
     // the command line, else the config's campaign: section
     nruns = runs ? nruns : base->campaign_runs;
     if (nruns < 1) {

@@ -63,7 +63,7 @@ int cmd_falsify(int argc, char **argv) {
         fprintf(stderr, PROG ": out of memory\n");
         goto out;
     }
-    rc = assure_cli_vary(argc, argv, vary, &nvary, rest, &nrest);
+    rc = assure_cli_vary(argc, argv, false, vary, &nvary, rest, &nrest);
     if (rc != 0) {
         goto out;
     }

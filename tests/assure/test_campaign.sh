@@ -95,7 +95,8 @@ t_refusals() {
         refused 'controller.type: not a numeric key' --vary 'controller.type=choice(1,2)' &&
         refused 'scenario.name: not a numeric key' --vary 'scenario.name=uniform(0,1)' &&
         refused 'no such item' --vary 'disturbances.gusts[3].x=uniform(0,1)' &&
-        refused 'range(a,b) is for falsify' --vary 'model.m_p=range(0.3,1)' &&
+        refused 'model.m_p=range(0.3,1): range(a,b) is the box falsify searches' \
+            --vary 'model.m_p=range(0.3,1)' &&
         refused '--shard: expected K/N with 1 <= K <= N' --shard 4/3 &&
         refused '--shard: expected K/N' --shard 0/3 &&
         refused '--shard: expected K/N' --shard 3 &&
