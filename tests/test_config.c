@@ -1,4 +1,5 @@
 // config.yaml loading, --set, the open-loop CSV and saving gains in place.
+#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -8,6 +9,7 @@
 #include "config/config.h"
 #include "core/numfmt.h"
 #include "config/inputs.h"
+#include "config/util.h"
 #include "harness.h"
 
 static char tmpdir[256];
@@ -69,6 +71,17 @@ static void test_bad_files(void) {
     } cases[] = {
         {"model:\n  m_q: 1.5\n  mq: 2\n", "3:3: model.mq: unknown key (did you mean 'model.m_q'?)"},
         {"modle:\n  m_q: 1.5\n", "1:1: modle: unknown key (did you mean 'model'?)"},
+        // campaign.vary: a list of KEY=DIST, each item checked where it is
+        {"campaign:\n  vary: \"model.m_p=uniform(0,1); model.d=uniform(1,2)\"\n",
+         "2:9: campaign.vary: expected a list, one item a line (- ITEM) or [\"ITEM\", ...], got "
+         "one string"},
+        {"campaign:\n  vary:\n    - model.m_p=uniform(0.3,0.7)\n    - model.m_p=uniform(1,0)\n",
+         "4:7: campaign.vary[1]: model.m_p=uniform(1,0): a range with a > b"},
+        {"campaign:\n  vary: [model.m_p=normal(1,0.1)]\n",
+         "2:10: campaign.vary[0]: model.m_p=normal(1: no ')'"},
+        {"campaign:\n  vary: [[1]]\n", "2:10: campaign.vary[0]: expected a string, got a list"},
+        {"campaign:\n  vary: [\"sim.dt=loguniform(0,1)\"]\n",
+         "2:10: campaign.vary[0]: sim.dt=loguniform(0,1): loguniform needs 0 < a"},
         {"model:\n  m_q: heavy\n", "2:8: model.m_q: expected a number, got 'heavy'"},
         {"model:\n  m_q: \"1.5\"\n", "2:8: model.m_q: expected a number"},
         {"model:\n  m_q: [1, 2]\n", "2:8: model.m_q: expected a number, got a list"},
@@ -490,9 +503,10 @@ static void test_effective(void) {
     char cwd[1024];
     ENSURE(getcwd(cwd, sizeof cwd) != NULL);
     write_file("eff.csv", "t,T1,T2,T3,T4,u_l\n0,4.905,4.905,4.905,4.905,0\n1,5,5,5,5,0.1\n");
-    static const char *const sets[][6] = {
+    static const char *const sets[][7] = {
         {"disturbances.gusts[0].x=8", "scenario.steps[1].move=5", "model.m_p=0.6",
-         "render.out_dir=shots", "scenario.description=a \"quoted\" line\twith a tab", NULL},
+         "render.out_dir=shots", "scenario.description=a \"quoted\" line\twith a tab",
+         "campaign.vary=[\"model.m_p=uniform(0.3, 0.7)\", \"initial.phi=normal(0,0.05)\"]", NULL},
         {"controller.type=open_loop", "controller.inputs=eff.csv",
          "disturbances.gusts[1]={t: 12, "
          "duration: 1, z: -1}",
@@ -534,6 +548,9 @@ static void test_effective(void) {
         ENSURE_STR(body, body2); // only the header's list of files differs
         if (v == 0) {
             ENSURE(a.sim.disturb.gusts[0].vx == 8.0 && a.sim.scenario.steps[1].duration == 5.0);
+            ENSURE_CONTAINS(
+                text, "vary: [\"model.m_p=uniform(0.3, 0.7)\", \"initial.phi=normal(0,0.05)\"]");
+            ENSURE(b.campaign_nvary == 2 && strcmp(b.campaign_vary[1], a.campaign_vary[1]) == 0);
             char want[1100];
             snprintf(want, sizeof want, "out_dir: \"%s/shots\"", tmpdir);
             ENSURE_CONTAINS(text, want);
@@ -898,6 +915,73 @@ static void test_tiny_numbers(void) {
     free(rows);
 }
 
+// the shipped config with scenario dir/name laid over it, finished; 0, or -1 (printed)
+static int shipped_with(Config *cfg, const char *dir, const char *name) {
+    char err[1024] = "", path[1024];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    cfg_defaults(cfg);
+    int rc = cfg_load(cfg, QT_SOURCE_DIR "/config.yaml", err, sizeof err);
+    rc = rc ? rc : cfg_load_scenario(cfg, path, err, sizeof err);
+    rc = rc ? rc : cfg_finish(cfg, err, sizeof err);
+    if (rc != 0) {
+        fprintf(stderr, "  %s\n", err);
+    }
+    return rc;
+}
+
+// paths collapse lexically as a reader writes them, but only where that names the same file
+static void test_path_tidy(void) {
+    static const char *const cases[][2] = {
+        {"./scenarios/../controllers/x.onnx", "controllers/x.onnx"},
+        {"a/./b//c/", "a/b/c"},
+        {"a/b/../../c", "c"},
+        {"a/../..", ".."},
+        {"../a/../../b", "../../b"},
+        {"/x/../../y", "/y"},
+        {"/..", "/"},
+        {"./", "."},
+        {"a/..", "."},
+        {"", ""},
+        {"plain.csv", "plain.csv"},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        char buf[256];
+        snprintf(buf, sizeof buf, "%s", cases[i][0]);
+        cfg_path_tidy(buf);
+        ENSURE_STR(buf, cases[i][1]);
+    }
+    // the open-loop CSV of a scenario one folder down: shown without the "dir/.."
+    char dir[600], link[700], want[700];
+    snprintf(dir, sizeof dir, "%s/tidy", tmpdir);
+    ENSURE(mkdir(dir, 0777) == 0 || errno == EEXIST);
+    write_file("tidy.csv", "t,T1,T2,T3,T4,u_l\n0,4.905,4.905,4.905,4.905,0\n");
+    write_file("tidy/tidy.csv", "t,T1,T2,T3,T4,u_l\n0,5,5,5,5,0\n");
+    write_file("tidy/s.yaml", "controller:\n  type: open_loop\n  inputs: ../tidy.csv\n");
+    Config cfg;
+    ENSURE(shipped_with(&cfg, dir, "s.yaml") == 0);
+    snprintf(want, sizeof want, "%s/tidy.csv", tmpdir);
+    ENSURE_STR(cfg.inputs_path, want);
+    cfg_fini(&cfg);
+    // through a symlink to a folder, L/.. is the folder above the link's target, not the one
+    // holding the link: the path stays as written and reads the file it names
+    char deep[800];
+    snprintf(deep, sizeof deep, "%s/deep", dir);
+    ENSURE(mkdir(deep, 0777) == 0 || errno == EEXIST);
+    snprintf(deep, sizeof deep, "%s/deep/sub", dir);
+    ENSURE(mkdir(deep, 0777) == 0 || errno == EEXIST);
+    snprintf(link, sizeof link, "%s/L", dir);
+    unlink(link);
+    ENSURE(symlink("deep/sub", link) == 0);
+    write_file("tidy/f.csv", "t,T1,T2,T3,T4,u_l\n0,4.905,4.905,4.905,4.905,0\n");
+    write_file("tidy/deep/f.csv", "t,T1,T2,T3,T4,u_l\n0,5,5,5,5,0\n");
+    write_file("tidy/s2.yaml", "controller:\n  type: open_loop\n  inputs: L/../f.csv\n");
+    ENSURE(shipped_with(&cfg, dir, "s2.yaml") == 0);
+    snprintf(want, sizeof want, "%s/L/../f.csv", dir);
+    ENSURE_STR(cfg.inputs_path, want);
+    ENSURE(cfg.sim.nrows == 1 && cfg.rows[0].u.u[0] == 5.0);
+    cfg_fini(&cfg);
+}
+
 // a value --set takes literally must still be text a YAML file can hold (the effective config
 // writes it back), and the message shows the bad byte escaped
 static void test_set_plain_utf8(void) {
@@ -924,6 +1008,7 @@ static const TestCase cases[] = {
     {"tiny_numbers", test_tiny_numbers},
     {"overlays_and_paths", test_overlays_and_paths},
     {"effective", test_effective},
+    {"path_tidy", test_path_tidy},
     {"inputs_csv", test_inputs_csv},
     {"open_loop_config", test_open_loop_config},
     {"save_gains", test_save_gains},
