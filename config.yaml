@@ -113,6 +113,16 @@ controller:
       out_min: -1.0
       out_max: 1.0
       tf: 0.0
+  shield:                  # the runtime shield (README "Safety assurance"): the controller
+                           # flies while a look-ahead says it keeps within the limits; the
+                           # fallback takes over before a rule would break, and hands back
+    enabled: false         # g toggles it in the dashboard
+    fallback: pid          # pid (the cascade) | hold (the cascade holding the position)
+    horizon: 1.0           # look-ahead [s]
+    margin: 0.8            # the prediction must keep within this share of each safety limit
+    recover: 1.0           # predicted safe this long before the controller flies again [s]
+    dt: 0.005              # step of the look-ahead [s]; it or control_dt a multiple of the other
+    fallback_gains: {}     # the fallback's PID gains, as controller.pid (default: those)
 
 disturbances:              # all off here; the gust scenario turns some on
   wind:
@@ -171,6 +181,8 @@ dashboard:
   rope_step: 0.1           # rope reference step per [ or ] [m]
   refresh_hz: 30           # screen refresh [Hz]
   speed: 1.0               # initial real-time factor, 0.1..10
+  record_session: true     # write sessions/<config>-<UTC time>.yaml beside this file as it
+                           # flies (README, Sessions): replay with run/render/live --replay
 
 render:
   width: 1280              # frame width [px], even
@@ -195,3 +207,11 @@ env:                       # the Python environments (README "Python and trainin
     l: 1.0                 # weight of the squared rope length error [1/m^2]
     phi: 1.0               # weight of the squared swing angle [1/rad^2]
     effort: 0.001          # weight of the squared raw network outputs y [-]
+
+campaign:                  # quadtether campaign (README "Safety assurance"); its --runs,
+                           # --seed and --vary win over these
+  runs: 0                  # flights (0: none given, --runs is needed)
+                           # seed: run i flies with seed + i (default: sim.seed)
+  vary: []                 # the sampled keys, KEY=DIST as --vary spells them, one a line:
+                           #   - disturbances.gusts[0].x=uniform(0,10)
+                           #   - model.m_p=normal(0.5,0.05)

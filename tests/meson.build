@@ -15,6 +15,7 @@ core_suites = {
   'outputs': [config_dep],
   'network': [config_dep],
   'simbatch': [config_dep, dependency('threads')],
+  'shield': [config_dep],
 }
 foreach name, deps : core_suites
   exe = executable('test_' + name, 'test_' + name + '.c',
@@ -56,6 +57,7 @@ test('outputs_cli', find_program('test_outputs.sh'),
 )
 
 subdir('sim')
+subdir('session')
 
 # networks: the loaders and the evaluator against independent references
 subdir('nn')

@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "core/dynamics.h"
+#include "io/json.h"
 
 #define RAD2DEG (180.0 / QT_PI)
 
@@ -59,15 +60,39 @@ void report_csv_row(FILE *f, const Sim *sim) {
     fputc('\n', f);
 }
 
+// the name of what set e off ("" for none)
+static const char *event_cause(const Event *e) {
+    return e->cause >= 0 && e->cause < EV_KIND_COUNT ? event_info[e->cause].name : "";
+}
+
+// the shield has watched in this run (configured on, or toggled on at some time)
+static bool shield_watched(const Sim *sim) {
+    return sim->def.shield.enabled || sim->shield.on || sim->shield.checks > 0;
+}
+
 void report_events_csv(FILE *f, const Sim *sim) {
-    fputs("kind,severity,start,end,peak,unit\n", f);
+    // with the shield, a seventh column names the rule a shield event was predicted to break
+    bool cause = shield_watched(sim);
+    fputs(cause ? "kind,severity,start,end,peak,unit,cause\n"
+                : "kind,severity,start,end,peak,unit\n",
+          f);
     unsigned long n = sim->log.count;
     for (unsigned long seq = n > SIM_EVENT_CAP ? n - SIM_EVENT_CAP : 0; seq < n; seq++) {
         const Event *e = sim_event(sim, seq);
-        fprintf(f, "%s,%s,%.17g,%.17g,%.17g,%s\n", event_info[e->kind].name,
+        fprintf(f, "%s,%s,%.17g,%.17g,%.17g,%s", event_info[e->kind].name,
                 event_severity_names[event_info[e->kind].severity], e->t0, e->t1, e->peak,
                 event_info[e->kind].unit);
+        if (cause) {
+            fprintf(f, ",%s", event_cause(e));
+        }
+        fputc('\n', f);
     }
+}
+
+// the share of the time the shield watched that the primary flew (1 before any time)
+static double shield_share(const Shield *sh) {
+    double all = sh->t_primary + sh->t_fallback;
+    return all > 0.0 ? sh->t_primary / all : 1.0;
 }
 
 // an angle state is shown in degrees
@@ -136,6 +161,16 @@ void report_summary_text(FILE *f, const Sim *sim, const ReportInfo *info) {
     }
     fputs("            (bands: x 5 cm, z 2 cm, theta 1 deg, phi 2 deg, l 2 cm)\n", f);
     fprintf(f, "slack       %lu event%s\n", st->slack_count, st->slack_count == 1 ? "" : "s");
+    if (shield_watched(sim)) {
+        const Shield *sh = &sim->shield;
+        const ShieldDef *sd = &d->shield;
+        fprintf(f,
+                "shield      %s, fallback %s, horizon %g s at margin %g: the primary flew %.1f %% "
+                "of the time, %lu intervention%s, %lu checks%s\n",
+                sh->on ? "on" : "off", shield_fallback_names[sd->fallback], sd->horizon, sd->margin,
+                100.0 * shield_share(sh), sh->interventions, sh->interventions == 1 ? "" : "s",
+                sh->checks, sh->shielded ? ", the fallback flies at the end" : "");
+    }
     unsigned long nviol = 0;
     for (int k = 0; k < EV_KIND_COUNT; k++) {
         nviol += event_info[k].severity == SEV_VIOLATION ? sim->log.per_kind[k] : 0;
@@ -155,8 +190,9 @@ void report_summary_text(FILE *f, const Sim *sim, const ReportInfo *info) {
     unsigned long shown = 0;
     for (unsigned long seq = first; seq < n && shown < 40; seq++, shown++) {
         const Event *e = sim_event(sim, seq);
-        fprintf(f, "  %-16s %10.4f - %-10.4f s  peak %.6g %s%s%s\n", event_info[e->kind].name,
-                e->t0, e->t1, e->peak, event_info[e->kind].unit,
+        fprintf(f, "  %-16s %10.4f - %-10.4f s  peak %.6g %s%s%s%s%s\n", event_info[e->kind].name,
+                e->t0, e->t1, e->peak, event_info[e->kind].unit, e->cause >= 0 ? "  cause " : "",
+                event_cause(e),
                 event_info[e->kind].severity == SEV_VIOLATION ? "  [violation]" : "",
                 e->open ? "  (still on at the end)" : "");
     }
@@ -181,14 +217,6 @@ static void json_string(FILE *f, const char *s) {
 }
 
 // a number, or null when it is not finite (JSON has no NaN)
-static void json_num(FILE *f, double v) {
-    if (isfinite(v)) {
-        fprintf(f, "%.17g", v);
-    } else {
-        fputs("null", f);
-    }
-}
-
 void report_summary_json(FILE *f, const Sim *sim, const ReportInfo *info) {
     const SimStats *st = &sim->stats;
     fputs("{\"config\":", f);
@@ -214,41 +242,41 @@ void report_summary_json(FILE *f, const Sim *sim, const ReportInfo *info) {
             fprintf(f, "%s\"%s\"", j ? "," : "", nn_output_names[nn->out[j]]);
         }
         fputs("],\"period\":", f);
-        json_num(f, nn->period > 0.0 ? nn->period : sim->def.control_dt);
+        io_json_num(f, IO_JSON_EXACT, nn->period > 0.0 ? nn->period : sim->def.control_dt);
         fprintf(f, ",\"flying_at_end\":%s}", sim_network_outputs(sim) ? "true" : "false");
     }
     fputs(",\"t\":", f);
-    json_num(f, sim_time(sim));
+    io_json_num(f, IO_JSON_EXACT, sim_time(sim));
     fprintf(f, ",\"steps\":%ld,\"dt\":", sim->step);
-    json_num(f, sim->def.dt);
+    io_json_num(f, IO_JSON_EXACT, sim->def.dt);
     fputs(",\"wall_s\":", f);
-    json_num(f, info->wall);
+    io_json_num(f, IO_JSON_EXACT, info->wall);
     fputs(",\"final\":{", f);
     for (int i = 0; i < ST_COUNT; i++) {
         fprintf(f, "%s\"%s\":", i ? "," : "", state_names[i]);
-        json_num(f, sim->s.s[i]);
+        io_json_num(f, IO_JSON_EXACT, sim->s.s[i]);
     }
     fputs("},\"reference\":{\"x\":", f);
-    json_num(f, sim->ref.x);
+    io_json_num(f, IO_JSON_EXACT, sim->ref.x);
     fputs(",\"z\":", f);
-    json_num(f, sim->ref.z);
+    io_json_num(f, IO_JSON_EXACT, sim->ref.z);
     fputs(",\"l\":", f);
-    json_num(f, sim->ref.l);
+    io_json_num(f, IO_JSON_EXACT, sim->ref.l);
     fputs("},\"tension\":{\"min\":", f);
-    json_num(f, st->q_min);
+    io_json_num(f, IO_JSON_EXACT, st->q_min);
     fputs(",\"max\":", f);
-    json_num(f, st->q_max);
+    io_json_num(f, IO_JSON_EXACT, st->q_max);
     fputs(",\"limit\":", f);
-    json_num(f, sim->def.safety.tension_max);
+    io_json_num(f, IO_JSON_EXACT, sim->def.safety.tension_max);
     fputs("},\"phi_absmax_deg\":", f);
-    json_num(f, st->phi_absmax * RAD2DEG);
+    io_json_num(f, IO_JSON_EXACT, st->phi_absmax * RAD2DEG);
     fputs(",\"saturation_s\":", f);
-    json_num(f, st->sat_time);
+    io_json_num(f, IO_JSON_EXACT, st->sat_time);
     fputs(",\"settling_s\":{", f);
     for (int k = 0; k < LOOP_COUNT; k++) {
         fprintf(f, "%s\"%s\":", k ? "," : "", loop_names[k]);
         if (st->settled[k]) {
-            json_num(f, st->settle[k]);
+            io_json_num(f, IO_JSON_EXACT, st->settle[k]);
         } else {
             fputs("null", f);
         }
@@ -256,11 +284,11 @@ void report_summary_json(FILE *f, const Sim *sim, const ReportInfo *info) {
     fputs("},\"touchdown\":", f);
     if (st->touchdown_speed >= 0.0) {
         fputs("{\"x\":", f);
-        json_num(f, st->touchdown_x);
+        io_json_num(f, IO_JSON_EXACT, st->touchdown_x);
         fputs(",\"speed\":", f);
-        json_num(f, st->touchdown_speed);
+        io_json_num(f, IO_JSON_EXACT, st->touchdown_speed);
         fputs(",\"target_x\":", f);
-        json_num(f, sim->def.target_x);
+        io_json_num(f, IO_JSON_EXACT, sim->def.target_x);
         fprintf(f, ",\"released\":%s}", sim->released ? "true" : "false");
     } else {
         fputs("null", f);
@@ -279,7 +307,7 @@ void report_summary_json(FILE *f, const Sim *sim, const ReportInfo *info) {
         fprintf(f, "%s\"%s\":{\"count\":%lu,\"worst\":", first ? "" : ",", event_info[k].name,
                 sim->log.per_kind[k]);
         if (sim->log.per_kind[k] > 0) {
-            json_num(f, sim->log.worst[k]);
+            io_json_num(f, IO_JSON_EXACT, sim->log.worst[k]);
         } else {
             fputs("null", f);
         }
@@ -287,6 +315,23 @@ void report_summary_json(FILE *f, const Sim *sim, const ReportInfo *info) {
         first = false;
     }
     fprintf(f, "},\"violations\":%lu", nviol);
+    if (shield_watched(sim)) {
+        const Shield *sh = &sim->shield;
+        const ShieldDef *sd = &sim->def.shield;
+        fprintf(f, ",\"shield\":{\"on\":%s,\"fallback\":\"%s\",\"horizon\":",
+                sh->on ? "true" : "false", shield_fallback_names[sd->fallback]);
+        io_json_num(f, IO_JSON_EXACT, sd->horizon);
+        fputs(",\"margin\":", f);
+        io_json_num(f, IO_JSON_EXACT, sd->margin);
+        fputs(",\"primary_share\":", f);
+        io_json_num(f, IO_JSON_EXACT, shield_share(sh));
+        fputs(",\"primary_s\":", f);
+        io_json_num(f, IO_JSON_EXACT, sh->t_primary);
+        fputs(",\"fallback_s\":", f);
+        io_json_num(f, IO_JSON_EXACT, sh->t_fallback);
+        fprintf(f, ",\"interventions\":%lu,\"checks\":%lu,\"shielded_at_end\":%s}",
+                sh->interventions, sh->checks, sh->shielded ? "true" : "false");
+    }
     fprintf(f, ",\"slack_count\":%lu,\"events_total\":%lu,\"events\":[", st->slack_count,
             sim->log.count);
     unsigned long n = sim->log.count;
@@ -295,13 +340,17 @@ void report_summary_json(FILE *f, const Sim *sim, const ReportInfo *info) {
         const Event *e = sim_event(sim, seq);
         fprintf(f, "%s{\"kind\":\"%s\",\"start\":", seq > first_seq ? "," : "",
                 event_info[e->kind].name);
-        json_num(f, e->t0);
+        io_json_num(f, IO_JSON_EXACT, e->t0);
         fputs(",\"end\":", f);
-        json_num(f, e->t1);
+        io_json_num(f, IO_JSON_EXACT, e->t1);
         fputs(",\"peak\":", f);
-        json_num(f, e->peak);
-        fprintf(f, ",\"unit\":\"%s\",\"severity\":\"%s\",\"open\":%s}", event_info[e->kind].unit,
+        io_json_num(f, IO_JSON_EXACT, e->peak);
+        fprintf(f, ",\"unit\":\"%s\",\"severity\":\"%s\",\"open\":%s", event_info[e->kind].unit,
                 event_severity_names[event_info[e->kind].severity], e->open ? "true" : "false");
+        if (e->cause >= 0) {
+            fprintf(f, ",\"cause\":\"%s\"", event_cause(e));
+        }
+        fputc('}', f);
     }
     fputs("]}\n", f);
 }

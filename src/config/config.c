@@ -33,6 +33,7 @@ typedef enum {
     KT_GUSTS,  // a list of gusts
     KT_WORDS,  // a list of words from names, stored as unsigned char, its length at count
     KT_NUMS,   // a list of finite numbers, stored as double, its length at count
+    KT_STRS,   // a list of strings, each item char[item] checked by check, its length at count
 } KeyType;
 
 // range flags: which bounds apply and whether they are strict
@@ -45,8 +46,10 @@ typedef struct {
     unsigned range;           // R_* flags
     double lo, hi;            // bounds
     const char *const *names; // KT_ENUM: accepted words, NULL-terminated, stored as int or bool
-    size_t size;              // KT_STRING, KT_ENUM: size of the field; KT_WORDS, KT_NUMS: items
-    size_t count;             // KT_WORDS, KT_NUMS: offset of the int that holds the length
+    size_t size;  // KT_STRING, KT_ENUM: size of the field; KT_WORDS, KT_NUMS, KT_STRS: items
+    size_t count; // KT_WORDS, KT_NUMS, KT_STRS: offset of the int that holds the length
+    size_t item;  // KT_STRS: size of one item, with its NUL
+    int (*check)(const char *text, char *what, size_t n); // KT_STRS: what is wrong with an item
 } Key;
 
 static const char *const tension_names[] = {"exact", "iterate", NULL};
@@ -58,23 +61,28 @@ static const char *const action_names[] = {"warn", "hold", "abort", NULL};
 
 #define OFF(field) offsetof(Config, field)
 #define DBL(p, f, r, lo, hi)                                                                       \
-    { p, KT_DOUBLE, OFF(f), r, lo, hi, NULL, 0, 0 }
+    { p, KT_DOUBLE, OFF(f), r, lo, hi, NULL, 0, 0, 0, NULL }
 #define INT(p, f, r, lo, hi)                                                                       \
-    { p, KT_INT, OFF(f), r, lo, hi, NULL, 0, 0 }
+    { p, KT_INT, OFF(f), r, lo, hi, NULL, 0, 0, 0, NULL }
 #define BOOL(p, f)                                                                                 \
-    { p, KT_BOOL, OFF(f), 0, 0, 0, NULL, 0, 0 }
+    { p, KT_BOOL, OFF(f), 0, 0, 0, NULL, 0, 0, 0, NULL }
 #define ENUM(p, f, n)                                                                              \
-    { p, KT_ENUM, OFF(f), 0, 0, 0, n, sizeof(((Config *)0)->f), 0 }
+    { p, KT_ENUM, OFF(f), 0, 0, 0, n, sizeof(((Config *)0)->f), 0, 0, NULL }
 #define STR(p, f)                                                                                  \
-    { p, KT_STRING, OFF(f), 0, 0, 0, NULL, sizeof(((Config *)0)->f), 0 }
+    { p, KT_STRING, OFF(f), 0, 0, 0, NULL, sizeof(((Config *)0)->f), 0, 0, NULL }
 #define U64(p, f)                                                                                  \
-    { p, KT_U64, OFF(f), 0, 0, 0, NULL, 0, 0 }
+    { p, KT_U64, OFF(f), 0, 0, 0, NULL, 0, 0, 0, NULL }
 #define WORDS(p, f, cnt, n)                                                                        \
-    { p, KT_WORDS, OFF(f), 0, 0, 0, n, NN_IO_MAX, OFF(cnt) }
+    { p, KT_WORDS, OFF(f), 0, 0, 0, n, NN_IO_MAX, OFF(cnt), 0, NULL }
 #define NUMS(p, f, cnt)                                                                            \
-    { p, KT_NUMS, OFF(f), 0, 0, 0, NULL, NN_IO_MAX, OFF(cnt) }
+    { p, KT_NUMS, OFF(f), 0, 0, 0, NULL, NN_IO_MAX, OFF(cnt), 0, NULL }
+#define STRS(p, f, cnt, chk)                                                                       \
+    {                                                                                              \
+        p, KT_STRS, OFF(f), 0, 0, 0, NULL, sizeof(((Config *)0)->f) / sizeof(((Config *)0)->f[0]), \
+            OFF(cnt), sizeof(((Config *)0)->f[0]), chk                                             \
+    }
 #define SPECIAL(p, t, f)                                                                           \
-    { p, t, OFF(f), 0, 0, 0, NULL, 0, 0 }
+    { p, t, OFF(f), 0, 0, 0, NULL, 0, 0, 0, NULL }
 #define NOISE(name, idx)   DBL("disturbances.noise." name, sim.disturb.noise[idx], R_GE, 0, 0)
 #define INITIAL(name, idx) DBL("initial." name, sim.initial.s[idx], 0, 0, 0)
 #define PID(loop, idx)                                                                             \
@@ -84,6 +92,21 @@ static const char *const action_names[] = {"warn", "hold", "abort", NULL};
         DBL("controller.pid." loop ".out_min", sim.gains[idx].out_min, 0, 0, 0),                   \
         DBL("controller.pid." loop ".out_max", sim.gains[idx].out_max, 0, 0, 0),                   \
         DBL("controller.pid." loop ".tf", sim.gains[idx].tf, R_GE, 0, 0)
+#define SHIELD_GAINS(loop, idx)                                                                    \
+    DBL("controller.shield.fallback_gains." loop ".kp", sim.shield.gains[idx].kp, R_GE, 0, 0),     \
+        DBL("controller.shield.fallback_gains." loop ".ki", sim.shield.gains[idx].ki, R_GE, 0, 0), \
+        DBL("controller.shield.fallback_gains." loop ".kd", sim.shield.gains[idx].kd, R_GE, 0, 0), \
+        DBL("controller.shield.fallback_gains." loop ".out_min", sim.shield.gains[idx].out_min, 0, \
+            0, 0),                                                                                 \
+        DBL("controller.shield.fallback_gains." loop ".out_max", sim.shield.gains[idx].out_max, 0, \
+            0, 0),                                                                                 \
+        DBL("controller.shield.fallback_gains." loop ".tf", sim.shield.gains[idx].tf, R_GE, 0, 0)
+
+// campaign.vary: what a campaign samples (vary.h), range(a,b) refused
+static int campaign_vary_check(const char *text, char *what, size_t n) {
+    Vary v;
+    return vary_parse(text, &v, true, what, n);
+}
 
 static const Key keys[] = {
     DBL("model.m_q", sim.params.m_q, R_GT, 0, 0),
@@ -130,6 +153,17 @@ static const Key keys[] = {
     PID("theta", LOOP_THETA),
     PID("phi", LOOP_PHI),
     PID("l", LOOP_L),
+    BOOL("controller.shield.enabled", sim.shield.enabled),
+    ENUM("controller.shield.fallback", sim.shield.fallback, shield_fallback_names),
+    DBL("controller.shield.horizon", sim.shield.horizon, R_GT | R_LE, 0, 60),
+    DBL("controller.shield.margin", sim.shield.margin, R_GT | R_LE, 0, 1),
+    DBL("controller.shield.recover", sim.shield.recover, R_GE | R_LE, 0, 600),
+    DBL("controller.shield.dt", sim.shield.dt, R_GT | R_LE, 0, 0.05),
+    SHIELD_GAINS("x", LOOP_X),
+    SHIELD_GAINS("z", LOOP_Z),
+    SHIELD_GAINS("theta", LOOP_THETA),
+    SHIELD_GAINS("phi", LOOP_PHI),
+    SHIELD_GAINS("l", LOOP_L),
     ENUM("world.tether", sim.params.slack, tether_names),
     SPECIAL("world.ground", KT_GROUND, sim.params.ground_z),
     DBL("world.gear", sim.params.gear, R_GE, 0, 0),
@@ -184,6 +218,7 @@ static const Key keys[] = {
     DBL("dashboard.rope_step", dash.rope_step, R_GT, 0, 0),
     DBL("dashboard.refresh_hz", dash.refresh_hz, R_GE | R_LE, 1, 240),
     DBL("dashboard.speed", dash.speed, R_GE | R_LE, 0.1, 10),
+    BOOL("dashboard.record_session", dash.record_session),
     INT("render.width", render.width, R_GE | R_LE, 16, 8192),
     INT("render.height", render.height, R_GE | R_LE, 16, 8192),
     DBL("render.fps", render.fps, R_GT | R_LE, 0, 1000),
@@ -202,7 +237,7 @@ static const Key keys[] = {
     DBL("env.reward.effort", reward[CFG_REWARD_EFFORT], R_GE, 0, 0),
     INT("campaign.runs", campaign_runs, R_GE | R_LE, 0, 100000000),
     U64("campaign.seed", campaign_seed),
-    STR("campaign.vary", campaign_vary),
+    STRS("campaign.vary", campaign_vary, campaign_nvary, campaign_vary_check),
 };
 
 enum { KEY_COUNT = sizeof keys / sizeof keys[0] };
@@ -231,7 +266,11 @@ static bool is_section(const char *path) {
 void cfg_defaults(Config *cfg) {
     memset(cfg, 0, sizeof *cfg);
     cfg->sim = simdef_defaults();
-    cfg->dash = (DashSettings){.ref_step = 0.5, .rope_step = 0.1, .refresh_hz = 30.0, .speed = 1.0};
+    cfg->dash = (DashSettings){.ref_step = 0.5,
+                               .rope_step = 0.1,
+                               .refresh_hz = 30.0,
+                               .speed = 1.0,
+                               .record_session = true};
     cfg->render = (RenderSettings){
         .width = 1280,
         .height = 720,
@@ -389,6 +428,7 @@ static const char *type_word(const Key *k) {
     case KT_GUSTS:
     case KT_WORDS:
     case KT_NUMS:
+    case KT_STRS:
         return "a list";
     default:
         return "a string";
@@ -522,6 +562,7 @@ static int value_set(Config *cfg, const Key *k, const char *text, bool quoted, c
         return cfg_errf(what, n, "is a list: give it in a file");
     case KT_WORDS:
     case KT_NUMS:
+    case KT_STRS:
         return cfg_errf(what, n, "is a list: give it as [a, b, ...]");
     case KT_STRING:
         if (strlen(text) >= k->size) {
@@ -853,7 +894,7 @@ static ListKey list_key(Loader *L, int k) {
 
 static int walk(Loader *L, yaml_node_t *map, const char *prefix);
 
-// a flow or block list of words or numbers into key k (KT_WORDS, KT_NUMS)
+// a flow or block list of words, numbers or strings into key k (KT_WORDS, KT_NUMS, KT_STRS)
 static int read_simple_list(Loader *L, const Key *k, yaml_node_t *seq, const char *path) {
     char *base = (char *)L->cfg + k->off;
     int *count = (int *)(void *)((char *)L->cfg + k->count);
@@ -870,6 +911,22 @@ static int read_simple_list(Loader *L, const Key *k, yaml_node_t *seq, const cha
             if (node_number(L, v, ipath, (double *)(void *)base + n) != 0) {
                 return -1;
             }
+            continue;
+        }
+        if (k->type == KT_STRS) {
+            if (v->type != YAML_SCALAR_NODE) {
+                return at(L, v->start_mark, ipath, "expected a string, got %s", node_kind(v));
+            }
+            const char *text = (const char *)v->data.scalar.value;
+            char what[400];
+            if (strlen(text) >= k->item) {
+                return at(L, v->start_mark, ipath, "too long (at most %zu characters)",
+                          k->item - 1);
+            }
+            if (k->check(text, what, sizeof what) != 0) {
+                return at(L, v->start_mark, ipath, "%s", what);
+            }
+            memcpy(base + (size_t)n * k->item, text, strlen(text) + 1);
             continue;
         }
         const char *word = v->type == YAML_SCALAR_NODE ? (const char *)v->data.scalar.value : "";
@@ -898,8 +955,14 @@ static int read_simple_list(Loader *L, const Key *k, yaml_node_t *seq, const cha
 // the value vn of the key at path (its key's mark km, for an unknown key)
 static int walk_value(Loader *L, const char *path, yaml_mark_t km, yaml_node_t *vn) {
     int k = key_find(path);
-    if (k >= 0 && (keys[k].type == KT_WORDS || keys[k].type == KT_NUMS)) {
+    if (k >= 0 &&
+        (keys[k].type == KT_WORDS || keys[k].type == KT_NUMS || keys[k].type == KT_STRS)) {
         if (vn->type != YAML_SEQUENCE_NODE) {
+            if (keys[k].type == KT_STRS && vn->type == YAML_SCALAR_NODE) {
+                return at(L, vn->start_mark, path,
+                          "expected a list, one item a line (- ITEM) or [\"ITEM\", ...], got "
+                          "one string");
+            }
             return at(L, vn->start_mark, path, "expected a list [a, b, ...], got %s",
                       node_kind(vn));
         }
@@ -1159,17 +1222,18 @@ static int load_into(Config *cfg, const char *path, int file_index, char *err, s
     return rc;
 }
 
-int cfg_load(Config *cfg, const char *path, char *err, size_t errsz) {
-    if (strlen(path) >= sizeof cfg->path) {
-        return cfg_errf(err, errsz, "%s: path too long", path);
+// the index path gets among cfg->files as the config file (scenario false) or the next
+// scenario file over it; -1 with err when it cannot
+static int file_slot(Config *cfg, const char *path, bool scenario, char *err, size_t errsz) {
+    if (!scenario) {
+        if (strlen(path) >= sizeof cfg->path) {
+            return cfg_errf(err, errsz, "%s: path too long", path);
+        }
+        snprintf(cfg->path, sizeof cfg->path, "%s", path);
+        snprintf(cfg->files[0], sizeof cfg->files[0], "%s", path);
+        cfg->nfiles = 1;
+        return 0;
     }
-    snprintf(cfg->path, sizeof cfg->path, "%s", path);
-    snprintf(cfg->files[0], sizeof cfg->files[0], "%s", path);
-    cfg->nfiles = 1;
-    return load_into(cfg, path, 0, err, errsz);
-}
-
-int cfg_load_scenario(Config *cfg, const char *path, char *err, size_t errsz) {
     if (strlen(path) >= sizeof cfg->scenario_path) {
         return cfg_errf(err, errsz, "%s: path too long", path);
     }
@@ -1182,7 +1246,23 @@ int cfg_load_scenario(Config *cfg, const char *path, char *err, size_t errsz) {
     }
     snprintf(cfg->scenario_path, sizeof cfg->scenario_path, "%s", path);
     snprintf(cfg->files[cfg->nfiles], sizeof cfg->files[0], "%s", path);
-    return load_into(cfg, path, cfg->nfiles++, err, errsz);
+    return cfg->nfiles++;
+}
+
+int cfg_load(Config *cfg, const char *path, char *err, size_t errsz) {
+    int slot = file_slot(cfg, path, false, err, errsz);
+    return slot < 0 ? -1 : load_into(cfg, path, slot, err, errsz);
+}
+
+int cfg_load_scenario(Config *cfg, const char *path, char *err, size_t errsz) {
+    int slot = file_slot(cfg, path, true, err, errsz);
+    return slot < 0 ? -1 : load_into(cfg, path, slot, err, errsz);
+}
+
+int cfg_load_text(Config *cfg, const char *path, bool scenario, const char *text, size_t len,
+                  char *err, size_t errsz) {
+    int slot = file_slot(cfg, path, scenario, err, errsz);
+    return slot < 0 ? -1 : load_text(cfg, path, text, len, slot, err, errsz);
 }
 
 void cfg_data_dirs(const char *dirs[4]) {
@@ -1351,7 +1431,8 @@ int cfg_set(Config *cfg, const char *assign, char *err, size_t errsz) {
         *br = '\0';
     }
     int k = key_find(path);
-    if (br != NULL && k >= 0 && (keys[k].type == KT_WORDS || keys[k].type == KT_NUMS)) {
+    if (br != NULL && k >= 0 &&
+        (keys[k].type == KT_WORDS || keys[k].type == KT_NUMS || keys[k].type == KT_STRS)) {
         return cfg_errf(err, errsz, "--set %s: %s: give the whole list, e.g. %s=[a, b]", shown,
                         path, path);
     }
@@ -1476,16 +1557,26 @@ void cfg_key_where(const Config *cfg, const char *path, char *buf, size_t n) {
 }
 
 // a path value of key k relative to the folder of the file that set it; a --set path to the
-// working folder. Returns what snprintf returns.
+// working folder; collapsed lexically (scenarios/../controllers/x.onnx: controllers/x.onnx)
+// when that names the same file, so the outputs show the path a reader would write. Returns
+// what snprintf returns.
 static int path_where(const Config *cfg, int k, const char *value, char *out, size_t n) {
     const CfgOrigin *o = k >= 0 ? &cfg->origin[k] : NULL;
     const char *file =
         o && o->src == CFG_SRC_FILE && o->file < cfg->nfiles ? cfg->files[o->file] : "";
     const char *slash = strrchr(file, '/');
-    if (value[0] == '/' || slash == NULL) {
-        return snprintf(out, n, "%s", value);
+    int w = value[0] == '/' || slash == NULL
+                ? snprintf(out, n, "%s", value)
+                : snprintf(out, n, "%.*s/%s", (int)(slash - file), file, value);
+    char tidy[CFG_PATH_MAX];
+    if (w > 0 && (size_t)w < n && (size_t)w < sizeof tidy) {
+        memcpy(tidy, out, (size_t)w + 1);
+        cfg_path_tidy(tidy);
+        if (strcmp(tidy, out) != 0 && cfg_same_file(out, tidy)) {
+            w = snprintf(out, n, "%s", tidy);
+        }
     }
-    return snprintf(out, n, "%.*s/%s", (int)(slash - file), file, value);
+    return w;
 }
 
 static int inputs_where(const Config *cfg, char *out, size_t n) {
@@ -1661,6 +1752,47 @@ static const struct {
     {needs_rows, load_rows},
 };
 
+// controller.shield: the fallback's gains not given are the cascade's (controller.pid), each
+// pair of limits in order, and the look-ahead's step fits the controller period
+static int shield_finish(Config *cfg, char *err, size_t errsz) {
+    SimDef *d = &cfg->sim;
+    static const char *const field[] = {"kp", "ki", "kd", "out_min", "out_max", "tf"};
+    static const size_t at[] = {offsetof(PidGains, kp),      offsetof(PidGains, ki),
+                                offsetof(PidGains, kd),      offsetof(PidGains, out_min),
+                                offsetof(PidGains, out_max), offsetof(PidGains, tf)};
+    for (int l = 0; l < LOOP_COUNT; l++) {
+        for (size_t f = 0; f < sizeof field / sizeof field[0]; f++) {
+            char path[80];
+            snprintf(path, sizeof path, "controller.shield.fallback_gains.%s.%s", loop_names[l],
+                     field[f]);
+            if (from_default(cfg, path)) {
+                memcpy((char *)&d->shield.gains[l] + at[f], (const char *)&d->gains[l] + at[f],
+                       sizeof(double));
+            }
+        }
+        if (!(d->shield.gains[l].out_min < d->shield.gains[l].out_max)) {
+            char path[80];
+            snprintf(path, sizeof path, "controller.shield.fallback_gains.%s.out_max",
+                     loop_names[l]);
+            return key_err(cfg, K(path), err, errsz, "must be greater than out_min (%g), got %g",
+                           d->shield.gains[l].out_min, d->shield.gains[l].out_max);
+        }
+    }
+    char why[200];
+    if (d->shield.enabled && shield_step_check(d->shield.dt, d->control_dt, why, sizeof why)) {
+        return key_err(cfg, K("controller.shield.dt"), err, errsz,
+                       "%g s does not fit sim.control_dt (%g s): one must be a whole multiple of "
+                       "the other",
+                       d->shield.dt, d->control_dt);
+    }
+    if (d->shield.enabled && d->shield.horizon < d->shield.dt) {
+        return key_err(cfg, K("controller.shield.horizon"), err, errsz,
+                       "%g s is shorter than one step of controller.shield.dt (%g s)",
+                       d->shield.horizon, d->shield.dt);
+    }
+    return 0;
+}
+
 int cfg_finish(Config *cfg, char *err, size_t errsz) {
     SimDef *d = &cfg->sim;
     Params *p = &d->params;
@@ -1739,6 +1871,9 @@ int cfg_finish(Config *cfg, char *err, size_t errsz) {
             return key_err(cfg, K(path), err, errsz, "must be greater than out_min (%g), got %g",
                            d->gains[l].out_min, d->gains[l].out_max);
         }
+    }
+    if (shield_finish(cfg, err, errsz) != 0) {
+        return -1;
     }
     // the world: a ground needs a rope that can go slack, and nothing may start below it
     if (p->ground) {
@@ -1915,6 +2050,16 @@ static bool key_equal(const Config *a, const Config *b, const Key *k) {
         int nb = *(const int *)(const void *)((const char *)b + k->count);
         size_t item = k->type == KT_WORDS ? 1 : sizeof(double);
         return na == nb && memcmp(x, y, (size_t)na * item) == 0;
+    }
+    case KT_STRS: {
+        int na = *(const int *)(const void *)((const char *)a + k->count);
+        int nb = *(const int *)(const void *)((const char *)b + k->count);
+        for (int i = 0; i < na && na == nb; i++) {
+            if (strcmp(x + (size_t)i * k->item, y + (size_t)i * k->item) != 0) {
+                return false;
+            }
+        }
+        return na == nb;
     }
     case KT_GUSTS:
         return a->sim.disturb.ngusts == b->sim.disturb.ngusts &&
@@ -2242,6 +2387,16 @@ static void put_value(FILE *f, const Config *cfg, const Key *k, int depth) {
             } else {
                 put_double(f, ((const double *)(const void *)base)[i]);
             }
+        }
+        fputc(']', f);
+        break;
+    }
+    case KT_STRS: {
+        int n = *(const int *)(const void *)((const char *)cfg + k->count);
+        fputs(" [", f);
+        for (int i = 0; i < n; i++) {
+            fputs(i ? ", " : "", f);
+            put_quoted(f, base + (size_t)i * k->item);
         }
         fputc(']', f);
         break;

@@ -10,6 +10,7 @@
 #include "core/sim.h"
 #include "nn/load.h"
 #include "settings.h"
+#include "vary.h"
 
 #define CFG_KEYS_MAX  192
 #define CFG_STEPS_MAX 1e12 // most steps of sim.dt in sim.duration (and in sim.control_dt)
@@ -46,7 +47,8 @@ typedef struct {
     char scenario_text[256];          // scenario.description
     int campaign_runs;                // campaign.runs (0: none given)
     uint64_t campaign_seed;           // campaign.seed (sim.seed unless given)
-    char campaign_vary[2048];         // campaign.vary: KEY=DIST; KEY=DIST ...
+    char campaign_vary[VARY_MAX][VARY_TEXT_MAX]; // campaign.vary: a list of KEY=DIST
+    int campaign_nvary;                          // items of campaign.vary
     char inputs[CFG_PATH_MAX];        // controller.inputs as written
     char inputs_path[CFG_PATH_MAX];   // file actually read; set it before cfg_finish to override
     InputRow *rows;                   // open-loop commands, owned
@@ -70,6 +72,12 @@ int cfg_load(Config *cfg, const char *path, char *err, size_t errsz);
 // scenario: section with the schedule plus what the scenario changes. May be called again
 // for further scenario files (up to CFG_FILES_MAX - 1), each over the one before.
 int cfg_load_scenario(Config *cfg, const char *path, char *err, size_t errsz);
+
+// the same as cfg_load (scenario false) or cfg_load_scenario (true) from text already in memory,
+// read as if it were the file at path (a session's embedded config: relative paths in it are
+// relative to path's folder)
+int cfg_load_text(Config *cfg, const char *path, bool scenario, const char *text, size_t len,
+                  char *err, size_t errsz);
 
 // the data folders a scenario name is looked for in after the config's own folder, in order:
 // $QUADTETHER_DATA (when set), the installed data, the source tree; into dirs, NULL-terminated

@@ -638,15 +638,15 @@ static bool events_quiet(const Sim *sim) {
 }
 
 // the flight's steps are plain and the pack's vector step can do all that sim_step does
-// after the integration: its own cascade at every step, no delay, noise or wind, no scenario
-// step waiting for the touchdown (a scenario's references are lane_scenario's), not resting on
-// the ground (each step there is a contact), nothing held open, nothing that pauses
+// after the integration: its own cascade at every step (no shield), no delay, noise or wind, no
+// scenario step waiting for the touchdown (a scenario's references are lane_scenario's), not
+// resting on the ground (each step there is a contact), nothing held open, nothing that pauses
 static bool pack_eligible(const Sim *sim) {
     const Disturb *d = &sim->def.disturb;
     const Scenario *sc = &sim->def.scenario;
     bool armed = !sim->released && !sim->manual && sim->player.step < sc->nsteps &&
                  sc->steps[sim->player.step].until == SCN_UNTIL_TOUCHDOWN;
-    return sim->kind == CTRL_PID && sim->ctrl.ops == &cascade_ops &&
+    return sim->kind == CTRL_PID && !sim->shield.on && sim->ctrl.ops == &cascade_ops &&
            sim->ctrl.self == (void *)&sim->store && sim->ctrl_every == 1 && sim->delay_s == 0 &&
            sim->delay_u == 0 && !sim->noisy && d->noise_q == 0.0 && d->wind[0] == 0.0 &&
            d->wind[1] == 0.0 && d->ngusts == 0 && d->turb_sigma == 0.0 && !sim->pause_control &&

@@ -48,6 +48,7 @@ void scene_capture(SceneFrame *f, const Snapshot *snap, const History *h) {
     f->ref = snap->ref;
     f->world = snap->world;
     f->ctrl = snap->ctrl;
+    f->shield = snap->shield;
     f->pay[0] = snap->pay[0];
     f->pay[1] = snap->pay[1];
     f->tether = snap->tether;
@@ -58,6 +59,7 @@ void scene_capture(SceneFrame *f, const Snapshot *snap, const History *h) {
     // the latest events, newest first
     f->nevents = snap->event_count;
     f->nev = 0;
+    f->nnotes = 0;
     for (int k = 0; k < SCENE_EVENTS && k < snap->nevents; k++) {
         f->ev[f->nev++] = snap->events[snap->nevents - 1 - k];
     }
@@ -926,10 +928,10 @@ static void hud_layout(Ctx *c) {
     for (int i = 0; i < HR_COUNT; i++) {
         c->row[i] = true;
     }
-    c->row[HR_CONTROL] = d->model_sha256[0] != '\0';
+    c->row[HR_CONTROL] = d->model_sha256[0] != '\0' || c->f->shield.on;
     c->row[HR_WIND] = d->windy;
     c->row[HR_GUST] = d->gusts;
-    c->hud_nev = c->f->nev;
+    c->hud_nev = c->f->nev + c->f->nnotes; // the session's commands are lines of the list
     c->hud_hidden = 0;
     c->hud_fits = (HUD_X + HUD_W) * tu <= (float)d->width;
     float budget = HUD_MAX_H * (float)d->height / tu - HUD_Y;
@@ -1039,9 +1041,13 @@ static void draw_hud(Ctx *c) {
     }
     if (c->row[HR_CONTROL]) {
         // who flies, and which network file: the start of its SHA-256
-        char sha[32];
-        snprintf(sha, sizeof sha, "sha %.8s", c->desc->model_sha256);
-        float ux = hud_row(c, by, "control", f->ctrl.name ? f->ctrl.name : "", WHITE, "");
+        // with the shield watching, who flies: "NN", or "NN>PID" while the fallback does
+        char sha[32] = "";
+        if (c->desc->model_sha256[0] != '\0') {
+            snprintf(sha, sizeof sha, "sha %.8s", c->desc->model_sha256);
+        }
+        const char *who = f->shield.on ? f->shield.who : (f->ctrl.name ? f->ctrl.name : "");
+        float ux = hud_row(c, by, "control", who, f->shield.shielded ? ROPE_OVER : WHITE, "");
         batch_text(b, font, ux, by, small, sha, ALIGN_LEFT, LABEL, 0, HALO);
         by += line;
     }
@@ -1097,7 +1103,20 @@ static void draw_hud(Ctx *c) {
         if (c->hud_nev == 0) {
             batch_text(b, font, lx, by, small, "none", ALIGN_LEFT, rgba(1, 1, 1, 0.6f), 0, HALO);
         }
-        for (int i = 0; i < c->hud_nev; i++) {
+        for (int i = 0; i < c->hud_nev && i < f->nnotes; i++) {
+            // a replayed command, cut to the width
+            char line_txt[208];
+            snprintf(line_txt, sizeof line_txt, "%s", f->notes[i]);
+            size_t len = strlen(line_txt);
+            while (len > 4 && font_text_width(font, line_txt, small) > x + w - 14.0f * tu - lx) {
+                memcpy(line_txt + len - 4, "...", 4);
+                len--;
+            }
+            batch_text(b, font, lx, by, small, line_txt, ALIGN_LEFT, rgba(0.55f, 0.85f, 1.0f, 1), 0,
+                       HALO);
+            by += 20.0f * tu;
+        }
+        for (int i = 0; i < c->hud_nev - f->nnotes; i++) {
             char line_txt[208];
             event_text(font, &f->ev[i], x + w - 14.0f * tu - lx, small, line_txt, sizeof line_txt);
             Severity sev = event_info[f->ev[i].kind].severity;

@@ -45,6 +45,15 @@ typedef struct {
     double rotor_tau;    // rotor thrust lag [s]
 } SnapWorld;
 
+// the runtime shield as a viewer shows it
+typedef struct {
+    bool can;      // the run can be shielded (a key may turn it on)
+    bool on;       // it watches
+    bool shielded; // the fallback flies
+    char who[24];  // who flies: "NN", "NN>PID", "PID>HOLD" ("" when it does not watch)
+    unsigned long interventions; // take-overs so far
+} SnapShield;
+
 // the live plot history: a sample every `every` steps, the latest SNAP_HISTORY kept
 typedef struct {
     double interval;     // nominal time between samples [s]
@@ -64,6 +73,10 @@ typedef struct {
     double rtf;       // measured real-time factor (sim s per wall s; 0 while stopped)
     bool hook_on;     // the frame hook is enabled
     long hook_frames; // frames handed to the hook since it was enabled
+    long tick;        // steps since the thread started, on through resets (a session's tick)
+    bool script_on;   // a replayed session's commands are playing (simthread_set_script)
+    bool script_over; // ... and the replay reached the tick its session ended at
+    unsigned long script_done; // the script's commands applied so far
 
     // the Sim, by snap_capture
     double t;  // sim time [s]
@@ -89,6 +102,7 @@ typedef struct {
     bool hold;                 // safety hold engaged
     HistSample now;            // the sample of this very state
     SnapWorld world;           // wind, gusts and sensor effects
+    SnapShield shield;         // the runtime shield
     unsigned long event_count; // events since the last reset
     int nevents;               // events[0..nevents) are the latest, oldest first
     Event events[SNAP_EVENTS]; // events[i] has sequence number event_count - nevents + i
