@@ -68,7 +68,7 @@ static int config_vary(const Config *base, Vary *vary, int *nvary) {
 
 int assure_cli_base(const CliCommon *c, Vary *vary, int *nvary_p, bool from_config, Config *base,
                     uint64_t *hash) {
-    int rc = cli_load_base(c, base);
+    int rc = cli_load_base(c, base, NULL);
     if (rc != 0) {
         return rc;
     }

@@ -279,7 +279,7 @@ int cmd_bench(int argc, char **argv) {
         extra[nextra++] = "controller.shield.enabled=true";
     }
     Config cfg;
-    int rc = cli_load_config(&common, extra, NULL, &cfg);
+    int rc = cli_load_config(&common, extra, NULL, &cfg, NULL);
     if (rc != 0) {
         return rc;
     }

@@ -112,11 +112,11 @@ double cli_now(void) {
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-int cli_load_base(const CliCommon *c, Config *cfg) {
+int cli_load_base(const CliCommon *c, Config *cfg, CfgSources *keep) {
     char err[1600];
     cfg_defaults(cfg);
     const char *path = c->config ? c->config : "config.yaml";
-    if (cfg_load(cfg, path, err, sizeof err) != 0) {
+    if (cfg_load_keep(cfg, path, false, keep, err, sizeof err) != 0) {
         fprintf(stderr, "%s\n", err);
         return 2;
     }
@@ -128,7 +128,7 @@ int cli_load_base(const CliCommon *c, Config *cfg) {
         char spath[CFG_PATH_MAX];
         if (cfg_find_scenario(cfg, c->scenarios[k], dirs, spath, sizeof spath, err, sizeof err) !=
                 0 ||
-            cfg_load_scenario(cfg, spath, err, sizeof err) != 0) {
+            cfg_load_keep(cfg, spath, true, keep, err, sizeof err) != 0) {
             fprintf(stderr, "%s\n", err);
             return 2;
         }
@@ -142,9 +142,10 @@ int cli_load_base(const CliCommon *c, Config *cfg) {
     return 0;
 }
 
-int cli_load_config(const CliCommon *c, const char *const *extra, const char *inputs, Config *cfg) {
+int cli_load_config(const CliCommon *c, const char *const *extra, const char *inputs, Config *cfg,
+                    CfgSources *keep) {
     char err[1600];
-    int brc = cli_load_base(c, cfg);
+    int brc = cli_load_base(c, cfg, keep);
     if (brc != 0) {
         return brc;
     }

@@ -48,14 +48,16 @@ double cli_now(void);
 // --set overrides, extra assignments (NULL-terminated, may be NULL; plain values, not YAML),
 // then the checks; then --save-config, when given, gets the effective config ('-': stdout). inputs,
 // when not NULL, is an open-loop CSV named on the command line (relative to the working folder).
-// Prints the one-line error and returns 2 on failure (1 when --save-config cannot be written), 0 on
-// success.
-int cli_load_config(const CliCommon *c, const char *const *extra, const char *inputs, Config *cfg);
+// keep, when not NULL, gets the bytes of the config and of each scenario as parsed (the caller
+// frees it with cfg_sources_free, also on failure). Prints the one-line error and returns 2 on
+// failure (1 when --save-config cannot be written), 0 on success.
+int cli_load_config(const CliCommon *c, const char *const *extra, const char *inputs, Config *cfg,
+                    CfgSources *keep);
 
 // the first part of cli_load_config: defaults, the file, the scenarios and the --set overrides,
 // not finished (no checks across keys, no open-loop CSV or network read yet). Prints the error
 // and returns 2 on failure, 0 on success.
-int cli_load_base(const CliCommon *c, Config *cfg);
+int cli_load_base(const CliCommon *c, Config *cfg, CfgSources *keep);
 
 // parse a number option value; prints an error naming the option and returns -1 on failure
 int cli_double(const char *opt, const char *text, double *out);

@@ -217,9 +217,11 @@ int cmd_live(int argc, char **argv, volatile sig_atomic_t *stop) {
     }
     Config cfg;
     Session replayed = {0};
+    CfgSources src = {0}; // the texts as loaded, for the session's header
     int rc = so.replay ? sess_cli_load(&so, NULL, &replayed, &cfg)
-                       : cli_load_config(&common, NULL, NULL, &cfg);
+                       : cli_load_config(&common, NULL, NULL, &cfg, &src);
     if (rc != 0) {
+        cfg_sources_free(&src);
         return rc;
     }
     char err[1600];
@@ -250,7 +252,7 @@ int cmd_live(int argc, char **argv, volatile sig_atomic_t *stop) {
         snprintf(lt->head.continues, sizeof lt->head.continues, "%s",
                  realpath(so.replay, abs) ? abs : so.replay);
         lt->from = &replayed;
-    } else if (spath[0] && sess_cli_head(&lt->head, &common, &cfg, err, sizeof err) != 0) {
+    } else if (spath[0] && sess_cli_head(&lt->head, &common, &cfg, &src, err, sizeof err) != 0) {
         fprintf(stderr, PROG ": %s\n", err);
         rc = 1;
         goto out_cfg;
@@ -375,6 +377,7 @@ out_cfg:
         free(lt);
     }
     cfg_fini(&cfg);
+    cfg_sources_free(&src);
     sess_free(&replayed);
     return rc;
 #endif

@@ -4,6 +4,9 @@ app_src = files('main.c', 'cli.c', 'run.c', 'report.c', 'bench.c', 'live.c',
 # the scene description from a config: where the renderer meets the config (with the renderer;
 # the render tests build it too)
 scenecfg_src = files('scenecfg.c')
+# the command line's config loading and a session's header from it (the session tests build
+# them too)
+sesscli_src = files('cli.c', 'session_cli.c')
 app_args = [
   '-DQT_VERSION="' + meson.project_version() + '"',
   '-DQT_DATA_DIR="' + datadir + '"',

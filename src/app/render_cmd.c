@@ -445,7 +445,7 @@ int cmd_render(int argc, char **argv) {
     }
     Config cfg;
     int rc = so.replay ? sess_cli_load(&so, extra, &session, &cfg)
-                       : cli_load_config(&common, extra, NULL, &cfg);
+                       : cli_load_config(&common, extra, NULL, &cfg, NULL);
     if (rc != 0) {
         return rc;
     }

@@ -131,7 +131,7 @@ int cmd_run(int argc, char **argv) {
     Config cfg;
     Session session = {0};
     int rc = so.replay ? sess_cli_load(&so, NULL, &session, &cfg)
-                       : cli_load_config(&common, extra, inputs, &cfg);
+                       : cli_load_config(&common, extra, inputs, &cfg, NULL);
     if (rc != 0) {
         return rc;
     }

@@ -1,3 +1,6 @@
+#ifndef _DEFAULT_SOURCE
+#define _DEFAULT_SOURCE 1 // realpath, which the project's POSIX level alone leaves out
+#endif
 #include "session_cli.h"
 
 #include <limits.h>
@@ -5,33 +8,25 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "config/util.h"
-
 #ifndef QT_VERSION
 #define QT_VERSION "unknown"
 #endif
 
-int sess_cli_head(Session *s, const CliCommon *c, const Config *cfg, char *err, size_t errsz) {
+int sess_cli_head(Session *s, const CliCommon *c, const Config *cfg, const CfgSources *src,
+                  char *err, size_t errsz) {
     memset(s, 0, sizeof *s);
     s->format = SESS_FORMAT;
     snprintf(s->program, sizeof s->program, "quadtether %s", QT_VERSION);
     sess_utc_now(s->started, sizeof s->started, false);
     s->seed = cfg->sim.seed;
     s->dt = cfg->sim.dt;
-    for (int i = 0; i < cfg->nfiles; i++) {
-        // the file as loaded a moment ago; absolute, so a replay from elsewhere finds what
-        // the config names relative to its folder
+    for (int i = 0; i < src->n; i++) {
+        // the bytes the loader parsed, whatever the file holds by now; the path absolute, so a
+        // replay from elsewhere finds what the config names relative to its folder
+        const CfgText *t = &src->file[i];
         char abs[PATH_MAX];
-        const char *path = realpath(cfg->files[i], abs) ? abs : cfg->files[i];
-        size_t len;
-        char *text = cfg_read_all(cfg->files[i], &len, err, errsz);
-        if (text == NULL) {
-            sess_free(s);
-            return -1;
-        }
-        int rc = sess_add_file(s, path, text, len);
-        free(text);
-        if (rc != 0) {
+        const char *path = realpath(t->path, abs) ? abs : t->path;
+        if (sess_add_file(s, path, t->text, t->len) != 0) {
             snprintf(err, errsz, "out of memory");
             sess_free(s);
             return -1;

@@ -8,9 +8,11 @@
 #include "config/config.h"
 #include "session/session.h"
 
-// the header of a session flying cfg, loaded from c: the config and every overlay as read
-// (their texts, SHA-256), the --set overrides, the seed, the step. Returns 0, or -1 with err.
-int sess_cli_head(Session *s, const CliCommon *c, const Config *cfg, char *err, size_t errsz);
+// the header of a session flying cfg, loaded from c: the config and every overlay as the loader
+// parsed them (src, from cli_load_config: their texts, SHA-256), the --set overrides, the seed,
+// the step. Returns 0, or -1 with err.
+int sess_cli_head(Session *s, const CliCommon *c, const Config *cfg, const CfgSources *src,
+                  char *err, size_t errsz);
 
 // the --replay options a command takes
 typedef struct {

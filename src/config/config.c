@@ -1211,15 +1211,35 @@ static int load_text(Config *cfg, const char *name, const char *text, size_t len
     return rc;
 }
 
-static int load_into(Config *cfg, const char *path, int file_index, char *err, size_t errsz) {
+// read path over cfg as file file_index; its bytes go to keep (when not NULL) once it loaded
+static int load_into(Config *cfg, const char *path, int file_index, CfgSources *keep, char *err,
+                     size_t errsz) {
     size_t len = 0;
     char *text = cfg_read_all(path, &len, err, errsz);
     if (text == NULL) {
         return -1;
     }
     int rc = load_text(cfg, path, text, len, file_index, err, errsz);
+    if (rc == 0 && keep != NULL) {
+        if (keep->n == CFG_FILES_MAX) {
+            free(text);
+            return cfg_errf(err, errsz, "%s: too many files (at most %d)", path, CFG_FILES_MAX);
+        }
+        CfgText *t = &keep->file[keep->n++];
+        snprintf(t->path, sizeof t->path, "%s", path); // (file_slot checked its length)
+        t->text = text;
+        t->len = len;
+        return 0;
+    }
     free(text);
     return rc;
+}
+
+void cfg_sources_free(CfgSources *src) {
+    for (int i = 0; i < src->n; i++) {
+        free(src->file[i].text);
+    }
+    memset(src, 0, sizeof *src);
 }
 
 // the index path gets among cfg->files as the config file (scenario false) or the next
@@ -1249,14 +1269,21 @@ static int file_slot(Config *cfg, const char *path, bool scenario, char *err, si
     return cfg->nfiles++;
 }
 
+int cfg_load_keep(Config *cfg, const char *path, bool scenario, CfgSources *keep, char *err,
+                  size_t errsz) {
+    int slot = file_slot(cfg, path, scenario, err, errsz);
+    if (slot == 0 && keep != NULL) {
+        cfg_sources_free(keep); // a config file starts the list afresh, as it does cfg->files
+    }
+    return slot < 0 ? -1 : load_into(cfg, path, slot, keep, err, errsz);
+}
+
 int cfg_load(Config *cfg, const char *path, char *err, size_t errsz) {
-    int slot = file_slot(cfg, path, false, err, errsz);
-    return slot < 0 ? -1 : load_into(cfg, path, slot, err, errsz);
+    return cfg_load_keep(cfg, path, false, NULL, err, errsz);
 }
 
 int cfg_load_scenario(Config *cfg, const char *path, char *err, size_t errsz) {
-    int slot = file_slot(cfg, path, true, err, errsz);
-    return slot < 0 ? -1 : load_into(cfg, path, slot, err, errsz);
+    return cfg_load_keep(cfg, path, true, NULL, err, errsz);
 }
 
 int cfg_load_text(Config *cfg, const char *path, bool scenario, const char *text, size_t len,

@@ -49,7 +49,7 @@ typedef struct {
     uint64_t campaign_seed;           // campaign.seed (sim.seed unless given)
     char campaign_vary[VARY_MAX][VARY_TEXT_MAX]; // campaign.vary: a list of KEY=DIST
     int campaign_nvary;                          // items of campaign.vary
-    char inputs[CFG_PATH_MAX];        // controller.inputs as written
+    char inputs[CFG_PATH_MAX];                   // controller.inputs as written
     char inputs_path[CFG_PATH_MAX];   // file actually read; set it before cfg_finish to override
     InputRow *rows;                   // open-loop commands, owned
     char nn_model[CFG_PATH_MAX];      // controller.nn.model as written
@@ -62,6 +62,24 @@ typedef struct {
     int nfiles;
 } Config;
 
+// the bytes of one file exactly as the loader parsed them
+typedef struct {
+    char path[CFG_PATH_MAX]; // as the loader was given it (Config.files)
+    char *text;              // owned, NUL-terminated
+    size_t len;
+} CfgText;
+
+// what a load read, in load order: the config file, then each scenario file. Kept apart from
+// the Config (which is copied by value freely) and owned by whoever passed it to the loader:
+// start it zeroed, free it with cfg_sources_free, whether the load succeeded or not.
+typedef struct {
+    CfgText file[CFG_FILES_MAX];
+    int n;
+} CfgSources;
+
+// free what src owns and zero it
+void cfg_sources_free(CfgSources *src);
+
 // the built-in defaults (equal to the shipped config.yaml's physics); owns nothing yet.
 void cfg_defaults(Config *cfg);
 
@@ -72,6 +90,13 @@ int cfg_load(Config *cfg, const char *path, char *err, size_t errsz);
 // scenario: section with the schedule plus what the scenario changes. May be called again
 // for further scenario files (up to CFG_FILES_MAX - 1), each over the one before.
 int cfg_load_scenario(Config *cfg, const char *path, char *err, size_t errsz);
+
+// cfg_load (scenario false) or cfg_load_scenario (true), and when keep is not NULL and the file
+// loaded, its bytes as parsed appended to keep (so a session embeds what was flown, not what
+// the file holds a moment later; a config file starts keep afresh, as it starts cfg->files).
+// Returns 0, or -1 with err (keep then holds the files loaded before).
+int cfg_load_keep(Config *cfg, const char *path, bool scenario, CfgSources *keep, char *err,
+                  size_t errsz);
 
 // the same as cfg_load (scenario false) or cfg_load_scenario (true) from text already in memory,
 // read as if it were the file at path (a session's embedded config: relative paths in it are
