@@ -122,7 +122,7 @@ controller:
     margin: 0.8            # the prediction must keep within this share of each safety limit
     recover: 1.0           # predicted safe this long before the controller flies again [s]
     dt: 0.005              # step of the look-ahead [s]; it or control_dt a multiple of the other
-    fallback_gains: {}     # the fallback's PID gains, as controller.pid (default: those)
+    fallback_gains: {}     # the fallback's PID gains, as controller.pid (default: those in force)
 
 disturbances:              # all off here; the gust scenario turns some on
   wind:

@@ -213,6 +213,89 @@ static void test_toggle(void) {
     done(r);
 }
 
+// fly r to its end, the gains of x (kp tripled) and phi (kd halved) tuned at t = 1 s as the
+// dashboard tunes them; the final state into out
+static void fly_tuned(Run *r, bool tune_x, State *out) {
+    Sim *sim = &r->sim;
+    while (sim_time(sim) < 1.0 - 1e-9 && sim_step(sim) == SIM_OK) {
+    }
+    PidGains gx = sim->def.gains[LOOP_X], gphi = sim->def.gains[LOOP_PHI];
+    gx.kp *= 3.0;
+    gphi.kd *= 0.5;
+    if (tune_x) {
+        sim_set_gains(sim, LOOP_X, &gx);
+    }
+    sim_set_gains(sim, LOOP_PHI, &gphi);
+    fly(sim);
+    *out = sim->s;
+}
+
+static bool same_state(const State *a, const State *b) {
+    return memcmp(a->s, b->s, sizeof a->s) == 0;
+}
+
+// with no fallback_gains the fallback flies the gains in force as they are tuned: a run whose
+// fallback flies throughout (a margin no prediction keeps) is the unshielded run tuned alike;
+// a fallback gain given keeps its value, the others still follow
+static void test_fallback_follows_gains(void) {
+    static const char *const plain[] = {"sim.duration=3", NULL};
+    static const char *const always[] = {"sim.duration=3", "controller.shield.enabled=true",
+                                         "controller.shield.margin=1e-9", NULL};
+    State shielded, unshielded, own, phi_only;
+    Run *r = load(NULL, always);
+    fly_tuned(r, true, &shielded);
+    ENSURE(r->sim.shield.interventions == 1 && r->sim.shield.t_primary == 0.0);
+    ENSURE(r->sim.def.shield.gains[LOOP_X].kp == r->sim.def.gains[LOOP_X].kp);
+    static char own_kp[96];
+    snprintf(own_kp, sizeof own_kp, "controller.shield.fallback_gains.x.kp=%.17g",
+             r->cfg.sim.gains[LOOP_X].kp);
+    done(r);
+    r = load(NULL, plain);
+    fly_tuned(r, true, &unshielded);
+    done(r);
+    ENSURE(same_state(&shielded, &unshielded));
+
+    // x.kp given (the config's own value): the x tuning does not reach the fallback
+    const char *const with_own[] = {"sim.duration=3", "controller.shield.enabled=true",
+                                    "controller.shield.margin=1e-9", own_kp, NULL};
+    r = load(NULL, with_own);
+    fly_tuned(r, true, &own);
+    ENSURE(r->sim.shield.t_primary == 0.0);
+    ENSURE(r->sim.def.shield.gains[LOOP_X].kp != r->sim.def.gains[LOOP_X].kp);
+    done(r);
+    r = load(NULL, plain);
+    fly_tuned(r, false, &phi_only);
+    done(r);
+    ENSURE(same_state(&own, &phi_only));
+    ENSURE(fabs(own.s[ST_XQ] - unshielded.s[ST_XQ]) > 1e-6);
+}
+
+// the effective config holds the fallback gains given and no others, so the run it replays
+// follows the tuning as the original did
+static void test_effective_keeps_following(void) {
+    static const char *const sets[] = {"controller.shield.fallback_gains.phi.kd=0.5", NULL};
+    Run *r = load(NULL, sets);
+    char *text = NULL, err[512];
+    size_t len = 0;
+    ENSURE(cfg_effective_text(&r->cfg, &text, &len, err, sizeof err) == 0);
+    Config back;
+    cfg_defaults(&back);
+    int rc = cfg_load_text(&back, "/tmp/effective.yaml", false, text, len, err, sizeof err);
+    rc = rc ? rc : cfg_finish(&back, err, sizeof err);
+    bool has_phi = strstr(text, "      phi:\n        kd: 0.5\n") != NULL;
+    bool has_x = strstr(text, "fallback_gains:\n      x:") != NULL;
+    free(text);
+    unsigned own[LOOP_COUNT], own_back[LOOP_COUNT];
+    memcpy(own, r->sim.def.shield.own, sizeof own);
+    memcpy(own_back, back.sim.shield.own, sizeof own_back);
+    cfg_fini(&back);
+    done(r);
+    ENSURE(rc == 0);
+    ENSURE(has_phi && !has_x);
+    ENSURE(own[LOOP_PHI] == 1u << 2 && own[LOOP_X] == 0);
+    ENSURE(memcmp(own, own_back, sizeof own) == 0);
+}
+
 // the fallback's gains are the cascade's unless given; the step must fit the period
 static void test_config(void) {
     static const char *const sets[] = {"controller.pid.x.kp=0.3",
@@ -245,6 +328,8 @@ static const TestCase cases[] = {
     {"cascade_primary", test_cascade_primary},
     {"toggle", test_toggle},
     {"config", test_config},
+    {"fallback_follows_gains", test_fallback_follows_gains},
+    {"effective_keeps_following", test_effective_keeps_following},
     {0},
 };
 

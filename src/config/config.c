@@ -1779,22 +1779,25 @@ static const struct {
     {needs_rows, load_rows},
 };
 
-// controller.shield: the fallback's gains not given are the cascade's (controller.pid), each
-// pair of limits in order, and the look-ahead's step fits the controller period
+// controller.shield: the fallback's gains not given are the cascade's (controller.pid), and
+// follow the gains in force during the run (ShieldDef.own), each pair of limits in order, and
+// the look-ahead's step fits the controller period
 static int shield_finish(Config *cfg, char *err, size_t errsz) {
     SimDef *d = &cfg->sim;
-    static const char *const field[] = {"kp", "ki", "kd", "out_min", "out_max", "tf"};
-    static const size_t at[] = {offsetof(PidGains, kp),      offsetof(PidGains, ki),
-                                offsetof(PidGains, kd),      offsetof(PidGains, out_min),
-                                offsetof(PidGains, out_max), offsetof(PidGains, tf)};
+    static const char *const field[SHIELD_GAIN_FIELDS] = {"kp",      "ki",      "kd",
+                                                          "out_min", "out_max", "tf"};
     for (int l = 0; l < LOOP_COUNT; l++) {
-        for (size_t f = 0; f < sizeof field / sizeof field[0]; f++) {
+        d->shield.own[l] = 0;
+        for (int f = 0; f < SHIELD_GAIN_FIELDS; f++) {
             char path[80];
             snprintf(path, sizeof path, "controller.shield.fallback_gains.%s.%s", loop_names[l],
                      field[f]);
+            size_t at = shield_gain_field[f];
             if (from_default(cfg, path)) {
-                memcpy((char *)&d->shield.gains[l] + at[f], (const char *)&d->gains[l] + at[f],
+                memcpy((char *)&d->shield.gains[l] + at, (const char *)&d->gains[l] + at,
                        sizeof(double));
+            } else {
+                d->shield.own[l] |= 1u << f;
             }
         }
         if (!(d->shield.gains[l].out_min < d->shield.gains[l].out_max)) {
@@ -2458,6 +2461,30 @@ static void put_value(FILE *f, const Config *cfg, const Key *k, int depth) {
 }
 
 // the keys below prefix ("" for all) as nested mappings, in the order of the schema table
+// keys the effective config holds only when given: their default is not a value but what is
+// in force during the run (the fallback's gains follow the cascade's as they are tuned)
+static const char *const given_only[] = {"controller.shield.fallback_gains.", NULL};
+
+// key i goes into the effective config
+static bool written(const Config *cfg, int i) {
+    for (int j = 0; given_only[j]; j++) {
+        if (strncmp(keys[i].path, given_only[j], strlen(given_only[j])) == 0) {
+            return cfg->origin[i].src != CFG_SRC_DEFAULT;
+        }
+    }
+    return true;
+}
+
+// some key under prefix (a section's "a.b.") goes into the effective config
+static bool section_written(const Config *cfg, const char *prefix) {
+    for (int i = 0; i < KEY_COUNT; i++) {
+        if (strncmp(keys[i].path, prefix, strlen(prefix)) == 0 && written(cfg, i)) {
+            return true;
+        }
+    }
+    return false;
+}
+
 static void put_level(FILE *f, const Config *cfg, const char *prefix, int depth) {
     size_t pl = strlen(prefix);
     for (int i = 0; i < KEY_COUNT; i++) {
@@ -2476,14 +2503,16 @@ static void put_level(FILE *f, const Config *cfg, const char *prefix, int depth)
         if (seen) {
             continue;
         }
-        fprintf(f, "%*s%.*s:", 2 * depth, "", (int)cl, rest);
-        if (rest[cl] == '\0') {
+        if (rest[cl] == '\0' && written(cfg, i)) {
+            fprintf(f, "%*s%.*s:", 2 * depth, "", (int)cl, rest);
             put_value(f, cfg, &keys[i], depth);
-        } else {
+        } else if (rest[cl] != '\0') {
             char sub[256];
             snprintf(sub, sizeof sub, "%s%.*s.", prefix, (int)cl, rest);
-            fputc('\n', f);
-            put_level(f, cfg, sub, depth + 1);
+            if (section_written(cfg, sub)) {
+                fprintf(f, "%*s%.*s:\n", 2 * depth, "", (int)cl, rest);
+                put_level(f, cfg, sub, depth + 1);
+            }
         }
     }
 }

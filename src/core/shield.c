@@ -14,6 +14,11 @@ const char *const shield_fallback_names[SHIELD_FALLBACK_COUNT + 1] = {
     [SHIELD_FALLBACK_COUNT] = NULL,
 };
 
+const size_t shield_gain_field[SHIELD_GAIN_FIELDS] = {
+    offsetof(PidGains, kp),      offsetof(PidGains, ki),      offsetof(PidGains, kd),
+    offsetof(PidGains, out_min), offsetof(PidGains, out_max), offsetof(PidGains, tf),
+};
+
 // the rules a look-ahead can judge over a horizon (the touchdown and saturation rules need
 // contacts and histories the light model does not have)
 static const int judged_rules[] = {SAFETY_RULE_SWING, SAFETY_RULE_TENSION, SAFETY_RULE_OVERLOAD,
@@ -273,6 +278,21 @@ void shield_reset(Sim *sim) {
     sh->last = (ShieldVerdict){0};
     sh->t_primary = sh->t_fallback = 0.0;
     sh->interventions = sh->checks = 0;
+}
+
+void shield_set_gains(Sim *sim, Loop loop, const PidGains *g) {
+    PidGains *fb = &sim->def.shield.gains[loop];
+    unsigned own = sim->def.shield.own[loop];
+    if (own == (1u << SHIELD_GAIN_FIELDS) - 1) {
+        return; // all its own
+    }
+    for (int f = 0; f < SHIELD_GAIN_FIELDS; f++) {
+        if (!(own & 1u << f)) {
+            memcpy((char *)fb + shield_gain_field[f], (const char *)g + shield_gain_field[f],
+                   sizeof(double));
+        }
+    }
+    cascade_ops.set_gains(&sim->shield.fallback, loop, fb);
 }
 
 int sim_set_shield(Sim *sim, bool on) {

@@ -14,6 +14,7 @@
 #pragma once
 
 #include <stdbool.h>
+#include <stddef.h>
 
 #include "control.h"
 #include "ctrlreg.h"
@@ -36,7 +37,13 @@ typedef struct {
     double recover;             // predicted safe this long before the primary returns [s]
     double dt;                  // step of the look-ahead [s]
     PidGains gains[LOOP_COUNT]; // the fallback cascade's gains
+    unsigned own[LOOP_COUNT];   // bit f: field f of gains was given (shield_gain_field) and
+                                // keeps its value; the others follow the gains in force
 } ShieldDef;
+
+// the fields of PidGains, offsetof each in the order of ShieldDef.own's bits
+#define SHIELD_GAIN_FIELDS 6
+extern const size_t shield_gain_field[SHIELD_GAIN_FIELDS];
 
 // the light model the look-ahead steps: the run's stages between two steps for a taut rope
 // without disturbances (rope limits, the controller when due, actuator limits, the winch,

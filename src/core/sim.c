@@ -603,6 +603,7 @@ void sim_set_gains(Sim *sim, Loop loop, const PidGains *g) {
     if (sim->ctrl.ops->set_gains != NULL) {
         sim->ctrl.ops->set_gains(sim->ctrl.self, loop, g);
     }
+    shield_set_gains(sim, loop, g);
 }
 
 void sim_reset(Sim *sim) {

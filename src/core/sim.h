@@ -210,7 +210,8 @@ void sim_set_reference(Sim *sim, const Reference *ref);
 void sim_resume_scenario(Sim *sim);
 
 // new gains for one loop, kept in def.gains and handed to the controller when it takes gains
-// (ops->set_gains), applied from the next update
+// (ops->set_gains), applied from the next update; the shield's fallback takes those of its
+// gains that controller.shield.fallback_gains did not give (def.shield.own)
 void sim_set_gains(Sim *sim, Loop loop, const PidGains *g);
 
 // payload position and velocity [m], [m/s] in any tether mode

@@ -28,6 +28,9 @@ bool sim_apply_limits(const Params *p, const State *s, Input *u, bool *cut);
 void shield_setup(Sim *sim);
 void shield_reset(Sim *sim);
 
+// new gains g for loop in force (sim_set_gains): the fallback's gains not its own follow them
+void shield_set_gains(Sim *sim, Loop loop, const PidGains *g);
+
 // a controller update with the shield watching: the look-ahead when a check is due, the
 // primary and the fallback updated, the hand-overs; the command of the one that flies into
 // cmd. Returns whether that controller could not give all it asked (ops->limited).
