@@ -164,6 +164,8 @@ static int campaign(int argc, char **argv) {
         free(base);
         return 1;
     }
+    char seed_assign[48]; // campaign.seed=S, lives as long as base
+    char note[2048], err[1600];
     int nrest = 0, rc = assure_cli_vary(argc, argv, true, c->vary, &c->nvary, rest, &nrest);
     AssureRow *rows = NULL;
     char *worst[SAFETY_RULE_COUNT] = {0};
@@ -240,6 +242,13 @@ static int campaign(int argc, char **argv) {
         }
         c->seed = s;
     }
+    // the flights' configs (and so the worst overlays) hold the seed this campaign used, not
+    // sim.seed, which each run replaces with its own
+    snprintf(seed_assign, sizeof seed_assign, "campaign.seed=%llu", (unsigned long long)c->seed);
+    if (cfg_set_plain(base, seed_assign, err, sizeof err) != 0) {
+        fprintf(stderr, PROG ": %s\n", err);
+        goto out;
+    }
     long first, last;
     assure_slice(nruns, c->shard_k, c->shard_n, &first, &last);
     rows = calloc((size_t)(last > first ? last - first : 1), sizeof *rows);
@@ -254,7 +263,6 @@ static int campaign(int argc, char **argv) {
     }
 
     // the flights
-    char note[2048], err[1600];
     double t0 = cli_now();
     bool tty = isatty(fileno(stderr));
     if (assure_campaign_run(c, base, first, last, (int)njobs, rows, tty ? progress_line : NULL, &t0,

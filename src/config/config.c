@@ -1835,6 +1835,10 @@ int cfg_finish(Config *cfg, char *err, size_t errsz) {
     if (from_default(cfg, "sim.control_dt")) {
         d->control_dt = d->dt;
     }
+    // a campaign's seed is sim.seed unless given (so the effective config writes the one used)
+    if (from_default(cfg, "campaign.seed")) {
+        cfg->campaign_seed = d->seed;
+    }
     if (!(p->length_min < p->length_max)) {
         return key_err(cfg, K("winch.length_max"), err, errsz,
                        "must be greater than winch.length_min (%g m), got %g m", p->length_min,

@@ -157,6 +157,25 @@ YAML
         --scenario "$T/bad.yaml"
 }
 
+# a config that never sets campaign.seed: its campaign uses sim.seed, and so does a campaign
+# on its effective config; a worst overlay holds the seed its campaign used (here --seed 7)
+t_effective_seed() {
+    local vary=(--vary 'disturbances.gusts[0].x=uniform(7,10)'
+        --vary 'disturbances.gusts[0].duration=uniform(1.5,4)')
+    local over=(--config "$CFG" --scenario gust --set sim.duration=14 --set sim.seed=5)
+    status 0 "$Q" campaign "${over[@]}" --runs 4 "${vary[@]}" --out "$T/e1" &&
+        status 0 "$Q" run "${over[@]}" --save-config "$T/eff.yaml" || return 1
+    sed -n '/^campaign:/,$p' "$T/eff.yaml" | grep -q '^  seed: 5$' || return 1
+    status 0 "$Q" campaign --config "$T/eff.yaml" --runs 4 "${vary[@]}" --out "$T/e2" || return 1
+    diff <(tail -n +2 "$T/e1/runs.csv") <(tail -n +2 "$T/e2/runs.csv") || return 1
+    head -1 "$T/e2/runs.csv" | grep -q ', seed 5, ' || return 1
+    status 0 camp "$T/e3" &&
+        sed -n '/^campaign:/,$p' "$T/e3/worst_swing_limit.yaml" | grep -q '^  seed: 7$' || return 1
+    status 0 "$Q" campaign --config "$CFG" --scenario "$T/e3/worst_swing_limit.yaml" --runs 6 \
+        "${vary[@]}" --out "$T/e4" || return 1
+    diff <(tail -n +2 "$T/e3/runs.csv") <(tail -n +2 "$T/e4/runs.csv")
+}
+
 t_merge_refusals() {
     status 0 camp "$T/m1" --shard 1/2 && status 0 camp "$T/m2" --shard 2/2 || return 1
     status 0 camp "$T/other" --shard 2/2 --set model.m_p=0.6 || return 1
@@ -178,6 +197,7 @@ check rerun_drops_stale_overlay t_rerun_drops_stale
 check refusals t_refusals
 check merge_refusals t_merge_refusals
 check config_section t_config_section
+check effective_seed t_effective_seed
 fals() { # out, then more options
     local out=$1
     shift
