@@ -9,49 +9,11 @@
 # for what is checked; the pauses between keys only spread the commands over the flight.
 #   usage: session_e2e.sh QUADTETHER CONFIG_YAML
 set -u
-BIN=$1
-SRC=$2
-case $BIN in /*) ;; *) BIN=$(pwd)/$BIN ;; esac
-case $SRC in /*) ;; *) SRC=$(pwd)/$SRC ;; esac
-
-if ! command -v tmux >/dev/null 2>&1; then
-    echo "skip: tmux is not installed"
-    exit 77
-fi
-
-DIR=$(mktemp -d "${TMPDIR:-/tmp}/qt-session-XXXXXX") || exit 1
-SOCK="$DIR/tmux.sock"
-t() { tmux -S "$SOCK" -f /dev/null "$@"; }
-cleanup() {
-    t kill-server >/dev/null 2>&1
-    rm -rf "$DIR"
-}
-trap cleanup EXIT
-trap 'exit 1' INT TERM HUP
-
-screen() { t capture-pane -p -t qs; }
-fail() {
-    echo "FAIL: $*"
-    echo "--- screen ---"
-    screen 2>/dev/null
-    echo "--------------"
-    exit 1
-}
-ok() { echo "ok   $*"; }
+PANE=qs
+TMP_PREFIX=qt-session
+# shellcheck source=tmux_lib.sh
+. "$(dirname "$0")/tmux_lib.sh"
 LIMIT=10
-poll() {
-    end=$(($(date +%s) + LIMIT + 1))
-    while :; do
-        if "$@"; then
-            return 0
-        fi
-        if [ "$(date +%s)" -ge "$end" ]; then
-            return 1
-        fi
-        sleep 0.05
-    done
-}
-shows() { screen | grep -Eq -- "$1"; }
 exited() { [ -s "$DIR/exit" ]; }
 
 cp "$SRC" "$DIR/config.yaml" || exit 1

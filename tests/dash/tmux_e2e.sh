@@ -7,54 +7,10 @@
 # with timeouts, no fixed sleeps.
 #   usage: tmux_e2e.sh QUADTETHER CONFIG_YAML
 set -u
-BIN=$1
-SRC=$2
-# the pane's shell starts in a temporary folder: absolute paths
-case $BIN in /*) ;; *) BIN=$(pwd)/$BIN ;; esac
-case $SRC in /*) ;; *) SRC=$(pwd)/$SRC ;; esac
-
-if ! command -v tmux >/dev/null 2>&1; then
-    echo "skip: tmux is not installed"
-    exit 77
-fi
-
-DIR=$(mktemp -d "${TMPDIR:-/tmp}/qt-dash-XXXXXX") || exit 1
-SOCK="$DIR/tmux.sock"
-# a private tmux server: nothing of the user's tmux is touched
-t() { tmux -S "$SOCK" -f /dev/null "$@"; }
-cleanup() {
-    t kill-server >/dev/null 2>&1
-    rm -rf "$DIR"
-}
-trap cleanup EXIT
-trap 'exit 1' INT TERM HUP
-
-screen() { t capture-pane -p -t qt; }
-fail() {
-    echo "FAIL: $*"
-    echo "--- screen ---"
-    screen
-    echo "--------------"
-    exit 1
-}
-ok() { echo "ok   $*"; }
-
-# true once the command "$@" succeeds, polling every 50 ms for at most $LIMIT seconds
-LIMIT=5
-poll() {
-    end=$(($(date +%s) + LIMIT + 1))
-    while :; do
-        if "$@"; then
-            return 0
-        fi
-        if [ "$(date +%s)" -ge "$end" ]; then
-            return 1
-        fi
-        sleep 0.05
-    done
-}
-shows() { screen | grep -Eq -- "$1"; }
-lacks() { ! screen | grep -Eq -- "$1"; }
+PANE=qt
+TMP_PREFIX=qt-dash
+# shellcheck source=tmux_lib.sh
+. "$(dirname "$0")/tmux_lib.sh"
 
 # the shipped config set to hover: the reference equal to the initial state (x 0, z 5, l 1)
 sed -e '/^reference:/,/^$/ s/^\(  x:\) *[-0-9.]*/\1 0.0/' \
