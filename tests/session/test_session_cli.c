@@ -15,6 +15,15 @@
 static char dir[128];
 static char cfg_path[256], scn_path[256], sess_path[256];
 
+static int overwrite(const char *path, const char *text) {
+    FILE *f = fopen(path, "w");
+    if (f == NULL) {
+        return -1;
+    }
+    fputs(text, f);
+    return fclose(f);
+}
+
 // a folder with the shipped config and an overlay in it
 static int make_files(const char *overlay) {
     snprintf(dir, sizeof dir, "/tmp/qt-test-sesscli-%ld", (long)getpid());
@@ -26,27 +35,13 @@ static int make_files(const char *overlay) {
     if (system(cmd) != 0) {
         return -1;
     }
-    FILE *f = fopen(scn_path, "w");
-    if (f == NULL) {
-        return -1;
-    }
-    fputs(overlay, f);
-    return fclose(f);
+    return overwrite(scn_path, overlay);
 }
 
 static void remove_files(void) {
     char cmd[256];
     snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
     (void)!system(cmd);
-}
-
-static int overwrite(const char *path, const char *text) {
-    FILE *f = fopen(path, "w");
-    if (f == NULL) {
-        return -1;
-    }
-    fputs(text, f);
-    return fclose(f);
 }
 
 static void test_header_embeds_what_was_loaded(void) {
