@@ -1211,15 +1211,35 @@ static int load_text(Config *cfg, const char *name, const char *text, size_t len
     return rc;
 }
 
-static int load_into(Config *cfg, const char *path, int file_index, char *err, size_t errsz) {
+// read path over cfg as file file_index; its bytes go to keep (when not NULL) once it loaded
+static int load_into(Config *cfg, const char *path, int file_index, CfgSources *keep, char *err,
+                     size_t errsz) {
     size_t len = 0;
     char *text = cfg_read_all(path, &len, err, errsz);
     if (text == NULL) {
         return -1;
     }
     int rc = load_text(cfg, path, text, len, file_index, err, errsz);
+    if (rc == 0 && keep != NULL) {
+        if (keep->n == CFG_FILES_MAX) {
+            free(text);
+            return cfg_errf(err, errsz, "%s: too many files (at most %d)", path, CFG_FILES_MAX);
+        }
+        CfgText *t = &keep->file[keep->n++];
+        snprintf(t->path, sizeof t->path, "%s", path); // (file_slot checked its length)
+        t->text = text;
+        t->len = len;
+        return 0;
+    }
     free(text);
     return rc;
+}
+
+void cfg_sources_free(CfgSources *src) {
+    for (int i = 0; i < src->n; i++) {
+        free(src->file[i].text);
+    }
+    memset(src, 0, sizeof *src);
 }
 
 // the index path gets among cfg->files as the config file (scenario false) or the next
@@ -1249,14 +1269,21 @@ static int file_slot(Config *cfg, const char *path, bool scenario, char *err, si
     return cfg->nfiles++;
 }
 
+int cfg_load_keep(Config *cfg, const char *path, bool scenario, CfgSources *keep, char *err,
+                  size_t errsz) {
+    int slot = file_slot(cfg, path, scenario, err, errsz);
+    if (slot == 0 && keep != NULL) {
+        cfg_sources_free(keep); // a config file starts the list afresh, as it does cfg->files
+    }
+    return slot < 0 ? -1 : load_into(cfg, path, slot, keep, err, errsz);
+}
+
 int cfg_load(Config *cfg, const char *path, char *err, size_t errsz) {
-    int slot = file_slot(cfg, path, false, err, errsz);
-    return slot < 0 ? -1 : load_into(cfg, path, slot, err, errsz);
+    return cfg_load_keep(cfg, path, false, NULL, err, errsz);
 }
 
 int cfg_load_scenario(Config *cfg, const char *path, char *err, size_t errsz) {
-    int slot = file_slot(cfg, path, true, err, errsz);
-    return slot < 0 ? -1 : load_into(cfg, path, slot, err, errsz);
+    return cfg_load_keep(cfg, path, true, NULL, err, errsz);
 }
 
 int cfg_load_text(Config *cfg, const char *path, bool scenario, const char *text, size_t len,
@@ -1752,22 +1779,25 @@ static const struct {
     {needs_rows, load_rows},
 };
 
-// controller.shield: the fallback's gains not given are the cascade's (controller.pid), each
-// pair of limits in order, and the look-ahead's step fits the controller period
+// controller.shield: the fallback's gains not given are the cascade's (controller.pid), and
+// follow the gains in force during the run (ShieldDef.own), each pair of limits in order, and
+// the look-ahead's step fits the controller period
 static int shield_finish(Config *cfg, char *err, size_t errsz) {
     SimDef *d = &cfg->sim;
-    static const char *const field[] = {"kp", "ki", "kd", "out_min", "out_max", "tf"};
-    static const size_t at[] = {offsetof(PidGains, kp),      offsetof(PidGains, ki),
-                                offsetof(PidGains, kd),      offsetof(PidGains, out_min),
-                                offsetof(PidGains, out_max), offsetof(PidGains, tf)};
+    static const char *const field[SHIELD_GAIN_FIELDS] = {"kp",      "ki",      "kd",
+                                                          "out_min", "out_max", "tf"};
     for (int l = 0; l < LOOP_COUNT; l++) {
-        for (size_t f = 0; f < sizeof field / sizeof field[0]; f++) {
+        d->shield.own[l] = 0;
+        for (int f = 0; f < SHIELD_GAIN_FIELDS; f++) {
             char path[80];
             snprintf(path, sizeof path, "controller.shield.fallback_gains.%s.%s", loop_names[l],
                      field[f]);
+            size_t at = shield_gain_field[f];
             if (from_default(cfg, path)) {
-                memcpy((char *)&d->shield.gains[l] + at[f], (const char *)&d->gains[l] + at[f],
+                memcpy((char *)&d->shield.gains[l] + at, (const char *)&d->gains[l] + at,
                        sizeof(double));
+            } else {
+                d->shield.own[l] |= 1u << f;
             }
         }
         if (!(d->shield.gains[l].out_min < d->shield.gains[l].out_max)) {
@@ -1804,6 +1834,10 @@ int cfg_finish(Config *cfg, char *err, size_t errsz) {
     }
     if (from_default(cfg, "sim.control_dt")) {
         d->control_dt = d->dt;
+    }
+    // a campaign's seed is sim.seed unless given (so the effective config writes the one used)
+    if (from_default(cfg, "campaign.seed")) {
+        cfg->campaign_seed = d->seed;
     }
     if (!(p->length_min < p->length_max)) {
         return key_err(cfg, K("winch.length_max"), err, errsz,
@@ -2431,6 +2465,30 @@ static void put_value(FILE *f, const Config *cfg, const Key *k, int depth) {
 }
 
 // the keys below prefix ("" for all) as nested mappings, in the order of the schema table
+// keys the effective config holds only when given: their default is not a value but what is
+// in force during the run (the fallback's gains follow the cascade's as they are tuned)
+static const char *const given_only[] = {"controller.shield.fallback_gains.", NULL};
+
+// key i goes into the effective config
+static bool written(const Config *cfg, int i) {
+    for (int j = 0; given_only[j]; j++) {
+        if (strncmp(keys[i].path, given_only[j], strlen(given_only[j])) == 0) {
+            return cfg->origin[i].src != CFG_SRC_DEFAULT;
+        }
+    }
+    return true;
+}
+
+// some key under prefix (a section's "a.b.") goes into the effective config
+static bool section_written(const Config *cfg, const char *prefix) {
+    for (int i = 0; i < KEY_COUNT; i++) {
+        if (strncmp(keys[i].path, prefix, strlen(prefix)) == 0 && written(cfg, i)) {
+            return true;
+        }
+    }
+    return false;
+}
+
 static void put_level(FILE *f, const Config *cfg, const char *prefix, int depth) {
     size_t pl = strlen(prefix);
     for (int i = 0; i < KEY_COUNT; i++) {
@@ -2449,14 +2507,16 @@ static void put_level(FILE *f, const Config *cfg, const char *prefix, int depth)
         if (seen) {
             continue;
         }
-        fprintf(f, "%*s%.*s:", 2 * depth, "", (int)cl, rest);
-        if (rest[cl] == '\0') {
+        if (rest[cl] == '\0' && written(cfg, i)) {
+            fprintf(f, "%*s%.*s:", 2 * depth, "", (int)cl, rest);
             put_value(f, cfg, &keys[i], depth);
-        } else {
+        } else if (rest[cl] != '\0') {
             char sub[256];
             snprintf(sub, sizeof sub, "%s%.*s.", prefix, (int)cl, rest);
-            fputc('\n', f);
-            put_level(f, cfg, sub, depth + 1);
+            if (section_written(cfg, sub)) {
+                fprintf(f, "%*s%.*s:\n", 2 * depth, "", (int)cl, rest);
+                put_level(f, cfg, sub, depth + 1);
+            }
         }
     }
 }
