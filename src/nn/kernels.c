@@ -338,6 +338,156 @@ void nnk_eval(const void *p, const double *x, double *y, double *scratch) {
     eval_avx2(p, x, y, scratch);
 }
 
+// --- many rows at once ------------------------------------------------------------------
+// A dense step over a block of rows gives each row exactly the sums dense() gives it alone:
+// the same blocks of output vectors, the same nu partial sums per output over i = u mod nu,
+// the same FMAs in the same order, the same activation. What changes is only which sums are
+// in flight together: a micro-kernel keeps R rows x V output vectors x nu partial sums (at
+// most 12 accumulators), so one weight vector loaded serves R rows and one broadcast input
+// serves V vectors.
+
+// rows r0.. r0+R-1 (x: their inputs, ldx apart; y: their outputs, ldy apart), output vectors
+// v0..v0+V-1 of the block starting at vector vb with nb vectors (weights w, its blocked copy)
+NNK_INLINE void dense_micro(const NnkOp *op, const double *w, const double *x, size_t ldx,
+                            double *y, size_t ldy, int vb, int nb, int v0, const int R, const int V,
+                            const int nu) {
+    __m256d acc[12];
+    size_t stride = (size_t)(4 * nb);
+    const double *b = op->b + 4 * (vb + v0);
+    for (int r = 0; r < R; r++) {
+        for (int v = 0; v < V; v++) {
+            acc[(r * V + v) * nu] = _mm256_loadu_pd(b + 4 * v);
+            for (int u = 1; u < nu; u++) {
+                acc[(r * V + v) * nu + u] = _mm256_setzero_pd();
+            }
+        }
+    }
+    const double *wv0 = w + 4 * v0;
+    int n = op->n_in, i = 0;
+    for (; i + nu <= n; i += nu) {
+        for (int u = 0; u < nu; u++) {
+            const double *wi = wv0 + (size_t)(i + u) * stride;
+            __m256d wv[2];
+            for (int v = 0; v < V; v++) {
+                wv[v] = _mm256_load_pd(wi + 4 * v);
+            }
+            for (int r = 0; r < R; r++) {
+                __m256d xi = _mm256_broadcast_sd(x + (size_t)r * ldx + i + u);
+                for (int v = 0; v < V; v++) {
+                    int k = (r * V + v) * nu + u;
+                    acc[k] = _mm256_fmadd_pd(wv[v], xi, acc[k]);
+                }
+            }
+        }
+    }
+    for (; i < n; i++) {
+        const double *wi = wv0 + (size_t)i * stride;
+        for (int r = 0; r < R; r++) {
+            __m256d xi = _mm256_broadcast_sd(x + (size_t)r * ldx + i);
+            for (int v = 0; v < V; v++) {
+                int k = (r * V + v) * nu;
+                acc[k] = _mm256_fmadd_pd(_mm256_load_pd(wi + 4 * v), xi, acc[k]);
+            }
+        }
+    }
+    for (int r = 0; r < R; r++) {
+        for (int v = 0; v < V; v++) {
+            int k = (r * V + v) * nu;
+            for (int u = 1; u < nu; u++) {
+                acc[k] = _mm256_add_pd(acc[k], acc[k + u]);
+            }
+            int o = 4 * (vb + v0 + v);
+            store_n(y + (size_t)r * ldy + o, activate(op->act, op->alpha, acc[k]), op->n_out - o);
+        }
+    }
+}
+
+// one block of nb output vectors (nu partial sums) over rows 0..rows-1: R rows by V vectors,
+// the rows left over one at a time, a last odd vector alone
+NNK_INLINE void dense_rows_block(const NnkOp *op, const double *w, const double *x, double *y,
+                                 size_t rows, int vb, int nb, const int R, const int V,
+                                 const int nu) {
+    size_t ldx = (size_t)op->n_in, ldy = (size_t)op->n_out;
+    for (int v0 = 0; v0 < nb; v0 += V) {
+        size_t r = 0;
+        if (v0 + V <= nb) {
+            for (; r + (size_t)R <= rows; r += (size_t)R) {
+                dense_micro(op, w, x + r * ldx, ldx, y + r * ldy, ldy, vb, nb, v0, R, V, nu);
+            }
+            for (; r < rows; r++) {
+                dense_micro(op, w, x + r * ldx, ldx, y + r * ldy, ldy, vb, nb, v0, 1, V, nu);
+            }
+        } else {
+            for (; r + (size_t)R <= rows; r += (size_t)R) {
+                dense_micro(op, w, x + r * ldx, ldx, y + r * ldy, ldy, vb, nb, v0, R, 1, nu);
+            }
+            for (; r < rows; r++) {
+                dense_micro(op, w, x + r * ldx, ldx, y + r * ldy, ldy, vb, nb, v0, 1, 1, nu);
+            }
+        }
+    }
+}
+
+// y = act(W x + b) for rows rows of x (n_in apart) into y (n_out apart), in dense()'s blocks
+NNK_AVX2 static void dense_rows(const NnkOp *op, size_t rows, const double *x, double *y) {
+    int nv = (op->n_out + 3) / 4;
+    for (int vb = 0; vb < nv; vb += NNK_BLOCK) {
+        const double *w = op->w + (size_t)4 * (size_t)vb * (size_t)op->n_in;
+        int nb = nv - vb < NNK_BLOCK ? nv - vb : NNK_BLOCK;
+        switch (nb) {
+        case 1:
+            dense_rows_block(op, w, x, y, rows, vb, 1, 1, 1, 8);
+            break;
+        case 2:
+            dense_rows_block(op, w, x, y, rows, vb, 2, 2, 1, 6);
+            break;
+        case 3:
+            dense_rows_block(op, w, x, y, rows, vb, 3, 3, 1, 4);
+            break;
+        case 4:
+            dense_rows_block(op, w, x, y, rows, vb, 4, 2, 2, 3);
+            break;
+        case 5:
+            dense_rows_block(op, w, x, y, rows, vb, 5, 3, 2, 2);
+            break;
+        default:
+            dense_rows_block(op, w, x, y, rows, vb, 6, 3, 2, 2);
+            break;
+        }
+    }
+}
+
+NNK_AVX2 static void eval_rows_avx2(const NnkPacked *p, size_t n, const double *x, double *y,
+                                    double *scratch) {
+    size_t nin = (size_t)p->op[0].n_in, nout = (size_t)p->op[p->nops - 1].n_out;
+    size_t width = 0;
+    for (int k = 0; k < p->nops; k++) {
+        width = (size_t)p->op[k].n_out > width ? (size_t)p->op[k].n_out : width;
+    }
+    for (size_t r0 = 0; r0 < n; r0 += NN_BATCH_ROWS) {
+        size_t rows = n - r0 < NN_BATCH_ROWS ? n - r0 : NN_BATCH_ROWS;
+        const double *in = x + r0 * nin;
+        size_t chunk = n < NN_BATCH_ROWS ? n : NN_BATCH_ROWS;
+        double *buf[2] = {scratch, scratch + chunk * width};
+        for (int k = 0; k < p->nops; k++) {
+            const NnkOp *op = &p->op[k];
+            double *out = k == p->nops - 1 ? y + r0 * nout : buf[k & 1];
+            if (op->kind == NN_DENSE) {
+                dense_rows(op, rows, in, out);
+            } else {
+                for (size_t r = 0; r < rows; r++) {
+                    elementwise(op, in + r * (size_t)op->n_in, out + r * (size_t)op->n_out);
+                }
+            }
+            in = out;
+        }
+    }
+}
+
+void nnk_eval_rows(const void *p, size_t n, const double *x, double *y, double *scratch) {
+    eval_rows_avx2(p, n, x, y, scratch);
+}
+
 #else
 
 void *nnk_pack(const Net *net, bool *oom) {
@@ -348,6 +498,10 @@ void *nnk_pack(const Net *net, bool *oom) {
 
 void nnk_eval(const void *p, const double *x, double *y, double *scratch) {
     (void)p, (void)x, (void)y, (void)scratch;
+}
+
+void nnk_eval_rows(const void *p, size_t n, const double *x, double *y, double *scratch) {
+    (void)p, (void)n, (void)x, (void)y, (void)scratch;
 }
 
 #endif

@@ -21,3 +21,7 @@ void *nnk_pack(const Net *net, bool *oom);
 // evaluate with the packed form p of a finalized Net (x: the inputs, y: the outputs, scratch:
 // NN_SCRATCH_MAX doubles); no allocation, any thread
 void nnk_eval(const void *p, const double *x, double *y, double *scratch);
+
+// the same for n rows: x holds n rows of n_in inputs, y receives n rows of n_out outputs,
+// each row exactly what nnk_eval gives it; scratch: nn_batch_scratch_doubles(net, n) doubles
+void nnk_eval_rows(const void *p, size_t n, const double *x, double *y, double *scratch);

@@ -226,6 +226,71 @@ void nn_eval(const Net *net, const double *x, double *y, double *scratch) {
     }
 }
 
+// --- many rows at once -------------------------------------------------------------------
+
+size_t nn_batch_scratch_doubles(const Net *net, size_t n) {
+    size_t chunk = n < NN_BATCH_ROWS ? n : NN_BATCH_ROWS;
+    return 2 * chunk * (size_t)net->width;
+}
+
+// a dense layer over rows rows of x (n_in apart) into y (n_out apart): four rows at a time,
+// each row's sums in layer_portable's order (bias first, then input by input)
+static void dense_rows_portable(const NnLayer *l, size_t rows, const double *x, double *y) {
+    size_t ni = (size_t)l->n_in, no = (size_t)l->n_out, r = 0;
+    for (; r + 4 <= rows; r += 4) {
+        const double *x0 = x + r * ni, *x1 = x0 + ni, *x2 = x1 + ni, *x3 = x2 + ni;
+        double *y0 = y + r * no;
+        for (size_t o = 0; o < no; o++) {
+            const double *w = l->w + o * ni;
+            double b = l->b != NULL ? l->b[o] : 0.0;
+            double s0 = b, s1 = b, s2 = b, s3 = b;
+            for (size_t i = 0; i < ni; i++) {
+                s0 += w[i] * x0[i];
+                s1 += w[i] * x1[i];
+                s2 += w[i] * x2[i];
+                s3 += w[i] * x3[i];
+            }
+            y0[o] = s0;
+            y0[no + o] = s1;
+            y0[2 * no + o] = s2;
+            y0[3 * no + o] = s3;
+        }
+    }
+    for (; r < rows; r++) {
+        layer_portable(l, x + r * ni, y + r * no);
+    }
+}
+
+void nn_eval_batch_portable(const Net *net, size_t n, const double *x, double *y, double *scratch) {
+    size_t nin = (size_t)net->n_in, nout = (size_t)net->n_out;
+    size_t chunk = n < NN_BATCH_ROWS ? n : NN_BATCH_ROWS;
+    for (size_t r0 = 0; r0 < n; r0 += NN_BATCH_ROWS) {
+        size_t rows = n - r0 < NN_BATCH_ROWS ? n - r0 : NN_BATCH_ROWS;
+        const double *in = x + r0 * nin;
+        double *buf[2] = {scratch, scratch + chunk * (size_t)net->width};
+        for (int k = 0; k < net->nlayers; k++) {
+            const NnLayer *l = &net->layers[k];
+            double *out = k == net->nlayers - 1 ? y + r0 * nout : buf[k & 1];
+            if (l->kind == NN_DENSE) {
+                dense_rows_portable(l, rows, in, out);
+            } else {
+                for (size_t r = 0; r < rows; r++) {
+                    layer_portable(l, in + r * (size_t)l->n_in, out + r * (size_t)l->n_out);
+                }
+            }
+            in = out;
+        }
+    }
+}
+
+void nn_eval_batch(const Net *net, size_t n, const double *x, double *y, double *scratch) {
+    if (net->packed != NULL) {
+        nnk_eval_rows(net->packed, n, x, y, scratch);
+    } else {
+        nn_eval_batch_portable(net, n, x, y, scratch);
+    }
+}
+
 const char *nn_kernel_name(void) {
     return nnk_name();
 }

@@ -69,5 +69,23 @@ void nn_eval(const Net *net, const double *x, double *y, double *scratch);
 // the same with the portable kernels only (the reference the vector kernels are tested against)
 void nn_eval_portable(const Net *net, const double *x, double *y, double *scratch);
 
+// rows a batch evaluation takes through the whole network at a time (its scratch holds two
+// layers of this many rows, so they stay in the cache)
+#define NN_BATCH_ROWS 64
+
+// doubles of scratch nn_eval_batch needs for n rows of net (any alignment)
+size_t nn_batch_scratch_doubles(const Net *net, size_t n);
+
+// evaluate a finalized net on n rows at once: x holds n rows of net->n_in inputs (row-major),
+// y receives n rows of net->n_out outputs; scratch holds nn_batch_scratch_doubles(net, n)
+// doubles; x, y and scratch do not overlap. One matrix product per dense layer over each block
+// of NN_BATCH_ROWS rows, then its activation over the block. Row r of y is bit for bit what
+// nn_eval gives for row r of x (the same kernels, sums in the same order, the same activation
+// functions). No allocation; any thread.
+void nn_eval_batch(const Net *net, size_t n, const double *x, double *y, double *scratch);
+
+// the same with the portable kernels only: row r bit for bit what nn_eval_portable gives
+void nn_eval_batch_portable(const Net *net, size_t n, const double *x, double *y, double *scratch);
+
 // the kernels nn_eval uses on this machine: "avx2-fma" or "portable"
 const char *nn_kernel_name(void);

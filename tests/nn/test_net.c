@@ -474,6 +474,75 @@ static void test_widest(void) {
     nn_free(net);
 }
 
+// nn_eval_batch over n rows against nn_eval row by row, and the portable pair likewise: equal
+// bit for bit, nothing written past y or the scratch, x unchanged. Returns false on a mismatch.
+static bool batch_matches(const Net *net, size_t n, const double *x) {
+    size_t ni = (size_t)net->n_in, no = (size_t)net->n_out;
+    size_t ns = nn_batch_scratch_doubles(net, n);
+    double *xs = malloc(n * ni * sizeof *xs), *y = malloc((n * no + 1) * sizeof *y);
+    double *s = malloc((ns + 1) * sizeof *s), row[NN_WIDTH_MAX];
+    bool ok = xs != NULL && y != NULL && s != NULL;
+    for (int path = 0; ok && path < 2; path++) {
+        memcpy(xs, x, n * ni * sizeof *xs);
+        y[n * no] = s[ns] = SENTINEL;
+        (path == 0 ? nn_eval_batch : nn_eval_batch_portable)(net, n, xs, y, s);
+        ok = y[n * no] == SENTINEL && s[ns] == SENTINEL && memcmp(xs, x, n * ni * sizeof *xs) == 0;
+        for (size_t r = 0; ok && r < n; r++) {
+            (path == 0 ? nn_eval : nn_eval_portable)(net, x + r * ni, row, scratch);
+            if (memcmp(row, y + r * no, no * sizeof *row) != 0) {
+                fprintf(stderr, "  %s: row %zu of %zu differs\n",
+                        path == 0 ? "nn_eval_batch" : "nn_eval_batch_portable", r, n);
+                ok = false;
+            }
+        }
+    }
+    free(xs);
+    free(y);
+    free(s);
+    return ok;
+}
+
+static void test_batch(void) {
+    // random chains as test_random_nets', over row counts around the micro-kernels' 1 to 3
+    // rows and the NN_BATCH_ROWS blocks: every row bit for bit its single evaluation
+    static const size_t counts[] = {1, 2, 3, 4, 5, 7, 37, NN_BATCH_ROWS, NN_BATCH_ROWS + 1, 131};
+    size_t nc = sizeof counts / sizeof *counts;
+    double *x = malloc(131 * 70 * sizeof *x);
+    ENSURE(x != NULL);
+    rng_state = 0x13198a2e03707344u;
+    for (int trial = 0; trial < 120; trial++) {
+        NnLayerKind kinds[8];
+        int n = 1 + (int)uniform(0, 8);
+        for (int k = 0; k < n; k++) {
+            kinds[k] = uniform(0, 1) < 0.5 ? NN_DENSE : (NnLayerKind)(int)uniform(0, 7);
+        }
+        int n_in = 1 + (int)uniform(0, 70), width = 1 + (int)uniform(0, 70);
+        int n_out = 1 + (int)uniform(0, 12);
+        Net *net = random_net(n_in, kinds, n, width, n_out);
+        ENSURE(net != NULL);
+        size_t rows = counts[trial % nc];
+        random_input(x, (int)rows * n_in, 3.0);
+        bool ok = batch_matches(net, rows, x);
+        nn_free(net);
+        if (!ok) {
+            free(x);
+        }
+        ENSURE(ok);
+    }
+    // the bench's shape, 10-64-64-5 tanh, on every count
+    NnLayerKind mlp[] = {NN_DENSE, NN_TANH, NN_DENSE, NN_TANH, NN_DENSE};
+    Net *net = random_net(10, mlp, 5, 64, 5);
+    ENSURE(net != NULL);
+    bool ok = true;
+    for (size_t c = 0; c < nc; c++) {
+        random_input(x, (int)counts[c] * 10, 2.0);
+        ok = ok && batch_matches(net, counts[c], x);
+    }
+    nn_free(net);
+    free(x);
+    ENSURE(ok);
+}
+
 // threads evaluating one net at once each get the single-thread answer
 typedef struct {
     const Net *net;
@@ -531,6 +600,7 @@ static const TestCase cases[] = {
     {"random_nets", test_random_nets},
     {"widest", test_widest},
     {"threads", test_threads},
+    {"batch", test_batch},
     {0},
 };
 
