@@ -56,7 +56,7 @@ declare -A sees=(
 # module: the system headers it may include beyond C11
 declare -A sys=(
     [core]='immintrin.h'
-    [nn]="$posix immintrin.h cpuid.h sleef.h protobuf-c/protobuf-c.h nettle/sha2.h"
+    [nn]="$posix immintrin.h cpuid.h sleef.h protobuf-c/protobuf-c.h nettle/sha2.h cblas.h"
     [io]="$posix"
     [config]="$posix yaml.h"
     [sim]="$posix"

@@ -488,6 +488,25 @@ void nnk_eval_rows(const void *p, size_t n, const double *x, double *y, double *
     eval_rows_avx2(p, n, x, y, scratch);
 }
 
+NNK_AVX2 static void elementwise_rows(const NnLayer *l, size_t rows, const double *x, double *y) {
+    NnkOp op = {.kind = l->kind,
+                .act = NN_DENSE,
+                .n_in = l->n_in,
+                .n_out = l->n_out,
+                .alpha = l->alpha,
+                .b = l->b,
+                .a = l->a,
+                .lo = l->lo,
+                .hi = l->hi};
+    for (size_t r = 0; r < rows; r++) {
+        elementwise(&op, x + r * (size_t)l->n_in, y + r * (size_t)l->n_out);
+    }
+}
+
+void nnk_elementwise_rows(const NnLayer *l, size_t rows, const double *x, double *y) {
+    elementwise_rows(l, rows, x, y);
+}
+
 #else
 
 void *nnk_pack(const Net *net, bool *oom) {
@@ -502,6 +521,10 @@ void nnk_eval(const void *p, const double *x, double *y, double *scratch) {
 
 void nnk_eval_rows(const void *p, size_t n, const double *x, double *y, double *scratch) {
     (void)p, (void)n, (void)x, (void)y, (void)scratch;
+}
+
+void nnk_elementwise_rows(const NnLayer *l, size_t rows, const double *x, double *y) {
+    (void)l, (void)rows, (void)x, (void)y;
 }
 
 #endif

@@ -25,3 +25,10 @@ void nnk_eval(const void *p, const double *x, double *y, double *scratch);
 // the same for n rows: x holds n rows of n_in inputs, y receives n rows of n_out outputs,
 // each row exactly what nnk_eval gives it; scratch: nn_batch_scratch_doubles(net, n) doubles
 void nnk_eval_rows(const void *p, size_t n, const double *x, double *y, double *scratch);
+
+// element-wise layer l (not NN_DENSE) over rows rows of x into y, with the kernels nn_eval
+// uses on this machine: each row exactly what nn_eval's step gives it
+void nn_layer_rows(const NnLayer *l, size_t rows, const double *x, double *y);
+
+// the vector kernels' element-wise step on rows rows (after nnk_vector())
+void nnk_elementwise_rows(const NnLayer *l, size_t rows, const double *x, double *y);

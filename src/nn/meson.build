@@ -13,6 +13,25 @@ nn_eval_lib = static_library('qtnneval', 'net.c', 'kernels.c',
 nn_eval_dep = declare_dependency(link_with: nn_eval_lib, include_directories: inc,
   dependencies: [m_dep, sleef_dep])
 
+# the batch evaluator through OpenBLAS (blas.h): its own library, linked by the benchmark and
+# the tests only, since loading OpenBLAS starts its thread pool in the program
+blas_dep = dependency('openblas', required: false)
+if not blas_dep.found() and not get_option('blas').disabled()
+  blas_dep = cc.find_library('openblas', required: get_option('blas'), has_headers: ['cblas.h'])
+endif
+have_blas = not get_option('blas').disabled() and blas_dep.found()
+if have_blas
+  nn_blas_lib = static_library('qtnnblas', 'blas.c',
+    include_directories: inc,
+    dependencies: [nn_eval_dep, blas_dep, thread_dep],
+  )
+  nn_blas_dep = declare_dependency(link_with: nn_blas_lib, include_directories: inc,
+    compile_args: '-DQT_HAVE_BLAS=1', dependencies: [nn_eval_dep, blas_dep, thread_dep])
+else
+  nn_blas_dep = nn_eval_dep
+endif
+summary({'blas (OpenBLAS batch evaluator)': have_blas}, section: 'features')
+
 # the loaders (load.h): ONNX through protobuf-c, its C code generated here from the onnx.proto
 # Debian ships (libonnx-dev); .nnet text; the SHA-256 of a file by nettle. All or nothing:
 # without any of them the loader library is not built (have_nn false).

@@ -283,6 +283,16 @@ void nn_eval_batch_portable(const Net *net, size_t n, const double *x, double *y
     }
 }
 
+void nn_layer_rows(const NnLayer *l, size_t rows, const double *x, double *y) {
+    if (nnk_vector()) {
+        nnk_elementwise_rows(l, rows, x, y);
+        return;
+    }
+    for (size_t r = 0; r < rows; r++) {
+        layer_portable(l, x + r * (size_t)l->n_in, y + r * (size_t)l->n_out);
+    }
+}
+
 void nn_eval_batch(const Net *net, size_t n, const double *x, double *y, double *scratch) {
     if (net->packed != NULL) {
         nnk_eval_rows(net->packed, n, x, y, scratch);

@@ -2,14 +2,14 @@
 # out on paper (suite 'nn'), and its benchmark (meson test --benchmark, or run bench_net)
 test_net = executable('test_net', 'test_net.c',
   include_directories: inc,
-  dependencies: [nn_eval_dep, thread_dep],
+  dependencies: [nn_eval_dep, nn_blas_dep, thread_dep],
 )
 test('net', test_net, suite: 'nn', timeout: 60)
 
 bench_net = executable('bench_net', 'bench_net.c',
   include_directories: inc,
   c_args: core_opt,
-  dependencies: [nn_eval_dep],
+  dependencies: [nn_eval_dep, nn_blas_dep],
 )
 benchmark('nn_eval', bench_net, timeout: 120)
 
@@ -27,7 +27,7 @@ if have_nn
   test_parity = executable('test_parity', 'test_parity.c',
     include_directories: inc,
     c_args: test_args,
-    dependencies: [nn_load_dep],
+    dependencies: [nn_load_dep, nn_blas_dep],
   )
   test('nn_parity', test_parity, suite: 'nn')
 endif

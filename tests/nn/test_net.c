@@ -10,6 +10,9 @@
 
 #include "../harness.h"
 #include "nn/net.h"
+#if defined(QT_HAVE_BLAS)
+#include "nn/blas.h"
+#endif
 
 // a value no kernel writes, to see that nothing lands past the outputs
 #define SENTINEL 12345.678
@@ -543,6 +546,57 @@ static void test_batch(void) {
     ENSURE(ok);
 }
 
+static void test_batch_blas(void) {
+#if defined(QT_HAVE_BLAS)
+    // OpenBLAS's sums in its own order: every row within 1e-12 of max(1, |y|) of nn_eval's,
+    // nothing written past y or the scratch, x unchanged
+    fprintf(stderr, "  %s\n", nn_blas_name());
+    double worst = 0.0;
+    rng_state = 0xa4093822299f31d0u;
+    for (int trial = 0; trial < 120; trial++) {
+        NnLayerKind kinds[8];
+        int n = 1 + (int)uniform(0, 8);
+        for (int k = 0; k < n; k++) {
+            kinds[k] = uniform(0, 1) < 0.5 ? NN_DENSE : (NnLayerKind)(int)uniform(0, 7);
+        }
+        int n_in = 1 + (int)uniform(0, 70), width = 1 + (int)uniform(0, 70);
+        int n_out = 1 + (int)uniform(0, 12);
+        Net *net = random_net(n_in, kinds, n, width, n_out);
+        ENSURE(net != NULL);
+        size_t rows = 1 + (size_t)uniform(0, 140), ni = (size_t)n_in, no = (size_t)net->n_out;
+        size_t ns = nn_blas_scratch_doubles(net, rows);
+        double *x = malloc(rows * ni * sizeof *x), *xs = malloc(rows * ni * sizeof *xs);
+        double *y = malloc((rows * no + 1) * sizeof *y), *s = malloc((ns + 1) * sizeof *s);
+        ENSURE(x != NULL && xs != NULL && y != NULL && s != NULL);
+        random_input(x, (int)(rows * ni), 3.0);
+        memcpy(xs, x, rows * ni * sizeof *x);
+        y[rows * no] = s[ns] = SENTINEL;
+        nn_eval_batch_blas(net, rows, xs, y, s);
+        bool ok = y[rows * no] == SENTINEL && s[ns] == SENTINEL &&
+                  memcmp(xs, x, rows * ni * sizeof *x) == 0;
+        double d = 0.0, row[NN_WIDTH_MAX];
+        for (size_t r = 0; r < rows; r++) {
+            nn_eval(net, x + r * ni, row, scratch);
+            for (size_t o = 0; o < no; o++) {
+                double e = fabs(y[r * no + o] - row[o]) / fmax(1.0, fabs(row[o]));
+                d = e <= d ? d : e; // NaN stays
+            }
+        }
+        worst = fmax(worst, d);
+        free(x);
+        free(xs);
+        free(y);
+        free(s);
+        nn_free(net);
+        ENSURE(ok);
+        ENSURE(d <= 1e-12);
+    }
+    fprintf(stderr, "  worst relative difference %.3g\n", worst);
+#else
+    SKIP("this build has no OpenBLAS (-Dblas)");
+#endif
+}
+
 // threads evaluating one net at once each get the single-thread answer
 typedef struct {
     const Net *net;
@@ -601,6 +655,7 @@ static const TestCase cases[] = {
     {"widest", test_widest},
     {"threads", test_threads},
     {"batch", test_batch},
+    {"batch_blas", test_batch_blas},
     {0},
 };
 
