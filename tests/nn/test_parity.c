@@ -16,6 +16,9 @@
 #include "../harness.h"
 #include "nn/load.h"
 #include "nn/net.h"
+#if defined(QT_HAVE_BLAS)
+#include "nn/blas.h"
+#endif
 
 // --- a strict reader for the parity CSVs -----------------------------------------------------
 
@@ -183,6 +186,60 @@ typedef struct {
 static double scratch[NN_SCRATCH_MAX];
 static double out_fast[NN_WIDTH_MAX], out_port[NN_WIDTH_MAX];
 
+// the CSV's inputs as one batch: nn_eval_batch (and the portable pair) give every row bit for
+// bit nn_eval's output; OpenBLAS within 1e-12 of max(1, |y|) of it and within tol64 of the
+// float64 reference. Returns false on a miss, after printing it.
+static bool check_batch(const Net *net, const Csv *c, double tol64, const char *base) {
+    size_t n = (size_t)c->nrows, ni = (size_t)net->n_in, no = (size_t)net->n_out;
+    size_t ns = nn_batch_scratch_doubles(net, n);
+#if defined(QT_HAVE_BLAS)
+    size_t nb = nn_blas_scratch_doubles(net, n);
+    ns = nb > ns ? nb : ns;
+#endif
+    double *x = malloc(n * ni * sizeof *x), *y = malloc(n * no * sizeof *y);
+    double *s = malloc(ns * sizeof *s);
+    bool ok = x != NULL && y != NULL && s != NULL;
+    for (size_t r = 0; ok && r < n; r++) {
+        memcpy(x + r * ni, c->v + r * (size_t)c->ncols, ni * sizeof *x);
+    }
+    for (int path = 0; ok && path < 2; path++) {
+        (path == 0 ? nn_eval_batch : nn_eval_batch_portable)(net, n, x, y, s);
+        for (size_t r = 0; ok && r < n; r++) {
+            (path == 0 ? nn_eval : nn_eval_portable)(net, x + r * ni, out_fast, scratch);
+            ok = memcmp(out_fast, y + r * no, no * sizeof *y) == 0;
+        }
+    }
+    if (!ok) {
+        fprintf(stderr, "  %s: a batch row differs from its single evaluation\n", base);
+    }
+#if defined(QT_HAVE_BLAS)
+    double eb = 0.0, e64 = 0.0;
+    if (ok) {
+        nn_eval_batch_blas(net, n, x, y, s);
+        for (size_t r = 0; r < n; r++) {
+            nn_eval(net, x + r * ni, out_fast, scratch);
+            for (size_t j = 0; j < no; j++) {
+                double v = y[r * no + j], d = fabs(v - out_fast[j]) / fmax(1.0, fabs(out_fast[j]));
+                eb = d <= eb ? eb : d;
+                if (c->ny64) {
+                    double want = c->v[r * (size_t)c->ncols + (size_t)(c->nx + c->ny) + j];
+                    d = fabs(v - want) / (1.0 + fabs(want));
+                    e64 = d <= e64 ? e64 : d;
+                }
+            }
+        }
+        fprintf(stderr, "  %s batched: OpenBLAS vs nn_eval %.3g, vs float64 %.3g\n", base, eb, e64);
+        ok = eb <= 1e-12 && e64 <= tol64;
+    }
+#else
+    (void)tol64;
+#endif
+    free(x);
+    free(y);
+    free(s);
+    return ok;
+}
+
 // load f, evaluate every row of its CSV both ways, ENSURE the bounds, print the errors
 static void check_file(const ParityFile *f) {
     if (f->format == NN_FORMAT_ONNX && !nn_have_onnx()) {
@@ -240,6 +297,7 @@ static void check_file(const ParityFile *f) {
             "vs float64 %.3g (relative to 1 + |y|), eval vs portable %.3g\n",
             base, nn_kernel_name(), c.nrows, c.ny ? "" : "(none) ", e32, e64, efp);
     bool has32 = c.ny > 0;
+    bool batch_ok = !ok || check_batch(net, &c, f->tol64, base);
     nn_free(net);
     csv_free(&c);
     ENSURE(ok);
@@ -247,6 +305,7 @@ static void check_file(const ParityFile *f) {
     ENSURE(e64 <= f->tol64);
     // the vector kernels against the portable ones (the bound)
     ENSURE(efp <= 1e-12);
+    ENSURE(batch_ok);
 }
 
 // torch's float32 outputs: float32 sums of float32 products of these widths differ from the
