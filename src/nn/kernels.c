@@ -354,9 +354,12 @@ NNK_INLINE void dense_micro(const NnkOp *op, const double *w, const double *x, s
     __m256d acc[12];
     size_t stride = (size_t)(4 * nb);
     const double *b = op->b + 4 * (vb + v0);
+#pragma GCC unroll 16
     for (int r = 0; r < R; r++) {
+#pragma GCC unroll 16
         for (int v = 0; v < V; v++) {
             acc[(r * V + v) * nu] = _mm256_loadu_pd(b + 4 * v);
+#pragma GCC unroll 16
             for (int u = 1; u < nu; u++) {
                 acc[(r * V + v) * nu + u] = _mm256_setzero_pd();
             }
@@ -365,14 +368,18 @@ NNK_INLINE void dense_micro(const NnkOp *op, const double *w, const double *x, s
     const double *wv0 = w + 4 * v0;
     int n = op->n_in, i = 0;
     for (; i + nu <= n; i += nu) {
+#pragma GCC unroll 16
         for (int u = 0; u < nu; u++) {
             const double *wi = wv0 + (size_t)(i + u) * stride;
             __m256d wv[2];
+#pragma GCC unroll 16
             for (int v = 0; v < V; v++) {
                 wv[v] = _mm256_load_pd(wi + 4 * v);
             }
+#pragma GCC unroll 16
             for (int r = 0; r < R; r++) {
                 __m256d xi = _mm256_broadcast_sd(x + (size_t)r * ldx + i + u);
+#pragma GCC unroll 16
                 for (int v = 0; v < V; v++) {
                     int k = (r * V + v) * nu + u;
                     acc[k] = _mm256_fmadd_pd(wv[v], xi, acc[k]);
@@ -382,17 +389,22 @@ NNK_INLINE void dense_micro(const NnkOp *op, const double *w, const double *x, s
     }
     for (; i < n; i++) {
         const double *wi = wv0 + (size_t)i * stride;
+#pragma GCC unroll 16
         for (int r = 0; r < R; r++) {
             __m256d xi = _mm256_broadcast_sd(x + (size_t)r * ldx + i);
+#pragma GCC unroll 16
             for (int v = 0; v < V; v++) {
                 int k = (r * V + v) * nu;
                 acc[k] = _mm256_fmadd_pd(_mm256_load_pd(wi + 4 * v), xi, acc[k]);
             }
         }
     }
+#pragma GCC unroll 16
     for (int r = 0; r < R; r++) {
+#pragma GCC unroll 16
         for (int v = 0; v < V; v++) {
             int k = (r * V + v) * nu;
+#pragma GCC unroll 16
             for (int u = 1; u < nu; u++) {
                 acc[k] = _mm256_add_pd(acc[k], acc[k + u]);
             }

@@ -8,10 +8,11 @@ test('net', test_net, suite: 'nn', timeout: 60)
 
 bench_net = executable('bench_net', 'bench_net.c',
   include_directories: inc,
-  c_args: core_opt,
-  dependencies: [nn_eval_dep, nn_blas_dep],
+  c_args: core_opt + (have_nn ? ['-DQT_HAVE_NN_LOAD=1'] : []),
+  dependencies: [have_nn ? nn_load_dep : nn_eval_dep, nn_blas_dep],
 )
-benchmark('nn_eval', bench_net, timeout: 120)
+benchmark('nn_eval', bench_net, timeout: 300,
+  args: have_nn ? ['20000', meson.project_source_root() / 'controllers' / 'mlp_bench.onnx'] : [])
 
 if have_nn
   # the loaders: ONNX and .nnet files into a Net (cases written by make_onnx_cases.py)
