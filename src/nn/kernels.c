@@ -319,9 +319,11 @@ NNK_AVX2 static void elementwise(const NnkOp *op, const double *x, double *y) {
     }
 }
 
-NNK_AVX2 static void eval_avx2(const NnkPacked *p, const double *x, double *y, double *scratch) {
+// one row through the chain, between the buffers b0 and b1
+NNK_AVX2 static void eval_one(const NnkPacked *p, const double *x, double *y, double *b0,
+                              double *b1) {
     const double *in = x;
-    double *buf[2] = {scratch, scratch + NN_WIDTH_MAX};
+    double *buf[2] = {b0, b1};
     for (int k = 0; k < p->nops; k++) {
         const NnkOp *op = &p->op[k];
         double *out = k == p->nops - 1 ? y : buf[k & 1];
@@ -335,7 +337,7 @@ NNK_AVX2 static void eval_avx2(const NnkPacked *p, const double *x, double *y, d
 }
 
 void nnk_eval(const void *p, const double *x, double *y, double *scratch) {
-    eval_avx2(p, x, y, scratch);
+    eval_one(p, x, y, scratch, scratch + NN_WIDTH_MAX);
 }
 
 // --- many rows at once ------------------------------------------------------------------
@@ -414,29 +416,24 @@ NNK_INLINE void dense_micro(const NnkOp *op, const double *w, const double *x, s
     }
 }
 
-// one block of nb output vectors (nu partial sums) over rows 0..rows-1: R rows by V vectors,
-// the rows left over one at a time, a last odd vector alone
+// one block of nb output vectors (nu partial sums) over rows 0..rows-1: R rows by V vectors
+// (a last odd vector alone), the rows left over one at a time by dense()'s own block
 NNK_INLINE void dense_rows_block(const NnkOp *op, const double *w, const double *x, double *y,
                                  size_t rows, int vb, int nb, const int R, const int V,
                                  const int nu) {
     size_t ldx = (size_t)op->n_in, ldy = (size_t)op->n_out;
+    size_t whole = rows / (size_t)R * (size_t)R;
     for (int v0 = 0; v0 < nb; v0 += V) {
-        size_t r = 0;
-        if (v0 + V <= nb) {
-            for (; r + (size_t)R <= rows; r += (size_t)R) {
+        for (size_t r = 0; r < whole; r += (size_t)R) {
+            if (v0 + V <= nb) {
                 dense_micro(op, w, x + r * ldx, ldx, y + r * ldy, ldy, vb, nb, v0, R, V, nu);
-            }
-            for (; r < rows; r++) {
-                dense_micro(op, w, x + r * ldx, ldx, y + r * ldy, ldy, vb, nb, v0, 1, V, nu);
-            }
-        } else {
-            for (; r + (size_t)R <= rows; r += (size_t)R) {
+            } else {
                 dense_micro(op, w, x + r * ldx, ldx, y + r * ldy, ldy, vb, nb, v0, R, 1, nu);
             }
-            for (; r < rows; r++) {
-                dense_micro(op, w, x + r * ldx, ldx, y + r * ldy, ldy, vb, nb, v0, 1, 1, nu);
-            }
         }
+    }
+    for (size_t r = whole; r < rows; r++) {
+        dense_block(op, w, x + r * ldx, y + r * ldy, vb, nb, nu);
     }
 }
 
@@ -480,6 +477,10 @@ NNK_AVX2 static void eval_rows_avx2(const NnkPacked *p, size_t n, const double *
         size_t rows = n - r0 < NN_BATCH_ROWS ? n - r0 : NN_BATCH_ROWS;
         const double *in = x + r0 * nin;
         size_t chunk = n < NN_BATCH_ROWS ? n : NN_BATCH_ROWS;
+        if (n == 1) {
+            eval_one(p, x, y, scratch, scratch + width); // no blocks to share
+            return;
+        }
         double *buf[2] = {scratch, scratch + chunk * width};
         for (int k = 0; k < p->nops; k++) {
             const NnkOp *op = &p->op[k];
