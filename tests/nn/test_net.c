@@ -429,20 +429,26 @@ static void test_widths(void) {
     }
 }
 
+// a random chain of 1 to 8 layers of any kind, widths 1 to 70, 1 to 12 outputs (from rng_state)
+static Net *random_chain(void) {
+    NnLayerKind kinds[8];
+    int n = 1 + (int)uniform(0, 8);
+    for (int k = 0; k < n; k++) {
+        kinds[k] = uniform(0, 1) < 0.5 ? NN_DENSE : (NnLayerKind)(int)uniform(0, 7);
+    }
+    int n_in = 1 + (int)uniform(0, 70), width = 1 + (int)uniform(0, 70);
+    int n_out = 1 + (int)uniform(0, 12);
+    return random_net(n_in, kinds, n, width, n_out);
+}
+
 static void test_random_nets(void) {
     // random chains of 1 to 8 layers, widths 1 to 70, fixed seed
     double x[NN_WIDTH_MAX];
     double worst = 0.0;
     rng_state = 0x243f6a8885a308d3u;
     for (int trial = 0; trial < 400; trial++) {
-        NnLayerKind kinds[8];
-        int n = 1 + (int)uniform(0, 8);
-        for (int k = 0; k < n; k++) {
-            kinds[k] = uniform(0, 1) < 0.5 ? NN_DENSE : (NnLayerKind)(int)uniform(0, 7);
-        }
-        int n_in = 1 + (int)uniform(0, 70), width = 1 + (int)uniform(0, 70);
-        int n_out = 1 + (int)uniform(0, 12);
-        Net *net = random_net(n_in, kinds, n, width, n_out);
+        Net *net = random_chain();
+        int n_in = net != NULL ? net->n_in : 0;
         ENSURE(net != NULL);
         for (int t = 0; t < 8; t++) {
             random_input(x, n_in, 3.0);
@@ -514,14 +520,8 @@ static void test_batch(void) {
     ENSURE(x != NULL);
     rng_state = 0x13198a2e03707344u;
     for (int trial = 0; trial < 120; trial++) {
-        NnLayerKind kinds[8];
-        int n = 1 + (int)uniform(0, 8);
-        for (int k = 0; k < n; k++) {
-            kinds[k] = uniform(0, 1) < 0.5 ? NN_DENSE : (NnLayerKind)(int)uniform(0, 7);
-        }
-        int n_in = 1 + (int)uniform(0, 70), width = 1 + (int)uniform(0, 70);
-        int n_out = 1 + (int)uniform(0, 12);
-        Net *net = random_net(n_in, kinds, n, width, n_out);
+        Net *net = random_chain();
+        int n_in = net != NULL ? net->n_in : 0;
         ENSURE(net != NULL);
         size_t rows = counts[trial % nc];
         random_input(x, (int)rows * n_in, 3.0);
@@ -554,14 +554,8 @@ static void test_batch_blas(void) {
     double worst = 0.0;
     rng_state = 0xa4093822299f31d0u;
     for (int trial = 0; trial < 120; trial++) {
-        NnLayerKind kinds[8];
-        int n = 1 + (int)uniform(0, 8);
-        for (int k = 0; k < n; k++) {
-            kinds[k] = uniform(0, 1) < 0.5 ? NN_DENSE : (NnLayerKind)(int)uniform(0, 7);
-        }
-        int n_in = 1 + (int)uniform(0, 70), width = 1 + (int)uniform(0, 70);
-        int n_out = 1 + (int)uniform(0, 12);
-        Net *net = random_net(n_in, kinds, n, width, n_out);
+        Net *net = random_chain();
+        int n_in = net != NULL ? net->n_in : 0;
         ENSURE(net != NULL);
         size_t rows = 1 + (size_t)uniform(0, 140), ni = (size_t)n_in, no = (size_t)net->n_out;
         size_t ns = nn_blas_scratch_doubles(net, rows);
