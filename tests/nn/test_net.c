@@ -10,6 +10,9 @@
 
 #include "../harness.h"
 #include "nn/net.h"
+#if defined(QT_HAVE_BLAS)
+#include "nn/blas.h"
+#endif
 
 // a value no kernel writes, to see that nothing lands past the outputs
 #define SENTINEL 12345.678
@@ -426,20 +429,26 @@ static void test_widths(void) {
     }
 }
 
+// a random chain of 1 to 8 layers of any kind, widths 1 to 70, 1 to 12 outputs (from rng_state)
+static Net *random_chain(void) {
+    NnLayerKind kinds[8];
+    int n = 1 + (int)uniform(0, 8);
+    for (int k = 0; k < n; k++) {
+        kinds[k] = uniform(0, 1) < 0.5 ? NN_DENSE : (NnLayerKind)(int)uniform(0, 7);
+    }
+    int n_in = 1 + (int)uniform(0, 70), width = 1 + (int)uniform(0, 70);
+    int n_out = 1 + (int)uniform(0, 12);
+    return random_net(n_in, kinds, n, width, n_out);
+}
+
 static void test_random_nets(void) {
     // random chains of 1 to 8 layers, widths 1 to 70, fixed seed
     double x[NN_WIDTH_MAX];
     double worst = 0.0;
     rng_state = 0x243f6a8885a308d3u;
     for (int trial = 0; trial < 400; trial++) {
-        NnLayerKind kinds[8];
-        int n = 1 + (int)uniform(0, 8);
-        for (int k = 0; k < n; k++) {
-            kinds[k] = uniform(0, 1) < 0.5 ? NN_DENSE : (NnLayerKind)(int)uniform(0, 7);
-        }
-        int n_in = 1 + (int)uniform(0, 70), width = 1 + (int)uniform(0, 70);
-        int n_out = 1 + (int)uniform(0, 12);
-        Net *net = random_net(n_in, kinds, n, width, n_out);
+        Net *net = random_chain();
+        int n_in = net != NULL ? net->n_in : 0;
         ENSURE(net != NULL);
         for (int t = 0; t < 8; t++) {
             random_input(x, n_in, 3.0);
@@ -472,6 +481,114 @@ static void test_widest(void) {
         ENSURE_NEAR(y[o], yp[o], 1e-12 * fmax(1.0, fabs(yp[o])));
     }
     nn_free(net);
+}
+
+// nn_eval_batch over n rows against nn_eval row by row, and the portable pair likewise: equal
+// bit for bit, nothing written past y or the scratch, x unchanged. Returns false on a mismatch.
+static bool batch_matches(const Net *net, size_t n, const double *x) {
+    size_t ni = (size_t)net->n_in, no = (size_t)net->n_out;
+    size_t ns = nn_batch_scratch_doubles(net, n);
+    double *xs = malloc(n * ni * sizeof *xs), *y = malloc((n * no + 1) * sizeof *y);
+    double *s = malloc((ns + 1) * sizeof *s), row[NN_WIDTH_MAX];
+    bool ok = xs != NULL && y != NULL && s != NULL;
+    for (int path = 0; ok && path < 2; path++) {
+        memcpy(xs, x, n * ni * sizeof *xs);
+        y[n * no] = s[ns] = SENTINEL;
+        (path == 0 ? nn_eval_batch : nn_eval_batch_portable)(net, n, xs, y, s);
+        ok = y[n * no] == SENTINEL && s[ns] == SENTINEL && memcmp(xs, x, n * ni * sizeof *xs) == 0;
+        for (size_t r = 0; ok && r < n; r++) {
+            (path == 0 ? nn_eval : nn_eval_portable)(net, x + r * ni, row, scratch);
+            if (memcmp(row, y + r * no, no * sizeof *row) != 0) {
+                fprintf(stderr, "  %s: row %zu of %zu differs\n",
+                        path == 0 ? "nn_eval_batch" : "nn_eval_batch_portable", r, n);
+                ok = false;
+            }
+        }
+    }
+    free(xs);
+    free(y);
+    free(s);
+    return ok;
+}
+
+static void test_batch(void) {
+    // random chains as test_random_nets', over row counts around the micro-kernels' 1 to 3
+    // rows and the NN_BATCH_ROWS blocks: every row bit for bit its single evaluation
+    static const size_t counts[] = {1, 2, 3, 4, 5, 7, 37, NN_BATCH_ROWS, NN_BATCH_ROWS + 1, 131};
+    size_t nc = sizeof counts / sizeof *counts;
+    double *x = malloc(131 * 70 * sizeof *x);
+    ENSURE(x != NULL);
+    rng_state = 0x13198a2e03707344u;
+    for (int trial = 0; trial < 120; trial++) {
+        Net *net = random_chain();
+        int n_in = net != NULL ? net->n_in : 0;
+        ENSURE(net != NULL);
+        size_t rows = counts[trial % nc];
+        random_input(x, (int)rows * n_in, 3.0);
+        bool ok = batch_matches(net, rows, x);
+        nn_free(net);
+        if (!ok) {
+            free(x);
+        }
+        ENSURE(ok);
+    }
+    // the bench's shape, 10-64-64-5 tanh, on every count
+    NnLayerKind mlp[] = {NN_DENSE, NN_TANH, NN_DENSE, NN_TANH, NN_DENSE};
+    Net *net = random_net(10, mlp, 5, 64, 5);
+    ENSURE(net != NULL);
+    bool ok = true;
+    for (size_t c = 0; c < nc; c++) {
+        random_input(x, (int)counts[c] * 10, 2.0);
+        ok = ok && batch_matches(net, counts[c], x);
+    }
+    nn_free(net);
+    free(x);
+    ENSURE(ok);
+}
+
+static void test_batch_blas(void) {
+#if defined(QT_HAVE_BLAS)
+    // OpenBLAS's sums in its own order: every row within 1e-12 of max(1, |y|) of nn_eval's,
+    // nothing written past y or the scratch, x unchanged
+    fprintf(stderr, "  %s\n", nn_blas_name());
+    double worst = 0.0;
+    rng_state = 0xa4093822299f31d0u;
+    for (int trial = 0; trial < 120; trial++) {
+        Net *net = random_chain();
+        int n_in = net != NULL ? net->n_in : 0;
+        ENSURE(net != NULL);
+        size_t rows = 1 + (size_t)uniform(0, 140), ni = (size_t)n_in, no = (size_t)net->n_out;
+        size_t ns = nn_blas_scratch_doubles(net, rows);
+        double *x = malloc(rows * ni * sizeof *x), *xs = malloc(rows * ni * sizeof *xs);
+        double *y = malloc((rows * no + 1) * sizeof *y), *s = malloc((ns + 1) * sizeof *s);
+        ENSURE(x != NULL && xs != NULL && y != NULL && s != NULL);
+        random_input(x, (int)(rows * ni), 3.0);
+        memcpy(xs, x, rows * ni * sizeof *x);
+        y[rows * no] = s[ns] = SENTINEL;
+        nn_eval_batch_blas(net, rows, xs, y, s);
+        bool ok = y[rows * no] == SENTINEL && s[ns] == SENTINEL &&
+                  memcmp(xs, x, rows * ni * sizeof *x) == 0;
+        double d = 0.0, row[NN_WIDTH_MAX];
+        for (size_t r = 0; r < rows; r++) {
+            nn_eval(net, x + r * ni, row, scratch);
+            for (size_t o = 0; o < no; o++) {
+                double e = fabs(y[r * no + o] - row[o]) / fmax(1.0, fabs(row[o]));
+                d = e <= d ? d : e; // NaN stays
+            }
+        }
+        worst = fmax(worst, d);
+        free(x);
+        free(xs);
+        free(y);
+        free(s);
+        nn_free(net);
+        ENSURE(ok);
+        ENSURE(d <= 1e-12);
+    }
+    fprintf(stderr, "  worst relative difference %.3g\n", worst);
+#else
+    SKIP("this build has no OpenBLAS (-Dblas)");
+#endif
 }
 
 // threads evaluating one net at once each get the single-thread answer
@@ -531,6 +648,8 @@ static const TestCase cases[] = {
     {"random_nets", test_random_nets},
     {"widest", test_widest},
     {"threads", test_threads},
+    {"batch", test_batch},
+    {"batch_blas", test_batch_blas},
     {0},
 };
 
