@@ -42,6 +42,11 @@ int assure_fly(const Config *cfg, Sim *sim, AssureResult *r, char *err, size_t e
             r->norm[k] = n[k] < r->norm[k] ? n[k] : r->norm[k];
         }
     }
+    assure_judge(sim, r);
+    return 0;
+}
+
+void assure_judge(const Sim *sim, AssureResult *r) {
     r->status = sim->status;
     r->norm_any = INFINITY;
     for (int k = 0; k < SAFETY_RULE_COUNT; k++) {
@@ -50,11 +55,10 @@ int assure_fly(const Config *cfg, Sim *sim, AssureResult *r, char *err, size_t e
     }
     const SimStats *st = &sim->stats;
     bool down = st->touchdown_speed >= 0.0;
-    r->touchdown_error = down ? fabs(st->touchdown_x - cfg->sim.target_x) : NAN;
+    r->touchdown_error = down ? fabs(st->touchdown_x - sim->def.target_x) : NAN;
     r->touchdown_speed = down ? st->touchdown_speed : NAN;
     r->max_swing = st->phi_absmax;
     r->max_tension = st->q_max;
-    return 0;
 }
 
 const char *assure_rule_name(int rule) {

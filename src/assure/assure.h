@@ -45,6 +45,11 @@ typedef struct {
 // judge it. Returns 0, or -1 with the reason in err when the run cannot be set up. Any thread.
 int assure_fly(const Config *cfg, Sim *sim, AssureResult *r, char *err, size_t errsz);
 
+// the rest of r from a flight flown to its end (or stopped): its status, violations and
+// statistics; r->margin and r->norm hold the flight's worst margins already (assure_fly's
+// tracking, or the batch's, simbatch_track)
+void assure_judge(const Sim *sim, AssureResult *r);
+
 // a rule's name ("swing_limit"), or "any"
 const char *assure_rule_name(int rule);
 

@@ -2,6 +2,7 @@
 
 #include <errno.h>
 #include <inttypes.h>
+#include <limits.h>
 #include <math.h>
 #include <pthread.h>
 #include <stdatomic.h>
@@ -9,6 +10,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "core/simbatch.h"
 #include "io/json.h"
 #include "stats.h"
 
@@ -30,54 +32,122 @@ typedef struct {
     size_t notesz;
 } Pool;
 
-static void run_one(Pool *p, long i, Config *cfg, Sim *sim, AssureAssign *keep) {
+// runs a thread takes at a time and steps together
+#define BLOCK 64
+
+// a thread's memory: the configs of a block's runs (each must outlive its flight), and one
+// Sim for a run flown alone
+typedef struct {
+    Config cfg[BLOCK];
+    AssureAssign keep[BLOCK];
+    SimDef defs[BLOCK];
+    long run[BLOCK]; // the run of each config
+    Sim sim;
+} Block;
+
+// a run that cannot fly: its message into the note, when the note is empty
+static void refuse(Pool *p, long i, const char *err) {
+    pthread_mutex_lock(&p->lock);
+    if (p->note[0] == '\0') {
+        snprintf(p->note, p->notesz, "run %ld: %s", i, err);
+    }
+    pthread_mutex_unlock(&p->lock);
+}
+
+// run i's row begun: its index, seed and values
+static AssureRow *row_begin(Pool *p, long i) {
     const AssureCampaign *c = p->c;
     AssureRow *r = &p->rows[i - p->first];
     memset(r, 0, sizeof *r);
     r->index = i;
     r->seed = c->seed + (uint64_t)i;
     assure_sample(c->vary, c->nvary, c->seed, i, r->values);
+    return r;
+}
+
+// the config of run i into cfg; false (the run refused) when its sampled values are not
+static bool run_config(Pool *p, long i, Config *cfg, AssureAssign *keep) {
+    const AssureCampaign *c = p->c;
+    const AssureRow *r = &p->rows[i - p->first];
     char err[1600];
-    int rc =
-        assure_config(p->base, c->vary, c->nvary, r->values, r->seed, cfg, keep, err, sizeof err);
-    if (rc == 0) {
-        rc = assure_fly(cfg, sim, &r->res, err, sizeof err);
+    if (assure_config(p->base, c->vary, c->nvary, r->values, r->seed, cfg, keep, err, sizeof err) !=
+        0) {
+        cfg_fini(cfg);
+        refuse(p, i, err);
+        return false;
     }
-    cfg_fini(cfg);
-    r->valid = rc == 0;
-    if (rc != 0) {
-        pthread_mutex_lock(&p->lock);
-        if (p->note[0] == '\0') {
-            snprintf(p->note, p->notesz, "run %ld: %s", i, err);
+    return true;
+}
+
+// run i alone on the block's Sim (its config in cfg)
+static void run_alone(Pool *p, long i, const Config *cfg, Sim *sim) {
+    AssureRow *r = &p->rows[i - p->first];
+    char err[1600];
+    r->valid = assure_fly(cfg, sim, &r->res, err, sizeof err) == 0;
+    if (!r->valid) {
+        refuse(p, i, err);
+    }
+}
+
+// runs [first, last) stepped together in one batch; where the batch cannot be set up (a
+// definition sim_init refuses), each flies alone and the refusal is that run's
+static void run_block(Pool *p, long first, long last, Block *blk) {
+    int nb = 0;
+    for (long i = first; i < last; i++) {
+        row_begin(p, i);
+        if (run_config(p, i, &blk->cfg[nb], &blk->keep[nb])) {
+            blk->defs[nb] = blk->cfg[nb].sim;
+            blk->run[nb++] = i;
         }
-        pthread_mutex_unlock(&p->lock);
+    }
+    SimBatch b;
+    char err[1600];
+    if (nb > 0 && (p->c->one_by_one ||
+                   simbatch_init(&b, blk->defs, nb, SIMBATCH_PATH_AUTO, err, sizeof err) != 0)) {
+        for (int k = 0; k < nb; k++) {
+            run_alone(p, blk->run[k], &blk->cfg[k], &blk->sim);
+        }
+    } else if (nb > 0) {
+        if (simbatch_track(&b) == 0) {
+            simbatch_run(&b, LONG_MAX);
+        }
+        for (int k = 0; k < nb; k++) {
+            AssureRow *r = &p->rows[blk->run[k] - p->first];
+            const SimBatchWorst *w = simbatch_worst(&b, k);
+            r->valid = w != NULL; // NULL: out of memory for the tracking
+            if (r->valid) {
+                memcpy(r->res.margin, w->margin, sizeof r->res.margin);
+                memcpy(r->res.norm, w->norm, sizeof r->res.norm);
+                assure_judge(simbatch_sim(&b, k), &r->res);
+            }
+        }
+        simbatch_free(&b);
+    }
+    for (int k = 0; k < nb; k++) {
+        cfg_fini(&blk->cfg[k]);
     }
 }
 
 static void *worker(void *arg) {
     Pool *p = arg;
-    Config *cfg = malloc(sizeof *cfg);
-    Sim *sim = malloc(sizeof *sim);
-    AssureAssign *keep = malloc(sizeof *keep);
+    Block *blk = malloc(sizeof *blk);
     for (;;) {
-        long i = atomic_fetch_add(&p->next, 1);
-        if (i >= p->last) {
+        long first = atomic_fetch_add(&p->next, BLOCK);
+        if (first >= p->last) {
             break;
         }
-        if (cfg == NULL || sim == NULL || keep == NULL) {
-            // out of memory: the run is refused, the others go on
-            AssureRow *r = &p->rows[i - p->first];
-            memset(r, 0, sizeof *r);
-            r->index = i;
-            r->seed = p->c->seed + (uint64_t)i;
+        long last = p->last - first < BLOCK ? p->last : first + BLOCK;
+        if (blk == NULL) {
+            // out of memory: the runs are refused, the others go on
+            for (long i = first; i < last; i++) {
+                row_begin(p, i);
+            }
         } else {
-            run_one(p, i, cfg, sim, keep);
+            run_block(p, first, last, blk);
         }
-        atomic_fetch_add(&p->done, 1);
+        atomic_fetch_add(&p->done, last - first);
     }
-    free(keep);
-    free(sim);
-    free(cfg);
+    free(blk);
     return NULL;
 }
 

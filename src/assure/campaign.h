@@ -1,4 +1,5 @@
-// A Monte Carlo campaign: runs [first, last) of N flown on threads (one Sim each), their rows
+// A Monte Carlo campaign: runs [first, last) of N flown on threads (each takes blocks of runs
+// and steps them together through the core's batch, core/simbatch.h), their rows
 // in runs.csv (written, and read back to merge shards), and the summary over the rows: per
 // rule the violation rate with its 95% Clopper-Pearson interval and the distribution of the
 // worst margin. Nothing here prints to a terminal; files are written to the caller's FILE.
@@ -16,11 +17,13 @@
 typedef struct {
     Vary vary[VARY_MAX];
     int nvary;
-    uint64_t seed; // run i: seed + i
-    long runs;     // N, in all shards together
-    int shard_k;   // this slice, 1-based
-    int shard_n;   // of this many
-    uint64_t hash; // of the base config's effective text and the varied keys
+    uint64_t seed;   // run i: seed + i
+    long runs;       // N, in all shards together
+    int shard_k;     // this slice, 1-based
+    int shard_n;     // of this many
+    uint64_t hash;   // of the base config's effective text and the varied keys
+    bool one_by_one; // fly each run alone (assure_fly), not in blocks through the batch
+                     // (core/simbatch.h): the same rows, for tests
 } AssureCampaign;
 
 // one run's row

@@ -1,5 +1,6 @@
 #include "simbatch.h"
 
+#include <limits.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -100,6 +101,8 @@ typedef struct __attribute__((aligned(64))) SimBatchPack {
     double q_min[W], q_max[W], phi_absmax[W], settle[LOOP_COUNT][W], settled[LOOP_COUNT][W];
     double swing_max[W], tension_min[W], tension_max[W], tilt_max[W], alt_min[W], pad_x[W],
         pad_r[W], sat_max[W], attached[W];
+    // every rule's limit, and the flight's worst margins so far (simbatch_track)
+    double lim[SAFETY_RULE_COUNT][W], wm[SAFETY_RULE_COUNT][W], wn[SAFETY_RULE_COUNT][W];
     bool in[W];    // the lane's flight is in the pack (its Sim is behind)
     long nstep[W]; // steps taken in the pack since it came in
 } Pack;
@@ -394,12 +397,47 @@ KINLINE void pack_keep(Pack *pk, const PackKeep *kv, bool masked) {
     }
 }
 
+// the step's safety margins of every rule as safety.c's margins_fill takes them (the rules'
+// table says when each applies and which way its limit points; in a pack the payload hangs
+// in the air, the quad flies and no touchdown happens), folded into the worst in the lanes
+// of keep (masked: only those)
+KINLINE void pack_worst(Pack *pk, v4m keep, bool masked, v4m attached, v4m ground, v4m off_pad,
+                        const v4d *x, v4d q, v4d sat_run) {
+    _Static_assert(SAFETY_RULE_COUNT == 7, "a new rule needs its value in a pack here");
+    v4d zero = vset(0.0);
+    v4m yes = (v4m)(zero == zero), no = ~yes;
+    // the SafetyWhen conditions, bit by bit
+    const v4m when[6] = {attached, yes, ground, yes, off_pad, no};
+    const v4d val[SAFETY_RULE_COUNT] = {
+        [SAFETY_RULE_SWING] = vabs(x[ST_PHI]),
+        [SAFETY_RULE_TENSION] = q,
+        [SAFETY_RULE_OVERLOAD] = q,
+        [SAFETY_RULE_TILT] = vabs(x[ST_TH]),
+        [SAFETY_RULE_ALTITUDE] = x[ST_ZQ] - vld(pk->ground_z),
+        [SAFETY_RULE_TOUCHDOWN] = zero,
+        [SAFETY_RULE_SATURATION] = sat_run,
+    };
+    for (int k = 0; k < SAFETY_RULE_COUNT; k++) {
+        const SafetyRuleInfo *r = &safety_rules[k];
+        v4m applies = yes;
+        for (int f = 0; f < 6; f++) {
+            applies &= (r->when >> f & 1u) ? when[f] : yes;
+        }
+        v4d lim = vld(pk->lim[k]), alim = vabs(lim);
+        v4d m = vsel(applies, r->upper ? lim - val[k] : val[k] - lim, alim);
+        v4d n = vsel((v4m)(lim != zero), m / alim, m);
+        v4d wm = vld(pk->wm[k]), wn = vld(pk->wn[k]);
+        vkeep(pk->wm[k], keep, masked, vsel((v4m)(m < wm), m, wm));
+        vkeep(pk->wn[k], keep, masked, vsel((v4m)(n < wn), n, wn));
+    }
+}
+
 // one whole step of the pack's lanes: the integration, then everything sim_step does after
 // it, vectorised for the quiet case. A lane whose step is not quiet (anything that would
 // change the tether, touch the ground, hit a limit, start or end an event, or is not finite)
 // keeps nothing: its bit in the result is set, and xn holds its state after the integration
 // for the scalar code to finish the step from. Returns the lanes to hand to the scalar code.
-KINLINE unsigned pack_step(Pack *pk, Trig trig, bool avx2, double xn_out[ST_COUNT][W]) {
+KINLINE unsigned pack_step(Pack *pk, Trig trig, bool avx2, bool track, double xn_out[ST_COUNT][W]) {
     PackConst c;
     pack_const(pk, &c);
     v4d x[ST_COUNT];
@@ -545,10 +583,14 @@ KINLINE unsigned pack_step(Pack *pk, Trig trig, bool avx2, double xn_out[ST_COUN
     for (int k = 0; k < LOOP_COUNT; k++) {
         kv.settled[k] = (v4m)(vabs(err[k]) <= vset(sim_settle_band[k]));
     }
-    if ((keep[0] & keep[1] & keep[2] & keep[3]) != 0) {
+    bool whole = (keep[0] & keep[1] & keep[2] & keep[3]) != 0;
+    if (whole) {
         pack_keep(pk, &kv, false);
     } else {
         pack_keep(pk, &kv, true);
+    }
+    if (track) {
+        pack_worst(pk, keep, !whole, attached, ground, off_pad, x, q, sat_run);
     }
     unsigned out = 0;
     for (int j = 0; j < W; j++) {
@@ -572,7 +614,10 @@ KINLINE void pack_integrate(const Pack *pk, Trig trig, bool avx2, double xn_out[
 // the kernels for each machine
 #define KERNELS(sfx, attr, avx2)                                                                   \
     static attr unsigned pack_step_##sfx(Pack *pk, Trig trig, double xn[ST_COUNT][W]) {            \
-        return pack_step(pk, trig, avx2, xn);                                                      \
+        return pack_step(pk, trig, avx2, false, xn);                                               \
+    }                                                                                              \
+    static attr unsigned pack_track_##sfx(Pack *pk, Trig trig, double xn[ST_COUNT][W]) {           \
+        return pack_step(pk, trig, avx2, true, xn);                                                \
     }                                                                                              \
     static attr void pack_integrate_##sfx(const Pack *pk, Trig trig, double xn[ST_COUNT][W]) {     \
         pack_integrate(pk, trig, avx2, xn);                                                        \
@@ -589,15 +634,16 @@ KERNELS(avx2, __attribute__((target("avx2"))), true)
 
 static unsigned kern_step(const SimBatch *b, Pack *pk, double xn[ST_COUNT][W]) {
     Trig trig = (Trig)b->trig;
+    bool track = b->worst != NULL;
     switch (b->isa) {
 #if BATCH_X86
     case SIMBATCH_ISA_AVX2:
-        return pack_step_avx2(pk, trig, xn);
+        return track ? pack_track_avx2(pk, trig, xn) : pack_step_avx2(pk, trig, xn);
     case SIMBATCH_ISA_SSE2:
-        return pack_step_sse2(pk, trig, xn);
+        return track ? pack_track_sse2(pk, trig, xn) : pack_step_sse2(pk, trig, xn);
 #endif
     default:
-        return pack_step_generic(pk, trig, xn);
+        return track ? pack_track_generic(pk, trig, xn) : pack_step_generic(pk, trig, xn);
     }
 }
 
@@ -675,8 +721,9 @@ static void lane_load_model(Pack *pk, int j, const Sim *sim) {
     pk->inv_iq[j] = sim->dc.inv_iq;
 }
 
-// flight sim into lane j as its state of record (pack_eligible(sim))
-static void lane_enter(Pack *pk, int j, Sim *sim) {
+// flight sim into lane j as its state of record (pack_eligible(sim)), with its worst margins
+// (w; NULL: not tracked)
+static void lane_enter(Pack *pk, int j, Sim *sim, const SimBatchWorst *w) {
     const Params *p = &sim->p;
     const SafetyLimits *sl = &sim->def.safety;
     const Cascade *cs = &sim->store.cascade;
@@ -749,14 +796,24 @@ static void lane_enter(Pack *pk, int j, Sim *sim) {
     pk->pad_r[j] = sl->pad_radius;
     pk->sat_max[j] = sl->saturation_time_max;
     pk->attached[j] = sim->released ? 0.0 : 1.0;
+    for (int k = 0; k < SAFETY_RULE_COUNT; k++) {
+        pk->lim[k][j] = *(const double *)((const char *)sl + safety_rules[k].limit);
+        pk->wm[k][j] = w != NULL ? w->margin[k] : 0.0;
+        pk->wn[k][j] = w != NULL ? w->norm[k] : 0.0;
+    }
     pk->in[j] = true;
     pk->nstep[j] = 0;
 }
 
 // lane j back into its flight sim, which is then its state of record again: exactly what
-// sim_step would have left after the quiet steps the lane took
-static void lane_leave(Pack *pk, int j, Sim *sim) {
+// sim_step would have left after the quiet steps the lane took (and its worst margins into w,
+// when not NULL)
+static void lane_leave(Pack *pk, int j, Sim *sim, SimBatchWorst *w) {
     pk->in[j] = false;
+    for (int k = 0; w != NULL && k < SAFETY_RULE_COUNT; k++) {
+        w->margin[k] = pk->wm[k][j];
+        w->norm[k] = pk->wn[k][j];
+    }
     if (pk->nstep[j] == 0) {
         return; // nothing happened since it came in
     }
@@ -832,6 +889,37 @@ static Sim *lane_sim(SimBatch *b, int p, int j) {
     return i < b->n ? &b->sims[i] : NULL;
 }
 
+// flight i's worst margins (NULL: not tracked)
+static SimBatchWorst *flight_worst(const SimBatch *b, int i) {
+    return b->worst != NULL ? &b->worst[i] : NULL;
+}
+
+// flight i has taken its sim_steps_total (tracked only; else never)
+static bool flight_done(const SimBatch *b, int i) {
+    if (b->end == NULL) {
+        return false;
+    }
+    const Pack *pk = &b->packs[i / W];
+    long step = pk->in[i % W] ? (long)pk->step[i % W] : b->sims[i].step;
+    return step >= b->end[i];
+}
+
+// the margins after a step of flight i out of its pack folded into its worst (tracked, still
+// SIM_OK): as assure.c's loop over sim_step does it
+static void fold_scalar(SimBatch *b, int i) {
+    SimBatchWorst *w = flight_worst(b, i);
+    const Sim *sim = &b->sims[i];
+    if (w == NULL || sim->status != SIM_OK) {
+        return;
+    }
+    double m[SAFETY_RULE_COUNT], n[SAFETY_RULE_COUNT];
+    safety_margins(sim, m, n);
+    for (int k = 0; k < SAFETY_RULE_COUNT; k++) {
+        w->margin[k] = m[k] < w->margin[k] ? m[k] : w->margin[k];
+        w->norm[k] = n[k] < w->norm[k] ? n[k] : w->norm[k];
+    }
+}
+
 // finish the step of sim, integrated into xn's lane j, by the scalar code
 static void finish_scalar(Sim *sim, double xn[ST_COUNT][W], int j) {
     State before = sim->s;
@@ -870,11 +958,20 @@ static void step_pack(SimBatch *b, int p, SimBatchCount *cnt) {
     unsigned plain = 0, scalar = 0; // lanes out of the pack
     for (int j = 0; j < W; j++) {
         Sim *sim = lane_sim(b, p, j);
-        if (sim == NULL || sim->status != SIM_OK || pk->in[j]) {
+        if (sim == NULL || sim->status != SIM_OK) {
+            continue;
+        }
+        if (flight_done(b, p * W + j)) {
+            if (pk->in[j]) {
+                lane_leave(pk, j, sim, flight_worst(b, p * W + j)); // its whole flight flown
+            }
+            continue;
+        }
+        if (pk->in[j]) {
             continue;
         }
         if (b->vector && pack_eligible(sim)) {
-            lane_enter(pk, j, sim);
+            lane_enter(pk, j, sim, flight_worst(b, p * W + j));
         } else if (b->vector && sim_step_plain(sim)) {
             plain |= 1u << j;
         } else {
@@ -886,7 +983,7 @@ static void step_pack(SimBatch *b, int p, SimBatchCount *cnt) {
     for (int j = 0; j < W; j++) {
         if (pk->in[j] && !lane_scenario(pk, j, lane_flight(b, p, j))) {
             Sim *sim = lane_flight(b, p, j);
-            lane_leave(pk, j, sim);
+            lane_leave(pk, j, sim, flight_worst(b, p * W + j));
             if (sim_step_plain(sim)) {
                 plain |= 1u << j;
             } else {
@@ -901,8 +998,9 @@ static void step_pack(SimBatch *b, int p, SimBatchCount *cnt) {
             if (back >> j & 1u) {
                 // not quiet: the scalar code finishes this step from the integrated state
                 Sim *sim = lane_flight(b, p, j);
-                lane_leave(pk, j, sim);
+                lane_leave(pk, j, sim, flight_worst(b, p * W + j));
                 finish_scalar(sim, xn, j);
+                fold_scalar(b, p * W + j);
                 cnt->vec++;
             } else if (pk->in[j]) {
                 cnt->vec++;
@@ -922,6 +1020,7 @@ static void step_pack(SimBatch *b, int p, SimBatchCount *cnt) {
         for (int j = 0; j < W; j++) {
             if (plain >> j & 1u) {
                 finish_scalar(lane_flight(b, p, j), xn, j);
+                fold_scalar(b, p * W + j);
                 cnt->vec++;
             }
         }
@@ -929,6 +1028,7 @@ static void step_pack(SimBatch *b, int p, SimBatchCount *cnt) {
     for (int j = 0; j < W; j++) {
         if (scalar >> j & 1u) {
             sim_step(lane_flight(b, p, j));
+            fold_scalar(b, p * W + j);
             cnt->sca++;
         }
     }
@@ -940,9 +1040,9 @@ static void step_one(SimBatch *b, int i, SimBatchCount *cnt) {
     Sim *sim = &b->sims[i];
     Pack *pk = &b->packs[i / W];
     if (pk->in[i % W]) {
-        lane_leave(pk, i % W, sim);
+        lane_leave(pk, i % W, sim, flight_worst(b, i));
     }
-    if (sim->status != SIM_OK) {
+    if (sim->status != SIM_OK || flight_done(b, i)) {
         return;
     }
     if (b->vector && sim_step_plain(sim)) {
@@ -953,15 +1053,17 @@ static void step_one(SimBatch *b, int i, SimBatchCount *cnt) {
         }
         kern_integrate(b, &scratch, xn);
         finish_scalar(sim, xn, 0);
+        fold_scalar(b, i);
         cnt->vec++;
         return;
     }
     sim_step(sim);
+    fold_scalar(b, i);
     cnt->sca++;
 }
 
 // the end of a range's stepping: its counts c added to the caller's *out; returns the
-// number of its flights still SIM_OK
+// number of its flights still SIM_OK (and, tracked, not through their flight)
 static int range_end(const SimBatch *b, int from, int to, const SimBatchCount *c,
                      SimBatchCount *out) {
     out->vec += c->vec;
@@ -969,7 +1071,7 @@ static int range_end(const SimBatch *b, int from, int to, const SimBatchCount *c
     out->pack += c->pack;
     int running = 0;
     for (int i = from; i < to; i++) {
-        running += b->sims[i].status == SIM_OK;
+        running += b->sims[i].status == SIM_OK && !flight_done(b, i);
     }
     return running;
 }
@@ -1060,7 +1162,7 @@ int simbatch_init(SimBatch *b, const SimDef *defs, int n, SimBatchPath path, cha
     // lanes out of a pack compute on numbers too: start them all from the pack's first flight
     for (int p = 0; p < npacks; p++) {
         for (int j = 0; j < W; j++) {
-            lane_enter(&packs[p], j, &sims[p * W]);
+            lane_enter(&packs[p], j, &sims[p * W], NULL);
             packs[p].in[j] = false;
         }
     }
@@ -1074,6 +1176,8 @@ int simbatch_init(SimBatch *b, const SimDef *defs, int n, SimBatchPath path, cha
 }
 
 void simbatch_free(SimBatch *b) {
+    free(b->worst);
+    free(b->end);
     free(b->sims);
     free(b->packs);
     *b = (SimBatch){0};
@@ -1083,15 +1187,50 @@ void simbatch_sync(SimBatch *b) {
     for (int i = 0; i < b->n; i++) {
         Pack *pk = &b->packs[i / W];
         if (pk->in[i % W]) {
-            lane_leave(pk, i % W, &b->sims[i]);
+            lane_leave(pk, i % W, &b->sims[i], flight_worst(b, i));
         }
     }
+}
+
+// flight i's worst margins from its current state (tracked)
+static void worst_start(SimBatch *b, int i) {
+    SimBatchWorst *w = &b->worst[i];
+    safety_margins(&b->sims[i], w->margin, w->norm);
+}
+
+int simbatch_track(SimBatch *b) {
+    if (b->worst != NULL) {
+        return 0;
+    }
+    SimBatchWorst *worst = malloc((size_t)b->n * sizeof *worst);
+    long *end = malloc((size_t)b->n * sizeof *end);
+    if (worst == NULL || end == NULL) {
+        free(worst);
+        free(end);
+        return -1;
+    }
+    simbatch_sync(b);
+    b->worst = worst;
+    b->end = end;
+    for (int i = 0; i < b->n; i++) {
+        worst_start(b, i);
+        end[i] = sim_steps_total(&b->sims[i]);
+    }
+    return 0;
+}
+
+const SimBatchWorst *simbatch_worst(SimBatch *b, int i) {
+    simbatch_sim(b, i);
+    return flight_worst(b, i);
 }
 
 void simbatch_reset(SimBatch *b) {
     for (int i = 0; i < b->n; i++) {
         b->packs[i / W].in[i % W] = false; // the Sim starts over: nothing to keep
         sim_reset(&b->sims[i]);
+        if (b->worst != NULL) {
+            worst_start(b, i);
+        }
     }
     b->steps_vec = b->steps_sca = b->steps_pack = 0;
 }
@@ -1135,7 +1274,7 @@ int simbatch_set_isa(SimBatch *b, SimBatchIsa isa) {
 Sim *simbatch_sim(SimBatch *b, int i) {
     Pack *pk = &b->packs[i / W];
     if (pk->in[i % W]) {
-        lane_leave(pk, i % W, &b->sims[i]);
+        lane_leave(pk, i % W, &b->sims[i], flight_worst(b, i));
     }
     return &b->sims[i];
 }

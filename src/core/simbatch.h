@@ -43,6 +43,7 @@
 #include <stdbool.h>
 #include <stddef.h>
 
+#include "safety.h"
 #include "sim.h"
 
 // which integration a batch uses
@@ -85,6 +86,11 @@ typedef enum {
 // "libm", "sleef", "none", "rotate"
 extern const char *const simbatch_trig_names[SIMBATCH_TRIG_COUNT];
 
+// a flight's worst safety margins so far (simbatch_track)
+typedef struct {
+    double margin[SAFETY_RULE_COUNT], norm[SAFETY_RULE_COUNT];
+} SimBatchWorst;
+
 typedef struct {
     Sim *sims;                     // the flights, n of them (owned; read through simbatch_sim)
     struct SimBatchPack *packs;    // their packs of four (owned, simbatch.c)
@@ -96,6 +102,8 @@ typedef struct {
     unsigned long long steps_vec;  // flight-steps integrated on the vector path
     unsigned long long steps_sca;  // flight-steps taken on the scalar path
     unsigned long long steps_pack; // of steps_vec, those run whole in a pack
+    SimBatchWorst *worst;          // per flight, with simbatch_track (else NULL; owned)
+    long *end;                     // per flight, its sim_steps_total, with simbatch_track
 } SimBatch;
 
 // flight-steps by path, one thread's share (simbatch_step_range)
@@ -165,6 +173,18 @@ void simbatch_sync(SimBatch *b);
 // threshold crossing can move by a step: for measuring what the trig costs, or for campaigns
 // that accept that. Returns 0, or -1 when the vector path or SLEEF is not there.
 int simbatch_set_fast_trig(SimBatch *b, bool on);
+
+// a campaign's bookkeeping from now on (off by default, so the other users pay nothing):
+// each flight's worst margin of every rule (and normalised margin), safety_margins at the
+// current state and after every step that leaves the flight SIM_OK, the least of each
+// (m < worst ? m : worst, in step order: bit for bit what a loop over sim_step tracking them
+// gets, in the packs and out of them), and each flight stops stepping at its own
+// sim_steps_total (simbatch_run with LONG_MAX steps flies every flight whole).
+// Returns 0, or -1 when out of memory (nothing changed).
+int simbatch_track(SimBatch *b);
+
+// flight i's worst margins so far (simbatch_track on), brought up to date as simbatch_sim
+const SimBatchWorst *simbatch_worst(SimBatch *b, int i);
 
 // flight i (0 <= i < n): read its state, events and statistics, or set references and gains
 // through the sim_* calls between steps.

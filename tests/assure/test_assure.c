@@ -1,6 +1,7 @@
 // The assurance module: the incomplete beta and the Clopper-Pearson interval against values
 // worked out in closed form and published tables, quantiles, the distributions and their
-// refusals, seeded sampling, and a campaign that comes out the same on 1 or 2 threads.
+// refusals, seeded sampling, and a campaign that comes out the same on 1 or 2 threads and
+// stepped through the batch as flown one run at a time.
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -203,6 +204,96 @@ static void test_jobs_invariance(void) {
     free(base);
 }
 
+// the base of the shipped config with a scenario (not finished)
+static int scenario_base(Config *cfg, const char *scenario, const char *set) {
+    char err[1600];
+    cfg_defaults(cfg);
+    if (cfg_load(cfg, QT_SOURCE_DIR "/config.yaml", err, sizeof err) != 0 ||
+        cfg_load_scenario(cfg, scenario, err, sizeof err) != 0 ||
+        cfg_set(cfg, set, err, sizeof err) != 0) {
+        fprintf(stderr, "  %s\n", err);
+        return -1;
+    }
+    return 0;
+}
+
+// runs.csv of runs [first, last) of c over base on jobs threads into *text (malloc'd)
+static void runs_csv(const AssureCampaign *c, const Config *base, long first, long last, int jobs,
+                     char **text) {
+    AssureRow *rows = calloc((size_t)(last - first), sizeof *rows);
+    char err[512], note[512];
+    size_t len = 0;
+    *text = NULL;
+    FILE *f = open_memstream(text, &len);
+    if (rows != NULL && f != NULL &&
+        assure_campaign_run(c, base, first, last, jobs, rows, NULL, NULL, note, sizeof note, err,
+                            sizeof err) == 0) {
+        assure_runs_write(f, c, rows, last - first);
+    }
+    if (f != NULL) {
+        fclose(f);
+    }
+    free(rows);
+}
+
+// the runs stepped together through the batch come out as each flown alone: the same
+// runs.csv (and so the same worst margin of every rule, bit for bit), on the vector path's
+// packs (delivery: take-off, lowering, landing, their flights of different lengths) and off
+// it (gust: drag and turbulence), with refused runs among them, on 1 and 2 threads, whole
+// and in a slice
+static void test_batch_equals_alone(void) {
+    static const struct {
+        const char *scenario, *set, *vary[2];
+        long runs;
+    } cases[] = {
+        {QT_SOURCE_DIR "/scenarios/delivery.yaml",
+         "sim.duration=40",
+         {"model.m_p=normal(0.4,0.4)", "sim.duration=uniform(30,40)"},
+         70}, // more than a block (campaign.c's 64)
+        {QT_SOURCE_DIR "/scenarios/gust.yaml",
+         "sim.duration=12",
+         {"disturbances.gusts[0].x=uniform(6,10)", "model.m_p=normal(0.3,0.3)"},
+         9},
+    };
+    Config *base = malloc(sizeof *base);
+    AssureCampaign *c = calloc(1, sizeof *c);
+    ENSURE(base && c);
+    for (size_t t = 0; t < sizeof cases / sizeof cases[0]; t++) {
+        ENSURE(scenario_base(base, cases[t].scenario, cases[t].set) == 0);
+        char err[512];
+        memset(c, 0, sizeof *c);
+        for (int j = 0; j < 2; j++) {
+            ENSURE(vary_parse(cases[t].vary[j], &c->vary[j], false, err, sizeof err) == 0);
+        }
+        c->nvary = 2;
+        c->seed = 3;
+        c->runs = cases[t].runs;
+        char *alone, *batch1, *batch2, *slice_alone, *slice;
+        c->one_by_one = true;
+        runs_csv(c, base, 0, c->runs, 1, &alone);
+        c->one_by_one = false;
+        runs_csv(c, base, 0, c->runs, 1, &batch1);
+        runs_csv(c, base, 0, c->runs, 2, &batch2);
+        ENSURE(alone && batch1 && batch2 && strlen(alone) > 0);
+        ENSURE(strcmp(alone, batch1) == 0);
+        ENSURE(strcmp(alone, batch2) == 0);
+        ENSURE(strstr(alone, ",invalid,") != NULL); // some runs refused, some flown
+        ENSURE(strstr(alone, ",ok,") != NULL);
+        c->one_by_one = true;
+        runs_csv(c, base, 2, 7, 2, &slice_alone);
+        c->one_by_one = false;
+        runs_csv(c, base, 2, 7, 2, &slice);
+        ENSURE(slice_alone && slice && strcmp(slice_alone, slice) == 0);
+        free(slice);
+        free(slice_alone);
+        free(batch2);
+        free(batch1);
+        free(alone);
+    }
+    free(c);
+    free(base);
+}
+
 static void test_slices(void) {
     long first, last, next = 0;
     for (int k = 1; k <= 7; k++) {
@@ -223,6 +314,7 @@ static const TestCase cases[] = {
     {"loguniform", test_loguniform},
     {"sampling", test_sampling},
     {"jobs_invariance", test_jobs_invariance},
+    {"batch_equals_alone", test_batch_equals_alone},
     {"slices", test_slices},
     {0},
 };
