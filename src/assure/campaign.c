@@ -25,6 +25,7 @@ typedef struct {
     const AssureCampaign *c;
     const Config *base;
     long first, last;
+    long block; // runs a thread takes at a time (at most BLOCK)
     AssureRow *rows;
     atomic_long next, done;
     pthread_mutex_t lock; // the note
@@ -32,7 +33,7 @@ typedef struct {
     size_t notesz;
 } Pool;
 
-// runs a thread takes at a time and steps together
+// most runs a thread takes at a time and steps together
 #define BLOCK 64
 
 // a thread's memory: the configs of a block's runs (each must outlive its flight), and one
@@ -132,11 +133,11 @@ static void *worker(void *arg) {
     Pool *p = arg;
     Block *blk = malloc(sizeof *blk);
     for (;;) {
-        long first = atomic_fetch_add(&p->next, BLOCK);
+        long first = atomic_fetch_add(&p->next, p->block);
         if (first >= p->last) {
             break;
         }
-        long last = p->last - first < BLOCK ? p->last : first + BLOCK;
+        long last = p->last - first < p->block ? p->last : first + p->block;
         if (blk == NULL) {
             // out of memory: the runs are refused, the others go on
             for (long i = first; i < last; i++) {
@@ -172,6 +173,9 @@ int assure_campaign_run(const AssureCampaign *c, const Config *base, long first,
     if (jobs > total) {
         jobs = total > 0 ? (int)total : 1;
     }
+    // about four blocks a thread, so that the threads end together, in whole packs of four
+    p.block = (total + 4 * jobs - 1) / (4 * jobs);
+    p.block = p.block < BLOCK ? (p.block + 3) / 4 * 4 : BLOCK;
     pthread_t *th = calloc((size_t)jobs, sizeof *th);
     int started = 0, rc = 0;
     for (; th && started < jobs; started++) {

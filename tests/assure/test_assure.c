@@ -249,7 +249,7 @@ static void test_batch_equals_alone(void) {
         {QT_SOURCE_DIR "/scenarios/delivery.yaml",
          "sim.duration=40",
          {"model.m_p=normal(0.4,0.4)", "sim.duration=uniform(30,40)"},
-         70}, // more than a block (campaign.c's 64)
+         70}, // several blocks on each thread
         {QT_SOURCE_DIR "/scenarios/gust.yaml",
          "sim.duration=12",
          {"disturbances.gusts[0].x=uniform(6,10)", "model.m_p=normal(0.3,0.3)"},
