@@ -216,7 +216,6 @@ static void json_string(FILE *f, const char *s) {
     fputc('"', f);
 }
 
-// a number, or null when it is not finite (JSON has no NaN)
 void report_summary_json(FILE *f, const Sim *sim, const ReportInfo *info) {
     const SimStats *st = &sim->stats;
     fputs("{\"config\":", f);
