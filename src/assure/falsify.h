@@ -25,8 +25,8 @@ typedef void (*AssureTrace)(long sim, const char *phase, const double *x, int n,
                             double best, void *user);
 
 typedef struct {
-    const Config *base;     // loaded, not finished; flights keep its sim.seed
-    const Vary *vary; // each a range(a, b)
+    const Config *base; // loaded, not finished; flights keep its sim.seed
+    const Vary *vary;   // each a range(a, b)
     int nvary;
     int rule;          // a SafetyRule, or SAFETY_RULE_COUNT for any rule
     long budget;       // most simulations
@@ -38,10 +38,10 @@ typedef struct {
 } AssureFalsify;
 
 typedef struct {
-    bool found;                // robustness < 0
+    bool found;         // robustness < 0
     double x[VARY_MAX]; // the counterexample, or the least robust point seen
-    double robustness;         // at x
-    long sims;                 // simulations used
+    double robustness;  // at x
+    long sims;          // simulations used
 } AssureFalsified;
 
 // run the search. Returns 0 (found or not), or -1 with err on a failure of the optimiser or

@@ -31,8 +31,8 @@ static const KeyBind binds[] = {
     {'.', ACT_STEP},           {'r', ACT_RESET},         {'a', ACT_AUTO},
     {'<', ACT_SLOWER},         {'>', ACT_FASTER},        {'s', ACT_SAVE},
     {'f', ACT_RECORD},         {'n', ACT_NETWORK},       {'g', ACT_SHIELD},
-    {'t', ACT_TAKEOVER},
-    {'?', ACT_HELP},           {'q', ACT_QUIT},          {DK_CTRL_C, ACT_QUIT},
+    {'t', ACT_TAKEOVER},       {'?', ACT_HELP},          {'q', ACT_QUIT},
+    {DK_CTRL_C, ACT_QUIT},
 };
 
 const ActionHelp ui_action_help[ACT_COUNT] = {
