@@ -35,8 +35,9 @@ posix='dirent.h fcntl.h langinfo.h spawn.h strings.h unistd.h sys/stat.h sys/typ
 #        environments (qtapi.h) are a config and a Sim, stepped on threads.
 #   assure: the config (it lays sampled values over one and finishes it), the core (it flies
 #         and judges the flights), io/ and nn/ (what config.h brings); NLopt in falsify.c alone.
-#   session: the core and sim/ (a session's commands are the channel's, applied through the
-#         command table cmd.h); nn/load.h for the SHA-256 of the embedded texts (hash.c).
+#   session: the core, sim/ (a session's commands are the channel's, applied through the
+#         command table cmd.h); nn/load.h for the SHA-256 of the embedded texts (hash.c); io/
+#         for the YAML quoted scalars it shares with the effective config.
 #   app: everything; it wires the config, the Sim and the viewers together.
 declare -A sees=(
     [core]='nn/net.h'
@@ -44,7 +45,7 @@ declare -A sees=(
     [io]=''
     [config]='core/ io/ nn/'
     [sim]='core/'
-    [session]='core/ sim/ nn/load.h nn/net.h'
+    [session]='core/ sim/ io/ nn/load.h nn/net.h'
     [dash]='sim/channel.h sim/snapshot.h core/types.h core/events.h core/status.h
             core/ctrlview.h core/numfmt.h config/settings.h'
     [render]='sim/snapshot.h core/types.h core/events.h core/status.h core/ctrlview.h

@@ -17,6 +17,7 @@
 #include "core/numfmt.h"
 #include "inputs.h"
 #include "io/outfile.h"
+#include "io/yamlq.h"
 #include "util.h"
 
 // --- the schema ------------------------------------------------------------------------
@@ -2277,21 +2278,7 @@ int cfg_save_gains(const char *path, const PidGains gains[LOOP_COUNT], char *err
 
 // text as a YAML double-quoted scalar
 static void put_quoted(FILE *f, const char *text) {
-    fputc('"', f);
-    for (const unsigned char *c = (const unsigned char *)text; *c; c++) {
-        if (*c == '"' || *c == '\\') {
-            fprintf(f, "\\%c", *c);
-        } else if (*c == '\n') {
-            fputs("\\n", f);
-        } else if (*c == '\t') {
-            fputs("\\t", f);
-        } else if (*c < 0x20 || *c == 0x7f) {
-            fprintf(f, "\\x%02X", *c);
-        } else {
-            fputc(*c, f);
-        }
-    }
-    fputc('"', f);
+    io_yaml_quoted(f, text, strlen(text));
 }
 
 static void put_double(FILE *f, double v) {

@@ -1,7 +1,7 @@
 # live sessions that replay: the session file's writer, its strict reader and the replay
 # driver; the core and the sim's command table, and the network loader's SHA-256 (nettle) for
 # the embedded texts when this build has it
-session_deps = [sim_dep]
+session_deps = [sim_dep, io_dep]
 session_args = []
 if is_variable('nn_load_dep')
   session_deps += nn_load_dep

@@ -7,6 +7,7 @@
 #include <time.h>
 
 #include "core/numfmt.h"
+#include "io/yamlq.h"
 
 // --- the session in memory --------------------------------------------------------------------
 
@@ -62,40 +63,8 @@ void sess_free(Session *s) {
 
 // --- writing ----------------------------------------------------------------------------------
 
-// text as a YAML double-quoted scalar
-static void put_quoted(FILE *f, const char *text, size_t len) {
-    fputc('"', f);
-    for (size_t i = 0; i < len; i++) {
-        unsigned char c = (unsigned char)text[i];
-        switch (c) {
-        case '"':
-            fputs("\\\"", f);
-            break;
-        case '\\':
-            fputs("\\\\", f);
-            break;
-        case '\n':
-            fputs("\\n", f);
-            break;
-        case '\t':
-            fputs("\\t", f);
-            break;
-        case '\r':
-            fputs("\\r", f);
-            break;
-        default:
-            if (c < 0x20 || c == 0x7f) {
-                fprintf(f, "\\x%02x", c);
-            } else {
-                fputc(c, f);
-            }
-        }
-    }
-    fputc('"', f);
-}
-
 static void put_str(FILE *f, const char *text) {
-    put_quoted(f, text, strlen(text));
+    io_yaml_quoted(f, text, strlen(text));
 }
 
 static void put_num(FILE *f, double v) {
@@ -172,7 +141,7 @@ int sess_write_open(SessWriter *w, const char *path, const Session *s, char *err
         fputs(", sha256: ", f);
         put_str(f, s->files[i].sha256);
         fputs(", text: ", f);
-        put_quoted(f, s->files[i].text, s->files[i].len);
+        io_yaml_quoted(f, s->files[i].text, s->files[i].len);
         fputs("}\n", f);
     }
     fputs("commands:\n", f);
