@@ -1288,3 +1288,34 @@ double simbatch_pack_share(const SimBatch *b) {
     unsigned long long all = b->steps_vec + b->steps_sca;
     return all > 0 ? (double)b->steps_pack / (double)all : 0.0;
 }
+
+int simbatch_reset_flight(SimBatch *b, int i, const SimDef *def, char *err, size_t errsz) {
+    Sim *sim = &b->sims[i];
+    if (def != NULL) {
+        // the definition tried on a flight of its own first: refused, flight i stays as it was
+        Sim *check = malloc(sizeof *check);
+        if (check == NULL) {
+            snprintf(err, errsz, "out of memory");
+            return -1;
+        }
+        int rc = sim_init(check, def);
+        if (rc != 0) {
+            snprintf(err, errsz, "%s", check->reason);
+        }
+        free(check);
+        if (rc != 0) {
+            return -1;
+        }
+    }
+    b->packs[i / W].in[i % W] = false; // the Sim starts over: nothing of its lane to keep
+    if (def != NULL) {
+        sim_init(sim, def);
+    } else {
+        sim_reset(sim);
+    }
+    if (b->worst != NULL) {
+        worst_start(b, i);
+        b->end[i] = sim_steps_total(sim);
+    }
+    return 0;
+}

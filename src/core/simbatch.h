@@ -195,3 +195,9 @@ double simbatch_vector_share(const SimBatch *b);
 
 // share of flight-steps run whole in a pack (the state of record in its arrays) so far
 double simbatch_pack_share(const SimBatch *b);
+
+// flight i (0 <= i < n) alone back to t = 0 (sim_reset: its definition as it is, a seed set
+// through simbatch_sim included), or with def not NULL set up anew from *def (sim_init, copied
+// as simbatch_init does); tracked, its worst margins start again. Returns 0, or -1 with the
+// Sim's reason (or out of memory) in err and flight i as it was.
+int simbatch_reset_flight(SimBatch *b, int i, const SimDef *def, char *err, size_t errsz);
