@@ -12,6 +12,7 @@
 #include "config/config.h"
 #include "config/vary.h"
 #include "core/safety.h"
+#include "core/simbatch.h"
 
 // what an environment is made from: kept to build it again (qt_env_configure)
 typedef struct {
@@ -24,8 +25,10 @@ typedef struct {
 struct QtEnv {
     QtSource src;
     Config *cfg;     // the config in force (owned unless shared)
-    bool shared_cfg; // cfg belongs to a batch's first environment
-    Sim *sim;
+    bool shared_cfg; // cfg is the batch's
+    Sim *sim;        // its flight (NULL in a batch: env_sim)
+    SimBatch *batch; // in a batch: the flights, this one the index-th of them (else NULL)
+    int index;
     long period;    // physics steps per step
     long total;     // physics steps in sim.duration
     bool done;      // terminated or truncated: reset first
@@ -34,7 +37,15 @@ struct QtEnv {
     double sig[NN_IO_MAX], obs[NN_IO_MAX];
     double cost[SAFETY_RULE_COUNT], margin[SAFETY_RULE_COUNT];
     double expert[NN_IO_MAX];
+    // in a batch's step (qt_batch_step): physics steps taken, and whether it takes another
+    long count;
+    bool going;
 };
+
+// e's flight: its own, or the batch's brought up to date (simbatch_sim)
+static Sim *env_sim(const QtEnv *e) {
+    return e->batch != NULL ? simbatch_sim(e->batch, e->index) : e->sim;
+}
 
 static int errf(char *err, size_t errsz, const char *fmt, ...) {
     if (err != NULL && errsz > 0) {
@@ -139,35 +150,51 @@ fail:
     return NULL;
 }
 
-// set up e's Sim from its config: the network's outputs come from outside
-static int env_start(QtEnv *e, char *err, size_t errsz) {
-    SimDef def = e->cfg->sim;
+// the flight cfg defines for an environment: the network's outputs come from outside
+static SimDef env_def(const Config *cfg) {
+    SimDef def = cfg->sim;
     def.controller = CTRL_NN;
     def.nn.net = NULL;
     def.nn.external = true;
+    return def;
+}
+
+// e's step from its flight just set up, which then waits for every action
+static void env_ready(QtEnv *e, Sim *sim) {
+    long every = sim->def.nn.period > 0.0 ? lround(sim->def.nn.period / sim->def.control_dt) : 1;
+    e->period = every * sim->ctrl_every;
+    e->total = sim_steps_total(sim);
+    sim->pause_control = true;
+}
+
+// set up e's own Sim from its config
+static int env_start(QtEnv *e, char *err, size_t errsz) {
+    SimDef def = env_def(e->cfg);
     if (sim_init(e->sim, &def) != 0) {
         return errf(err, errsz, "%s: %s", e->cfg->path, e->sim->reason);
     }
-    long every = def.nn.period > 0.0 ? lround(def.nn.period / def.control_dt) : 1;
-    e->period = every * e->sim->ctrl_every;
-    e->total = sim_steps_total(e->sim);
-    e->sim->pause_control = true;
+    env_ready(e, e->sim);
     return 0;
 }
 
-static void env_observe(QtEnv *e) {
-    if (e->sim->paused) {
-        CtrlIn in = sim_control_in(e->sim);
-        nnctrl_inputs(&e->sim->def.nn, &in, e->sig, e->obs);
+static void env_observe(QtEnv *e, Sim *sim) {
+    if (sim->paused) {
+        CtrlIn in = sim_control_in(sim);
+        nnctrl_inputs(&sim->def.nn, &in, e->sig, e->obs);
     }
 }
 
 void qt_env_reset(QtEnv *e, uint64_t seed) {
-    e->sim->def.seed = seed;
-    sim_reset(e->sim);
+    Sim *sim = env_sim(e);
+    sim->def.seed = seed;
+    if (e->batch != NULL) {
+        simbatch_reset_flight(e->batch, e->index, NULL, NULL, 0);
+    } else {
+        sim_reset(sim);
+    }
     if (e->expert_on) {
         // paused before the first update: the cascade flies it
-        e->sim->ctrl.ops->engage(e->sim->ctrl.self, false);
+        sim->ctrl.ops->engage(sim->ctrl.self, false);
     }
     e->done = false;
     // nothing judged yet: the first state is judged in the first step
@@ -178,16 +205,17 @@ void qt_env_reset(QtEnv *e, uint64_t seed) {
     for (int j = 0; j < NN_IO_MAX; j++) {
         e->y[j] = e->expert[j] = NAN;
     }
-    env_observe(e);
+    env_observe(e, sim);
 }
 
-static QtEnv *env_alloc(void) {
+// an environment with a Sim of its own (own_sim) or none (a batch's)
+static QtEnv *env_alloc(bool own_sim) {
     QtEnv *e = calloc(1, sizeof *e);
     if (e == NULL) {
         return NULL;
     }
-    e->sim = malloc(sizeof *e->sim);
-    if (e->sim == NULL) {
+    e->sim = own_sim ? malloc(sizeof *e->sim) : NULL;
+    if (own_sim && e->sim == NULL) {
         free(e);
         return NULL;
     }
@@ -196,7 +224,7 @@ static QtEnv *env_alloc(void) {
 
 QtEnv *qt_env_new(const char *config, const char *scenario, const char *const *sets, int nsets,
                   char *err, size_t errsz) {
-    QtEnv *e = env_alloc();
+    QtEnv *e = env_alloc(true);
     if (e == NULL || source_init(&e->src, config, scenario, sets, nsets) != 0) {
         qt_env_free(e);
         errf(err, errsz, "out of memory");
@@ -231,6 +259,26 @@ int qt_env_configure(QtEnv *e, const char *const *sets, int nsets, char *err, si
     }
     Config *old = e->cfg;
     bool old_shared = e->shared_cfg;
+    if (e->batch != NULL) {
+        // the batch's flight set up anew (as it was when refused)
+        SimDef def = env_def(cfg);
+        char why[256];
+        if (simbatch_reset_flight(e->batch, e->index, &def, why, sizeof why) != 0) {
+            errf(err, errsz, "%s: %s", cfg->path, why);
+            cfg_fini(cfg);
+            free(cfg);
+            return -1;
+        }
+        e->cfg = cfg;
+        e->shared_cfg = false;
+        env_ready(e, env_sim(e));
+        if (!old_shared) {
+            cfg_fini(old);
+            free(old);
+        }
+        qt_env_reset(e, cfg->sim.seed);
+        return 0;
+    }
     Sim *sim = malloc(sizeof *sim);
     if (sim == NULL) {
         cfg_fini(cfg);
@@ -261,8 +309,7 @@ int qt_env_configure(QtEnv *e, const char *const *sets, int nsets, char *err, si
 
 // the cascade's own value of each output at the update just made (meaningful while it flies
 // every loop)
-static void env_expert(QtEnv *e) {
-    const Sim *sim = e->sim;
+static void env_expert(QtEnv *e, const Sim *sim) {
     const Cascade *c = &sim->store.nn.cascade;
     const NnSpec *sp = &sim->def.nn;
     for (int j = 0; j < sp->nout; j++) {
@@ -294,9 +341,9 @@ static void env_expert(QtEnv *e) {
 }
 
 // the costs and least margins of the state just reached
-static void env_account(QtEnv *e) {
+static void env_account(QtEnv *e, const Sim *sim) {
     double m[SAFETY_RULE_COUNT];
-    safety_margins(e->sim, m, NULL);
+    safety_margins(sim, m, NULL);
     for (int k = 0; k < SAFETY_RULE_COUNT; k++) {
         if (m[k] < e->margin[k]) {
             e->margin[k] = m[k];
@@ -307,50 +354,51 @@ static void env_account(QtEnv *e) {
     }
 }
 
-int qt_env_step(QtEnv *e, const double *y, char *err, size_t errsz) {
-    Sim *sim = e->sim;
-    NnCtrl *n = &sim->store.nn;
-    int nact = sim->def.nn.nout;
-    if (e->done) {
-        errf(err, errsz, "the run has ended (t = %g s, %s): reset before stepping again",
-             sim_time(sim), sim->status == SIM_OK ? "truncated" : sim->reason);
-        return QT_STEP_ERROR;
-    }
-    for (int j = 0; j < nact; j++) {
-        if (!isfinite(y[j])) {
-            errf(err, errsz, "action %d (%s) is not finite", j,
-                 nn_output_names[sim->def.nn.out[j]]);
-            return QT_STEP_ERROR;
-        }
+// A step of an environment, in three parts so that a batch can take its physics steps through
+// simbatch: env_begin with the actions, then while it says so a physics step of the flight and
+// env_stepped, then env_end.
+
+// the actions y (finite) given and the paused update resumed; returns whether a physics step
+// follows. Each state is judged once its stages have run: the paused one at the start, each
+// state stepped to unless it pauses (that one belongs to the next step)
+static bool env_begin(QtEnv *e, Sim *sim, const double *y) {
+    for (int j = 0; j < sim->def.nn.nout; j++) {
         e->y[j] = y[j];
     }
-    nnctrl_give(n, e->y);
+    nnctrl_give(&sim->store.nn, e->y);
     for (int k = 0; k < SAFETY_RULE_COUNT; k++) {
         e->cost[k] = 0.0;
         e->margin[k] = INFINITY;
     }
-    // each state is judged once its stages have run: the paused one at the start, each
-    // state stepped to unless it pauses (that one belongs to the next step)
     sim_resume(sim);
-    env_expert(e);
-    env_account(e);
-    // physics steps to the next evaluation; updates between evaluations go straight on
-    for (long k = 0; sim->status == SIM_OK && sim->step < e->total; k++) {
-        sim_step(sim);
-        if (sim->paused) {
-            if (nnctrl_due(n) || k + 1 >= e->period || sim->step >= e->total) {
-                break;
-            }
-            sim_resume(sim);
+    env_expert(e, sim);
+    env_account(e, sim);
+    e->count = 0;
+    return sim->status == SIM_OK && sim->step < e->total;
+}
+
+// after a physics step of the flight: returns whether another follows. Physics steps go on
+// to the next evaluation; updates between evaluations go straight on
+static bool env_stepped(QtEnv *e, Sim *sim) {
+    e->count++;
+    if (sim->paused) {
+        if (nnctrl_due(&sim->store.nn) || e->count >= e->period || sim->step >= e->total) {
+            return false;
         }
-        env_account(e);
+        sim_resume(sim);
     }
+    env_account(e, sim);
+    return sim->status == SIM_OK && sim->step < e->total;
+}
+
+// the step's end: its QT_STEP_* value
+static int env_end(QtEnv *e, Sim *sim) {
     if (sim->paused && sim->step >= e->total) {
         // the last update holds the action, as a run's last state has its commands
         sim_resume(sim);
-        env_account(e);
+        env_account(e, sim);
     }
-    env_observe(e);
+    env_observe(e, sim);
     if (sim->status != SIM_OK) {
         e->done = true;
         return QT_STEP_TERMINATED;
@@ -362,8 +410,29 @@ int qt_env_step(QtEnv *e, const double *y, char *err, size_t errsz) {
     return QT_STEP_OK;
 }
 
+int qt_env_step(QtEnv *e, const double *y, char *err, size_t errsz) {
+    Sim *sim = env_sim(e);
+    if (e->done) {
+        errf(err, errsz, "the run has ended (t = %g s, %s): reset before stepping again",
+             sim_time(sim), sim->status == SIM_OK ? "truncated" : sim->reason);
+        return QT_STEP_ERROR;
+    }
+    for (int j = 0; j < sim->def.nn.nout; j++) {
+        if (!isfinite(y[j])) {
+            errf(err, errsz, "action %d (%s) is not finite", j,
+                 nn_output_names[sim->def.nn.out[j]]);
+            return QT_STEP_ERROR;
+        }
+        e->y[j] = y[j];
+    }
+    for (bool go = env_begin(e, sim, y); go; go = env_stepped(e, sim)) {
+        sim_step(sim);
+    }
+    return env_end(e, sim);
+}
+
 uint64_t qt_env_seed(const QtEnv *e) {
-    return e->sim->def.seed;
+    return env_sim(e)->def.seed;
 }
 
 void qt_env_expert(QtEnv *e, int on) {
@@ -386,7 +455,7 @@ int qt_field_width(const QtEnv *e, QtField f) {
     switch (f) {
     case QT_FIELD_OBS:
     case QT_FIELD_SIGNALS:
-        return e->sim->def.nn.nin;
+        return env_sim(e)->def.nn.nin;
     case QT_FIELD_STATE:
         return ST_COUNT;
     case QT_FIELD_REF:
@@ -402,7 +471,7 @@ int qt_field_width(const QtEnv *e, QtField f) {
     case QT_FIELD_ACTION:
     case QT_FIELD_COMMAND:
     case QT_FIELD_EXPERT:
-        return e->sim->def.nn.nout;
+        return env_sim(e)->def.nn.nout;
     case QT_FIELD_INPUT:
         return IN_COUNT;
     case QT_FIELD_REWARD_W:
@@ -422,7 +491,7 @@ int qt_field_width(const QtEnv *e, QtField f) {
 }
 
 void qt_env_get(const QtEnv *e, QtField f, double *out) {
-    const Sim *sim = e->sim;
+    const Sim *sim = env_sim(e);
     const NnSpec *sp = &sim->def.nn;
     int w = qt_field_width(e, f);
     switch (f) {
@@ -490,11 +559,11 @@ void qt_env_get(const QtEnv *e, QtField f, double *out) {
 }
 
 int qt_env_nobs(const QtEnv *e) {
-    return e->sim->def.nn.nin;
+    return env_sim(e)->def.nn.nin;
 }
 
 int qt_env_nact(const QtEnv *e) {
-    return e->sim->def.nn.nout;
+    return env_sim(e)->def.nn.nout;
 }
 
 long qt_env_period_steps(const QtEnv *e) {
@@ -502,35 +571,35 @@ long qt_env_period_steps(const QtEnv *e) {
 }
 
 double qt_env_dt(const QtEnv *e) {
-    return e->sim->def.dt;
+    return env_sim(e)->def.dt;
 }
 
 double qt_env_duration(const QtEnv *e) {
-    return e->sim->def.duration;
+    return env_sim(e)->def.duration;
 }
 
 const char *qt_env_obs_name(const QtEnv *e, int i) {
-    return i >= 0 && i < e->sim->def.nn.nin ? nn_signal_names[e->sim->def.nn.in[i]] : "";
+    return i >= 0 && i < env_sim(e)->def.nn.nin ? nn_signal_names[env_sim(e)->def.nn.in[i]] : "";
 }
 
 const char *qt_env_act_name(const QtEnv *e, int j) {
-    return j >= 0 && j < e->sim->def.nn.nout ? nn_output_names[e->sim->def.nn.out[j]] : "";
+    return j >= 0 && j < env_sim(e)->def.nn.nout ? nn_output_names[env_sim(e)->def.nn.out[j]] : "";
 }
 
 double qt_env_act_offset(const QtEnv *e, int j) {
-    return j >= 0 && j < e->sim->def.nn.nout ? e->sim->def.nn.out_offset[j] : NAN;
+    return j >= 0 && j < env_sim(e)->def.nn.nout ? env_sim(e)->def.nn.out_offset[j] : NAN;
 }
 
 double qt_env_act_scale(const QtEnv *e, int j) {
-    return j >= 0 && j < e->sim->def.nn.nout ? e->sim->def.nn.out_scale[j] : NAN;
+    return j >= 0 && j < env_sim(e)->def.nn.nout ? env_sim(e)->def.nn.out_scale[j] : NAN;
 }
 
 const char *qt_env_reason(const QtEnv *e) {
-    return e->sim->reason;
+    return env_sim(e)->reason;
 }
 
 const char *qt_env_status(const QtEnv *e) {
-    return sim_status_info[e->sim->status].name;
+    return sim_status_info[env_sim(e)->status].name;
 }
 
 int qt_vary_draw(const char *const *items, int n, uint64_t seed, double *values, char *err,
@@ -566,10 +635,10 @@ const char *qt_event_name(int k) {
 }
 
 int qt_env_events(const QtEnv *e, unsigned long seq, double *out, int cap, unsigned long *next) {
-    const EventLog *log = &e->sim->log;
+    const EventLog *log = &env_sim(e)->log;
     int n = 0;
     for (unsigned long s = seq; s < log->count && n < cap; s++) {
-        const Event *ev = sim_event(e->sim, s);
+        const Event *ev = sim_event(env_sim(e), s);
         if (ev == NULL) {
             continue;
         }
@@ -589,7 +658,8 @@ int qt_env_events(const QtEnv *e, unsigned long seq, double *out, int cap, unsig
 struct QtBatch {
     int n, nthreads;
     QtEnv **env;
-    Config *cfg; // the config the environments share until one is configured apart (owned)
+    Config *cfg;      // the config the environments share until one is configured apart (owned)
+    SimBatch flights; // their flights, stepped together (env i's is flight i)
 };
 
 QtBatch *qt_batch_new(const char *config, const char *scenario, const char *const *sets, int nsets,
@@ -610,28 +680,42 @@ QtBatch *qt_batch_new(const char *config, const char *scenario, const char *cons
         nthreads = cpus > 0 ? (int)cpus : 1;
     }
     b->nthreads = nthreads < n ? nthreads : n;
-    b->env[0] = qt_env_new(config, scenario, sets, nsets, err, errsz);
-    if (b->env[0] == NULL) {
-        qt_batch_free(b);
-        return NULL;
-    }
-    // every environment shares the batch's config (the first one's, handed over)
-    b->cfg = b->env[0]->cfg;
-    b->env[0]->shared_cfg = true;
-    for (int i = 1; i < n; i++) {
-        QtEnv *e = env_alloc();
+    for (int i = 0; i < n; i++) {
+        QtEnv *e = env_alloc(false);
         b->env[i] = e;
         if (e == NULL || source_init(&e->src, config, scenario, sets, nsets) != 0) {
             qt_batch_free(b);
             errf(err, errsz, "out of memory");
             return NULL;
         }
+    }
+    // every environment shares the batch's config, and its flight is the batch's
+    b->cfg = config_build(&b->env[0]->src, NULL, 0, err, errsz);
+    SimDef *defs = b->cfg != NULL ? malloc((size_t)n * sizeof *defs) : NULL;
+    if (b->cfg != NULL && defs == NULL) {
+        errf(err, errsz, "out of memory");
+    }
+    for (int i = 0; defs != NULL && i < n; i++) {
+        defs[i] = env_def(b->cfg);
+    }
+    char why[256];
+    int rc = defs != NULL ? simbatch_init(&b->flights, defs, n, SIMBATCH_PATH_AUTO, why, sizeof why)
+                          : -1;
+    free(defs);
+    if (rc != 0) {
+        if (defs != NULL) {
+            errf(err, errsz, "%s: %s", b->cfg->path, why);
+        }
+        qt_batch_free(b);
+        return NULL;
+    }
+    for (int i = 0; i < n; i++) {
+        QtEnv *e = b->env[i];
         e->cfg = b->cfg;
         e->shared_cfg = true;
-        if (env_start(e, err, errsz) != 0) {
-            qt_batch_free(b);
-            return NULL;
-        }
+        e->batch = &b->flights;
+        e->index = i;
+        env_ready(e, env_sim(e));
         qt_env_reset(e, e->cfg->sim.seed);
     }
     return b;
@@ -644,6 +728,7 @@ void qt_batch_free(QtBatch *b) {
     for (int i = 0; i < b->n; i++) {
         qt_env_free(b->env[i]);
     }
+    simbatch_free(&b->flights);
     if (b->cfg != NULL) {
         cfg_fini(b->cfg);
         free(b->cfg);
@@ -664,29 +749,74 @@ void qt_batch_reset(QtBatch *b, const unsigned char *mask, const uint64_t *seeds
     }
 }
 
+// one thread's share of a batch's step: the environments from..to-1 (whole packs of the
+// batch's flights, simbatch_share)
 typedef struct {
     QtBatch *b;
     const double *Y;
     int *flags;
     int from, to;
+    SimBatchCount cnt; // its flight-steps by path
 } BatchJob;
 
+// the step of environments from..to-1 of a job's share
+static void batch_group(BatchJob *j, int from, int to) {
+    QtEnv **env = j->b->env;
+    SimBatch *sb = &j->b->flights;
+    for (int i = from; i < to; i++) {
+        QtEnv *e = env[i];
+        Sim *sim = env_sim(e);
+        j->flags[i] = e->done ? QT_STEP_ERROR : QT_STEP_OK;
+        e->going = !e->done && env_begin(e, sim, j->Y + (size_t)i * (size_t)sim->def.nn.nout);
+    }
+    // a physics step of every run of environments that go on, through the batch, until none
+    // does (they go in step but for those that pause early, stop or reach their end)
+    for (;;) {
+        bool any = false;
+        for (int i = from; i < to;) {
+            int k = i;
+            while (k < to && env[k]->going) {
+                k++;
+            }
+            if (k > i) {
+                simbatch_step_range(sb, i, k, &j->cnt);
+                any = true;
+            }
+            i = k + 1;
+        }
+        if (!any) {
+            break;
+        }
+        for (int i = from; i < to; i++) {
+            QtEnv *e = env[i];
+            e->going = e->going && env_stepped(e, env_sim(e));
+        }
+    }
+    for (int i = from; i < to; i++) {
+        if (j->flags[i] != QT_STEP_ERROR) {
+            j->flags[i] = env_end(env[i], env_sim(env[i]));
+        }
+    }
+}
+
+// a job's share a few environments at a time through the whole step, so that their flights
+// stay in cache (as simbatch_run flies its flights): two of the batch's packs of four
 static void *batch_run(void *arg) {
+    enum { GROUP = 8 };
     BatchJob *j = arg;
-    for (int i = j->from; i < j->to; i++) {
-        QtEnv *e = j->b->env[i];
-        int nact = e->sim->def.nn.nout;
-        j->flags[i] = e->done ? QT_STEP_ERROR : qt_env_step(e, j->Y + (size_t)i * nact, NULL, 0);
+    for (int g = j->from; g < j->to; g += GROUP) {
+        batch_group(j, g, j->to - g < GROUP ? j->to : g + GROUP);
     }
     return NULL;
 }
 
 int qt_batch_step(QtBatch *b, const double *Y, int *flags, char *err, size_t errsz) {
-    int nact = b->env[0]->sim->def.nn.nout;
+    int nact = env_sim(b->env[0])->def.nn.nout;
     for (int i = 0; i < b->n; i++) {
-        if (b->env[i]->sim->def.nn.nout != nact) {
-            return errf(err, errsz, "environment %d has %d outputs, environment 0 has %d", i,
-                        b->env[i]->sim->def.nn.nout, nact);
+        int ni = env_sim(b->env[i])->def.nn.nout;
+        if (ni != nact) {
+            return errf(err, errsz, "environment %d has %d outputs, environment 0 has %d", i, ni,
+                        nact);
         }
         for (int j = 0; j < nact; j++) {
             if (!isfinite(Y[(size_t)i * (size_t)nact + (size_t)j])) {
@@ -701,23 +831,32 @@ int qt_batch_step(QtBatch *b, const double *Y, int *flags, char *err, size_t err
         nt = 64;
     }
     for (int t = 0; t < nt; t++) {
-        jobs[t] =
-            (BatchJob){b, Y, flags, (int)((long)b->n * t / nt), (int)((long)b->n * (t + 1) / nt)};
+        jobs[t] = (BatchJob){.b = b, .Y = Y, .flags = flags};
+        simbatch_share(&b->flights, t, nt, &jobs[t].from, &jobs[t].to);
     }
-    int started = 0;
-    for (int t = 1; t < nt; t++) {
-        if (pthread_create(&th[t], NULL, batch_run, &jobs[t]) != 0) {
-            break;
+    // a thread for each share but the last (the calling thread's); none for an empty one (fewer
+    // packs than threads), and a share a thread could not take is the caller's too
+    bool made[64] = {false};
+    for (int t = 0; t + 1 < nt; t++) {
+        if (jobs[t].from < jobs[t].to) {
+            if (pthread_create(&th[t], NULL, batch_run, &jobs[t]) != 0) {
+                break;
+            }
+            made[t] = true;
         }
-        started = t;
     }
-    // the calling thread takes the first share, and any share a thread could not take
-    batch_run(&jobs[0]);
-    for (int t = started + 1; t < nt; t++) {
-        batch_run(&jobs[t]);
+    batch_run(&jobs[nt - 1]);
+    for (int t = 0; t + 1 < nt; t++) {
+        if (made[t]) {
+            pthread_join(th[t], NULL);
+        } else {
+            batch_run(&jobs[t]);
+        }
     }
-    for (int t = 1; t <= started; t++) {
-        pthread_join(th[t], NULL);
+    for (int t = 0; t < nt; t++) {
+        b->flights.steps_vec += jobs[t].cnt.vec;
+        b->flights.steps_sca += jobs[t].cnt.sca;
+        b->flights.steps_pack += jobs[t].cnt.pack;
     }
     return 0;
 }
