@@ -87,10 +87,68 @@ static void test_batch_equals_single(void) {
     qt_env_free(e);
 }
 
+// 9 environments on 3 threads (a pack of the batch each, the last not full), airborne on the
+// batch's vector path, each against a single environment with its seeds and actions through
+// episodes that end (truncated at 1 s) and are reset by mask; one configured apart, heavier
+// and ending in the middle of a step while the others go on
+static void test_batch_threads_equal_single(void) {
+    enum { N = 9 };
+    char err[512];
+    const char *sets[] = {outer[0], outer[1], outer[2], "sim.duration=1.0"};
+    const char *cfg = QT_SOURCE_DIR "/config.yaml";
+    QtBatch *b = qt_batch_new(cfg, NULL, sets, 4, N, 3, err, sizeof err);
+    ENSURE(b != NULL);
+    QtEnv *one[N];
+    const char *heavy[] = {"model.m_p=0.9", "sim.duration=0.705"};
+    ENSURE(qt_env_configure(qt_batch_env(b, 5), heavy, 2, err, sizeof err) == 0);
+    uint64_t seeds[N];
+    for (int i = 0; i < N; i++) {
+        one[i] = qt_env_new(cfg, NULL, sets, 4, err, sizeof err);
+        ENSURE(one[i] != NULL);
+        seeds[i] = 10 + (uint64_t)i;
+        qt_env_reset(one[i], seeds[i]);
+    }
+    ENSURE(qt_env_configure(one[5], heavy, 2, err, sizeof err) == 0);
+    qt_env_reset(one[5], seeds[5]);
+    qt_batch_reset(b, NULL, seeds);
+    int ended = 0;
+    for (int k = 0; k < 210; k++) {
+        double Y[N];
+        int flags[N];
+        unsigned char mask[N];
+        for (int i = 0; i < N; i++) {
+            Y[i] = 0.06 * (double)((7 * k + 3 * i) % 11 - 5);
+        }
+        ENSURE(qt_batch_step(b, Y, flags, err, sizeof err) == 0);
+        double got[N][64], want[64];
+        int w = qt_field_width(one[0], QT_FIELD_PACKED);
+        ENSURE(w <= 64);
+        qt_batch_get(b, QT_FIELD_PACKED, &got[0][0]);
+        for (int i = 0; i < N; i++) {
+            ENSURE(qt_env_step(one[i], &Y[i], err, sizeof err) == flags[i]);
+            qt_env_get(one[i], QT_FIELD_PACKED, want);
+            ENSURE(memcmp(&got[0][0] + (size_t)i * (size_t)w, want, (size_t)w * sizeof *want) == 0);
+            mask[i] = flags[i] != QT_STEP_OK;
+            if (mask[i]) {
+                seeds[i] += N;
+                qt_env_reset(one[i], seeds[i]);
+                ended++;
+            }
+        }
+        qt_batch_reset(b, mask, seeds);
+    }
+    ENSURE(ended >= 2 * N);
+    for (int i = 0; i < N; i++) {
+        qt_env_free(one[i]);
+    }
+    qt_batch_free(b);
+}
+
 static const TestCase cases[] = {
     {"errors", test_errors},
     {"vary_draw", test_vary_draw},
     {"batch_equals_single", test_batch_equals_single},
+    {"batch_threads_equal_single", test_batch_threads_equal_single},
     {0},
 };
 

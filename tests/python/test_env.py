@@ -58,6 +58,52 @@ def test_vecenv_equals_separate_envs(vary):
     vec.close()
 
 
+@pytest.mark.parametrize("scenario,vary", [("delivery", None),
+                                            ("gust", {"model.m_p": ("uniform", 0.3, 1.0)})])
+def test_vecenv_on_threads_equals_single_envs_through_episodes(scenario, vary):
+    # 7 environments (two packs of the batch, the second not full) on 2 threads, each against
+    # a single Env with its seeds and actions, step for step through episodes that end
+    # (truncated; in the gust, swings that abort) and start again (next-step auto-reset: seed
+    # + n, vary drawn again); the delivery's start on the vector path, the gust's wind on the
+    # scalar one
+    n = 7
+    sets = dict(OUTER, **{"controller.nn.period": 0.02, "sim.duration": 1.5,
+                          "safety.action": "abort", "safety.swing_max": 0.1})
+    vec = quadtether.VecEnv(n, config=CONFIG, scenario=scenario, overrides=sets, threads=2)
+    envs = [quadtether.Env(config=CONFIG, scenario=scenario, overrides=sets) for _ in range(n)]
+    opts = {"vary": vary} if vary else None
+    seeds = [3 + i for i in range(n)]
+    O, _ = vec.reset(seed=3, options=opts)
+    for i, e in enumerate(envs):
+        assert np.array_equal(O[i], e.reset(seed=seeds[i], options=opts)[0])
+    ended = [False] * n
+    rng = np.random.default_rng(1)
+    terminated = truncated = 0
+    for k in range(200):
+        Y = 0.3 * rng.standard_normal((n, 1))
+        O, R, T, U, info = vec.step(Y)
+        for i, e in enumerate(envs):
+            if ended[i]:
+                seeds[i] += n
+                o, inf = e.reset(seed=seeds[i], options=opts)
+                r = t = u = 0.0
+                ended[i] = False
+            else:
+                o, r, t, u, inf = e.step(Y[i])
+                ended[i] = t or u
+            assert np.array_equal(O[i], o), (k, i)
+            assert R[i] == r and T[i] == t and U[i] == u, (k, i)
+            assert np.array_equal(info["state"][i], e.state), (k, i)
+            for key in ["constraint_values", "costs", "ref"]:
+                assert np.array_equal(info[key][i], inf[key]), (k, i, key)
+            for key in ["t", "Q", "scenario_step"]:
+                assert info[key][i] == inf[key], (k, i, key)
+        terminated += int(T.sum())
+        truncated += int(U.sum())
+    assert truncated > 0 and (terminated > 0) == (scenario == "gust")
+    vec.close()
+
+
 def test_seeds_reproduce_and_differ():
     sets = dict(OUTER, **{"disturbances.noise.phi": 0.01, "controller.nn.period": 0.01})
 
