@@ -126,7 +126,9 @@ int qt_env_events(const QtEnv *e, unsigned long seq, double *out, int cap, unsig
 const char *qt_event_name(int k);
 
 // n environments like e0 (its config, scenario and overrides), stepped on nthreads threads
-// (0: the machine's cores). Returns it, or NULL with err. Free with qt_batch_free.
+// (0: the machine's cores): their flights are one SimBatch (core/simbatch.h), each thread
+// stepping its share of packs through it, bit for bit what single environments do. Returns
+// it, or NULL with err. Free with qt_batch_free.
 QtBatch *qt_batch_new(const char *config, const char *scenario, const char *const *sets, int nsets,
                       int n, int nthreads, char *err, size_t errsz);
 void qt_batch_free(QtBatch *b);
