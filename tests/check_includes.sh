@@ -32,7 +32,7 @@ posix='dirent.h fcntl.h langinfo.h spawn.h strings.h unistd.h sys/stat.h sys/typ
 #     config/settings.h  DashSettings, RenderSettings: plain data, no yaml, no functions
 #     io/              (render) frames and videos are written through the output registry
 #   api: the core, the config and what the config's header includes (nn/): the library's
-#        environments (qtapi.h) are a config and a Sim, stepped on threads.
+#        environments (qtapi.h) are a config and a Sim each, stepped through the batch on threads.
 #   assure: the config (it lays sampled values over one and finishes it), the core (it flies
 #         and judges the flights), io/ and nn/ (what config.h brings); NLopt in falsify.c alone.
 #   session: the core, sim/ (a session's commands are the channel's, applied through the
