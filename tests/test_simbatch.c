@@ -2,6 +2,7 @@
 // multiple of the vector width) with mixed parameters, some going slack, some on the ground,
 // some with wind and noise, flown 10 s together and one by one, compared bit for bit at every
 // step: state, status, events and statistics.
+#include <limits.h>
 #include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
@@ -90,12 +91,32 @@ static int draw_batch(uint64_t seed, SimDef *defs, int fam_seen[NFAM]) {
     return 0;
 }
 
-// the cascades of a and b bit for bit: every loop's memory and last terms
+// the networks' controllers of a and b bit for bit: clock, commands held, what the last
+// evaluation read and gave
+static bool same_network(const NnCtrl *a, const NnCtrl *b) {
+    const NnSpec *sp = a->spec;
+    const CascadeGiven *ga = &a->given, *gb = &b->given;
+    return a->active == b->active && a->count == b->count && ga->has == gb->has &&
+           ga->theta_ref == gb->theta_ref && ga->tau == gb->tau && ga->ttot == gb->ttot &&
+           memcmp(ga->rotor, gb->rotor, sizeof ga->rotor) == 0 && ga->ul == gb->ul &&
+           memcmp(a->sig, b->sig, (size_t)sp->nin * sizeof a->sig[0]) == 0 &&
+           memcmp(a->xin, b->xin, (size_t)sp->nin * sizeof a->xin[0]) == 0 &&
+           memcmp(a->y, b->y, (size_t)sp->nout * sizeof a->y[0]) == 0;
+}
+
+// the cascades of a and b bit for bit: every loop's memory and last terms (and a network's)
 static bool same_cascade(const Sim *a, const Sim *b) {
-    if (a->kind != CTRL_PID) {
+    if (a->kind != CTRL_PID && a->kind != CTRL_NN) {
         return true;
     }
     const Cascade *ca = &a->store.cascade, *cb = &b->store.cascade;
+    if (a->kind == CTRL_NN) {
+        if (!same_network(&a->store.nn, &b->store.nn)) {
+            return false;
+        }
+        ca = &a->store.nn.cascade;
+        cb = &b->store.nn.cascade;
+    }
     bool ok = ca->theta_ref == cb->theta_ref && ca->ttot == cb->ttot && ca->tau == cb->tau &&
               ca->mixer_limited == cb->mixer_limited;
     for (int k = 0; ok && k < LOOP_COUNT; k++) {
@@ -136,15 +157,11 @@ static int same(const Sim *a, const Sim *b, int flight, long step) {
     return ok;
 }
 
-// fly one random batch on path (kernels isa) against the flights alone, reading the batch's
+// fly the batch defs on path (kernels isa) against the flights alone, reading the batch's
 // flights every every steps and at the end; *share gets the vector share, *pack the share
 // run whole in packs
-static int fly_batch(uint64_t seed, SimBatchPath path, SimBatchIsa isa, long every, double *share,
-                     double *pack, int fam_seen[NFAM], bool *slack_seen, bool *ground_seen) {
-    static SimDef defs[FLIGHTS];
-    if (draw_batch(seed, defs, fam_seen) != 0) {
-        return -1;
-    }
+static int fly_defs(const SimDef *defs, SimBatchPath path, SimBatchIsa isa, long every,
+                    double *share, double *pack, bool *slack_seen, bool *ground_seen) {
     SimBatch b;
     char err[256];
     if (simbatch_init(&b, defs, FLIGHTS, path, err, sizeof err) != 0) {
@@ -173,6 +190,16 @@ static int fly_batch(uint64_t seed, SimBatchPath path, SimBatchIsa isa, long eve
     free(alone);
     simbatch_free(&b);
     return rc;
+}
+
+// fly one random batch drawn with seed (fly_defs)
+static int fly_batch(uint64_t seed, SimBatchPath path, SimBatchIsa isa, long every, double *share,
+                     double *pack, int fam_seen[NFAM], bool *slack_seen, bool *ground_seen) {
+    static SimDef defs[FLIGHTS];
+    if (draw_batch(seed, defs, fam_seen) != 0) {
+        return -1;
+    }
+    return fly_defs(defs, path, isa, every, share, pack, slack_seen, ground_seen);
 }
 
 // the vector path gives each flight exactly its scalar trajectory, events and results, read
@@ -352,6 +379,146 @@ static void test_threads_match(void) {
     ENSURE(ok);
 }
 
+// --- network flights ----------------------------------------------------------------------
+
+// the network families: a 10-64-64-5 tanh network on the rotors and the winch (actuators), and
+// controllers/pd_outer.onnx on the outer loop over the cascade (the network scenario, which
+// hands every loop back to the cascade at 8 s); their configs own the networks
+static const char *const nn_families[] = {"controllers/mlp_bench.yaml", "scenarios/network.yaml"};
+#define NNFAM 2
+static Config nn_cfg[NNFAM];
+static bool nn_loaded;
+
+static int nets_load(void) {
+    char err[1024], path[512];
+    for (int f = 0; !nn_loaded && f < NNFAM; f++) {
+        Config *cfg = &nn_cfg[f];
+        cfg_defaults(cfg);
+        snprintf(path, sizeof path, "%s/%s", QT_SOURCE_DIR, nn_families[f]);
+        if (cfg_load(cfg, QT_SOURCE_DIR "/config.yaml", err, sizeof err) != 0 ||
+            cfg_load_scenario(cfg, path, err, sizeof err) != 0 ||
+            cfg_finish(cfg, err, sizeof err) != 0 || cfg->sim.nn.net == NULL) {
+            fprintf(stderr, "  %s: %s\n", nn_families[f], err);
+            return -1;
+        }
+    }
+    nn_loaded = true;
+    return 0;
+}
+
+static void nets_unload(void) {
+    for (int f = 0; nn_loaded && f < NNFAM; f++) {
+        cfg_fini(&nn_cfg[f]);
+    }
+    nn_loaded = false;
+}
+
+// a random batch of FLIGHTS mixing network flights (a third on the actuators, a third on the
+// outer loop, each network every 1 to 20 steps, a few with sensor noise) with the cascade's;
+// *nets_out gets the number of each network family
+static int draw_nn_batch(uint64_t seed, SimDef *defs, int nets_out[NNFAM]) {
+    static SimDef base[NFAM];
+    if (nets_load() != 0 || draw_batch(seed, defs, NULL) != 0) {
+        return -1;
+    }
+    for (int f = 0; f < NFAM; f++) {
+        if (load_family(f, &base[f]) != 0) {
+            return -1;
+        }
+    }
+    Rng r;
+    rng_seed(&r, seed, 9);
+    for (int k = 0; k < FLIGHTS; k++) {
+        double u = rng_uniform(&r);
+        if (u >= 2.0 / 3.0) {
+            continue; // the cascade's flight draw_batch drew
+        }
+        int f = u < 1.0 / 3.0 ? 0 : 1;
+        nets_out[f]++;
+        SimDef *d = &defs[k];
+        *d = nn_cfg[f].sim;
+        d->duration = 10.0;
+        d->seed = (uint64_t)(rng_uniform(&r) * 1e9);
+        d->nn.period = d->dt * (double)(1 + (int)(rng_uniform(&r) * 20.0));
+        d->ref.x += uni(&r, -0.5, 0.5);
+        d->initial.s[ST_PHI] += uni(&r, -0.15, 0.15);
+        d->params.winch_omega *= uni(&r, 0.7, 1.3);
+        d->gains[LOOP_Z].kd *= uni(&r, 0.8, 1.2);
+        if (f == 1) {
+            d->params.m_p *= uni(&r, 0.7, 1.3); // the cascade's z loop holds it
+            d->gains[LOOP_THETA].kp *= uni(&r, 0.8, 1.2);
+        } else {
+            d->ref.l += uni(&r, -0.2, 0.2);
+        }
+        if (rng_uniform(&r) < 0.1) {
+            d->disturb.noise[ST_XQ] = 0.01; // noise: plain, not quiet
+        }
+    }
+    return 0;
+}
+
+// network flights in packs among the cascade's, read at every step (out of their packs and in
+// again every step, a network evaluating at the step's update among them) and now and then
+// (in their packs for hundreds of steps, networks evaluating in them), on every kernel this
+// machine runs: bit for bit the flights alone
+static void test_network_packs(void) {
+    static SimDef defs[FLIGHTS];
+    for (int isa = 0; isa < SIMBATCH_ISA_COUNT; isa++) {
+        if (isa > (int)simbatch_isa_best()) {
+            continue;
+        }
+        for (int pass = 0; pass < 2; pass++) {
+            int nets[NNFAM] = {0};
+            ENSURE(draw_nn_batch(21 + (uint64_t)(2 * isa + pass), defs, nets) == 0);
+            ENSURE(nets[0] >= 4 && nets[1] >= 4);
+            bool slack = false, ground = false;
+            double share = 0.0, pack = 0.0;
+            long every = pass == 0 ? 1 : 997;
+            ENSURE(fly_defs(defs, SIMBATCH_PATH_VECTOR, (SimBatchIsa)isa, every, &share, &pack,
+                            &slack, &ground) == 0);
+            ENSURE(pack > 0.3 && pack < share);
+        }
+    }
+    nets_unload();
+}
+
+// whole network flights through simbatch_run with the campaign's tracking: each flight's end,
+// statistics, events and worst margins are those of its flight alone tracked step by step
+static void test_network_whole_flights(void) {
+    static SimDef defs[FLIGHTS];
+    int nets[NNFAM] = {0};
+    ENSURE(draw_nn_batch(31, defs, nets) == 0);
+    SimBatch b;
+    char err[256];
+    ENSURE(simbatch_init(&b, defs, FLIGHTS, SIMBATCH_PATH_VECTOR, err, sizeof err) == 0);
+    ENSURE(simbatch_track(&b) == 0);
+    simbatch_run(&b, LONG_MAX);
+    bool ok = simbatch_pack_share(&b) > 0.3;
+    for (int k = 0; ok && k < FLIGHTS; k++) {
+        static Sim alone;
+        ok = sim_init(&alone, &defs[k]) == 0;
+        double m[SAFETY_RULE_COUNT], n[SAFETY_RULE_COUNT], wm[SAFETY_RULE_COUNT],
+            wn[SAFETY_RULE_COUNT];
+        safety_margins(&alone, wm, wn);
+        for (long s = sim_steps_total(&alone); ok && s > 0 && alone.status == SIM_OK; s--) {
+            if (sim_step(&alone) == SIM_OK) {
+                safety_margins(&alone, m, n);
+                for (int r = 0; r < SAFETY_RULE_COUNT; r++) {
+                    wm[r] = m[r] < wm[r] ? m[r] : wm[r];
+                    wn[r] = n[r] < wn[r] ? n[r] : wn[r];
+                }
+            }
+        }
+        const SimBatchWorst *w = simbatch_worst(&b, k);
+        ok = ok && same(simbatch_sim(&b, k), &alone, k, alone.step) &&
+             memcmp(w->margin, wm, sizeof wm) == 0 && memcmp(w->norm, wn, sizeof wn) == 0;
+    }
+    fprintf(stderr, "  in packs %.1f %%\n", 100.0 * simbatch_pack_share(&b));
+    simbatch_free(&b);
+    nets_unload();
+    ENSURE(ok);
+}
+
 // a bad flight is named; nothing is left to free
 static void test_init_errors(void) {
     SimDef d[2] = {simdef_defaults(), simdef_defaults()};
@@ -373,6 +540,8 @@ static const TestCase cases[] = {
     {"run_matches_steps", test_run_matches_steps},
     {"threads_match", test_threads_match},
     {"init_errors", test_init_errors},
+    {"network_packs", test_network_packs},
+    {"network_whole_flights", test_network_whole_flights},
     {0},
 };
 

@@ -213,6 +213,14 @@ static void nnctrl_evaluate(NnCtrl *n, const CtrlIn *in) {
     } else {
         memcpy(n->y, n->ext, (size_t)sp->nout * sizeof n->y[0]);
     }
+    nnctrl_store(n, n->y);
+}
+
+void nnctrl_store(NnCtrl *n, const double *y) {
+    const NnSpec *sp = n->spec;
+    if (y != n->y) {
+        memcpy(n->y, y, (size_t)sp->nout * sizeof n->y[0]);
+    }
     CascadeGiven *g = &n->given;
     g->has = 0;
     for (int j = 0; j < sp->nout; j++) {

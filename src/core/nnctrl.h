@@ -119,6 +119,11 @@ void nnctrl_inputs(const NnSpec *spec, const CtrlIn *in, double *sig, double *xi
 // again (the thread that steps n)
 void nnctrl_give(NnCtrl *n, const double *y);
 
+// the raw outputs y of an evaluation (spec->nout of them; y may be n->y) stored as the
+// controller's own evaluation stores them: into n->y, and as the commands held in n->given
+// until the next one (the batch evaluates many networks at once and hands each its row)
+void nnctrl_store(NnCtrl *n, const double *y);
+
 // the next update of n evaluates its outputs (its policy flies and an evaluation is due)
 bool nnctrl_due(const NnCtrl *n);
 

@@ -103,8 +103,15 @@ typedef struct __attribute__((aligned(64))) SimBatchPack {
         pad_r[W], sat_max[W], attached[W];
     // every rule's limit, and the flight's worst margins so far (simbatch_track)
     double lim[SAFETY_RULE_COUNT][W], wm[SAFETY_RULE_COUNT][W], wn[SAFETY_RULE_COUNT][W];
-    bool in[W];    // the lane's flight is in the pack (its Sim is behind)
-    long nstep[W]; // steps taken in the pack since it came in
+    // a network's lane (nnctrl.h): the commands the network gives the cascade, held between
+    // its evaluations (the CASCADE_* parts as flags, 1 or 0), its clock; zeros for a cascade's
+    double g_thref[W], g_tau[W], g_ttot[W], g_rot[W], g_ul[W];
+    double v_thref[W], v_tau[W], v_ttot[W], v_rot[4][W], v_ul[W];
+    long nn_count[W]; // NnCtrl's count: 0 when it evaluates at the step's update
+    bool nn[W];       // the lane's flight flies a network (its cascade in store.nn)
+    long nn_every[W]; // ... and its updates per evaluation (0: no network flies the lane)
+    bool in[W];       // the lane's flight is in the pack (its Sim is behind)
+    long nstep[W];    // steps taken in the pack since it came in
 } Pack;
 
 KINLINE v4d vld(const double *p) {
@@ -301,6 +308,7 @@ KINLINE void rk4_pack(const Pack *pk, const PackConst *c, Trig trig, bool avx2, 
 typedef struct {
     v4d ref, meas, p, iterm, dterm, out, inext;
     v4m sat, frozen;
+    v4d ld, primed; // the terms kept as last.d and primed (a loop that runs: dterm, 1)
 } PidStep;
 
 // pid.c's pid_update on loop k of the pack; returns the output, the rest in *o
@@ -324,14 +332,16 @@ KINLINE v4d pid_pack(const Pack *pk, int k, v4d ref, v4d meas, v4d rate, PidStep
                    .out = out,
                    .inext = vsel(frozen, iterm, iterm + vld(pk->ki[k]) * e * vld(pk->cdt)),
                    .sat = above | below,
-                   .frozen = frozen};
+                   .frozen = frozen,
+                   .ld = dterm,
+                   .primed = vset(1.0)};
     return out;
 }
 
 // what a pack's step keeps, in the lanes of keep
 typedef struct {
     v4m keep, ev; // the lanes kept; of those, the ones whose saturation event goes on
-    v4d q, step, t, t01, t23, ul, theta_ref, ttot, tau, mixer_lim, sc[4], sat_time, sat_run;
+    v4d q, step, t, tr[4], ul, theta_ref, ttot, tau, mixer_lim, sc[4], sat_time, sat_run;
     v4d peak, worst, aphi;
     const v4d *x, *k1;
     const PidStep *ps;
@@ -352,21 +362,20 @@ KINLINE void pack_keep(Pack *pk, const PackKeep *kv, bool masked) {
         vkeep(pk->l_meas[k], m, masked, o->meas);
         vkeep(pk->l_p[k], m, masked, o->p);
         vkeep(pk->l_i[k], m, masked, o->iterm);
-        vkeep(pk->l_d[k], m, masked, o->dterm);
+        vkeep(pk->l_d[k], m, masked, o->ld);
         vkeep(pk->l_out[k], m, masked, o->out);
         vkeep(pk->l_sat[k], m, masked, vflag(o->sat));
         vkeep(pk->l_frozen[k], m, masked, vflag(o->frozen));
         vkeep(pk->dterm[k], m, masked, o->dterm);
         vkeep(pk->iterm[k], m, masked, o->inext);
-        vkeep(pk->primed[k], m, masked, vset(1.0));
+        vkeep(pk->primed[k], m, masked, o->primed);
     }
     vkeep(pk->meas_q, m, masked, vld(pk->q));
     vkeep(pk->q, m, masked, kv->q);
     vkeep(pk->step, m, masked, kv->step);
-    vkeep(pk->t[0], m, masked, kv->t01);
-    vkeep(pk->t[1], m, masked, kv->t01);
-    vkeep(pk->t[2], m, masked, kv->t23);
-    vkeep(pk->t[3], m, masked, kv->t23);
+    for (int i = 0; i < 4; i++) {
+        vkeep(pk->t[i], m, masked, kv->tr[i]);
+    }
     vkeep(pk->ul, m, masked, kv->ul);
     vkeep(pk->theta_ref, m, masked, kv->theta_ref);
     vkeep(pk->ttot, m, masked, kv->ttot);
@@ -432,6 +441,80 @@ KINLINE void pack_worst(Pack *pk, v4m keep, bool masked, v4m attached, v4m groun
     }
 }
 
+// --- a network's commands in a pack -------------------------------------------------------
+//
+// A network's lane flies control.c's cascade_fly with the commands its network gave at its
+// last evaluation (held in the lane): each replaces what cascade_fly says it replaces, and the
+// loops it replaces do not run (their memory and last terms stay as they were).
+
+// the lanes' given parts (CASCADE_*) as masks
+typedef struct {
+    v4m thref, tau, ttot, rot, ul;
+} NnGiven;
+
+// the parts given in the pack's lanes into *g; false when no lane has any (a cascade's pack)
+KINLINE bool nn_given(const Pack *pk, NnGiven *g) {
+    *g = (NnGiven){.thref = vtrue(pk->g_thref),
+                   .tau = vtrue(pk->g_tau),
+                   .ttot = vtrue(pk->g_ttot),
+                   .rot = vtrue(pk->g_rot),
+                   .ul = vtrue(pk->g_ul)};
+    v4m any = g->thref | g->tau | g->ttot | g->rot | g->ul;
+    return (any[0] | any[1] | any[2] | any[3]) != 0;
+}
+
+// cascade_fly's theta_ref and ttot with the parts given (held where a part given replaces the
+// loops that make them: torque or rotors)
+KINLINE void nn_outer(const Pack *pk, const NnGiven *g, v4d *theta_ref, v4d *ttot) {
+    v4m torque = g->rot | g->tau;
+    *theta_ref = vsel(g->thref, vld(pk->v_thref), vsel(torque, vld(pk->theta_ref), *theta_ref));
+    *ttot = vsel(g->ttot, vld(pk->v_ttot), vsel(g->rot, vld(pk->ttot), *ttot));
+}
+
+// ... its tau and u_l
+KINLINE void nn_inner(const Pack *pk, const NnGiven *g, v4d *tau, v4d *ul) {
+    *tau = vsel(g->tau, vld(pk->v_tau), vsel(g->rot, vld(pk->tau), *tau));
+    *ul = vsel(g->ul, vld(pk->v_ul), *ul);
+}
+
+// ... and the rotor thrusts given in place of the mixer's (which is then not limited)
+KINLINE void nn_rotors(const Pack *pk, const NnGiven *g, v4d tr[4], v4m *lim) {
+    for (int i = 0; i < 4; i++) {
+        tr[i] = vsel(g->rot, vld(pk->v_rot[i]), tr[i]);
+    }
+    *lim &= ~g->rot;
+}
+
+// the loops the given parts replace keep their memory and last terms (cascade_loops_flown)
+KINLINE void nn_hold_loops(const Pack *pk, const NnGiven *g, PidStep ps[LOOP_COUNT]) {
+    v4m torque = g->rot | g->tau;
+    v4m held[LOOP_COUNT] = {
+        [LOOP_X] = torque | g->thref,
+        [LOOP_Z] = g->rot | g->ttot,
+        [LOOP_THETA] = torque,
+        [LOOP_PHI] = torque | g->thref,
+        [LOOP_L] = g->ul,
+    };
+    for (int k = 0; k < LOOP_COUNT; k++) {
+        v4m h = held[k];
+        if ((h[0] | h[1] | h[2] | h[3]) == 0) {
+            continue;
+        }
+        PidStep *o = &ps[k];
+        o->ref = vsel(h, vld(pk->l_ref[k]), o->ref);
+        o->meas = vsel(h, vld(pk->l_meas[k]), o->meas);
+        o->p = vsel(h, vld(pk->l_p[k]), o->p);
+        o->iterm = vsel(h, vld(pk->l_i[k]), o->iterm);
+        o->ld = vsel(h, vld(pk->l_d[k]), o->ld);
+        o->out = vsel(h, vld(pk->l_out[k]), o->out);
+        o->sat = (h & vtrue(pk->l_sat[k])) | (~h & o->sat);
+        o->frozen = (h & vtrue(pk->l_frozen[k])) | (~h & o->frozen);
+        o->dterm = vsel(h, vld(pk->dterm[k]), o->dterm);
+        o->inext = vsel(h, vld(pk->iterm[k]), o->inext);
+        o->primed = vsel(h, vld(pk->primed[k]), o->primed);
+    }
+}
+
 // one whole step of the pack's lanes: the integration, then everything sim_step does after
 // it, vectorised for the quiet case. A lane whose step is not quiet (anything that would
 // change the tether, touch the ground, hit a limit, start or end an event, or is not finite)
@@ -488,8 +571,16 @@ KINLINE unsigned pack_step(Pack *pk, Trig trig, bool avx2, bool track, double xn
     v4d uz = pid_pack(pk, LOOP_Z, vld(pk->rz), x[ST_ZQ], x[ST_ZQD], &ps[LOOP_Z]);
     v4d ct = vsel((v4m)(cth > vset(0.5)), cth, vset(0.5));
     v4d ttot = (vld(pk->mg) + uz) / ct;
+    NnGiven gv;
+    bool given = nn_given(pk, &gv);
+    if (given) {
+        nn_outer(pk, &gv, &theta_ref, &ttot);
+    }
     v4d tau = pid_pack(pk, LOOP_THETA, theta_ref, x[ST_TH], x[ST_THD], &ps[LOOP_THETA]);
     v4d ul = pid_pack(pk, LOOP_L, vld(pk->rl), l, x[ST_LD], &ps[LOOP_L]);
+    if (given) {
+        nn_inner(pk, &gv, &tau, &ul);
+    }
 
     // mixer.c's mixer_mix
     v4d tmax = vld(pk->tmax), tmax2 = vld(pk->tmax2);
@@ -501,16 +592,22 @@ KINLINE unsigned pack_step(Pack *pk, Trig trig, bool avx2, bool track, double xn
     lim |= mlo | mhi;
     mean = vsel(mlo, lo, vsel(mhi, hi, mean));
     v4d t01 = mean - diff, t23 = mean + diff;
+    v4d tr[4] = {t01, t01, t23, t23};
+    if (given) {
+        nn_rotors(pk, &gv, tr, &lim);
+        nn_hold_loops(pk, &gv, ps);
+    }
 
     // sim.c's control_apply: a finite command, then the actuator limits
-    v4d csum = zero + t01 + t01 + t23 + t23 + ul;
+    v4d csum = zero + tr[0] + tr[1] + tr[2] + tr[3] + ul;
     ok &= vfinite(csum);
     v4m mixer_lim = lim;
-    v4m c01lo = (v4m)(t01 < zero), c01hi = (v4m)(t01 > tmax), c23lo = (v4m)(t23 < zero),
-        c23hi = (v4m)(t23 > tmax);
-    v4m sat = lim | c01lo | c01hi | c23lo | c23hi;
-    t01 = vsel(c01lo, zero, vsel(c01hi, tmax, t01));
-    t23 = vsel(c23lo, zero, vsel(c23hi, tmax, t23));
+    v4m sat = lim;
+    for (int i = 0; i < 4; i++) {
+        v4m clo = (v4m)(tr[i] < zero), chi = (v4m)(tr[i] > tmax);
+        sat |= clo | chi;
+        tr[i] = vsel(clo, zero, vsel(chi, tmax, tr[i]));
+    }
     v4d rmax = vld(pk->rmax);
     ul = vsel((v4m)(ul < vneg(rmax)), vneg(rmax), ul);
     ul = vsel((v4m)(ul > rmax), rmax, ul);
@@ -521,7 +618,9 @@ KINLINE unsigned pack_step(Pack *pk, Trig trig, bool avx2, bool track, double xn
     // saturation going on or off starts or ends an event: the scalar code's
     ok &= ~(sat ^ sat_on);
     // stage_statistics: the open saturation event goes on (its end, its peak, the worst)
-    v4d tmaxu = vsel((v4m)(t01 > t23), t01, t23);
+    v4d m12 = vsel((v4m)(tr[0] > tr[1]), tr[0], tr[1]);
+    v4d m34 = vsel((v4m)(tr[2] > tr[3]), tr[2], tr[3]);
+    v4d tmaxu = vsel((v4m)(m12 > m34), m12, m34);
     v4d peak = vld(pk->ev_peak), worst = vld(pk->ev_worst);
     peak = vsel((v4m)(tmaxu > peak), tmaxu, peak);
     worst = vsel((v4m)(peak > worst), peak, worst);
@@ -529,8 +628,9 @@ KINLINE unsigned pack_step(Pack *pk, Trig trig, bool avx2, bool track, double xn
 
     // the tension at the new state: a rope that would push goes to the scalar code
     PackConst cn = c;
-    cn.t[0] = cn.t[1] = t01;
-    cn.t[2] = cn.t[3] = t23;
+    for (int i = 0; i < 4; i++) {
+        cn.t[i] = tr[i];
+    }
     cn.ul = ul;
     v4d k1[ST_COUNT];
     v4d q = derivs(&cn, x, sth, cth, sph, cph, k1);
@@ -559,8 +659,7 @@ KINLINE unsigned pack_step(Pack *pk, Trig trig, bool avx2, bool track, double xn
                    .q = q,
                    .step = step,
                    .t = t,
-                   .t01 = t01,
-                   .t23 = t23,
+                   .tr = {tr[0], tr[1], tr[2], tr[3]},
                    .ul = ul,
                    .theta_ref = theta_ref,
                    .ttot = ttot,
@@ -663,7 +762,117 @@ static void kern_integrate(const SimBatch *b, const Pack *pk, double xn[ST_COUNT
     }
 }
 
+// rk4_pack as pack_step takes it (the state's trig for TRIG_ROTATE): the state a network
+// evaluating at the step's end reads
+KINLINE void pack_integrate_at(const Pack *pk, Trig trig, bool avx2, double xn_out[ST_COUNT][W]) {
+    PackConst c;
+    pack_const(pk, &c);
+    v4d x[ST_COUNT];
+    v4d sc0[4] = {vld(pk->sth), vld(pk->cth), vld(pk->sph), vld(pk->cph)};
+    rk4_pack(pk, &c, trig, avx2, sc0, x);
+    for (int i = 0; i < ST_COUNT; i++) {
+        vst(xn_out[i], x[i]);
+    }
+}
+
+#define NN_KERNELS(sfx, attr, avx2)                                                                \
+    static attr void pack_integrate_at_##sfx(const Pack *pk, Trig trig, double xn[ST_COUNT][W]) {  \
+        pack_integrate_at(pk, trig, avx2, xn);                                                     \
+    }
+NN_KERNELS(generic, , false)
+#if defined(__x86_64__)
+NN_KERNELS(sse2, , false)
+#elif BATCH_X86
+NN_KERNELS(sse2, __attribute__((target("sse2"))), false)
+#endif
+#if BATCH_X86
+NN_KERNELS(avx2, __attribute__((target("avx2"))), true)
+#endif
+
+static void kern_integrate_at(const SimBatch *b, const Pack *pk, double xn[ST_COUNT][W]) {
+    Trig trig = (Trig)b->trig;
+    switch (b->isa) {
+#if BATCH_X86
+    case SIMBATCH_ISA_AVX2:
+        pack_integrate_at_avx2(pk, trig, xn);
+        return;
+    case SIMBATCH_ISA_SSE2:
+        pack_integrate_at_sse2(pk, trig, xn);
+        return;
+#endif
+    default:
+        pack_integrate_at_generic(pk, trig, xn);
+    }
+}
+
 // --- between a Sim and a lane --------------------------------------------------------------
+
+// the cascade a flight's controller flies (a network's flies the loops it leaves)
+static Cascade *lane_cascade(Sim *sim) {
+    return sim->kind == CTRL_NN ? &sim->store.nn.cascade : &sim->store.cascade;
+}
+
+// a network's flight can fly in a pack: its own controller, its network evaluated in the
+// core (not given from outside) or handed back to the cascade
+static bool nn_lane_ok(const Sim *sim) {
+    const NnCtrl *n = &sim->store.nn;
+    if (sim->kind != CTRL_NN || sim->ctrl.ops != &nnctrl_ops ||
+        sim->ctrl.self != (const void *)&sim->store) {
+        return false;
+    }
+    const NnSpec *sp = n->spec;
+    return !n->active || (sp->net != NULL && sp->net->n_in == sp->nin &&
+                          sp->net->n_out == sp->nout && sp->nin <= NN_IO_MAX);
+}
+
+// lane j's held commands from n's (none: NULL, or the network does not fly)
+static void nn_lane_given(Pack *pk, int j, const NnCtrl *n) {
+    static const CascadeGiven none = {0};
+    unsigned has = n != NULL && n->active ? n->given.has : 0;
+    const CascadeGiven *g = has != 0 ? &n->given : &none;
+    pk->g_thref[j] = (has & CASCADE_THETA_REF) ? 1.0 : 0.0;
+    pk->g_tau[j] = (has & CASCADE_TAU) ? 1.0 : 0.0;
+    pk->g_ttot[j] = (has & CASCADE_TTOT) ? 1.0 : 0.0;
+    pk->g_rot[j] = (has & CASCADE_ROTORS) ? 1.0 : 0.0;
+    pk->g_ul[j] = (has & CASCADE_UL) ? 1.0 : 0.0;
+    pk->v_thref[j] = g->theta_ref;
+    pk->v_tau[j] = g->tau;
+    pk->v_ttot[j] = g->ttot;
+    for (int i = 0; i < 4; i++) {
+        pk->v_rot[i][j] = g->rotor[i];
+    }
+    pk->v_ul[j] = g->ul;
+}
+
+// a network's part of lane j from its flight sim (lane_enter)
+static void nn_lane_enter(Pack *pk, int j, const Sim *sim) {
+    const NnCtrl *n = sim->kind == CTRL_NN ? &sim->store.nn : NULL;
+    pk->nn[j] = n != NULL;
+    nn_lane_given(pk, j, n);
+    pk->nn_count[j] = n != NULL ? n->count : 0;
+    pk->nn_every[j] = n != NULL && n->active ? n->every : 0;
+}
+
+// ... and back (lane_leave: the held commands are the NnCtrl's own, stored at each evaluation)
+static void nn_lane_leave(const Pack *pk, int j, Sim *sim) {
+    if (pk->nn[j]) {
+        sim->store.nn.count = pk->nn_count[j];
+    }
+}
+
+// lane j's network evaluates at the update of the pack's step
+static bool nn_lane_due(const Pack *pk, int j) {
+    return pk->in[j] && pk->nn_every[j] > 0 && pk->nn_count[j] == 0;
+}
+
+// the clocks of the networks of the lanes whose step the pack kept (nnctrl_update's count)
+static void nn_lanes_count(Pack *pk, unsigned back) {
+    for (int j = 0; j < W; j++) {
+        if (pk->in[j] && !(back >> j & 1u) && pk->nn_every[j] > 0) {
+            pk->nn_count[j] = (pk->nn_count[j] + 1) % pk->nn_every[j];
+        }
+    }
+}
 
 // the open saturation event (NULL: none open, or pushed out of the log)
 static Event *sat_event(Sim *sim) {
@@ -692,8 +901,10 @@ static bool pack_eligible(const Sim *sim) {
     const Scenario *sc = &sim->def.scenario;
     bool armed = !sim->released && !sim->manual && sim->player.step < sc->nsteps &&
                  sc->steps[sim->player.step].until == SCN_UNTIL_TOUCHDOWN;
-    return sim->kind == CTRL_PID && !sim->shield.on && sim->ctrl.ops == &cascade_ops &&
-           sim->ctrl.self == (void *)&sim->store && sim->ctrl_every == 1 && sim->delay_s == 0 &&
+    bool own = (sim->kind == CTRL_PID && sim->ctrl.ops == &cascade_ops &&
+                sim->ctrl.self == (void *)&sim->store) ||
+               nn_lane_ok(sim);
+    return own && !sim->shield.on && sim->ctrl_every == 1 && sim->delay_s == 0 &&
            sim->delay_u == 0 && !sim->noisy && d->noise_q == 0.0 && d->wind[0] == 0.0 &&
            d->wind[1] == 0.0 && d->ngusts == 0 && d->turb_sigma == 0.0 && !sim->pause_control &&
            !sim->paused && !sim->def.tension_check && !armed && !sim->winch_cut && !sim->landed &&
@@ -726,8 +937,9 @@ static void lane_load_model(Pack *pk, int j, const Sim *sim) {
 static void lane_enter(Pack *pk, int j, Sim *sim, const SimBatchWorst *w) {
     const Params *p = &sim->p;
     const SafetyLimits *sl = &sim->def.safety;
-    const Cascade *cs = &sim->store.cascade;
+    const Cascade *cs = lane_cascade(sim);
     lane_load_model(pk, j, sim);
+    nn_lane_enter(pk, j, sim);
     pk->q[j] = sim->q;
     pk->meas_q[j] = sim->meas_q;
     pk->step[j] = (double)sim->step;
@@ -817,7 +1029,8 @@ static void lane_leave(Pack *pk, int j, Sim *sim, SimBatchWorst *w) {
     if (pk->nstep[j] == 0) {
         return; // nothing happened since it came in
     }
-    Cascade *cs = &sim->store.cascade;
+    Cascade *cs = lane_cascade(sim);
+    nn_lane_leave(pk, j, sim);
     for (int i = 0; i < ST_COUNT; i++) {
         sim->x[i] = pk->x[i][j];
         sim->k1[i] = pk->k1[i][j];
@@ -951,9 +1164,9 @@ static bool lane_scenario(Pack *pk, int j, Sim *sim) {
     return true;
 }
 
-// one step of pack p's running flights: the quiet ones in the pack, the other plain ones
-// integrated together and finished by the scalar code, the rest by sim_step
-static void step_pack(SimBatch *b, int p, SimBatchCount *cnt) {
+// the start of a step of pack p's running flights: the quiet ones into the pack, the lanes of
+// the other plain ones into *plain_out (to integrate together), the rest into *scalar_out
+static void step_pack_lanes(SimBatch *b, int p, unsigned *plain_out, unsigned *scalar_out) {
     Pack *pk = &b->packs[p];
     unsigned plain = 0, scalar = 0; // lanes out of the pack
     for (int j = 0; j < W; j++) {
@@ -991,9 +1204,19 @@ static void step_pack(SimBatch *b, int p, SimBatchCount *cnt) {
             }
         }
     }
+    *plain_out = plain;
+    *scalar_out = scalar;
+}
+
+// the rest of the step of pack p: the pack's lanes stepped, the plain lanes out of it
+// integrated together and finished by the scalar code, the rest stepped by sim_step
+static void step_pack_rest(SimBatch *b, int p, unsigned plain, unsigned scalar,
+                           SimBatchCount *cnt) {
+    Pack *pk = &b->packs[p];
     double xn[ST_COUNT][W];
     if (pk->in[0] || pk->in[1] || pk->in[2] || pk->in[3]) {
         unsigned back = kern_step(b, pk, xn);
+        nn_lanes_count(pk, back);
         for (int j = 0; j < W; j++) {
             if (back >> j & 1u) {
                 // not quiet: the scalar code finishes this step from the integrated state
@@ -1076,14 +1299,119 @@ static int range_end(const SimBatch *b, int from, int to, const SimBatchCount *c
     return running;
 }
 
+// packs stepped together: their networks evaluate at once
+enum { NN_TICK_PACKS = NN_BATCH_ROWS / W };
+
+// the network evaluations due at this step in packs p0..p1-1 (at most NN_TICK_PACKS), before
+// their vector steps: each lane's state after the step's integration and its rope limits (what
+// pack_step's cascade will see), the inputs by nnctrl_inputs, one nn_eval_batch over the rows
+// of each network, the outputs stored by nnctrl_store, and the lanes' held commands from them.
+// A lane whose step then is not quiet goes to the scalar code with its network still due, and
+// there evaluates the same again.
+static void nn_ticks(SimBatch *b, int p0, int p1) {
+    enum { ROWS = NN_TICK_PACKS * W };
+    NnCtrl *who[ROWS];
+    int lane[ROWS], np = 0;
+    for (int p = p0; p < p1; p++) {
+        Pack *pk = &b->packs[p];
+        unsigned due = 0;
+        for (int j = 0; j < W; j++) {
+            due |= nn_lane_due(pk, j) ? 1u << j : 0u;
+        }
+        if (due == 0) {
+            continue;
+        }
+        double xn[ST_COUNT][W];
+        kern_integrate_at(b, pk, xn);
+        for (int j = 0; j < W; j++) {
+            if (!(due >> j & 1u)) {
+                continue;
+            }
+            Sim *sim = lane_flight(b, p, j);
+            State meas; // sim.c's control_measure after stage_rope_limits
+            for (int i = 0; i < ST_COUNT; i++) {
+                meas.s[i] = xn[i][j];
+            }
+            double l = meas.s[ST_L], lmax = pk->lmax[j], lmin = pk->lmin[j];
+            if (l >= lmax || l <= lmin) {
+                meas.s[ST_L] = l >= lmax ? lmax : lmin;
+            }
+            Reference ref = {.x = pk->rx[j], .z = pk->rz[j], .l = pk->rl[j]};
+            CtrlIn in = {.t = (pk->step[j] + 1.0) * pk->h[j],
+                         .dt = pk->cdt[j],
+                         .p = &sim->p,
+                         .meas = &meas,
+                         .ref = &ref,
+                         .q = pk->q[j]};
+            NnCtrl *n = &sim->store.nn;
+            nnctrl_inputs(n->spec, &in, n->sig, n->xin);
+            who[np] = n;
+            lane[np++] = p * W + j;
+        }
+    }
+    // one batch of rows a network
+    double x[ROWS * NN_IO_MAX], y[ROWS * NN_IO_MAX];
+    int rows[ROWS];
+    bool done[ROWS] = {false};
+    for (int r = 0; r < np; r++) {
+        if (done[r]) {
+            continue;
+        }
+        const Net *net = who[r]->spec->net;
+        int m = 0;
+        for (int k = r; k < np; k++) {
+            if (!done[k] && who[k]->spec->net == net) {
+                memcpy(x + (size_t)m * (size_t)net->n_in, who[k]->xin,
+                       (size_t)net->n_in * sizeof x[0]);
+                rows[m++] = k;
+                done[k] = true;
+            }
+        }
+        double *scratch = malloc(nn_batch_scratch_doubles(net, (size_t)m) * sizeof *scratch);
+        if (scratch != NULL) {
+            nn_eval_batch(net, (size_t)m, x, y, scratch);
+        }
+        for (int i = 0; i < m; i++) {
+            NnCtrl *n = who[rows[i]];
+            if (scratch != NULL) {
+                nnctrl_store(n, y + (size_t)i * (size_t)net->n_out);
+            } else { // no room for the batch: row by row, the same numbers
+                nn_eval(net, n->xin, n->y, n->scratch);
+                nnctrl_store(n, n->y);
+            }
+            int f = lane[rows[i]];
+            nn_lane_given(&b->packs[f / W], f % W, n);
+        }
+        free(scratch);
+    }
+}
+
+// one step of the whole packs p0..p1-1 (at most NN_TICK_PACKS)
+static void step_packs(SimBatch *b, int p0, int p1, SimBatchCount *cnt) {
+    unsigned plain[NN_TICK_PACKS], scalar[NN_TICK_PACKS];
+    for (int p = p0; p < p1; p++) {
+        step_pack_lanes(b, p, &plain[p - p0], &scalar[p - p0]);
+    }
+    nn_ticks(b, p0, p1);
+    for (int p = p0; p < p1; p++) {
+        step_pack_rest(b, p, plain[p - p0], scalar[p - p0], cnt);
+    }
+}
+
 int simbatch_step_range(SimBatch *b, int from, int to, SimBatchCount *out) {
     SimBatchCount c = {0}, *cnt = &c; // counted here, not in the caller's (shared) line
     int i = from;
     while (i < to) {
         int p = i / W, end = p * W + W < b->n ? p * W + W : b->n;
         if (i == p * W && end <= to) {
-            step_pack(b, p, cnt);
-            i = end;
+            // whole packs, as many as come in a row (up to NN_TICK_PACKS)
+            int p1 = p + 1;
+            while (p1 - p < NN_TICK_PACKS && p1 * W < to &&
+                   (p1 * W + W < b->n ? p1 * W + W : b->n) <= to) {
+                p1++;
+            }
+            step_packs(b, p, p1, cnt);
+            i = p1 * W < b->n ? p1 * W : b->n;
         } else {
             step_one(b, i, cnt);
             i++;
