@@ -1210,8 +1210,37 @@ static void step_pack_lanes(SimBatch *b, int p, unsigned *plain_out, unsigned *s
 
 // the rest of the step of pack p: the pack's lanes stepped, the plain lanes out of it
 // integrated together and finished by the scalar code, the rest stepped by sim_step
+// what a network's controller held before an evaluation in its pack (on: there was one),
+// put back when the lane's step goes to the scalar code, which evaluates the same again at
+// its update, or stops before it (a crash, a NaN) as the flight alone does
+typedef struct {
+    bool on;
+    double sig[NN_IO_MAX], xin[NN_IO_MAX], y[NN_IO_MAX];
+    CascadeGiven given;
+} NnSaved;
+
+static void nn_save(NnSaved *sv, const NnCtrl *n) {
+    sv->on = true;
+    memcpy(sv->sig, n->sig, sizeof sv->sig);
+    memcpy(sv->xin, n->xin, sizeof sv->xin);
+    memcpy(sv->y, n->y, sizeof sv->y);
+    sv->given = n->given;
+}
+
+static void nn_restore(const NnSaved *sv, Sim *sim) {
+    if (sv == NULL || !sv->on) {
+        return;
+    }
+    NnCtrl *n = &sim->store.nn;
+    memcpy(n->sig, sv->sig, sizeof sv->sig);
+    memcpy(n->xin, sv->xin, sizeof sv->xin);
+    memcpy(n->y, sv->y, sizeof sv->y);
+    n->given = sv->given;
+}
+
+// (saved: the pack's lanes' NnSaved, W of them)
 static void step_pack_rest(SimBatch *b, int p, unsigned plain, unsigned scalar,
-                           SimBatchCount *cnt) {
+                           const NnSaved *saved, SimBatchCount *cnt) {
     Pack *pk = &b->packs[p];
     double xn[ST_COUNT][W];
     if (pk->in[0] || pk->in[1] || pk->in[2] || pk->in[3]) {
@@ -1221,6 +1250,7 @@ static void step_pack_rest(SimBatch *b, int p, unsigned plain, unsigned scalar,
             if (back >> j & 1u) {
                 // not quiet: the scalar code finishes this step from the integrated state
                 Sim *sim = lane_flight(b, p, j);
+                nn_restore(&saved[j], sim);
                 lane_leave(pk, j, sim, flight_worst(b, p * W + j));
                 finish_scalar(sim, xn, j);
                 fold_scalar(b, p * W + j);
@@ -1308,7 +1338,7 @@ enum { NN_TICK_PACKS = NN_BATCH_ROWS / W };
 // of each network, the outputs stored by nnctrl_store, and the lanes' held commands from them.
 // A lane whose step then is not quiet goes to the scalar code with its network still due, and
 // there evaluates the same again.
-static void nn_ticks(SimBatch *b, int p0, int p1) {
+static void nn_ticks(SimBatch *b, int p0, int p1, NnSaved saved[][W]) {
     enum { ROWS = NN_TICK_PACKS * W };
     NnCtrl *who[ROWS];
     int lane[ROWS], np = 0;
@@ -1344,6 +1374,7 @@ static void nn_ticks(SimBatch *b, int p0, int p1) {
                          .ref = &ref,
                          .q = pk->q[j]};
             NnCtrl *n = &sim->store.nn;
+            nn_save(&saved[p - p0][j], n);
             nnctrl_inputs(n->spec, &in, n->sig, n->xin);
             who[np] = n;
             lane[np++] = p * W + j;
@@ -1389,12 +1420,16 @@ static void nn_ticks(SimBatch *b, int p0, int p1) {
 // one step of the whole packs p0..p1-1 (at most NN_TICK_PACKS)
 static void step_packs(SimBatch *b, int p0, int p1, SimBatchCount *cnt) {
     unsigned plain[NN_TICK_PACKS], scalar[NN_TICK_PACKS];
+    NnSaved saved[NN_TICK_PACKS][W];
     for (int p = p0; p < p1; p++) {
         step_pack_lanes(b, p, &plain[p - p0], &scalar[p - p0]);
+        for (int j = 0; j < W; j++) {
+            saved[p - p0][j].on = false;
+        }
     }
-    nn_ticks(b, p0, p1);
+    nn_ticks(b, p0, p1, saved);
     for (int p = p0; p < p1; p++) {
-        step_pack_rest(b, p, plain[p - p0], scalar[p - p0], cnt);
+        step_pack_rest(b, p, plain[p - p0], scalar[p - p0], saved[p - p0], cnt);
     }
 }
 
