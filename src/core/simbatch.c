@@ -1330,7 +1330,7 @@ static int range_end(const SimBatch *b, int from, int to, const SimBatchCount *c
 }
 
 // packs stepped together: their networks evaluate at once
-enum { NN_TICK_PACKS = NN_BATCH_ROWS / W };
+enum { NN_TICK_PACKS = NN_BATCH_ROWS / W, NN_TICK_WIDTH = 64 };
 
 // the network evaluations due at this step in packs p0..p1-1 (at most NN_TICK_PACKS), before
 // their vector steps: each lane's state after the step's integration and its rope limits (what
@@ -1398,7 +1398,16 @@ static void nn_ticks(SimBatch *b, int p0, int p1, NnSaved saved[][W]) {
                 done[k] = true;
             }
         }
-        double *scratch = malloc(nn_batch_scratch_doubles(net, (size_t)m) * sizeof *scratch);
+        // the batch's scratch on the stack for networks up to NN_TICK_WIDTH wide (64 kB), so
+        // the common tick allocates nothing; a wider one takes it from the heap
+        double stack_scratch[2 * ROWS * NN_TICK_WIDTH];
+        size_t need = nn_batch_scratch_doubles(net, (size_t)m);
+        double *heap = need > sizeof stack_scratch / sizeof stack_scratch[0]
+                           ? malloc(need * sizeof *heap)
+                           : NULL;
+        double *scratch = heap != NULL                       ? heap
+                          : need <= 2 * ROWS * NN_TICK_WIDTH ? stack_scratch
+                                                             : NULL;
         if (scratch != NULL) {
             nn_eval_batch(net, (size_t)m, x, y, scratch);
         }
@@ -1413,7 +1422,7 @@ static void nn_ticks(SimBatch *b, int p0, int p1, NnSaved saved[][W]) {
             int f = lane[rows[i]];
             nn_lane_given(&b->packs[f / W], f % W, n);
         }
-        free(scratch);
+        free(heap);
     }
 }
 
