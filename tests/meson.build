@@ -25,6 +25,14 @@ foreach name, deps : core_suites
   )
   test(name, exe, suite: 'core', timeout: 120)
 endforeach
+# the model's trig: every width of SLEEF's gives the same bits
+test('qtmath', executable('test_qtmath', 'test_qtmath.c',
+    include_directories: inc,
+    c_args: test_args + (sleef_dep.found() ? ['-DQT_HAVE_SLEEF=1'] : []),
+    dependencies: [core_dep],
+  ),
+  suite: 'core',
+)
 # the batch's parts on threads at once (the case alone, for the threads suite under TSan)
 test('simbatch_threads', executable('test_simbatch_threads', 'test_simbatch.c',
     include_directories: inc,

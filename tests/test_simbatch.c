@@ -220,7 +220,7 @@ static void test_scalar_path_matches(void) {
     ENSURE(share == 0.0 && pack == 0.0);
 }
 
-// with SLEEF's trig, or the stages' trig by rotation, the vector path stays within 1e-9 of
+// with the stages' trig by rotation, the vector path stays within 1e-9 of
 // the scalar Sim over 10 s (the flights read now and then, so they stay in their packs)
 static int trig_close(SimBatchTrig trig) {
     SimDef base;
@@ -266,14 +266,6 @@ static int trig_close(SimBatchTrig trig) {
     fprintf(stderr, "  %s: largest difference %.3g\n", simbatch_trig_names[trig], worst);
     // another trig, and the same physics
     return rc == 0 && differs && worst <= 1e-9 ? 0 : -1;
-}
-
-static void test_fast_trig_close(void) {
-    if (!simbatch_fast_trig_available()) {
-        h_skipped = 1;
-        return;
-    }
-    ENSURE(trig_close(SIMBATCH_TRIG_SLEEF) == 0);
 }
 
 static void test_rotate_trig_close(void) {
@@ -368,7 +360,6 @@ static const TestCase cases[] = {
     {"vector_matches_scalar", test_vector_matches_scalar},
     {"packs_keep_state", test_packs_keep_state},
     {"scalar_path_matches", test_scalar_path_matches},
-    {"fast_trig_close", test_fast_trig_close},
     {"rotate_trig_close", test_rotate_trig_close},
     {"run_matches_steps", test_run_matches_steps},
     {"threads_match", test_threads_match},

@@ -106,16 +106,14 @@ typedef struct {
 // the rows alternate run by run (the machine's load falls on all of them alike)
 static int bench_batch(const Config *cfg, int n, long steps, long repeat, int threads) {
     const BenchBatchRow rows[] = {
-        {"scalar", SIMBATCH_PATH_SCALAR, SIMBATCH_ISA_AVX2, SIMBATCH_TRIG_LIBM, 1},
-        {"vector", SIMBATCH_PATH_VECTOR, SIMBATCH_ISA_AVX2, SIMBATCH_TRIG_LIBM, 1},
-        {"vector", SIMBATCH_PATH_VECTOR, SIMBATCH_ISA_AVX2, SIMBATCH_TRIG_LIBM, 0},
-        {"sleef", SIMBATCH_PATH_VECTOR, SIMBATCH_ISA_AVX2, SIMBATCH_TRIG_SLEEF, 1},
-        {"sleef", SIMBATCH_PATH_VECTOR, SIMBATCH_ISA_AVX2, SIMBATCH_TRIG_SLEEF, 0},
+        {"scalar", SIMBATCH_PATH_SCALAR, SIMBATCH_ISA_AVX2, SIMBATCH_TRIG_EXACT, 1},
+        {"vector", SIMBATCH_PATH_VECTOR, SIMBATCH_ISA_AVX2, SIMBATCH_TRIG_EXACT, 1},
+        {"vector", SIMBATCH_PATH_VECTOR, SIMBATCH_ISA_AVX2, SIMBATCH_TRIG_EXACT, 0},
         {"rotate", SIMBATCH_PATH_VECTOR, SIMBATCH_ISA_AVX2, SIMBATCH_TRIG_ROTATE, 1},
         {"rotate", SIMBATCH_PATH_VECTOR, SIMBATCH_ISA_AVX2, SIMBATCH_TRIG_ROTATE, 0},
         {"no-trig", SIMBATCH_PATH_VECTOR, SIMBATCH_ISA_AVX2, SIMBATCH_TRIG_NONE, 1},
-        {"vector", SIMBATCH_PATH_VECTOR, SIMBATCH_ISA_SSE2, SIMBATCH_TRIG_LIBM, 1},
-        {"vector", SIMBATCH_PATH_VECTOR, SIMBATCH_ISA_GENERIC, SIMBATCH_TRIG_LIBM, 1},
+        {"vector", SIMBATCH_PATH_VECTOR, SIMBATCH_ISA_SSE2, SIMBATCH_TRIG_EXACT, 1},
+        {"vector", SIMBATCH_PATH_VECTOR, SIMBATCH_ISA_GENERIC, SIMBATCH_TRIG_EXACT, 1},
     };
     enum { NROWS = sizeof rows / sizeof rows[0] };
     SimDef *defs = malloc((size_t)n * sizeof *defs);

@@ -3,6 +3,7 @@
 #include <math.h>
 
 #include "mixer.h"
+#include "qtmath.h"
 
 // the forces of one evaluation besides gravity and the rope, and the trig they share
 typedef struct {
@@ -34,9 +35,9 @@ double dyn_winch_accel(const Params *p, const State *s, double u_l) {
 }
 
 // thrust along the body axis b_z = [-sin th, cos th]; no other force yet
-static void forces_thrust(Forces *f, const Params *p, double th, const double *t) {
-    f->sth = sin(th);
-    f->cth = cos(th);
+static void forces_thrust(Forces *f, const Params *p, double sth, double cth, const double *t) {
+    f->sth = sth;
+    f->cth = cth;
     mixer_unmix(t, p->d, &f->ttot, &f->tau);
     f->fqx = -f->ttot * f->sth;
     f->fqz = f->ttot * f->cth;
@@ -75,8 +76,9 @@ static double taut_derivs(const DynCtx *ctx, const State *s, const double *t, St
     double l = s->s[ST_L], ld = s->s[ST_LD], phid = s->s[ST_PHID];
     double inv_l = 1.0 / l; // independent of the trig, so it overlaps with it
     Forces f;
-    forces_thrust(&f, p, s->s[ST_TH], t);
-    double sph = sin(s->s[ST_PHI]), cph = cos(s->s[ST_PHI]);
+    double sth, cth, sph, cph;
+    qt_sincos2(s->s[ST_TH], s->s[ST_PHI], &sth, &cth, &sph, &cph);
+    forces_thrust(&f, p, sth, cth, t);
     double ux = sph, uz = -cph, tx = cph, tz = sph;
 
     // drag on both bodies, the payload moving at v_q + l' u + l phi' t (seed §2.4)
@@ -130,7 +132,9 @@ static void free_derivs(const DynCtx *ctx, const double *x, const double *t, dou
     const DynConst *c = ctx->c;
     const State *s = (const State *)(const void *)x;
     Forces f;
-    forces_thrust(&f, p, x[ST_TH], t);
+    double sth, cth;
+    qt_sincos(x[ST_TH], &sth, &cth);
+    forces_thrust(&f, p, sth, cth, t);
     if (ctx->aero) {
         drag_add(p->drag_q_lin, p->drag_q_quad, x[ST_XQD], x[ST_ZQD], ctx->wind, &f.fqx, &f.fqz);
         drag_add(p->drag_p_lin, p->drag_p_quad, x[X_VXP], x[X_VZP], ctx->wind, &f.fpx, &f.fpz);
@@ -213,9 +217,9 @@ double dyn_tension(const Params *p, const State *s, const Input *u) {
 int dyn_tension_iterate(const Params *p, const State *s, const Input *u, double q0, double *q) {
     double ldd = dyn_winch_accel(p, s, u->u[IN_UL]);
     double l = s->s[ST_L], phid = s->s[ST_PHID];
-    double th = s->s[ST_TH], phi = s->s[ST_PHI], cph = cos(phi);
+    double th = s->s[ST_TH], phi = s->s[ST_PHI], cph = qt_cos(phi);
     // f_q.u with f_q the thrust (PHYSICS.md: b_z.u = -cos(phi - theta)); no payload force
-    double fqu = -dyn_thrust_total(u) * cos(phi - th);
+    double fqu = -dyn_thrust_total(u) * qt_cos(phi - th);
     double qk = q0, prev = 0.0;
 
     for (int k = 0; k < p->tension_iterations; k++) {
@@ -243,7 +247,9 @@ double dyn_rope_rate_jump(const Params *p, State *s, double ldot_new) {
     double mu = p->m_q * p->m_p / (p->m_q + p->m_p);
     double du = ldot_new - s->s[ST_LD];
     double j = -mu * du;
-    double ux = sin(s->s[ST_PHI]), uz = -cos(s->s[ST_PHI]);
+    double ux, uz;
+    qt_sincos(s->s[ST_PHI], &ux, &uz);
+    uz = -uz;
     // quad velocity += J u / m_q; the payload's -= J u / m_p follows from l' changing by du
     s->s[ST_XQD] += j * ux / p->m_q;
     s->s[ST_ZQD] += j * uz / p->m_q;
@@ -252,7 +258,8 @@ double dyn_rope_rate_jump(const Params *p, State *s, double ldot_new) {
 }
 
 void dyn_payload(const State *s, double pos[2], double vel[2]) {
-    double sph = sin(s->s[ST_PHI]), cph = cos(s->s[ST_PHI]);
+    double sph, cph;
+    qt_sincos(s->s[ST_PHI], &sph, &cph);
     double l = s->s[ST_L], ld = s->s[ST_LD], phid = s->s[ST_PHID];
     pos[0] = s->s[ST_XQ] + l * sph;
     pos[1] = s->s[ST_ZQ] - l * cph;
@@ -324,7 +331,8 @@ double dyn_snap(const Params *p, State *s, double *pay, bool *taut) {
 }
 
 void dyn_quad_velocity_set(State *s, double vx, double vz) {
-    double tx = cos(s->s[ST_PHI]), tz = sin(s->s[ST_PHI]);
+    double tx, tz;
+    qt_sincos(s->s[ST_PHI], &tz, &tx);
     double dvx = s->s[ST_XQD] - vx, dvz = s->s[ST_ZQD] - vz;
     s->s[ST_PHID] += (dvx * tx + dvz * tz) / s->s[ST_L];
     s->s[ST_XQD] = vx;

@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "ctrlview.h"
+#include "qtmath.h"
 
 _Static_assert(NN_IO_MAX == CTRL_VIEW_NET_MAX, "a view shows every signal and output");
 
@@ -48,16 +49,16 @@ static double sig_q(const CtrlIn *in) {
     return in->q;
 }
 static double sig_sin_th(const CtrlIn *in) {
-    return sin(in->meas->s[ST_TH]);
+    return qt_sin(in->meas->s[ST_TH]);
 }
 static double sig_cos_th(const CtrlIn *in) {
-    return cos(in->meas->s[ST_TH]);
+    return qt_cos(in->meas->s[ST_TH]);
 }
 static double sig_sin_phi(const CtrlIn *in) {
-    return sin(in->meas->s[ST_PHI]);
+    return qt_sin(in->meas->s[ST_PHI]);
 }
 static double sig_cos_phi(const CtrlIn *in) {
-    return cos(in->meas->s[ST_PHI]);
+    return qt_cos(in->meas->s[ST_PHI]);
 }
 
 const NnSignalInfo nn_signal_info[NN_SIG_COUNT] = {

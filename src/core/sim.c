@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "contact.h"
+#include "qtmath.h"
 #include "rk4.h"
 #include "safety.h"
 #include "sim_internal.h"
@@ -348,7 +349,7 @@ static SimStatus stage_tension(Sim *sim, double t, double *q_taut, bool *pushes)
                   .mode = sim->tether};
     dyn_ctx_finish(&ctx);
     if (p->tension == TENSION_ITERATE && sim->tether == TETHER_TAUT) {
-        double q0 = sim->step == 0 ? p->m_p * p->g * cos(s->s[ST_PHI]) : sim->q;
+        double q0 = sim->step == 0 ? p->m_p * p->g * qt_cos(s->s[ST_PHI]) : sim->q;
         if (dyn_tension_iterate(p, s, &sim->u, q0, &ctx.q_frozen) != 0) {
             char what[160];
             snprintf(what, sizeof what,

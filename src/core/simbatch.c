@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "qtmath.h"
 #include "rk4.h"
 #include "sim_internal.h"
 
@@ -29,8 +30,7 @@ const char *const simbatch_isa_names[SIMBATCH_ISA_COUNT] = {
 };
 
 const char *const simbatch_trig_names[SIMBATCH_TRIG_COUNT] = {
-    [SIMBATCH_TRIG_LIBM] = "libm",
-    [SIMBATCH_TRIG_SLEEF] = "sleef",
+    [SIMBATCH_TRIG_EXACT] = "exact",
     [SIMBATCH_TRIG_NONE] = "none",
     [SIMBATCH_TRIG_ROTATE] = "rotate",
 };
@@ -146,44 +146,46 @@ KINLINE v4m vtrue(const double *p) {
 }
 
 // which trig a kernel takes
-typedef enum { TRIG_LIBM, TRIG_SLEEF, TRIG_NONE, TRIG_ROTATE } Trig;
+typedef enum { TRIG_EXACT, TRIG_NONE, TRIG_ROTATE } Trig;
 
-#if defined(QT_HAVE_SLEEF) && BATCH_X86
-#include <immintrin.h>
-// SLEEF's vector sincos (1 ulp), declared here as sleef.h declares it only to a file built for
-// AVX: the pair it returns is two vectors, as Sleef___m256d_2 is
-typedef struct {
-    __m256d x, y;
-} SleefPair4;
-__attribute__((target("avx2"))) SleefPair4 Sleef_sincosd4_u10avx2(__m256d);
-#define BATCH_SLEEF 1
-#else
-#define BATCH_SLEEF 0
-#endif
-
-// sin and cos of every lane of v: libm's per lane (as dynamics.c takes them), SLEEF's vector
-// sincos (in the AVX2 kernels), or none at all (sin v = v, cos v = 1 - v^2/2: for measuring
-// what the trig costs, not for flying)
-KINLINE void vsincos(Trig trig, bool avx2, v4d v, v4d *s, v4d *c) {
+// sin and cos of every lane of v: the model's (qtmath.h: SLEEF's deterministic sincos, as
+// wide as the kernel's machine takes it, or libm's per lane), or none at all (sin v = v,
+// cos v = 1 - v^2/2: for measuring what the trig costs, not for flying)
+KINLINE void vsincos(Trig trig, SimBatchIsa isa, v4d v, v4d *s, v4d *c) {
     if (trig == TRIG_NONE) {
         *s = v;
         *c = vset(1.0) - vset(0.5) * v * v;
         return;
     }
-#if BATCH_SLEEF
-    if ((trig == TRIG_SLEEF || trig == TRIG_ROTATE) && avx2) {
-        SleefPair4 r = Sleef_sincosd4_u10avx2((__m256d)v);
-        *s = (v4d)r.x;
-        *c = (v4d)r.y;
+#if QT_SLEEF_X86
+    double *so = (double *)s, *co = (double *)c;
+    const double *vi = (const double *)&v;
+    if (isa == SIMBATCH_ISA_AVX2) {
+        for (int h = 0; h < W; h += 4) {
+            qt_v4d part;
+            memcpy(&part, vi + h, sizeof part);
+            QtSleefPair4 r = Sleef_cinz_sincosd4_u10avx(part);
+            memcpy(so + h, &r.x, sizeof r.x);
+            memcpy(co + h, &r.y, sizeof r.y);
+        }
         return;
     }
-#else
-    (void)avx2;
-#endif
-    for (int j = 0; j < W; j++) {
-        (*s)[j] = sin(v[j]);
-        (*c)[j] = cos(v[j]);
+    for (int h = 0; h < W; h += 2) {
+        qt_v2d part;
+        memcpy(&part, vi + h, sizeof part);
+        QtSleefPair2 r = Sleef_cinz_sincosd2_u10sse2(part);
+        memcpy(so + h, &r.x, sizeof r.x);
+        memcpy(co + h, &r.y, sizeof r.y);
     }
+#else
+    (void)isa;
+    for (int j = 0; j < W; j++) {
+        double sj, cj;
+        qt_sincos(v[j], &sj, &cj);
+        (*s)[j] = sj;
+        (*c)[j] = cj;
+    }
+#endif
 }
 
 // the model's constants of a pack, loaded once a step
@@ -255,8 +257,8 @@ KINLINE void vrotate(v4d s, v4d c, v4d d, v4d *sd, v4d *cd) {
 
 // the stage's trig: by rotation from the state's (TRIG_ROTATE, when every lane moved little),
 // else taken
-KINLINE void stage_sincos(Trig trig, bool avx2, const v4d *sc0, v4d v, v4d d, int which, v4d *s,
-                          v4d *c) {
+KINLINE void stage_sincos(Trig trig, SimBatchIsa isa, const v4d *sc0, v4d v, v4d d, int which,
+                          v4d *s, v4d *c) {
     if (trig == TRIG_ROTATE && sc0 != NULL) {
         v4m small = (v4m)(vabs(d) < vset(0.05));
         if ((small[0] & small[1] & small[2] & small[3]) != 0) {
@@ -264,13 +266,13 @@ KINLINE void stage_sincos(Trig trig, bool avx2, const v4d *sc0, v4d v, v4d d, in
             return;
         }
     }
-    vsincos(trig, avx2, v, s, c);
+    vsincos(trig, isa, v, s, c);
 }
 
 // rk4.h's rk4_step over the pack's lanes from x with k1: the state after the step in xn;
 // sc0 (NULL: none) the trig of theta and phi at x, for TRIG_ROTATE
-KINLINE void rk4_pack(const Pack *pk, const PackConst *c, Trig trig, bool avx2, const v4d *sc0,
-                      v4d *xn) {
+KINLINE void rk4_pack(const Pack *pk, const PackConst *c, Trig trig, SimBatchIsa isa,
+                      const v4d *sc0, v4d *xn) {
     static const double a[4] = RK4_A, b[4] = RK4_B;
     v4d h = vld(pk->h);
     v4d x[ST_COUNT], k[ST_COUNT], acc[ST_COUNT], xs[ST_COUNT];
@@ -285,8 +287,8 @@ KINLINE void rk4_pack(const Pack *pk, const PackConst *c, Trig trig, bool avx2, 
             xs[i] = x[i] + ah * k[i];
         }
         v4d sth, cth, sph, cph;
-        stage_sincos(trig, avx2, sc0, xs[ST_TH], ah * k[ST_TH], 0, &sth, &cth);
-        stage_sincos(trig, avx2, sc0, xs[ST_PHI], ah * k[ST_PHI], 1, &sph, &cph);
+        stage_sincos(trig, isa, sc0, xs[ST_TH], ah * k[ST_TH], 0, &sth, &cth);
+        stage_sincos(trig, isa, sc0, xs[ST_PHI], ah * k[ST_PHI], 1, &sph, &cph);
         derivs(c, xs, sth, cth, sph, cph, k);
         for (int i = 0; i < ST_COUNT; i++) {
             acc[i] = acc[i] + vset(b[st]) * k[i];
@@ -437,12 +439,13 @@ KINLINE void pack_worst(Pack *pk, v4m keep, bool masked, v4m attached, v4m groun
 // change the tether, touch the ground, hit a limit, start or end an event, or is not finite)
 // keeps nothing: its bit in the result is set, and xn holds its state after the integration
 // for the scalar code to finish the step from. Returns the lanes to hand to the scalar code.
-KINLINE unsigned pack_step(Pack *pk, Trig trig, bool avx2, bool track, double xn_out[ST_COUNT][W]) {
+KINLINE unsigned pack_step(Pack *pk, Trig trig, SimBatchIsa isa, bool track,
+                           double xn_out[ST_COUNT][W]) {
     PackConst c;
     pack_const(pk, &c);
     v4d x[ST_COUNT];
     v4d sc0[4] = {vld(pk->sth), vld(pk->cth), vld(pk->sph), vld(pk->cph)};
-    rk4_pack(pk, &c, trig, avx2, sc0, x);
+    rk4_pack(pk, &c, trig, isa, sc0, x);
     for (int i = 0; i < ST_COUNT; i++) {
         vst(xn_out[i], x[i]);
     }
@@ -463,8 +466,8 @@ KINLINE unsigned pack_step(Pack *pk, Trig trig, bool avx2, bool track, double xn
 
     // contact: the quad above its floor and the payload above the ground where there is one
     v4d sth, cth, sph, cph;
-    vsincos(trig, avx2, x[ST_TH], &sth, &cth);
-    vsincos(trig, avx2, x[ST_PHI], &sph, &cph);
+    vsincos(trig, isa, x[ST_TH], &sth, &cth);
+    vsincos(trig, isa, x[ST_PHI], &sph, &cph);
     v4d l = x[ST_L];
     v4m ground = vtrue(pk->ground);
     v4d payz = x[ST_ZQ] - l * cph;
@@ -601,35 +604,36 @@ KINLINE unsigned pack_step(Pack *pk, Trig trig, bool avx2, bool track, double xn
 }
 
 // rk4_pack alone, for flights whose step is plain but not quiet: the state after the step
-KINLINE void pack_integrate(const Pack *pk, Trig trig, bool avx2, double xn_out[ST_COUNT][W]) {
+KINLINE void pack_integrate(const Pack *pk, Trig trig, SimBatchIsa isa,
+                            double xn_out[ST_COUNT][W]) {
     PackConst c;
     pack_const(pk, &c);
     v4d x[ST_COUNT];
-    rk4_pack(pk, &c, trig, avx2, NULL, x);
+    rk4_pack(pk, &c, trig, isa, NULL, x);
     for (int i = 0; i < ST_COUNT; i++) {
         vst(xn_out[i], x[i]);
     }
 }
 
 // the kernels for each machine
-#define KERNELS(sfx, attr, avx2)                                                                   \
+#define KERNELS(sfx, attr, isa)                                                                    \
     static attr unsigned pack_step_##sfx(Pack *pk, Trig trig, double xn[ST_COUNT][W]) {            \
-        return pack_step(pk, trig, avx2, false, xn);                                               \
+        return pack_step(pk, trig, isa, false, xn);                                                \
     }                                                                                              \
     static attr unsigned pack_track_##sfx(Pack *pk, Trig trig, double xn[ST_COUNT][W]) {           \
-        return pack_step(pk, trig, avx2, true, xn);                                                \
+        return pack_step(pk, trig, isa, true, xn);                                                 \
     }                                                                                              \
     static attr void pack_integrate_##sfx(const Pack *pk, Trig trig, double xn[ST_COUNT][W]) {     \
-        pack_integrate(pk, trig, avx2, xn);                                                        \
+        pack_integrate(pk, trig, isa, xn);                                                         \
     }
-KERNELS(generic, , false)
+KERNELS(generic, , SIMBATCH_ISA_GENERIC)
 #if defined(__x86_64__)
-KERNELS(sse2, , false) // the baseline x86-64 build is SSE2
+KERNELS(sse2, , SIMBATCH_ISA_SSE2) // the baseline x86-64 build is SSE2
 #elif BATCH_X86
-KERNELS(sse2, __attribute__((target("sse2"))), false)
+KERNELS(sse2, __attribute__((target("sse2"))), SIMBATCH_ISA_SSE2)
 #endif
 #if BATCH_X86
-KERNELS(avx2, __attribute__((target("avx2"))), true)
+KERNELS(avx2, __attribute__((target("avx2"))), SIMBATCH_ISA_AVX2)
 #endif
 
 static unsigned kern_step(const SimBatch *b, Pack *pk, double xn[ST_COUNT][W]) {
@@ -773,10 +777,8 @@ static void lane_enter(Pack *pk, int j, Sim *sim, const SimBatchWorst *w) {
     pk->ttot[j] = cs->ttot;
     pk->tau[j] = cs->tau;
     pk->mixer_lim[j] = cs->mixer_limited ? 1.0 : 0.0;
-    pk->sth[j] = sin(sim->x[ST_TH]);
-    pk->cth[j] = cos(sim->x[ST_TH]);
-    pk->sph[j] = sin(sim->x[ST_PHI]);
-    pk->cph[j] = cos(sim->x[ST_PHI]);
+    qt_sincos(sim->x[ST_TH], &pk->sth[j], &pk->cth[j]);
+    qt_sincos(sim->x[ST_PHI], &pk->sph[j], &pk->cph[j]);
     pk->sat_on[j] = sim->saturated ? 1.0 : 0.0;
     pk->sat_time[j] = sim->stats.sat_time;
     pk->sat_run[j] = sim->sat_run;
@@ -1235,25 +1237,12 @@ void simbatch_reset(SimBatch *b) {
     b->steps_vec = b->steps_sca = b->steps_pack = 0;
 }
 
-bool simbatch_fast_trig_available(void) {
-    return BATCH_SLEEF && simbatch_vector_available();
-}
-
 int simbatch_set_trig(SimBatch *b, SimBatchTrig trig) {
-    if (trig == SIMBATCH_TRIG_SLEEF &&
-        !(b->vector && simbatch_fast_trig_available() && b->isa == SIMBATCH_ISA_AVX2)) {
-        return -1;
-    }
-    if (trig != SIMBATCH_TRIG_LIBM && !b->vector) {
+    if (trig != SIMBATCH_TRIG_EXACT && !b->vector) {
         return -1;
     }
     b->trig = trig;
-    b->fast_trig = trig == SIMBATCH_TRIG_SLEEF;
     return 0;
-}
-
-int simbatch_set_fast_trig(SimBatch *b, bool on) {
-    return simbatch_set_trig(b, on ? SIMBATCH_TRIG_SLEEF : SIMBATCH_TRIG_LIBM);
 }
 
 int simbatch_set_isa(SimBatch *b, SimBatchIsa isa) {
@@ -1264,7 +1253,7 @@ int simbatch_set_isa(SimBatch *b, SimBatchIsa isa) {
     ok |= isa == SIMBATCH_ISA_SSE2 && __builtin_cpu_supports("sse2");
 #endif
     ok |= isa == SIMBATCH_ISA_AVX2 && simbatch_vector_available();
-    if (!ok || (b->trig == SIMBATCH_TRIG_SLEEF && isa != SIMBATCH_ISA_AVX2)) {
+    if (!ok) {
         return -1;
     }
     b->isa = isa;

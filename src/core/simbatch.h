@@ -17,7 +17,8 @@
 //  - a flight that is plain but not quiet (a scenario playing, noise, delays, a network) is
 //    integrated in a scratch pack and finished by the scalar code; any other takes sim_step.
 // The kernels do the same operations in the same order as dynamics.c, pid.c, mixer.c and
-// sim.c (no FMA contraction) with the same trig (libm's sin and cos, per lane), so a flight's
+// sim.c (no FMA contraction) with the same trig (qtmath.h: SLEEF's deterministic sincos, or
+// libm's where the build has no SLEEF), so a flight's
 // trajectory, events and results are bit for bit those of its Sim stepped alone. They are
 // built for AVX2, SSE2 and no particular machine, chosen at run time (simbatch_set_isa).
 //
@@ -69,21 +70,19 @@ typedef enum {
 // "generic", "sse2", "avx2"
 extern const char *const simbatch_isa_names[SIMBATCH_ISA_COUNT];
 
-// the trig of the vector path: libm's per lane (bit for bit the Sim's, the default), SLEEF's
-// vector sincos (AVX2 kernels; close, not equal), none (sin v = v, cos v = 1 - v^2/2: a
-// bench-only ceiling that shows what the trig costs, not a model to fly), or rotate: in a
-// pack, the RK4 stages' sin and cos by the angle-sum rule from the state's (a short series
-// for the small angle a stage moves), taken only at the state (SLEEF's with the AVX2 kernels
-// built with it, else libm's): a quarter of the trig, close to the Sim's, not equal
+// the trig of the vector path: exact (the model's, qtmath.h: bit for bit the Sim's, the
+// default), none (sin v = v, cos v = 1 - v^2/2: a bench-only ceiling that shows what the trig
+// costs, not a model to fly), or rotate: in a pack, the RK4 stages' sin and cos by the
+// angle-sum rule from the state's (a short series for the small angle a stage moves), taken
+// only at the state: a quarter of the trig, close to the Sim's, not equal
 typedef enum {
-    SIMBATCH_TRIG_LIBM,
-    SIMBATCH_TRIG_SLEEF,
+    SIMBATCH_TRIG_EXACT,
     SIMBATCH_TRIG_NONE,
     SIMBATCH_TRIG_ROTATE,
     SIMBATCH_TRIG_COUNT
 } SimBatchTrig;
 
-// "libm", "sleef", "none", "rotate"
+// "exact", "none", "rotate"
 extern const char *const simbatch_trig_names[SIMBATCH_TRIG_COUNT];
 
 // a flight's worst safety margins so far (simbatch_track)
@@ -96,7 +95,6 @@ typedef struct {
     struct SimBatchPack *packs;    // their packs of four (owned, simbatch.c)
     int n;                         // number of flights
     bool vector;                   // the vector path is in use
-    bool fast_trig;                // trig is SIMBATCH_TRIG_SLEEF
     SimBatchIsa isa;               // the kernels in use
     SimBatchTrig trig;             // the trig in use
     unsigned long long steps_vec;  // flight-steps integrated on the vector path
@@ -152,27 +150,15 @@ int simbatch_run(SimBatch *b, long steps);
 // simbatch_step_range)
 int simbatch_run_range(SimBatch *b, int from, int to, long steps, SimBatchCount *cnt);
 
-// SLEEF's vector sincos can replace libm's on the vector path (built with SLEEF, AVX2); any
-// thread.
-bool simbatch_fast_trig_available(void);
-
-// the vector path's trig (see SimBatchTrig). Returns 0, or -1 when the path or the kernels
-// cannot take it (SLEEF: the AVX2 kernels built with SLEEF; none: the vector path).
+// the vector path's trig (see SimBatchTrig). Returns 0, or -1 when the batch is not on the
+// vector path (none and rotate need it).
 int simbatch_set_trig(SimBatch *b, SimBatchTrig trig);
 
-// the vector path's kernels. Returns 0, or -1 when the machine cannot run them (or SLEEF's
-// trig is on and they are not AVX2).
+// the vector path's kernels. Returns 0, or -1 when the machine cannot run them.
 int simbatch_set_isa(SimBatch *b, SimBatchIsa isa);
 
 // every flight's Sim brought up to date (as simbatch_sim does for one)
 void simbatch_sync(SimBatch *b);
-
-// the vector path takes SLEEF's vector sincos (on) or libm's per lane (off, the default).
-// SLEEF's is within an ulp of libm's but not equal to it, so with it on a flight's trajectory
-// is close to its Sim's (about 1e-12 over 10 s here) but no longer bit for bit, and a
-// threshold crossing can move by a step: for measuring what the trig costs, or for campaigns
-// that accept that. Returns 0, or -1 when the vector path or SLEEF is not there.
-int simbatch_set_fast_trig(SimBatch *b, bool on);
 
 // a campaign's bookkeeping from now on (off by default, so the other users pay nothing):
 // each flight's worst margin of every rule (and normalised margin), safety_margins at the

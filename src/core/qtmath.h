@@ -1,0 +1,95 @@
+// The model's trig: one sine-and-cosine for every path, so that the scalar Sim and the batch's
+// vector kernels take the same bits for the same angle ("one physics, two speeds").
+//
+// Built with SLEEF (QT_HAVE_SLEEF), it is SLEEF's deterministic sincos (the cinz functions,
+// 1 ulp, no FMA): the same code for one, two, four and eight lanes, meant to give identical
+// bits on every machine (tests/test_qtmath.c checks it over random and special angles). The
+// scalar code takes the two-lane SSE2 one (one angle, or theta and phi together), the batch's
+// kernels the four-lane AVX and eight-lane AVX-512 ones (simbatch.c). Without SLEEF every path
+// takes libm's sin and cos, per lane: as exact, slower.
+//
+// Only the sincos's halves are used (qt_sin, qt_cos): SLEEF's separate sin and cos need not
+// round as its sincos does.
+#pragma once
+
+#include <math.h>
+
+#if defined(QT_HAVE_SLEEF) && defined(__x86_64__)
+#define QT_SLEEF_X86 1
+#else
+#define QT_SLEEF_X86 0
+#endif
+
+#if defined(QT_HAVE_SLEEF)
+// declared here rather than through sleef.h, which declares the wider ones only to a file
+// built for their machine; each returns sines and cosines as a pair of vectors
+typedef struct {
+    double x, y;
+} QtSleefPair1;
+QtSleefPair1 Sleef_cinz_sincosd1_u10purec(double);
+#endif
+
+#if QT_SLEEF_X86
+typedef double qt_v2d __attribute__((vector_size(16)));
+typedef double qt_v4d __attribute__((vector_size(32)));
+typedef double qt_v8d __attribute__((vector_size(64)));
+typedef struct {
+    qt_v2d x, y;
+} QtSleefPair2;
+typedef struct {
+    qt_v4d x, y;
+} QtSleefPair4;
+typedef struct {
+    qt_v8d x, y;
+} QtSleefPair8;
+// the vectors are passed only between code built for the machine the function is for
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpsabi"
+QtSleefPair2 Sleef_cinz_sincosd2_u10sse2(qt_v2d);
+__attribute__((target("avx"))) QtSleefPair4 Sleef_cinz_sincosd4_u10avx(qt_v4d);
+__attribute__((target("avx512f"))) QtSleefPair8 Sleef_cinz_sincosd8_u10avx512fnofma(qt_v8d);
+#pragma GCC diagnostic pop
+#endif
+
+// sin and cos of x
+static inline void qt_sincos(double x, double *s, double *c) {
+#if QT_SLEEF_X86
+    QtSleefPair2 r = Sleef_cinz_sincosd2_u10sse2((qt_v2d){x, x});
+    *s = r.x[0];
+    *c = r.y[0];
+#elif defined(QT_HAVE_SLEEF)
+    QtSleefPair1 r = Sleef_cinz_sincosd1_u10purec(x);
+    *s = r.x;
+    *c = r.y;
+#else
+    *s = sin(x);
+    *c = cos(x);
+#endif
+}
+
+// sin and cos of a and of b at once (theta and phi of a derivative), the same bits as two
+// qt_sincos
+static inline void qt_sincos2(double a, double b, double *sa, double *ca, double *sb, double *cb) {
+#if QT_SLEEF_X86
+    QtSleefPair2 r = Sleef_cinz_sincosd2_u10sse2((qt_v2d){a, b});
+    *sa = r.x[0];
+    *ca = r.y[0];
+    *sb = r.x[1];
+    *cb = r.y[1];
+#else
+    qt_sincos(a, sa, ca);
+    qt_sincos(b, sb, cb);
+#endif
+}
+
+static inline double qt_sin(double x) {
+    double s, c;
+    qt_sincos(x, &s, &c);
+    return s;
+}
+
+static inline double qt_cos(double x) {
+    double s, c;
+    qt_sincos(x, &s, &c);
+    return c;
+}
