@@ -30,12 +30,13 @@ static const char bench_usage[] =
     "  " PROG " bench --scenario controllers/mlp_bench.yaml   (a 10-64-64-5 tanh network)\n"
     "--batch N times N flights of the config stepped together (core/simbatch.h) instead: each\n"
     "flight its own seed and x reference, --steps steps of each (default 2000), on the scalar\n"
-    "path; the vector path (AVX2 kernels) on one thread and on --threads T threads (default\n"
-    "2); with SLEEF's vector trig and with the stages' trig by rotation (rotate) on both;\n"
-    "with no trig at all (a ceiling: not the model); and on the SSE2 and generic kernels.\n"
-    "The rows alternate run by run; each prints M flight-steps/s, the ratio to the scalar\n"
-    "path (and to one thread), and the shares of flight-steps integrated on the vector path\n"
-    "and run whole in packs.\n"
+    "path; the vector path (AVX-512 and AVX2 kernels, exact trig) on one thread and on\n"
+    "--threads T threads (default 2); with the stages' trig by rotation (rotate); with no\n"
+    "trig at all (a ceiling: not the model); and on the SSE2 and generic kernels. The rows\n"
+    "alternate run by run; each prints M flight-steps/s, the ratio to the scalar path (and\n"
+    "to one thread), on one thread the same per second of its CPU time (cpu: what the row\n"
+    "costs a core on a shared machine), and the shares of flight-steps integrated on the\n"
+    "vector path and run whole in packs.\n"
     "--shield times the runtime shield (controller.shield, turned on): the run with and without\n"
     "it, alternated, over --steps steps (default 20000), and prints what one check costs and\n"
     "the share of one core it takes at 1x, e.g.\n"
@@ -64,12 +65,22 @@ static void *bench_share_run(void *arg) {
 
 // seconds for steps steps of every flight of b from t = 0, the flights split over threads at
 // packs; *cnt gets the flight-steps by path
-static double bench_batch_once(SimBatch *b, long steps, int threads, SimBatchCount *cnt) {
+// this thread's CPU time [s]: on a shared machine, what a one-thread row cost its core
+static double bench_cpu_now(void) {
+    struct timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+// seconds of wall time for one run of b over threads threads; *cpu gets the calling thread's
+// CPU seconds
+static double bench_batch_once(SimBatch *b, long steps, int threads, SimBatchCount *cnt,
+                               double *cpu) {
     enum { THREADS_MAX = 64 };
     static BenchShare sh[THREADS_MAX];
     pthread_t th[THREADS_MAX];
     simbatch_reset(b);
-    double t0 = cli_now();
+    double t0 = cli_now(), c0 = bench_cpu_now();
     int started = 0;
     for (int k = 0; k < threads; k++) {
         sh[k] = (BenchShare){.b = b, .steps = steps};
@@ -90,6 +101,7 @@ static double bench_batch_once(SimBatch *b, long steps, int threads, SimBatchCou
         cnt->sca += sh[k].cnt.sca;
         cnt->pack += sh[k].cnt.pack;
     }
+    *cpu = bench_cpu_now() - c0;
     return cli_now() - t0;
 }
 
@@ -107,6 +119,10 @@ typedef struct {
 static int bench_batch(const Config *cfg, int n, long steps, long repeat, int threads) {
     const BenchBatchRow rows[] = {
         {"scalar", SIMBATCH_PATH_SCALAR, SIMBATCH_ISA_AVX2, SIMBATCH_TRIG_EXACT, 1},
+        {"vector", SIMBATCH_PATH_VECTOR, SIMBATCH_ISA_AVX512, SIMBATCH_TRIG_EXACT, 1},
+        {"vector", SIMBATCH_PATH_VECTOR, SIMBATCH_ISA_AVX512, SIMBATCH_TRIG_EXACT, 0},
+        {"rotate", SIMBATCH_PATH_VECTOR, SIMBATCH_ISA_AVX512, SIMBATCH_TRIG_ROTATE, 1},
+        {"no-trig", SIMBATCH_PATH_VECTOR, SIMBATCH_ISA_AVX512, SIMBATCH_TRIG_NONE, 1},
         {"vector", SIMBATCH_PATH_VECTOR, SIMBATCH_ISA_AVX2, SIMBATCH_TRIG_EXACT, 1},
         {"vector", SIMBATCH_PATH_VECTOR, SIMBATCH_ISA_AVX2, SIMBATCH_TRIG_EXACT, 0},
         {"rotate", SIMBATCH_PATH_VECTOR, SIMBATCH_ISA_AVX2, SIMBATCH_TRIG_ROTATE, 1},
@@ -119,7 +135,7 @@ static int bench_batch(const Config *cfg, int n, long steps, long repeat, int th
     SimDef *defs = malloc((size_t)n * sizeof *defs);
     SimBatch b;
     bool ok[NROWS] = {0};
-    double secs[NROWS][100];
+    double secs[NROWS][100], cpus[NROWS][100];
     SimBatchCount cnt[NROWS] = {0};
     char err[256];
     if (defs == NULL) {
@@ -149,7 +165,7 @@ static int bench_batch(const Config *cfg, int n, long steps, long repeat, int th
                                                          simbatch_set_trig(&b, rows[r].trig) == 0);
             if (ok[r]) {
                 int th = rows[r].threads > 0 ? rows[r].threads : threads;
-                secs[r][k] = bench_batch_once(&b, steps, th, &cnt[r]);
+                secs[r][k] = bench_batch_once(&b, steps, th, &cnt[r], &cpus[r][k]);
             }
             simbatch_free(&b);
         }
@@ -165,6 +181,7 @@ static int bench_batch(const Config *cfg, int n, long steps, long repeat, int th
             continue;
         }
         qsort(secs[r], (size_t)repeat, sizeof secs[r][0], cmp_double);
+        qsort(cpus[r], (size_t)repeat, sizeof cpus[r][0], cmp_double);
         double best = fs / secs[r][0] / 1e6;
         med[r] = fs / secs[r][repeat / 2] / 1e6;
         unsigned long long all = cnt[r].vec + cnt[r].sca;
@@ -177,6 +194,9 @@ static int bench_batch(const Config *cfg, int n, long steps, long repeat, int th
                 rows[o].threads == 1 && rows[o].path == rows[r].path && med[o] > 0.0) {
                 printf("  %4.2fx one thread", med[r] / med[o]);
             }
+        }
+        if (th == 1) {
+            printf("  cpu median %6.3f", fs / cpus[r][repeat / 2] / 1e6);
         }
         printf("  vector %.1f %%  in packs %.1f %%\n",
                all > 0 ? 100.0 * (double)cnt[r].vec / (double)all : 0.0,

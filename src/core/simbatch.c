@@ -27,6 +27,7 @@ const char *const simbatch_isa_names[SIMBATCH_ISA_COUNT] = {
     [SIMBATCH_ISA_GENERIC] = "generic",
     [SIMBATCH_ISA_SSE2] = "sse2",
     [SIMBATCH_ISA_AVX2] = "avx2",
+    [SIMBATCH_ISA_AVX512] = "avx512",
 };
 
 const char *const simbatch_trig_names[SIMBATCH_TRIG_COUNT] = {
@@ -43,7 +44,20 @@ bool simbatch_vector_available(void) {
 #endif
 }
 
+// the machine runs the AVX-512 kernels
+static bool avx512_available(void) {
+#if BATCH_X86
+    return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+           __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512bw");
+#else
+    return false;
+#endif
+}
+
 SimBatchIsa simbatch_isa_best(void) {
+    if (avx512_available()) {
+        return SIMBATCH_ISA_AVX512;
+    }
 #if defined(__x86_64__)
     return simbatch_vector_available() ? SIMBATCH_ISA_AVX2 : SIMBATCH_ISA_SSE2;
 #elif BATCH_X86
@@ -63,10 +77,15 @@ SimBatchIsa simbatch_isa_best(void) {
 // own lowering); the run picks one. No FMA in any of them, so that every operation rounds as
 // dynamics.c's, control.c's and sim.c's do in the baseline build.
 
-#define W 4 // flights in a pack
+// flights in a pack. Eight (one AVX-512 register; two AVX2 ones) measured slower on both:
+// 0.6x four on the AVX-512 kernels and 0.3x on the AVX2 ones, the step's many live values
+// spilling. The code is written over W lanes.
+#define W 4
+_Static_assert(W % 4 == 0, "a pack is whole AVX vectors");
 
-typedef double v4d __attribute__((vector_size(32)));
-typedef long long v4m __attribute__((vector_size(32))); // masks: all ones or zero per lane
+// a pack's W lanes
+typedef double v4d __attribute__((vector_size(8 * W)));
+typedef long long v4m __attribute__((vector_size(8 * W))); // masks: all ones or zero per lane
 
 #define KINLINE static inline __attribute__((always_inline))
 
@@ -118,7 +137,20 @@ KINLINE void vst(double *p, v4d v) {
 }
 
 KINLINE v4d vset(double a) {
-    return (v4d){a, a, a, a};
+    v4d v;
+    for (int j = 0; j < W; j++) {
+        v[j] = a;
+    }
+    return v;
+}
+
+// every lane of m is set
+KINLINE bool vall(v4m m) {
+    long long a = m[0];
+    for (int j = 1; j < W; j++) {
+        a &= m[j];
+    }
+    return a != 0;
 }
 
 KINLINE v4d vsel(v4m m, v4d a, v4d b) { // m ? a : b
@@ -126,11 +158,11 @@ KINLINE v4d vsel(v4m m, v4d a, v4d b) { // m ? a : b
 }
 
 KINLINE v4d vabs(v4d a) {
-    return (v4d)((v4m)a & (v4m){INT64_MAX, INT64_MAX, INT64_MAX, INT64_MAX});
+    return (v4d)((v4m)a & ~(v4m)vset(-0.0));
 }
 
 KINLINE v4d vneg(v4d a) {
-    return (v4d)((v4m)a ^ (v4m){INT64_MIN, INT64_MIN, INT64_MIN, INT64_MIN});
+    return (v4d)((v4m)a ^ (v4m)vset(-0.0));
 }
 
 KINLINE v4m vfinite(v4d a) { // a - a is zero exactly for a finite a
@@ -160,7 +192,7 @@ KINLINE void vsincos(Trig trig, SimBatchIsa isa, v4d v, v4d *s, v4d *c) {
 #if QT_SLEEF_X86
     double *so = (double *)s, *co = (double *)c;
     const double *vi = (const double *)&v;
-    if (isa == SIMBATCH_ISA_AVX2) {
+    if (isa == SIMBATCH_ISA_AVX2 || isa == SIMBATCH_ISA_AVX512) {
         for (int h = 0; h < W; h += 4) {
             qt_v4d part;
             memcpy(&part, vi + h, sizeof part);
@@ -186,6 +218,30 @@ KINLINE void vsincos(Trig trig, SimBatchIsa isa, v4d v, v4d *s, v4d *c) {
         (*c)[j] = cj;
     }
 #endif
+}
+
+// vsincos of a and of b (theta and phi): on the AVX-512 kernels one eight-lane call for both
+KINLINE void vsincos2(Trig trig, SimBatchIsa isa, v4d a, v4d b, v4d *sa, v4d *ca, v4d *sb,
+                      v4d *cb) {
+#if QT_SLEEF_X86
+    if (trig != TRIG_NONE && isa == SIMBATCH_ISA_AVX512 && W == 4) {
+        double in[8], so[8], co[8];
+        memcpy(in, &a, sizeof a);
+        memcpy(in + 4, &b, sizeof b);
+        qt_v8d v;
+        memcpy(&v, in, sizeof v);
+        QtSleefPair8 r = Sleef_cinz_sincosd8_u10avx512fnofma(v);
+        memcpy(so, &r.x, sizeof so);
+        memcpy(co, &r.y, sizeof co);
+        memcpy(sa, so, sizeof *sa);
+        memcpy(ca, co, sizeof *ca);
+        memcpy(sb, so + 4, sizeof *sb);
+        memcpy(cb, co + 4, sizeof *cb);
+        return;
+    }
+#endif
+    vsincos(trig, isa, a, sa, ca);
+    vsincos(trig, isa, b, sb, cb);
 }
 
 // the model's constants of a pack, loaded once a step
@@ -261,7 +317,7 @@ KINLINE void stage_sincos(Trig trig, SimBatchIsa isa, const v4d *sc0, v4d v, v4d
                           v4d *s, v4d *c) {
     if (trig == TRIG_ROTATE && sc0 != NULL) {
         v4m small = (v4m)(vabs(d) < vset(0.05));
-        if ((small[0] & small[1] & small[2] & small[3]) != 0) {
+        if (vall(small)) {
             vrotate(sc0[2 * which], sc0[2 * which + 1], d, s, c);
             return;
         }
@@ -287,8 +343,12 @@ KINLINE void rk4_pack(const Pack *pk, const PackConst *c, Trig trig, SimBatchIsa
             xs[i] = x[i] + ah * k[i];
         }
         v4d sth, cth, sph, cph;
-        stage_sincos(trig, isa, sc0, xs[ST_TH], ah * k[ST_TH], 0, &sth, &cth);
-        stage_sincos(trig, isa, sc0, xs[ST_PHI], ah * k[ST_PHI], 1, &sph, &cph);
+        if (trig == TRIG_ROTATE && sc0 != NULL) {
+            stage_sincos(trig, isa, sc0, xs[ST_TH], ah * k[ST_TH], 0, &sth, &cth);
+            stage_sincos(trig, isa, sc0, xs[ST_PHI], ah * k[ST_PHI], 1, &sph, &cph);
+        } else {
+            vsincos2(trig, isa, xs[ST_TH], xs[ST_PHI], &sth, &cth, &sph, &cph);
+        }
         derivs(c, xs, sth, cth, sph, cph, k);
         for (int i = 0; i < ST_COUNT; i++) {
             acc[i] = acc[i] + vset(b[st]) * k[i];
@@ -449,7 +509,10 @@ KINLINE unsigned pack_step(Pack *pk, Trig trig, SimBatchIsa isa, bool track,
     for (int i = 0; i < ST_COUNT; i++) {
         vst(xn_out[i], x[i]);
     }
-    v4m in = {pk->in[0] ? -1 : 0, pk->in[1] ? -1 : 0, pk->in[2] ? -1 : 0, pk->in[3] ? -1 : 0};
+    v4m in;
+    for (int j = 0; j < W; j++) {
+        in[j] = pk->in[j] ? -1 : 0;
+    }
     v4d zero = vset(0.0);
 
     // step_after: the clock and the divergence check
@@ -466,8 +529,7 @@ KINLINE unsigned pack_step(Pack *pk, Trig trig, SimBatchIsa isa, bool track,
 
     // contact: the quad above its floor and the payload above the ground where there is one
     v4d sth, cth, sph, cph;
-    vsincos(trig, isa, x[ST_TH], &sth, &cth);
-    vsincos(trig, isa, x[ST_PHI], &sph, &cph);
+    vsincos2(trig, isa, x[ST_TH], x[ST_PHI], &sth, &cth, &sph, &cph);
     v4d l = x[ST_L];
     v4m ground = vtrue(pk->ground);
     v4d payz = x[ST_ZQ] - l * cph;
@@ -586,7 +648,7 @@ KINLINE unsigned pack_step(Pack *pk, Trig trig, SimBatchIsa isa, bool track,
     for (int k = 0; k < LOOP_COUNT; k++) {
         kv.settled[k] = (v4m)(vabs(err[k]) <= vset(sim_settle_band[k]));
     }
-    bool whole = (keep[0] & keep[1] & keep[2] & keep[3]) != 0;
+    bool whole = vall(keep);
     if (whole) {
         pack_keep(pk, &kv, false);
     } else {
@@ -634,6 +696,7 @@ KERNELS(sse2, __attribute__((target("sse2"))), SIMBATCH_ISA_SSE2)
 #endif
 #if BATCH_X86
 KERNELS(avx2, __attribute__((target("avx2"))), SIMBATCH_ISA_AVX2)
+KERNELS(avx512, __attribute__((target("avx512f,avx512dq,avx512vl,avx512bw"))), SIMBATCH_ISA_AVX512)
 #endif
 
 static unsigned kern_step(const SimBatch *b, Pack *pk, double xn[ST_COUNT][W]) {
@@ -641,6 +704,8 @@ static unsigned kern_step(const SimBatch *b, Pack *pk, double xn[ST_COUNT][W]) {
     bool track = b->worst != NULL;
     switch (b->isa) {
 #if BATCH_X86
+    case SIMBATCH_ISA_AVX512:
+        return track ? pack_track_avx512(pk, trig, xn) : pack_step_avx512(pk, trig, xn);
     case SIMBATCH_ISA_AVX2:
         return track ? pack_track_avx2(pk, trig, xn) : pack_step_avx2(pk, trig, xn);
     case SIMBATCH_ISA_SSE2:
@@ -655,6 +720,9 @@ static void kern_integrate(const SimBatch *b, const Pack *pk, double xn[ST_COUNT
     Trig trig = (Trig)b->trig;
     switch (b->isa) {
 #if BATCH_X86
+    case SIMBATCH_ISA_AVX512:
+        pack_integrate_avx512(pk, trig, xn);
+        return;
     case SIMBATCH_ISA_AVX2:
         pack_integrate_avx2(pk, trig, xn);
         return;
@@ -994,7 +1062,11 @@ static void step_pack(SimBatch *b, int p, SimBatchCount *cnt) {
         }
     }
     double xn[ST_COUNT][W];
-    if (pk->in[0] || pk->in[1] || pk->in[2] || pk->in[3]) {
+    bool any = false;
+    for (int j = 0; j < W; j++) {
+        any |= pk->in[j];
+    }
+    if (any) {
         unsigned back = kern_step(b, pk, xn);
         for (int j = 0; j < W; j++) {
             if (back >> j & 1u) {
@@ -1253,6 +1325,7 @@ int simbatch_set_isa(SimBatch *b, SimBatchIsa isa) {
     ok |= isa == SIMBATCH_ISA_SSE2 && __builtin_cpu_supports("sse2");
 #endif
     ok |= isa == SIMBATCH_ISA_AVX2 && simbatch_vector_available();
+    ok |= isa == SIMBATCH_ISA_AVX512 && avx512_available();
     if (!ok) {
         return -1;
     }

@@ -64,10 +64,11 @@ typedef enum {
     SIMBATCH_ISA_GENERIC,
     SIMBATCH_ISA_SSE2,
     SIMBATCH_ISA_AVX2,
+    SIMBATCH_ISA_AVX512, // F, DQ, VL and BW
     SIMBATCH_ISA_COUNT
 } SimBatchIsa;
 
-// "generic", "sse2", "avx2"
+// "generic", "sse2", "avx2", "avx512"
 extern const char *const simbatch_isa_names[SIMBATCH_ISA_COUNT];
 
 // the trig of the vector path: exact (the model's, qtmath.h: bit for bit the Sim's, the
