@@ -1,6 +1,6 @@
 // The model's trig (core/qtmath.h): every width of it gives the same bits for the same angle,
 // so the scalar Sim and the batch's kernels on any machine fly one physics; and it is sin and
-// cos to within an ulp or two.
+// cos to within the 3.5 ulp SLEEF's u35 promises.
 #include <stdbool.h>
 #include <stdint.h>
 #include <string.h>
@@ -108,7 +108,7 @@ __attribute__((target("avx"))) static void lanes4(void) {
     for (long k = 0; k < ANGLES; k += 4) {
         qt_v4d v;
         memcpy(&v, &xs[k], sizeof v);
-        QtSleefPair4 r = Sleef_cinz_sincosd4_u10avx(v);
+        QtSleefPair4 r = QT_SINCOSD4(v);
         memcpy(&sw[k], &r.x, sizeof r.x);
         memcpy(&cw[k], &r.y, sizeof r.y);
     }
@@ -118,7 +118,7 @@ __attribute__((target("avx512f"))) static void lanes8(void) {
     for (long k = 0; k < ANGLES; k += 8) {
         qt_v8d v;
         memcpy(&v, &xs[k], sizeof v);
-        QtSleefPair8 r = Sleef_cinz_sincosd8_u10avx512fnofma(v);
+        QtSleefPair8 r = QT_SINCOSD8(v);
         memcpy(&sw[k], &r.x, sizeof r.x);
         memcpy(&cw[k], &r.y, sizeof r.y);
     }
@@ -133,7 +133,7 @@ static void test_widths_agree(void) {
 #else
     fill();
     for (long k = 0; k < ANGLES; k++) {
-        QtSleefPair1 r = Sleef_cinz_sincosd1_u10purec(xs[k]);
+        QtSleefPair1 r = QT_SINCOSD1(xs[k]);
         sw[k] = r.x;
         cw[k] = r.y;
     }
@@ -155,8 +155,8 @@ static void test_widths_agree(void) {
 #endif
 }
 
-// sin and cos to within 2 ulp of libm's (each within about an ulp of the true value) where
-// the argument is an angle a model could see, and exact at 0 and -0
+// sin and cos to within 4 ulp of libm's (u35 within 3.5 ulp of the true value, libm about
+// half of one) where the argument is an angle a model could see, and exact at 0 and -0
 static void test_close_to_sin_cos(void) {
     fill();
     double worst = 0.0;
@@ -172,7 +172,7 @@ static void test_close_to_sin_cos(void) {
             es = s1[k] == s ? 0.0 : 1e9;
         }
         worst = fmax(worst, fmax(es, ec));
-        ENSURE(es <= 2.0 && ec <= 2.0);
+        ENSURE(es <= 4.0 && ec <= 4.0);
     }
     fprintf(stderr, "  worst against libm: %.2f ulp\n", worst);
     double s, c;

@@ -2,11 +2,12 @@
 // vector kernels take the same bits for the same angle ("one physics, two speeds").
 //
 // Built with SLEEF (QT_HAVE_SLEEF), it is SLEEF's deterministic sincos (the cinz functions,
-// 1 ulp, no FMA): the same code for one, two, four and eight lanes, meant to give identical
-// bits on every machine (tests/test_qtmath.c checks it over random and special angles). The
-// scalar code takes the two-lane SSE2 one (one angle, or theta and phi together), the batch's
-// kernels the four-lane AVX and eight-lane AVX-512 ones (simbatch.c). Without SLEEF every path
-// takes libm's sin and cos, per lane: as exact, slower.
+// no FMA; the 3.5-ulp u35 ones, faster than the 1-ulp u10 ones; QT_SINCOSD1..8 name them):
+// the same code for one, two, four and eight lanes, meant to give identical bits on every
+// machine (tests/test_qtmath.c checks it over random and special angles). The scalar code
+// takes the two-lane SSE2 one (one angle, or theta and phi together), the batch's kernels the
+// four-lane AVX and eight-lane AVX-512 ones (simbatch.c). Without SLEEF every path
+// takes libm's sin and cos, per lane: closer, slower.
 //
 // Only the sincos's halves are used (qt_sin, qt_cos): SLEEF's separate sin and cos need not
 // round as its sincos does.
@@ -21,12 +22,17 @@
 #endif
 
 #if defined(QT_HAVE_SLEEF)
+// the one, two, four and eight lane functions of the one variant every path takes
+#define QT_SINCOSD1 Sleef_cinz_sincosd1_u35purec
+#define QT_SINCOSD2 Sleef_cinz_sincosd2_u35sse2
+#define QT_SINCOSD4 Sleef_cinz_sincosd4_u35avx
+#define QT_SINCOSD8 Sleef_cinz_sincosd8_u35avx512fnofma
 // declared here rather than through sleef.h, which declares the wider ones only to a file
 // built for their machine; each returns sines and cosines as a pair of vectors
 typedef struct {
     double x, y;
 } QtSleefPair1;
-QtSleefPair1 Sleef_cinz_sincosd1_u10purec(double);
+QtSleefPair1 QT_SINCOSD1(double);
 #endif
 
 #if QT_SLEEF_X86
@@ -45,20 +51,20 @@ typedef struct {
 // the vectors are passed only between code built for the machine the function is for
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wpsabi"
-QtSleefPair2 Sleef_cinz_sincosd2_u10sse2(qt_v2d);
-__attribute__((target("avx"))) QtSleefPair4 Sleef_cinz_sincosd4_u10avx(qt_v4d);
-__attribute__((target("avx512f"))) QtSleefPair8 Sleef_cinz_sincosd8_u10avx512fnofma(qt_v8d);
+QtSleefPair2 QT_SINCOSD2(qt_v2d);
+__attribute__((target("avx"))) QtSleefPair4 QT_SINCOSD4(qt_v4d);
+__attribute__((target("avx512f"))) QtSleefPair8 QT_SINCOSD8(qt_v8d);
 #pragma GCC diagnostic pop
 #endif
 
 // sin and cos of x
 static inline void qt_sincos(double x, double *s, double *c) {
 #if QT_SLEEF_X86
-    QtSleefPair2 r = Sleef_cinz_sincosd2_u10sse2((qt_v2d){x, x});
+    QtSleefPair2 r = QT_SINCOSD2((qt_v2d){x, x});
     *s = r.x[0];
     *c = r.y[0];
 #elif defined(QT_HAVE_SLEEF)
-    QtSleefPair1 r = Sleef_cinz_sincosd1_u10purec(x);
+    QtSleefPair1 r = QT_SINCOSD1(x);
     *s = r.x;
     *c = r.y;
 #else
@@ -71,7 +77,7 @@ static inline void qt_sincos(double x, double *s, double *c) {
 // qt_sincos
 static inline void qt_sincos2(double a, double b, double *sa, double *ca, double *sb, double *cb) {
 #if QT_SLEEF_X86
-    QtSleefPair2 r = Sleef_cinz_sincosd2_u10sse2((qt_v2d){a, b});
+    QtSleefPair2 r = QT_SINCOSD2((qt_v2d){a, b});
     *sa = r.x[0];
     *ca = r.y[0];
     *sb = r.x[1];

@@ -196,7 +196,7 @@ KINLINE void vsincos(Trig trig, SimBatchIsa isa, v4d v, v4d *s, v4d *c) {
         for (int h = 0; h < W; h += 4) {
             qt_v4d part;
             memcpy(&part, vi + h, sizeof part);
-            QtSleefPair4 r = Sleef_cinz_sincosd4_u10avx(part);
+            QtSleefPair4 r = QT_SINCOSD4(part);
             memcpy(so + h, &r.x, sizeof r.x);
             memcpy(co + h, &r.y, sizeof r.y);
         }
@@ -205,7 +205,7 @@ KINLINE void vsincos(Trig trig, SimBatchIsa isa, v4d v, v4d *s, v4d *c) {
     for (int h = 0; h < W; h += 2) {
         qt_v2d part;
         memcpy(&part, vi + h, sizeof part);
-        QtSleefPair2 r = Sleef_cinz_sincosd2_u10sse2(part);
+        QtSleefPair2 r = QT_SINCOSD2(part);
         memcpy(so + h, &r.x, sizeof r.x);
         memcpy(co + h, &r.y, sizeof r.y);
     }
@@ -230,7 +230,7 @@ KINLINE void vsincos2(Trig trig, SimBatchIsa isa, v4d a, v4d b, v4d *sa, v4d *ca
         memcpy(in + 4, &b, sizeof b);
         qt_v8d v;
         memcpy(&v, in, sizeof v);
-        QtSleefPair8 r = Sleef_cinz_sincosd8_u10avx512fnofma(v);
+        QtSleefPair8 r = QT_SINCOSD8(v);
         memcpy(so, &r.x, sizeof so);
         memcpy(co, &r.y, sizeof co);
         memcpy(sa, so, sizeof *sa);
