@@ -94,7 +94,9 @@ bool contact_resolve(Sim *sim, double t, double vx_before) {
     double *pay = sim->x + X_XP;
     // the payload on the taut rope, or where its flight took it
     if (sim->tether == TETHER_TAUT) {
-        dyn_payload_to_x(&sim->s, pay);
+        // the step's end state's trig, kept for the controller and the next step (sim.h)
+        const QtTrig *tr = qt_trig(&sim->trig, sim->s.s[ST_TH], sim->s.s[ST_PHI]);
+        dyn_payload_to_x_sc(&sim->s, tr->sph, tr->cph, pay);
         sim->r = sim->s.s[ST_L];
         sim->rdot = sim->s.s[ST_LD];
     } else {

@@ -49,7 +49,7 @@ void cascade_fly(Cascade *c, const CtrlIn *in, const CascadeGiven *given, Input 
         c->ttot = given->ttot;
     } else if (!rotors) {
         double uz = pid_update(&c->loop[LOOP_Z], in->ref->z, s[ST_ZQ], s[ST_ZQD], dt);
-        double ct = fmax(qt_cos(s[ST_TH]), 0.5);
+        double ct = fmax(qt_trig_cos_th(in->trig, s[ST_TH]), 0.5);
         c->ttot = ((p->m_q + p->m_p) * p->g + uz) / ct;
     }
 

@@ -6,6 +6,7 @@
 
 #include "ctrlview.h"
 #include "pid.h"
+#include "qtmath.h"
 #include "types.h"
 
 // what a controller sees at an update
@@ -16,6 +17,7 @@ typedef struct {
     const State *meas;    // measured state
     const Reference *ref; // references to hold
     double q;             // measured rope tension [N]
+    const QtTrig *trig;   // the true state's trig, for where it holds meas's (NULL: none)
 } CtrlIn;
 
 // a controller is a table of functions and its own data; any other controller (a trained

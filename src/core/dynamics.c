@@ -77,7 +77,11 @@ static double taut_derivs(const DynCtx *ctx, const State *s, const double *t, St
     double inv_l = 1.0 / l; // independent of the trig, so it overlaps with it
     Forces f;
     double sth, cth, sph, cph;
-    qt_sincos2(s->s[ST_TH], s->s[ST_PHI], &sth, &cth, &sph, &cph);
+    if (qt_trig_holds(ctx->trig, s->s[ST_TH], s->s[ST_PHI])) {
+        sth = ctx->trig->sth, cth = ctx->trig->cth, sph = ctx->trig->sph, cph = ctx->trig->cph;
+    } else {
+        qt_sincos2(s->s[ST_TH], s->s[ST_PHI], &sth, &cth, &sph, &cph);
+    }
     forces_thrust(&f, p, sth, cth, t);
     double ux = sph, uz = -cph, tx = cph, tz = sph;
 
@@ -260,6 +264,10 @@ double dyn_rope_rate_jump(const Params *p, State *s, double ldot_new) {
 void dyn_payload(const State *s, double pos[2], double vel[2]) {
     double sph, cph;
     qt_sincos(s->s[ST_PHI], &sph, &cph);
+    dyn_payload_sc(s, sph, cph, pos, vel);
+}
+
+void dyn_payload_sc(const State *s, double sph, double cph, double pos[2], double vel[2]) {
     double l = s->s[ST_L], ld = s->s[ST_LD], phid = s->s[ST_PHID];
     pos[0] = s->s[ST_XQ] + l * sph;
     pos[1] = s->s[ST_ZQ] - l * cph;
@@ -269,8 +277,14 @@ void dyn_payload(const State *s, double pos[2], double vel[2]) {
 }
 
 void dyn_payload_to_x(const State *s, double *pay) {
+    double sph, cph;
+    qt_sincos(s->s[ST_PHI], &sph, &cph);
+    dyn_payload_to_x_sc(s, sph, cph, pay);
+}
+
+void dyn_payload_to_x_sc(const State *s, double sph, double cph, double *pay) {
     double pos[2], vel[2];
-    dyn_payload(s, pos, vel);
+    dyn_payload_sc(s, sph, cph, pos, vel);
     pay[0] = pos[0];
     pay[1] = pos[1];
     pay[2] = vel[0];

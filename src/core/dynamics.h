@@ -4,6 +4,7 @@
 
 #include <stdbool.h>
 
+#include "qtmath.h"
 #include "status.h"
 #include "types.h"
 
@@ -30,7 +31,8 @@ typedef struct {
     double q_frozen; // tension used in iterate mode [N]; ignored in exact mode
     double wind[2];  // wind velocity [m/s]
     Tether mode;
-    bool aero; // drag or wind: set by dyn_ctx_finish
+    bool aero;          // drag or wind: set by dyn_ctx_finish
+    const QtTrig *trig; // theta's and phi's trig where it holds the state's (NULL: none)
 } DynCtx;
 
 // fill what ctx derives from its other fields; call after setting them.
@@ -70,9 +72,12 @@ double dyn_rope_rate_jump(const Params *p, State *s, double ldot_new);
 
 // payload position and velocity [m], [m/s] from the taut-rope state
 void dyn_payload(const State *s, double pos[2], double vel[2]);
+// the same with phi's sine and cosine given
+void dyn_payload_sc(const State *s, double sph, double cph, double pos[2], double vel[2]);
 
 // the payload part of a run's vector (x, z, vx, vz) from the taut-rope state
 void dyn_payload_to_x(const State *s, double *pay);
+void dyn_payload_to_x_sc(const State *s, double sph, double cph, double *pay);
 
 // phi, phi' from the payload in the plane (while slack): phi is the direction of the line
 // from the quad to the payload, kept within pi of its previous value. Returns the distance r

@@ -14,6 +14,9 @@
 #pragma once
 
 #include <math.h>
+#include <stdbool.h>
+#include <stdint.h>
+#include <string.h>
 
 #if defined(QT_HAVE_SLEEF) && defined(__x86_64__)
 #define QT_SLEEF_X86 1
@@ -98,4 +101,50 @@ static inline double qt_cos(double x) {
     double s, c;
     qt_sincos(x, &s, &c);
     return c;
+}
+
+// sin and cos of theta and phi kept with the angles they are of, so that a state's trig is
+// taken once however many stages of the step between two integrations ask for it (the
+// payload, the controller's mixer, the next step's first stage: sim.c). A use gets the kept
+// values only where its angles have the kept ones' bits, so it gets what it would compute:
+// whatever writes the state needs no care; qt_trig_forget only drops them early.
+typedef struct {
+    double th, phi;            // the angles
+    double sth, cth, sph, cph; // their sines and cosines
+    bool valid;
+} QtTrig;
+
+static inline bool qt_same_bits(double a, double b) {
+    uint64_t x, y;
+    memcpy(&x, &a, sizeof x);
+    memcpy(&y, &b, sizeof y);
+    return x == y;
+}
+
+// whether t (NULL: none) holds the trig of th and phi
+static inline bool qt_trig_holds(const QtTrig *t, double th, double phi) {
+    return t != NULL && t->valid && qt_same_bits(t->th, th) && qt_same_bits(t->phi, phi);
+}
+
+// the trig of th and phi: the kept one, else taken (and kept)
+static inline const QtTrig *qt_trig(QtTrig *t, double th, double phi) {
+    if (!qt_trig_holds(t, th, phi)) {
+        qt_sincos2(th, phi, &t->sth, &t->cth, &t->sph, &t->cph);
+        t->th = th;
+        t->phi = phi;
+        t->valid = true;
+    }
+    return t;
+}
+
+// cos th from t (NULL: none) where it holds th, else taken
+static inline double qt_trig_cos_th(const QtTrig *t, double th) {
+    if (t != NULL && t->valid && qt_same_bits(t->th, th)) {
+        return t->cth;
+    }
+    return qt_cos(th);
+}
+
+static inline void qt_trig_forget(QtTrig *t) {
+    t->valid = false;
 }

@@ -260,7 +260,8 @@ CtrlIn sim_control_in(const Sim *sim) {
                     .p = &sim->p,
                     .meas = &sim->meas,
                     .ref = &sim->ref,
-                    .q = sim->meas_q};
+                    .q = sim->meas_q,
+                    .trig = &sim->trig};
 }
 
 // the controller's update on what control_measure measured
@@ -346,7 +347,8 @@ static SimStatus stage_tension(Sim *sim, double t, double *q_taut, bool *pushes)
                   .c = &sim->dc,
                   .u = &sim->u,
                   .wind = {sim->wind[0], sim->wind[1]},
-                  .mode = sim->tether};
+                  .mode = sim->tether,
+                  .trig = &sim->trig};
     dyn_ctx_finish(&ctx);
     if (p->tension == TENSION_ITERATE && sim->tether == TETHER_TAUT) {
         double q0 = sim->step == 0 ? p->m_p * p->g * qt_cos(s->s[ST_PHI]) : sim->q;
@@ -593,6 +595,7 @@ void sim_resume_scenario(Sim *sim) {
 void sim_set_state(Sim *sim, const State *s) {
     sim->s = *s;
     sim->tether = TETHER_TAUT;
+    qt_trig_forget(&sim->trig);
     dyn_payload_to_x(&sim->s, sim->x + X_XP);
     sim->r = sim->s.s[ST_L];
     sim->rdot = sim->s.s[ST_LD];
@@ -616,6 +619,7 @@ void sim_reset(Sim *sim) {
     sim->step = 0;
     sim->q = 0.0;
     sim->u = sim->cmd = (Input){0};
+    qt_trig_forget(&sim->trig);
     dyn_payload_to_x(&sim->s, sim->x + X_XP);
     sim->tether = TETHER_TAUT;
     sim->r = sim->s.s[ST_L];

@@ -154,6 +154,7 @@ typedef struct {
         State hist_s[SIM_DELAY_MAX]; // recent true states (sensor delay)
         Input hist_u[SIM_DELAY_MAX]; // recent commands (actuator delay)
     };
+    QtTrig trig; // theta's and phi's trig of the state, taken once between two steps
 } Sim;
 
 // set up a run from def and evaluate its t = 0 input and tension. Returns 0, or -1 with a

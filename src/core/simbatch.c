@@ -895,6 +895,7 @@ static void lane_leave(Pack *pk, int j, Sim *sim, SimBatchWorst *w) {
     for (int i = ST_COUNT; i < X_COUNT; i++) {
         sim->k1[i] = 0.0;
     }
+    qt_trig_forget(&sim->trig);
     dyn_payload_to_x(&sim->s, sim->x + X_XP);
     sim->step = (long)pk->step[j];
     for (int i = 0; i < 4; i++) {
