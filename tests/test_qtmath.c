@@ -182,10 +182,36 @@ static void test_close_to_sin_cos(void) {
     ENSURE(!signbit(s) && s == 0.0 && c == 1.0);
 }
 
+// the kept trig (QtTrig) gives what qt_sincos gives for the angles asked, whatever it held:
+// kept only for the same bits (0 and -0 are not the same angle to sin)
+static void test_kept_trig(void) {
+    QtTrig t = {0};
+    double s, c;
+    const double angles[][2] = {{0.3, -1.2}, {0.3, -1.2}, {-0.0, -1.2}, {0.0, -1.2},
+                                {0.3, 1.2},  {NAN, 0.5},  {NAN, 0.5},   {0.3, -1.2}};
+    for (size_t k = 0; k < sizeof angles / sizeof angles[0]; k++) {
+        double th = angles[k][0], phi = angles[k][1];
+        const QtTrig *r = qt_trig(&t, th, phi);
+        ENSURE(qt_trig_holds(&t, th, phi));
+        qt_sincos(th, &s, &c);
+        ENSURE(same_bits(r->sth, s) && same_bits(r->cth, c));
+        ENSURE(same_bits(qt_trig_cos_th(&t, th), c));
+        qt_sincos(phi, &s, &c);
+        ENSURE(same_bits(r->sph, s) && same_bits(r->cph, c));
+        ENSURE(same_bits(qt_trig_cos_th(&t, 2.0), qt_cos(2.0)));
+    }
+    qt_trig(&t, -0.0, 0.1);
+    ENSURE(!qt_trig_holds(&t, 0.0, 0.1) && signbit(t.sth));
+    qt_trig_forget(&t);
+    ENSURE(!qt_trig_holds(&t, -0.0, 0.1) && !qt_trig_holds(NULL, -0.0, 0.1));
+    ENSURE(same_bits(qt_trig_cos_th(NULL, 0.7), qt_cos(0.7)));
+}
+
 static const TestCase cases[] = {
     {"widths_agree", test_widths_agree},
     {"two_angles_as_one", test_two_angles_as_one},
     {"close_to_sin_cos", test_close_to_sin_cos},
+    {"kept_trig", test_kept_trig},
     {0},
 };
 
