@@ -845,8 +845,11 @@ static void lane_enter(Pack *pk, int j, Sim *sim, const SimBatchWorst *w) {
     pk->ttot[j] = cs->ttot;
     pk->tau[j] = cs->tau;
     pk->mixer_lim[j] = cs->mixer_limited ? 1.0 : 0.0;
-    qt_sincos(sim->x[ST_TH], &pk->sth[j], &pk->cth[j]);
-    qt_sincos(sim->x[ST_PHI], &pk->sph[j], &pk->cph[j]);
+    const QtTrig *tr = qt_trig(&sim->trig, sim->x[ST_TH], sim->x[ST_PHI]); // the Sim's kept one
+    pk->sth[j] = tr->sth;
+    pk->cth[j] = tr->cth;
+    pk->sph[j] = tr->sph;
+    pk->cph[j] = tr->cph;
     pk->sat_on[j] = sim->saturated ? 1.0 : 0.0;
     pk->sat_time[j] = sim->stats.sat_time;
     pk->sat_run[j] = sim->sat_run;
