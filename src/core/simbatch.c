@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "qtmath.h"
 #include "rk4.h"
 #include "sim_internal.h"
 
@@ -26,11 +27,11 @@ const char *const simbatch_isa_names[SIMBATCH_ISA_COUNT] = {
     [SIMBATCH_ISA_GENERIC] = "generic",
     [SIMBATCH_ISA_SSE2] = "sse2",
     [SIMBATCH_ISA_AVX2] = "avx2",
+    [SIMBATCH_ISA_AVX512] = "avx512",
 };
 
 const char *const simbatch_trig_names[SIMBATCH_TRIG_COUNT] = {
-    [SIMBATCH_TRIG_LIBM] = "libm",
-    [SIMBATCH_TRIG_SLEEF] = "sleef",
+    [SIMBATCH_TRIG_EXACT] = "exact",
     [SIMBATCH_TRIG_NONE] = "none",
     [SIMBATCH_TRIG_ROTATE] = "rotate",
 };
@@ -43,7 +44,20 @@ bool simbatch_vector_available(void) {
 #endif
 }
 
+// the machine runs the AVX-512 kernels
+static bool avx512_available(void) {
+#if BATCH_X86
+    return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+           __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512bw");
+#else
+    return false;
+#endif
+}
+
 SimBatchIsa simbatch_isa_best(void) {
+    if (avx512_available()) {
+        return SIMBATCH_ISA_AVX512;
+    }
 #if defined(__x86_64__)
     return simbatch_vector_available() ? SIMBATCH_ISA_AVX2 : SIMBATCH_ISA_SSE2;
 #elif BATCH_X86
@@ -63,10 +77,15 @@ SimBatchIsa simbatch_isa_best(void) {
 // own lowering); the run picks one. No FMA in any of them, so that every operation rounds as
 // dynamics.c's, control.c's and sim.c's do in the baseline build.
 
-#define W 4 // flights in a pack
+// flights in a pack. Eight (one AVX-512 register; two AVX2 ones) measured slower on both:
+// 0.6x four on the AVX-512 kernels and 0.3x on the AVX2 ones, the step's many live values
+// spilling. The code is written over W lanes.
+#define W 4
+_Static_assert(W % 4 == 0, "a pack is whole AVX vectors");
 
-typedef double v4d __attribute__((vector_size(32)));
-typedef long long v4m __attribute__((vector_size(32))); // masks: all ones or zero per lane
+// a pack's W lanes
+typedef double v4d __attribute__((vector_size(8 * W)));
+typedef long long v4m __attribute__((vector_size(8 * W))); // masks: all ones or zero per lane
 
 #define KINLINE static inline __attribute__((always_inline))
 
@@ -125,7 +144,20 @@ KINLINE void vst(double *p, v4d v) {
 }
 
 KINLINE v4d vset(double a) {
-    return (v4d){a, a, a, a};
+    v4d v;
+    for (int j = 0; j < W; j++) {
+        v[j] = a;
+    }
+    return v;
+}
+
+// every lane of m is set
+KINLINE bool vall(v4m m) {
+    long long a = m[0];
+    for (int j = 1; j < W; j++) {
+        a &= m[j];
+    }
+    return a != 0;
 }
 
 KINLINE v4d vsel(v4m m, v4d a, v4d b) { // m ? a : b
@@ -133,11 +165,11 @@ KINLINE v4d vsel(v4m m, v4d a, v4d b) { // m ? a : b
 }
 
 KINLINE v4d vabs(v4d a) {
-    return (v4d)((v4m)a & (v4m){INT64_MAX, INT64_MAX, INT64_MAX, INT64_MAX});
+    return (v4d)((v4m)a & ~(v4m)vset(-0.0));
 }
 
 KINLINE v4d vneg(v4d a) {
-    return (v4d)((v4m)a ^ (v4m){INT64_MIN, INT64_MIN, INT64_MIN, INT64_MIN});
+    return (v4d)((v4m)a ^ (v4m)vset(-0.0));
 }
 
 KINLINE v4m vfinite(v4d a) { // a - a is zero exactly for a finite a
@@ -153,44 +185,70 @@ KINLINE v4m vtrue(const double *p) {
 }
 
 // which trig a kernel takes
-typedef enum { TRIG_LIBM, TRIG_SLEEF, TRIG_NONE, TRIG_ROTATE } Trig;
+typedef enum { TRIG_EXACT, TRIG_NONE, TRIG_ROTATE } Trig;
 
-#if defined(QT_HAVE_SLEEF) && BATCH_X86
-#include <immintrin.h>
-// SLEEF's vector sincos (1 ulp), declared here as sleef.h declares it only to a file built for
-// AVX: the pair it returns is two vectors, as Sleef___m256d_2 is
-typedef struct {
-    __m256d x, y;
-} SleefPair4;
-__attribute__((target("avx2"))) SleefPair4 Sleef_sincosd4_u10avx2(__m256d);
-#define BATCH_SLEEF 1
-#else
-#define BATCH_SLEEF 0
-#endif
-
-// sin and cos of every lane of v: libm's per lane (as dynamics.c takes them), SLEEF's vector
-// sincos (in the AVX2 kernels), or none at all (sin v = v, cos v = 1 - v^2/2: for measuring
-// what the trig costs, not for flying)
-KINLINE void vsincos(Trig trig, bool avx2, v4d v, v4d *s, v4d *c) {
+// sin and cos of every lane of v: the model's (qtmath.h: SLEEF's deterministic sincos, as
+// wide as the kernel's machine takes it, or libm's per lane), or none at all (sin v = v,
+// cos v = 1 - v^2/2: for measuring what the trig costs, not for flying)
+KINLINE void vsincos(Trig trig, SimBatchIsa isa, v4d v, v4d *s, v4d *c) {
     if (trig == TRIG_NONE) {
         *s = v;
         *c = vset(1.0) - vset(0.5) * v * v;
         return;
     }
-#if BATCH_SLEEF
-    if ((trig == TRIG_SLEEF || trig == TRIG_ROTATE) && avx2) {
-        SleefPair4 r = Sleef_sincosd4_u10avx2((__m256d)v);
-        *s = (v4d)r.x;
-        *c = (v4d)r.y;
+#if QT_SLEEF_X86
+    double *so = (double *)s, *co = (double *)c;
+    const double *vi = (const double *)&v;
+    if (isa == SIMBATCH_ISA_AVX2 || isa == SIMBATCH_ISA_AVX512) {
+        for (int h = 0; h < W; h += 4) {
+            qt_v4d part;
+            memcpy(&part, vi + h, sizeof part);
+            QtSleefPair4 r = QT_SINCOSD4(part);
+            memcpy(so + h, &r.x, sizeof r.x);
+            memcpy(co + h, &r.y, sizeof r.y);
+        }
         return;
     }
-#else
-    (void)avx2;
-#endif
-    for (int j = 0; j < W; j++) {
-        (*s)[j] = sin(v[j]);
-        (*c)[j] = cos(v[j]);
+    for (int h = 0; h < W; h += 2) {
+        qt_v2d part;
+        memcpy(&part, vi + h, sizeof part);
+        QtSleefPair2 r = QT_SINCOSD2(part);
+        memcpy(so + h, &r.x, sizeof r.x);
+        memcpy(co + h, &r.y, sizeof r.y);
     }
+#else
+    (void)isa;
+    for (int j = 0; j < W; j++) {
+        double sj, cj;
+        qt_sincos(v[j], &sj, &cj);
+        (*s)[j] = sj;
+        (*c)[j] = cj;
+    }
+#endif
+}
+
+// vsincos of a and of b (theta and phi): on the AVX-512 kernels one eight-lane call for both
+KINLINE void vsincos2(Trig trig, SimBatchIsa isa, v4d a, v4d b, v4d *sa, v4d *ca, v4d *sb,
+                      v4d *cb) {
+#if QT_SLEEF_X86
+    if (trig != TRIG_NONE && isa == SIMBATCH_ISA_AVX512 && W == 4) {
+        double in[8], so[8], co[8];
+        memcpy(in, &a, sizeof a);
+        memcpy(in + 4, &b, sizeof b);
+        qt_v8d v;
+        memcpy(&v, in, sizeof v);
+        QtSleefPair8 r = QT_SINCOSD8(v);
+        memcpy(so, &r.x, sizeof so);
+        memcpy(co, &r.y, sizeof co);
+        memcpy(sa, so, sizeof *sa);
+        memcpy(ca, co, sizeof *ca);
+        memcpy(sb, so + 4, sizeof *sb);
+        memcpy(cb, co + 4, sizeof *cb);
+        return;
+    }
+#endif
+    vsincos(trig, isa, a, sa, ca);
+    vsincos(trig, isa, b, sb, cb);
 }
 
 // the model's constants of a pack, loaded once a step
@@ -262,22 +320,22 @@ KINLINE void vrotate(v4d s, v4d c, v4d d, v4d *sd, v4d *cd) {
 
 // the stage's trig: by rotation from the state's (TRIG_ROTATE, when every lane moved little),
 // else taken
-KINLINE void stage_sincos(Trig trig, bool avx2, const v4d *sc0, v4d v, v4d d, int which, v4d *s,
-                          v4d *c) {
+KINLINE void stage_sincos(Trig trig, SimBatchIsa isa, const v4d *sc0, v4d v, v4d d, int which,
+                          v4d *s, v4d *c) {
     if (trig == TRIG_ROTATE && sc0 != NULL) {
         v4m small = (v4m)(vabs(d) < vset(0.05));
-        if ((small[0] & small[1] & small[2] & small[3]) != 0) {
+        if (vall(small)) {
             vrotate(sc0[2 * which], sc0[2 * which + 1], d, s, c);
             return;
         }
     }
-    vsincos(trig, avx2, v, s, c);
+    vsincos(trig, isa, v, s, c);
 }
 
 // rk4.h's rk4_step over the pack's lanes from x with k1: the state after the step in xn;
 // sc0 (NULL: none) the trig of theta and phi at x, for TRIG_ROTATE
-KINLINE void rk4_pack(const Pack *pk, const PackConst *c, Trig trig, bool avx2, const v4d *sc0,
-                      v4d *xn) {
+KINLINE void rk4_pack(const Pack *pk, const PackConst *c, Trig trig, SimBatchIsa isa,
+                      const v4d *sc0, v4d *xn) {
     static const double a[4] = RK4_A, b[4] = RK4_B;
     v4d h = vld(pk->h);
     v4d x[ST_COUNT], k[ST_COUNT], acc[ST_COUNT], xs[ST_COUNT];
@@ -292,8 +350,12 @@ KINLINE void rk4_pack(const Pack *pk, const PackConst *c, Trig trig, bool avx2, 
             xs[i] = x[i] + ah * k[i];
         }
         v4d sth, cth, sph, cph;
-        stage_sincos(trig, avx2, sc0, xs[ST_TH], ah * k[ST_TH], 0, &sth, &cth);
-        stage_sincos(trig, avx2, sc0, xs[ST_PHI], ah * k[ST_PHI], 1, &sph, &cph);
+        if (trig == TRIG_ROTATE && sc0 != NULL) {
+            stage_sincos(trig, isa, sc0, xs[ST_TH], ah * k[ST_TH], 0, &sth, &cth);
+            stage_sincos(trig, isa, sc0, xs[ST_PHI], ah * k[ST_PHI], 1, &sph, &cph);
+        } else {
+            vsincos2(trig, isa, xs[ST_TH], xs[ST_PHI], &sth, &cth, &sph, &cph);
+        }
         derivs(c, xs, sth, cth, sph, cph, k);
         for (int i = 0; i < ST_COUNT; i++) {
             acc[i] = acc[i] + vset(b[st]) * k[i];
@@ -520,16 +582,20 @@ KINLINE void nn_hold_loops(const Pack *pk, const NnGiven *g, PidStep ps[LOOP_COU
 // change the tether, touch the ground, hit a limit, start or end an event, or is not finite)
 // keeps nothing: its bit in the result is set, and xn holds its state after the integration
 // for the scalar code to finish the step from. Returns the lanes to hand to the scalar code.
-KINLINE unsigned pack_step(Pack *pk, Trig trig, bool avx2, bool track, double xn_out[ST_COUNT][W]) {
+KINLINE unsigned pack_step(Pack *pk, Trig trig, SimBatchIsa isa, bool track,
+                           double xn_out[ST_COUNT][W]) {
     PackConst c;
     pack_const(pk, &c);
     v4d x[ST_COUNT];
     v4d sc0[4] = {vld(pk->sth), vld(pk->cth), vld(pk->sph), vld(pk->cph)};
-    rk4_pack(pk, &c, trig, avx2, sc0, x);
+    rk4_pack(pk, &c, trig, isa, sc0, x);
     for (int i = 0; i < ST_COUNT; i++) {
         vst(xn_out[i], x[i]);
     }
-    v4m in = {pk->in[0] ? -1 : 0, pk->in[1] ? -1 : 0, pk->in[2] ? -1 : 0, pk->in[3] ? -1 : 0};
+    v4m in;
+    for (int j = 0; j < W; j++) {
+        in[j] = pk->in[j] ? -1 : 0;
+    }
     v4d zero = vset(0.0);
 
     // step_after: the clock and the divergence check
@@ -546,8 +612,7 @@ KINLINE unsigned pack_step(Pack *pk, Trig trig, bool avx2, bool track, double xn
 
     // contact: the quad above its floor and the payload above the ground where there is one
     v4d sth, cth, sph, cph;
-    vsincos(trig, avx2, x[ST_TH], &sth, &cth);
-    vsincos(trig, avx2, x[ST_PHI], &sph, &cph);
+    vsincos2(trig, isa, x[ST_TH], x[ST_PHI], &sth, &cth, &sph, &cph);
     v4d l = x[ST_L];
     v4m ground = vtrue(pk->ground);
     v4d payz = x[ST_ZQ] - l * cph;
@@ -682,7 +747,7 @@ KINLINE unsigned pack_step(Pack *pk, Trig trig, bool avx2, bool track, double xn
     for (int k = 0; k < LOOP_COUNT; k++) {
         kv.settled[k] = (v4m)(vabs(err[k]) <= vset(sim_settle_band[k]));
     }
-    bool whole = (keep[0] & keep[1] & keep[2] & keep[3]) != 0;
+    bool whole = vall(keep);
     if (whole) {
         pack_keep(pk, &kv, false);
     } else {
@@ -700,35 +765,44 @@ KINLINE unsigned pack_step(Pack *pk, Trig trig, bool avx2, bool track, double xn
 }
 
 // rk4_pack alone, for flights whose step is plain but not quiet: the state after the step
-KINLINE void pack_integrate(const Pack *pk, Trig trig, bool avx2, double xn_out[ST_COUNT][W]) {
+// the pack's step integrated (rk4_pack) into xn_out, nothing else; at_state: the lanes hold a
+// state of record (with its trig, as pack_step takes it: what a network evaluating at the
+// step's end reads), else a scratch pack's (no trig at the state)
+KINLINE void pack_integrate(const Pack *pk, Trig trig, SimBatchIsa isa, bool at_state,
+                            double xn_out[ST_COUNT][W]) {
     PackConst c;
     pack_const(pk, &c);
-    v4d x[ST_COUNT];
-    rk4_pack(pk, &c, trig, avx2, NULL, x);
+    v4d x[ST_COUNT], sc0[4];
+    if (at_state) {
+        sc0[0] = vld(pk->sth), sc0[1] = vld(pk->cth), sc0[2] = vld(pk->sph), sc0[3] = vld(pk->cph);
+    }
+    rk4_pack(pk, &c, trig, isa, at_state ? sc0 : NULL, x);
     for (int i = 0; i < ST_COUNT; i++) {
         vst(xn_out[i], x[i]);
     }
 }
 
 // the kernels for each machine
-#define KERNELS(sfx, attr, avx2)                                                                   \
+#define KERNELS(sfx, attr, isa)                                                                    \
     static attr unsigned pack_step_##sfx(Pack *pk, Trig trig, double xn[ST_COUNT][W]) {            \
-        return pack_step(pk, trig, avx2, false, xn);                                               \
+        return pack_step(pk, trig, isa, false, xn);                                                \
     }                                                                                              \
     static attr unsigned pack_track_##sfx(Pack *pk, Trig trig, double xn[ST_COUNT][W]) {           \
-        return pack_step(pk, trig, avx2, true, xn);                                                \
+        return pack_step(pk, trig, isa, true, xn);                                                 \
     }                                                                                              \
-    static attr void pack_integrate_##sfx(const Pack *pk, Trig trig, double xn[ST_COUNT][W]) {     \
-        pack_integrate(pk, trig, avx2, xn);                                                        \
+    static attr void pack_integrate_##sfx(const Pack *pk, Trig trig, bool at_state,                \
+                                          double xn[ST_COUNT][W]) {                                \
+        pack_integrate(pk, trig, isa, at_state, xn);                                               \
     }
-KERNELS(generic, , false)
+KERNELS(generic, , SIMBATCH_ISA_GENERIC)
 #if defined(__x86_64__)
-KERNELS(sse2, , false) // the baseline x86-64 build is SSE2
+KERNELS(sse2, , SIMBATCH_ISA_SSE2) // the baseline x86-64 build is SSE2
 #elif BATCH_X86
-KERNELS(sse2, __attribute__((target("sse2"))), false)
+KERNELS(sse2, __attribute__((target("sse2"))), SIMBATCH_ISA_SSE2)
 #endif
 #if BATCH_X86
-KERNELS(avx2, __attribute__((target("avx2"))), true)
+KERNELS(avx2, __attribute__((target("avx2"))), SIMBATCH_ISA_AVX2)
+KERNELS(avx512, __attribute__((target("avx512f,avx512dq,avx512vl,avx512bw"))), SIMBATCH_ISA_AVX512)
 #endif
 
 static unsigned kern_step(const SimBatch *b, Pack *pk, double xn[ST_COUNT][W]) {
@@ -736,6 +810,8 @@ static unsigned kern_step(const SimBatch *b, Pack *pk, double xn[ST_COUNT][W]) {
     bool track = b->worst != NULL;
     switch (b->isa) {
 #if BATCH_X86
+    case SIMBATCH_ISA_AVX512:
+        return track ? pack_track_avx512(pk, trig, xn) : pack_step_avx512(pk, trig, xn);
     case SIMBATCH_ISA_AVX2:
         return track ? pack_track_avx2(pk, trig, xn) : pack_step_avx2(pk, trig, xn);
     case SIMBATCH_ISA_SSE2:
@@ -746,62 +822,24 @@ static unsigned kern_step(const SimBatch *b, Pack *pk, double xn[ST_COUNT][W]) {
     }
 }
 
-static void kern_integrate(const SimBatch *b, const Pack *pk, double xn[ST_COUNT][W]) {
+// pack_integrate on the batch's kernels
+static void kern_integrate(const SimBatch *b, const Pack *pk, bool at_state,
+                           double xn[ST_COUNT][W]) {
     Trig trig = (Trig)b->trig;
     switch (b->isa) {
 #if BATCH_X86
+    case SIMBATCH_ISA_AVX512:
+        pack_integrate_avx512(pk, trig, at_state, xn);
+        return;
     case SIMBATCH_ISA_AVX2:
-        pack_integrate_avx2(pk, trig, xn);
+        pack_integrate_avx2(pk, trig, at_state, xn);
         return;
     case SIMBATCH_ISA_SSE2:
-        pack_integrate_sse2(pk, trig, xn);
+        pack_integrate_sse2(pk, trig, at_state, xn);
         return;
 #endif
     default:
-        pack_integrate_generic(pk, trig, xn);
-    }
-}
-
-// rk4_pack as pack_step takes it (the state's trig for TRIG_ROTATE): the state a network
-// evaluating at the step's end reads
-KINLINE void pack_integrate_at(const Pack *pk, Trig trig, bool avx2, double xn_out[ST_COUNT][W]) {
-    PackConst c;
-    pack_const(pk, &c);
-    v4d x[ST_COUNT];
-    v4d sc0[4] = {vld(pk->sth), vld(pk->cth), vld(pk->sph), vld(pk->cph)};
-    rk4_pack(pk, &c, trig, avx2, sc0, x);
-    for (int i = 0; i < ST_COUNT; i++) {
-        vst(xn_out[i], x[i]);
-    }
-}
-
-#define NN_KERNELS(sfx, attr, avx2)                                                                \
-    static attr void pack_integrate_at_##sfx(const Pack *pk, Trig trig, double xn[ST_COUNT][W]) {  \
-        pack_integrate_at(pk, trig, avx2, xn);                                                     \
-    }
-NN_KERNELS(generic, , false)
-#if defined(__x86_64__)
-NN_KERNELS(sse2, , false)
-#elif BATCH_X86
-NN_KERNELS(sse2, __attribute__((target("sse2"))), false)
-#endif
-#if BATCH_X86
-NN_KERNELS(avx2, __attribute__((target("avx2"))), true)
-#endif
-
-static void kern_integrate_at(const SimBatch *b, const Pack *pk, double xn[ST_COUNT][W]) {
-    Trig trig = (Trig)b->trig;
-    switch (b->isa) {
-#if BATCH_X86
-    case SIMBATCH_ISA_AVX2:
-        pack_integrate_at_avx2(pk, trig, xn);
-        return;
-    case SIMBATCH_ISA_SSE2:
-        pack_integrate_at_sse2(pk, trig, xn);
-        return;
-#endif
-    default:
-        pack_integrate_at_generic(pk, trig, xn);
+        pack_integrate_generic(pk, trig, at_state, xn);
     }
 }
 
@@ -985,10 +1023,11 @@ static void lane_enter(Pack *pk, int j, Sim *sim, const SimBatchWorst *w) {
     pk->ttot[j] = cs->ttot;
     pk->tau[j] = cs->tau;
     pk->mixer_lim[j] = cs->mixer_limited ? 1.0 : 0.0;
-    pk->sth[j] = sin(sim->x[ST_TH]);
-    pk->cth[j] = cos(sim->x[ST_TH]);
-    pk->sph[j] = sin(sim->x[ST_PHI]);
-    pk->cph[j] = cos(sim->x[ST_PHI]);
+    const QtTrig *tr = qt_trig(&sim->trig, sim->x[ST_TH], sim->x[ST_PHI]); // the Sim's kept one
+    pk->sth[j] = tr->sth;
+    pk->cth[j] = tr->cth;
+    pk->sph[j] = tr->sph;
+    pk->cph[j] = tr->cph;
     pk->sat_on[j] = sim->saturated ? 1.0 : 0.0;
     pk->sat_time[j] = sim->stats.sat_time;
     pk->sat_run[j] = sim->sat_run;
@@ -1038,6 +1077,7 @@ static void lane_leave(Pack *pk, int j, Sim *sim, SimBatchWorst *w) {
     for (int i = ST_COUNT; i < X_COUNT; i++) {
         sim->k1[i] = 0.0;
     }
+    qt_trig_forget(&sim->trig);
     dyn_payload_to_x(&sim->s, sim->x + X_XP);
     sim->step = (long)pk->step[j];
     for (int i = 0; i < 4; i++) {
@@ -1243,7 +1283,11 @@ static void step_pack_rest(SimBatch *b, int p, unsigned plain, unsigned scalar,
                            const NnSaved *saved, SimBatchCount *cnt) {
     Pack *pk = &b->packs[p];
     double xn[ST_COUNT][W];
-    if (pk->in[0] || pk->in[1] || pk->in[2] || pk->in[3]) {
+    bool any = false;
+    for (int j = 0; j < W; j++) {
+        any |= pk->in[j];
+    }
+    if (any) {
         unsigned back = kern_step(b, pk, xn);
         nn_lanes_count(pk, back);
         for (int j = 0; j < W; j++) {
@@ -1269,7 +1313,7 @@ static void step_pack_rest(SimBatch *b, int p, unsigned plain, unsigned scalar,
         for (int j = 0; j < W; j++) {
             lane_load_model(&scratch, j, lane_flight(b, p, (plain >> j & 1u) ? j : first));
         }
-        kern_integrate(b, &scratch, xn);
+        kern_integrate(b, &scratch, false, xn);
         for (int j = 0; j < W; j++) {
             if (plain >> j & 1u) {
                 finish_scalar(lane_flight(b, p, j), xn, j);
@@ -1304,7 +1348,7 @@ static void step_one(SimBatch *b, int i, SimBatchCount *cnt) {
         for (int j = 0; j < W; j++) {
             lane_load_model(&scratch, j, sim);
         }
-        kern_integrate(b, &scratch, xn);
+        kern_integrate(b, &scratch, false, xn);
         finish_scalar(sim, xn, 0);
         fold_scalar(b, i);
         cnt->vec++;
@@ -1352,7 +1396,7 @@ static void nn_ticks(SimBatch *b, int p0, int p1, NnSaved saved[][W]) {
             continue;
         }
         double xn[ST_COUNT][W];
-        kern_integrate_at(b, pk, xn);
+        kern_integrate(b, pk, true, xn);
         for (int j = 0; j < W; j++) {
             if (!(due >> j & 1u)) {
                 continue;
@@ -1607,25 +1651,12 @@ void simbatch_reset(SimBatch *b) {
     b->steps_vec = b->steps_sca = b->steps_pack = 0;
 }
 
-bool simbatch_fast_trig_available(void) {
-    return BATCH_SLEEF && simbatch_vector_available();
-}
-
 int simbatch_set_trig(SimBatch *b, SimBatchTrig trig) {
-    if (trig == SIMBATCH_TRIG_SLEEF &&
-        !(b->vector && simbatch_fast_trig_available() && b->isa == SIMBATCH_ISA_AVX2)) {
-        return -1;
-    }
-    if (trig != SIMBATCH_TRIG_LIBM && !b->vector) {
+    if (trig != SIMBATCH_TRIG_EXACT && !b->vector) {
         return -1;
     }
     b->trig = trig;
-    b->fast_trig = trig == SIMBATCH_TRIG_SLEEF;
     return 0;
-}
-
-int simbatch_set_fast_trig(SimBatch *b, bool on) {
-    return simbatch_set_trig(b, on ? SIMBATCH_TRIG_SLEEF : SIMBATCH_TRIG_LIBM);
 }
 
 int simbatch_set_isa(SimBatch *b, SimBatchIsa isa) {
@@ -1636,7 +1667,8 @@ int simbatch_set_isa(SimBatch *b, SimBatchIsa isa) {
     ok |= isa == SIMBATCH_ISA_SSE2 && __builtin_cpu_supports("sse2");
 #endif
     ok |= isa == SIMBATCH_ISA_AVX2 && simbatch_vector_available();
-    if (!ok || (b->trig == SIMBATCH_TRIG_SLEEF && isa != SIMBATCH_ISA_AVX2)) {
+    ok |= isa == SIMBATCH_ISA_AVX512 && avx512_available();
+    if (!ok) {
         return -1;
     }
     b->isa = isa;
