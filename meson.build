@@ -52,6 +52,7 @@ subdir('src/config')
 subdir('src/sim')
 subdir('src/session')
 subdir('src/assure')
+subdir('src/verify')
 if ncurses_dep.found()
   subdir('src/dash')
 endif
@@ -59,6 +60,7 @@ subdir('src/app')
 app_deps += io_dep
 app_deps += session_dep
 app_deps += assure_dep
+app_deps += verify_dep
 if have_nlopt
   app_src += files('src/app/falsify_cmd.c')
   app_args += '-DQT_HAVE_NLOPT=1'

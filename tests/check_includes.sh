@@ -37,6 +37,8 @@ posix='dirent.h fcntl.h langinfo.h spawn.h strings.h unistd.h sys/stat.h sys/typ
 #         and judges the flights), io/ and nn/ (what config.h brings); NLopt in falsify.c alone.
 #   session: the core and sim/ (a session's commands are the channel's, applied through the
 #         command table cmd.h); nn/load.h for the SHA-256 of the embedded texts (hash.c).
+#   verify: the core's network wiring (nnctrl.h, for the vocabularies and the normalisation)
+#         and nn/net.h (it bounds and evaluates a Net); pthreads for its split search.
 #   app: everything; it wires the config, the Sim and the viewers together.
 declare -A sees=(
     [core]='nn/net.h'
@@ -51,7 +53,8 @@ declare -A sees=(
               config/settings.h io/'
     [api]='core/ config/ nn/'
     [assure]='core/ config/ io/ nn/'
-    [app]='core/ io/ config/ sim/ session/ dash/ render/ nn/ assure/'
+    [verify]='core/ nn/net.h'
+    [app]='core/ io/ config/ sim/ session/ dash/ render/ nn/ assure/ verify/'
 )
 # module: the system headers it may include beyond C11
 declare -A sys=(
@@ -65,6 +68,7 @@ declare -A sys=(
     [render]="$posix png.h GL/osmesa.h GL/glcorearb.h"
     [api]="$posix"
     [assure]="$posix nlopt.h"
+    [verify]="$posix"
     [app]="$posix"
 )
 # third-party headers that belong to one file of their module (the walls inside a module)

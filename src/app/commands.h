@@ -18,3 +18,6 @@ int cmd_campaign(int argc, char **argv);
 
 // search the box of varied parameters for a flight that breaks a rule (built with NLopt)
 int cmd_falsify(int argc, char **argv);
+
+// prove a one-step property of the configured network over a box of inputs, or falsify it
+int cmd_verify_net(int argc, char **argv);

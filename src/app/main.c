@@ -27,6 +27,8 @@ static const char usage[] =
 #else
     "  falsify  (not built: needs NLopt)\n"
 #endif
+    "  verify-net prove the network's commands stay in bounds over a box of inputs, or\n"
+    "           find an input that breaks them\n"
 #if defined(QT_HAVE_RENDER)
     "  render   draw the scenario headless into PNG frames or an MP4 video\n"
 #else
@@ -108,6 +110,9 @@ static int command(const char *cmd, int argc, char **argv) {
     if (strcmp(cmd, "campaign") == 0) {
         return cmd_campaign(argc, argv);
     }
+    if (strcmp(cmd, "verify-net") == 0) {
+        return cmd_verify_net(argc, argv);
+    }
     if (strcmp(cmd, "falsify") == 0) {
 #if defined(QT_HAVE_NLOPT)
         return cmd_falsify(argc, argv);
@@ -149,7 +154,8 @@ int main(int argc, char **argv) {
         return live(argc - 2, argv + 2);
     }
     if (strcmp(cmd, "run") == 0 || strcmp(cmd, "bench") == 0 || strcmp(cmd, "render") == 0 ||
-        strcmp(cmd, "campaign") == 0 || strcmp(cmd, "falsify") == 0) {
+        strcmp(cmd, "campaign") == 0 || strcmp(cmd, "falsify") == 0 ||
+        strcmp(cmd, "verify-net") == 0) {
         return finish(command(cmd, argc - 2, argv + 2));
     }
     fprintf(stderr, PROG ": unknown command '%s' (see " PROG " --help)\n", cmd);
