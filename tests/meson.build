@@ -62,6 +62,9 @@ subdir('session')
 # networks: the loaders and the evaluator against independent references
 subdir('nn')
 
+# verify-net: certified bounds, its search, the property and VNN-LIB
+subdir('verify')
+
 # fuzz harnesses: the corpus replay, and the libFuzzer builds with -Dfuzz=enabled
 subdir('fuzz')
 
