@@ -18,6 +18,7 @@ struct VerifyBounder {
     double *A, *A2, *B, *B2;   // back-substitution: lower and upper coefficients, w x w each
     double *cl, *cu, *el, *eu; // their constants and error bounds, w each
     double *lo, *hi;           // w each
+    int *sel;                  // w: the rows a back-substitution bounds
 };
 
 // Higham's gamma_n, doubled: bounds the rounding of a sum of n products in any order
@@ -76,6 +77,7 @@ VerifyBounder *verify_bounder_new(const Net *net, char *err, size_t errsz) {
     for (size_t i = 0; i < sizeof row / sizeof row[0]; i++) {
         ok = ok && (*row[i] = calloc((size_t)b->w, sizeof(double))) != NULL;
     }
+    ok = ok && (b->sel = calloc((size_t)b->w, sizeof *b->sel)) != NULL;
     if (!ok) {
         verify_bounder_free(b);
         snprintf(err, errsz, "out of memory");
@@ -93,6 +95,7 @@ void verify_bounder_free(VerifyBounder *b) {
     for (size_t i = 0; i < sizeof all / sizeof all[0]; i++) {
         free(all[i]);
     }
+    free(b->sel);
     free(b);
 }
 
@@ -303,20 +306,36 @@ static void backsub(VerifyBounder *b, int top, int r, const double *xlo, const d
     }
 }
 
-// start a back-substitution from layer k's own weights (dense or affine): rows over v_{k-1}
-static void start_rows(VerifyBounder *b, const NnLayer *ly) {
-    int w = b->w, n = ly->n_out, m = ly->n_in;
-    for (int q = 0; q < n; q++) {
+// start a back-substitution from layer k's own weights (dense or affine): rows over v_{k-1},
+// row q of them for output sel[q] (sel NULL: every output)
+static void start_rows(VerifyBounder *b, const NnLayer *ly, const int *sel, int r) {
+    int w = b->w, m = ly->n_in;
+    for (int q = 0; q < r; q++) {
+        int i = sel ? sel[q] : q;
         double *x = b->A + (size_t)q * w, *y = b->B + (size_t)q * w;
         if (ly->kind == NN_DENSE) {
-            memcpy(x, ly->w + (size_t)q * m, (size_t)m * sizeof *x);
+            memcpy(x, ly->w + (size_t)i * m, (size_t)m * sizeof *x);
         } else {
             memset(x, 0, (size_t)m * sizeof *x);
-            x[q] = ly->a[q];
+            x[i] = ly->a[i];
         }
         memcpy(y, x, (size_t)m * sizeof *y);
-        b->cl[q] = b->cu[q] = ly->b ? ly->b[q] : 0.0;
+        b->cl[q] = b->cu[q] = ly->b ? ly->b[i] : 0.0;
         b->el[q] = b->eu[q] = 0.0;
+    }
+}
+
+// does the activation ly relax neuron i of [l, u] inexactly, so that tighter bounds help?
+// (a piecewise-linear one only where [l, u] holds a kink)
+static bool kinked(const NnLayer *ly, int i, double l, double u) {
+    switch (ly->kind) {
+    case NN_RELU:
+    case NN_LEAKY_RELU:
+        return l < 0.0 && u > 0.0;
+    case NN_CLIP:
+        return (l < ly->lo[i] && u > ly->lo[i]) || (l < ly->hi[i] && u > ly->hi[i]);
+    default:
+        return true;
     }
 }
 
@@ -425,12 +444,23 @@ void verify_bounds(VerifyBounder *b, const double *xlo, const double *xhi, doubl
             break;
         }
         // a dense or affine layer under an activation: tightened by back-substitution
+        // (only the neurons whose relaxation the bounds change)
         if ((ly->kind == NN_DENSE) && k > 1 && k < nl) {
-            start_rows(b, ly);
-            backsub(b, k - 1, n, xlo, xhi, b->lo, b->hi);
+            const NnLayer *next = &net->layers[k];
+            int r = 0;
             for (int i = 0; i < n; i++) {
-                L[i] = fmax(L[i], b->lo[i]);
-                U[i] = fmin(U[i], b->hi[i]);
+                if (kinked(next, i, L[i], U[i])) {
+                    b->sel[r++] = i;
+                }
+            }
+            if (r > 0) {
+                start_rows(b, ly, b->sel, r);
+                backsub(b, k - 1, r, xlo, xhi, b->lo, b->hi);
+            }
+            for (int q = 0; q < r; q++) {
+                int i = b->sel[q];
+                L[i] = fmax(L[i], b->lo[q]);
+                U[i] = fmin(U[i], b->hi[q]);
             }
         }
         for (int i = 0; i < n; i++) {
@@ -443,7 +473,7 @@ void verify_bounds(VerifyBounder *b, const double *xlo, const double *xhi, doubl
     const NnLayer *last = &net->layers[nl - 1];
     int nout = net->n_out;
     if (last->kind == NN_DENSE || last->kind == NN_AFFINE) {
-        start_rows(b, last);
+        start_rows(b, last, NULL, nout);
         backsub(b, nl - 1, nout, xlo, xhi, b->lo, b->hi);
     } else {
         for (int q = 0; q < nout; q++) {

@@ -68,7 +68,9 @@ static Net *random_net(Act act, int n_in, int n_out, int hidden, int width) {
             break;
         }
         NnLayerKind kinds[] = {NN_RELU, NN_TANH, NN_SIGMOID, NN_LEAKY_RELU};
-        NnLayer a = {.kind = act == ACT_MIXED ? kinds[k % 4] : kinds[act], .n_in = n, .n_out = n,
+        NnLayer a = {.kind = act == ACT_MIXED ? kinds[k % 4] : kinds[act],
+                     .n_in = n,
+                     .n_out = n,
                      .alpha = act == ACT_MIXED ? (k % 8 == 3 ? 1.5 : -0.3) : 0.1};
         bad |= push(net, &a);
     }
@@ -259,13 +261,18 @@ static void verdicts(int jobs) {
             double pad = 0.3 * (hi - lo) + 1e-9;
             p.req[p.nreq++] = (VerifyReq){.out = j, .lo = lo - pad, .hi = j ? INFINITY : hi + pad};
         }
-        VerifyJob job = {.spec = &sp, .prop = &p, .splits = 300, .jobs = jobs, .samples = 200,
+        VerifyJob job = {.spec = &sp,
+                         .prop = &p,
+                         .splits = 300,
+                         .jobs = jobs,
+                         .samples = 200,
                          .seed = (uint64_t)inst};
         VerifyResult res;
         char err[200];
         ENSURE(verify_run(&job, &res, err, sizeof err) == 0);
         if (res.verdict == VERIFY_FALSIFIED) { // possible: the sampled range is an inner one
-            ENSURE(command_at(&sp, res.cex, p.req[res.broken].out) == res.cex_cmd[p.req[res.broken].out]);
+            ENSURE(command_at(&sp, res.cex, p.req[res.broken].out) ==
+                   res.cex_cmd[p.req[res.broken].out]);
             nn_free(net);
             continue;
         }
@@ -314,8 +321,8 @@ static void test_planted_violation(void) {
         p.req[1] = inst % 2 ? (VerifyReq){.out = 1, .lo = -INFINITY, .hi = nextafter(c, -INFINITY)}
                             : (VerifyReq){.out = 1, .lo = nextafter(c, INFINITY), .hi = INFINITY};
         p.nreq = 2;
-        VerifyJob job = {.spec = &sp, .prop = &p, .splits = 2000, .jobs = 1, .samples = 300,
-                         .seed = 7};
+        VerifyJob job = {
+            .spec = &sp, .prop = &p, .splits = 2000, .jobs = 1, .samples = 300, .seed = 7};
         VerifyResult res;
         char err[200];
         ENSURE(verify_run(&job, &res, err, sizeof err) == 0);
@@ -349,16 +356,24 @@ static NnSpec parse_spec(void) {
 
 static int parse(const char *box0, const char *box1, const char *at, const char *req, char *err) {
     NnSpec sp = parse_spec();
-    VerifyWords w = {.box = {box0, box1}, .nbox = box1 ? 2 : 1, .at = {at}, .nat = at ? 1 : 0,
-                     .req = {req}, .nreq = req ? 1 : 0};
+    VerifyWords w = {.box = {box0, box1},
+                     .nbox = box1 ? 2 : 1,
+                     .at = {at},
+                     .nat = at ? 1 : 0,
+                     .req = {req},
+                     .nreq = req ? 1 : 0};
     VerifyProperty p;
     return verify_property_parse(&sp, &w, &p, err, 300);
 }
 
 static void test_property_parse(void) {
     NnSpec sp = parse_spec();
-    VerifyWords w = {.box = {"e_x=[-1, 2]", " theta = [ -0.5,0.5 ]"}, .nbox = 2, .at = {"phi=0.25"},
-                     .nat = 1, .req = {"T_tot in [0,inf]", "tau in [-1e-3, 1e-3]"}, .nreq = 2};
+    VerifyWords w = {.box = {"e_x=[-1, 2]", " theta = [ -0.5,0.5 ]"},
+                     .nbox = 2,
+                     .at = {"phi=0.25"},
+                     .nat = 1,
+                     .req = {"T_tot in [0,inf]", "tau in [-1e-3, 1e-3]"},
+                     .nreq = 2};
     VerifyProperty p;
     char err[300] = "";
     ENSURE(verify_property_parse(&sp, &w, &p, err, sizeof err) == 0);
@@ -486,15 +501,18 @@ static void test_vnnlib(void) {
     ENSURE(strncmp(buf, "; net.onnx sha256 0123\n", 23) == 0);
     // a short buffer: the length it needs, the text cut
     char small[16];
-    ENSURE(verify_vnnlib(&sp, &p, "net.onnx sha256 0123", small, sizeof small, err, sizeof err) == n);
+    ENSURE(verify_vnnlib(&sp, &p, "net.onnx sha256 0123", small, sizeof small, err, sizeof err) ==
+           n);
     ENSURE(strlen(small) == 15);
     Vnn v;
     ENSURE(read_vnnlib(buf, &v) == 0);
     ENSURE(v.ndecl_x == 3 && v.ndecl_y == 2);
     // X_0 = (s - 1) / 2 over [-1, 3]: [-1, 1]; X_1 = s / -0.5 over [-0.2, 0.4]: [-0.8, 0.4],
     // each widened by two ulps; X_2 held at (0.75 - 0.5) / 1 exactly
-    ENSURE(v.xlo[0] <= -1.0 && v.xlo[0] > -1.0 - 1e-15 && v.xhi[0] >= 1.0 && v.xhi[0] < 1.0 + 1e-15);
-    ENSURE(v.xlo[1] <= -0.8 && v.xlo[1] > -0.8 - 1e-15 && v.xhi[1] >= 0.4 && v.xhi[1] < 0.4 + 1e-15);
+    ENSURE(v.xlo[0] <= -1.0 && v.xlo[0] > -1.0 - 1e-15 && v.xhi[0] >= 1.0 &&
+           v.xhi[0] < 1.0 + 1e-15);
+    ENSURE(v.xlo[1] <= -0.8 && v.xlo[1] > -0.8 - 1e-15 && v.xhi[1] >= 0.4 &&
+           v.xhi[1] < 0.4 + 1e-15);
     ENSURE(v.xlo[2] == 0.25 && v.xhi[2] == 0.25);
     // the violation: T_tot < 0 (Y_0 <= -4.905), T_tot > 20 (Y_0 >= 5.095), tau > 0.1 (Y_1 <=
     // -0.4: the scale is negative)
