@@ -63,6 +63,11 @@ if have_nlopt
   app_src += files('src/app/falsify_cmd.c')
   app_args += '-DQT_HAVE_NLOPT=1'
 endif
+# export reads and writes network files
+if have_nn
+  app_src += files('src/app/export_cmd.c') + archexp_src
+  app_args += '-DQT_HAVE_NN=1'
+endif
 if ncurses_dep.found()
   app_deps += dash_dep
   app_args += '-DQT_HAVE_DASH=1'

@@ -18,3 +18,6 @@ int cmd_campaign(int argc, char **argv);
 
 // search the box of varied parameters for a flight that breaks a rule (built with NLopt)
 int cmd_falsify(int argc, char **argv);
+
+// write the problem the config flies in the formats other verification tools read
+int cmd_export(int argc, char **argv);

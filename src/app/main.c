@@ -27,6 +27,11 @@ static const char usage[] =
 #else
     "  falsify  (not built: needs NLopt)\n"
 #endif
+#if defined(QT_HAVE_NN)
+    "  export   write the closed loop for other verification tools (ARCH-COMP layout)\n"
+#else
+    "  export   (not built: needs the network loaders, -Dnn)\n"
+#endif
 #if defined(QT_HAVE_RENDER)
     "  render   draw the scenario headless into PNG frames or an MP4 video\n"
 #else
@@ -108,6 +113,15 @@ static int command(const char *cmd, int argc, char **argv) {
     if (strcmp(cmd, "campaign") == 0) {
         return cmd_campaign(argc, argv);
     }
+    if (strcmp(cmd, "export") == 0) {
+#if defined(QT_HAVE_NN)
+        return cmd_export(argc, argv);
+#else
+        fprintf(stderr, PROG ": export was not built (it needs protobuf-c, onnx.proto and "
+                             "nettle; reconfigure with -Dnn=enabled)\n");
+        return 2;
+#endif
+    }
     if (strcmp(cmd, "falsify") == 0) {
 #if defined(QT_HAVE_NLOPT)
         return cmd_falsify(argc, argv);
@@ -149,7 +163,7 @@ int main(int argc, char **argv) {
         return live(argc - 2, argv + 2);
     }
     if (strcmp(cmd, "run") == 0 || strcmp(cmd, "bench") == 0 || strcmp(cmd, "render") == 0 ||
-        strcmp(cmd, "campaign") == 0 || strcmp(cmd, "falsify") == 0) {
+        strcmp(cmd, "campaign") == 0 || strcmp(cmd, "falsify") == 0 || strcmp(cmd, "export") == 0) {
         return finish(command(cmd, argc - 2, argv + 2));
     }
     fprintf(stderr, PROG ": unknown command '%s' (see " PROG " --help)\n", cmd);

@@ -7,6 +7,8 @@ scenecfg_src = files('scenecfg.c')
 # the command line's config loading and a session's header from it (the session tests build
 # them too)
 sesscli_src = files('cli.c', 'session_cli.c')
+# the closed loop written for other tools (the export tests build it too)
+archexp_src = files('arch_export.c')
 app_args = [
   '-DQT_VERSION="' + meson.project_version() + '"',
   '-DQT_DATA_DIR="' + datadir + '"',

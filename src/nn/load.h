@@ -3,6 +3,7 @@
 #pragma once
 
 #include <stddef.h>
+#include <stdio.h>
 
 #include "net.h"
 
@@ -36,6 +37,15 @@ Net *nn_load_bytes(const char *name, const unsigned char *data, size_t len, NnFi
 // the lowercase hex SHA-256 of len bytes at data into hex[65] (also for a session's embedded
 // config texts, src/session)
 void nn_sha256_hex(const void *data, size_t len, char hex[65]);
+
+// the .nnet text (sisl/NNet, as nnet.c reads it) of net into f: net must be dense layers with
+// a ReLU after each but the last, the last linear (the only networks the format holds). The
+// normalisation lines say none (input bounds +-FLT_MAX, means 0, ranges 1), so the file computes
+// what net computes. A float32 value (every ONNX float tensor) is written with %.9g, which reads
+// back to the same float32; any other double with %.17g, which reads back to the same double.
+// f NULL: only the check. Returns 0, or -1 with one line in err saying why net cannot be
+// written (naming the layer). Defined in nnet.c.
+int nn_nnet_write(const Net *net, FILE *f, char *err, size_t errsz);
 
 // true when this build reads ONNX files (built with protobuf-c and onnx.proto)
 int nn_have_onnx(void);

@@ -346,3 +346,74 @@ Net *nn_nnet_read(const char *name, const unsigned char *data, size_t len, char 
     }
     return done;
 }
+
+// --- writing ---------------------------------------------------------------------------------
+
+// v as the text that reads back to it: %.9g for a float32 value, %.17g for any other double
+static void put_num(FILE *f, double v) {
+    float fv = (float)v;
+    fprintf(f, (double)fv == v ? "%.9g," : "%.17g,", v);
+}
+
+int nn_nnet_write(const Net *net, FILE *f, char *err, size_t errsz) {
+    if (net == NULL || net->nlayers < 1) {
+        nn_fail(err, errsz, "no network to write");
+        return -1;
+    }
+    // dense, relu, dense, relu, ..., dense
+    int ndense = 0, maxw = net->n_in;
+    for (int k = 0; k < net->nlayers; k++) {
+        const NnLayer *l = &net->layers[k];
+        bool want_dense = k % 2 == 0;
+        bool last = k == net->nlayers - 1;
+        if (want_dense ? l->kind != NN_DENSE : (l->kind != NN_RELU || last)) {
+            nn_fail(err, errsz,
+                    ".nnet holds dense layers with a ReLU after each but the last: layer %d%s%s%s "
+                    "(%s) does not fit",
+                    k + 1, l->name[0] ? " '" : "", l->name, l->name[0] ? "'" : "",
+                    nn_layer_kind_names[l->kind]);
+            return -1;
+        }
+        ndense += want_dense;
+        maxw = l->n_out > maxw ? l->n_out : maxw;
+    }
+    if (f == NULL) {
+        return 0;
+    }
+    fprintf(f,
+            "// Neural Network File Format (sisl/NNet): %d dense layers, ReLU between them, "
+            "no normalisation\n",
+            ndense);
+    fprintf(f, "%d,%d,%d,%d,\n", ndense, net->n_in, net->n_out, maxw);
+    fprintf(f, "%d,", net->n_in);
+    for (int k = 0; k < net->nlayers; k += 2) {
+        fprintf(f, "%d,", net->layers[k].n_out);
+    }
+    fputs("\n0,\n", f);
+    // input bounds that clip nothing, means 0 and ranges 1 (the outputs' too)
+    for (int pass = 0; pass < 4; pass++) {
+        int n = pass < 2 ? net->n_in : net->n_in + 1;
+        for (int i = 0; i < n; i++) {
+            fputs(pass == 0   ? "-3.40282347e+38,"
+                  : pass == 1 ? "3.40282347e+38,"
+                  : pass == 2 ? "0,"
+                              : "1,",
+                  f);
+        }
+        fputc('\n', f);
+    }
+    for (int k = 0; k < net->nlayers; k += 2) {
+        const NnLayer *l = &net->layers[k];
+        for (int j = 0; j < l->n_out; j++) {
+            for (int i = 0; i < l->n_in; i++) {
+                put_num(f, l->w[(size_t)j * (size_t)l->n_in + (size_t)i]);
+            }
+            fputc('\n', f);
+        }
+        for (int j = 0; j < l->n_out; j++) {
+            put_num(f, l->b != NULL ? l->b[j] : 0.0);
+            fputc('\n', f);
+        }
+    }
+    return 0;
+}
