@@ -56,6 +56,39 @@ test('outputs_cli', find_program('test_outputs.sh'),
   timeout: 120,
 )
 
+# quadtether export --format arch (issue 13): the exported equations against the C model, the
+# .nnet writer, and the command line
+if have_nn
+  test('export', executable('test_export', ['test_export.c'] + archexp_src,
+      include_directories: inc,
+      c_args: test_args,
+      dependencies: [config_dep],
+    ),
+    suite: 'core',
+  )
+  # the dynamics.c the export writes for relu_act, compiled into a test of its own
+  export_dyn_c = custom_target('export_relu_act_dynamics.c',
+    output: 'export_relu_act_dynamics.c',
+    command: [find_program('sh'), '-c',
+      '"$1" export --format arch --config "$2/config.yaml" --scenario "$2/controllers/relu_act.yaml" --out "$3.d" >/dev/null && cp "$3.d/dynamics.c" "$3"',
+      'sh', quadtether, meson.project_source_root(), '@OUTPUT@'],
+    depend_files: files('../controllers/relu_act.yaml', '../controllers/relu_act.onnx'),
+  )
+  test('export_c', executable('test_export_c', ['test_export_c.c', export_dyn_c],
+      include_directories: inc,
+      c_args: test_args,
+      dependencies: [config_dep],
+    ),
+    suite: 'core',
+  )
+  test('export_cli', find_program('test_export.sh'),
+    args: [quadtether.full_path(), meson.project_source_root()],
+    depends: quadtether,
+    suite: 'core',
+    timeout: 120,
+  )
+endif
+
 subdir('sim')
 subdir('session')
 
