@@ -29,20 +29,22 @@ typedef struct {
     const char *config, *scenario; // for the texts: what was exported
 } ExportArgs;
 
-// one format: name, what it needs (for the usage text), and its writer (the config loaded and
-// finished; prints its one-line error and returns the exit status)
+// one format: its name, what it needs and takes (for the usage text), what it writes, and its
+// writer (the config loaded and finished; prints its one-line error and returns the exit status)
 typedef struct {
     const char *name;
     const char *needs;
+    const char *what;
     int (*write)(const ExportArgs *a, const Config *cfg);
 } ExportFormat;
 
 static int export_arch(const ExportArgs *a, const Config *cfg);
 
 static const ExportFormat export_formats[] = {
-    {"arch",
-     "--out DIR [--box initial.KEY=[a,b] ...] [--horizon T]: the closed loop in the ARCH-COMP "
-     "AINNCS layout, for a network that drives the actuators (T1..T4, or T_tot and tau)",
+    {"arch", "--out DIR [--box initial.KEY=[a,b] ...] [--horizon T]",
+     "the closed loop in the ARCH-COMP AINNCS layout (plant ODE in C, MATLAB and\n"
+     "         expressions, specification, the network in ONNX and .nnet), for a network\n"
+     "         that drives the actuators (T1..T4, or T_tot and tau; u_l from it or held)",
      export_arch},
 };
 #define EXPORT_FORMATS ((int)(sizeof export_formats / sizeof export_formats[0]))
@@ -53,8 +55,9 @@ static const char export_usage_head[] =
     "\n"
     "  --format F             the format (below)\n"
     "  --out DIR              the folder written (made when missing; files in it replaced)\n"
-    "  --box KEY=[a,b]        a range of an initial-state key, initial.x_q .. initial.phidot\n"
-    "                         (repeatable; keys not boxed start at the config's value)\n"
+    "  --box KEY=[a,b]        a range (repeatable); the keys each format takes are below\n"
+    "                         (arch: initial.x_q .. initial.phidot; keys not boxed start at\n"
+    "                         the config's value)\n"
     "  --horizon T            the time the specification covers [s] (default sim.duration)\n"
     "  --config, --scenario, --set as for run\n"
     "\n"
@@ -360,11 +363,12 @@ static void write_readme(FILE *f, const ExportArgs *a, const ArchWiring *w, cons
           f);
     const char *un[NN_IO_MAX];
     arch_input_names(d, w, un);
-    fputs("Inputs u1.. = the network's raw outputs:", f);
+    fputs("Inputs = the network's raw outputs (their offsets and scales are in the equations):\n",
+          f);
     for (int j = 0; j < w->nu; j++) {
-        fprintf(f, " u%d -> %s", j + 1, un[j]);
+        fprintf(f, "  u%d -> %s\n", j + 1, un[j]);
     }
-    fputs(" (offset and scale inside the equations).\n\n", f);
+    fputc('\n', f);
     fputs("Files\n", f);
     fputs("  specification.txt  initial box, horizon, control period, the safety rules as sets,\n"
           "                     and the assumptions under which the ODE is the simulator's\n"
@@ -373,8 +377,10 @@ static void write_readme(FILE *f, const ExportArgs *a, const ArchWiring *w, cons
           "  dynamics.txt       dx1..dx10, Q and in1.. as expressions in x1..x10, u1.. with every\n"
           "                     constant written out (POLAR / Flow* ODE strings, JuliaReach)\n",
           f);
-    fprintf(f, "  %-18s the network, the same bytes the simulator flies (SHA-256 %s)\n", netname,
-            sha);
+    fprintf(f,
+            "  %-18s the network, the same bytes the simulator flies, SHA-256\n"
+            "                     %s\n",
+            netname, sha);
     if (nnetname != NULL) {
         fprintf(f, "  %-18s the same network in sisl/NNet text, float32 weights exact (%%.9g)\n",
                 nnetname);
@@ -558,8 +564,9 @@ int cmd_export(int argc, char **argv) {
     char usage[4096];
     size_t ul = (size_t)snprintf(usage, sizeof usage, "%s", export_usage_head);
     for (int k = 0; k < EXPORT_FORMATS && ul < sizeof usage; k++) {
-        ul += (size_t)snprintf(usage + ul, sizeof usage - ul, "  %-6s %s\n", export_formats[k].name,
-                               export_formats[k].needs);
+        ul += (size_t)snprintf(usage + ul, sizeof usage - ul, "  %-6s %s\n         %s\n",
+                               export_formats[k].name, export_formats[k].needs,
+                               export_formats[k].what);
     }
     if (ul < sizeof usage) {
         snprintf(usage + ul, sizeof usage - ul, "%s", export_usage_tail);
