@@ -3,15 +3,15 @@
 // function that writes it.
 #include "commands.h"
 
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 
 #include "arch_export.h"
+#include "assure_cli.h"
 #include "cli.h"
+#include "config/util.h"
 #include "core/events.h"
 #include "core/nnctrl.h"
 #include "core/numfmt.h"
@@ -118,54 +118,6 @@ static int folder_commit(Folder *fo) {
         }
     }
     return 0;
-}
-
-// make dir (no parents) unless it is a folder already; 2 with the message printed when not
-static int folder_make(const char *dir) {
-    struct stat st;
-    if (mkdir(dir, 0777) != 0 && errno != EEXIST) {
-        fprintf(stderr, PROG ": %s: cannot make the folder: %s\n", dir, strerror(errno));
-        return 2;
-    }
-    if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode)) {
-        fprintf(stderr, PROG ": %s: not a folder\n", dir);
-        return 2;
-    }
-    return 0;
-}
-
-// the whole file at path into a new buffer (*len bytes); NULL with the message printed
-static unsigned char *read_all(const char *path, size_t *len) {
-    FILE *f = fopen(path, "rb");
-    if (f == NULL) {
-        fprintf(stderr, PROG ": %s: cannot open: %s\n", path, strerror(errno));
-        return NULL;
-    }
-    size_t cap = 1 << 16, n = 0;
-    unsigned char *b = malloc(cap);
-    while (b != NULL) {
-        n += fread(b + n, 1, cap - n, f);
-        if (n < cap) {
-            break;
-        }
-        unsigned char *nb = realloc(b, cap * 2);
-        if (nb == NULL) {
-            free(b);
-            b = NULL;
-            break;
-        }
-        b = nb;
-        cap *= 2;
-    }
-    bool bad = b == NULL || ferror(f);
-    fclose(f);
-    if (bad) {
-        fprintf(stderr, PROG ": %s: cannot read\n", path);
-        free(b);
-        return NULL;
-    }
-    *len = n;
-    return b;
 }
 
 // --- the arch format ------------------------------------------------------------------------
@@ -444,8 +396,9 @@ static int export_arch(const ExportArgs *a, const Config *cfg) {
     }
     // the network: its bytes, checked against what the config loaded
     size_t len = 0;
-    unsigned char *bytes = read_all(cfg->nn_model_path, &len);
+    unsigned char *bytes = (unsigned char *)cfg_read_all(cfg->nn_model_path, &len, err, sizeof err);
     if (bytes == NULL) {
+        fprintf(stderr, PROG ": %s\n", err);
         return 1;
     }
     char sha[65];
@@ -469,7 +422,8 @@ static int export_arch(const ExportArgs *a, const Config *cfg) {
              (int)(strrchr(netname, '.') ? strrchr(netname, '.') - netname : (long)strlen(netname)),
              netname);
 
-    int rc = folder_make(a->out);
+    // an unwritable folder is bad input: exit 2
+    int rc = assure_cli_mkdir(a->out) != 0 ? 2 : 0;
     if (rc != 0) {
         free(bytes);
         return rc;
