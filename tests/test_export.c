@@ -260,7 +260,7 @@ static void check_wire(Wire wire, WinchModel winch) {
             State ds;
             double q = dyn_derivs(&ctx, &s, &ds);
             for (int i = 0; i < ST_COUNT; i++) {
-                char name[8];
+                char name[16];
                 snprintf(name, sizeof name, "dx%d", i + 1);
                 double v = ev_line(text, name, s.s, u);
                 if (!(rel(v, ds.s[i]) <= 1e-12)) {
@@ -279,7 +279,7 @@ static void check_wire(Wire wire, WinchModel winch) {
             CtrlIn ci = {.p = p, .meas = &s, .ref = &def.ref, .q = q};
             nnctrl_inputs(sp, &ci, sig, xin);
             for (int i = 0; i < sp->nin; i++) {
-                char name[8];
+                char name[16];
                 snprintf(name, sizeof name, "in%d", i + 1);
                 ENSURE(rel(ev_line(text, name, s.s, u), xin[i]) <= 1e-12);
             }

@@ -75,7 +75,6 @@ static const char export_usage_tail[] =
 typedef struct {
     const char *dir;
     IoOut out[FOLDER_FILES_MAX];
-    char name[FOLDER_FILES_MAX][256];
     int n;
 } Folder;
 
@@ -91,7 +90,6 @@ static FILE *folder_open(Folder *fo, const char *name) {
         fprintf(stderr, PROG ": %s\n", err);
         return NULL;
     }
-    snprintf(fo->name[fo->n], sizeof fo->name[0], "%s", name);
     return fo->out[fo->n++].f;
 }
 
@@ -410,7 +408,7 @@ static int export_arch(const ExportArgs *a, const Config *cfg) {
     }
     const char *base = strrchr(cfg->nn_model_path, '/');
     base = base ? base + 1 : cfg->nn_model_path;
-    char netname[200], nnetname[210];
+    char netname[CFG_PATH_MAX], nnetname[CFG_PATH_MAX + 8];
     snprintf(netname, sizeof netname, "%s", base);
     char why[256] = "";
     bool nnet = cfg->nn_info.format == NN_FORMAT_ONNX &&
