@@ -66,21 +66,33 @@ if have_nn
     ),
     suite: 'core',
   )
-  # the dynamics.c the export writes for relu_act, compiled into a test of its own
-  export_dyn_c = custom_target('export_relu_act_dynamics.c',
-    output: 'export_relu_act_dynamics.c',
-    command: [find_program('sh'), '-c',
-      '"$1" export --format arch --config "$2/config.yaml" --scenario "$2/controllers/relu_act.yaml" --out "$3.d" >/dev/null && cp "$3.d/dynamics.c" "$3"',
-      'sh', quadtether, meson.project_source_root(), '@OUTPUT@'],
-    depend_files: files('../controllers/relu_act.yaml', '../controllers/relu_act.onnx'),
-  )
-  test('export_c', executable('test_export_c', ['test_export_c.c', export_dyn_c],
-      include_directories: inc,
-      c_args: test_args,
-      dependencies: [config_dep],
-    ),
-    suite: 'core',
-  )
+  # the dynamics.c the export writes for relu_act, plain and with drag and rope damping (the
+  # sets the test lays over its own config), each compiled into a test of its own
+  export_drag_sets = ['disturbances.drag.quad_linear=0.1', 'disturbances.drag.quad_quadratic=0.03',
+    'disturbances.drag.payload_linear=0.2', 'disturbances.drag.payload_quadratic=0.05',
+    'disturbances.rope_damping=0.1']
+  foreach variant : ['plain', 'drag']
+    sets = ''
+    if variant == 'drag'
+      foreach a : export_drag_sets
+        sets += ' --set ' + a
+      endforeach
+    endif
+    dyn_c = custom_target('export_relu_act_' + variant + '_dynamics.c',
+      output: 'export_relu_act_' + variant + '_dynamics.c',
+      command: [find_program('sh'), '-c',
+        '"$1" export --format arch --config "$2/config.yaml" --scenario "$2/controllers/relu_act.yaml"' + sets + ' --out "$3.d" >/dev/null && cp "$3.d/dynamics.c" "$3"',
+        'sh', quadtether, meson.project_source_root(), '@OUTPUT@'],
+      depend_files: files('../controllers/relu_act.yaml', '../controllers/relu_act.onnx'),
+    )
+    test('export_c_' + variant, executable('test_export_c_' + variant, ['test_export_c.c', dyn_c],
+        include_directories: inc,
+        c_args: test_args + (variant == 'drag' ? ['-DEXPORT_SETS="' + ','.join(export_drag_sets) + '"'] : []),
+        dependencies: [config_dep],
+      ),
+      suite: 'core',
+    )
+  endforeach
   test('export_cli', find_program('test_export.sh'),
     args: [quadtether.full_path(), meson.project_source_root()],
     depends: quadtether,

@@ -1,10 +1,12 @@
 // The dynamics.c that quadtether export --format arch writes for controllers/relu_act.yaml
 // (generated at build time, compiled into this test) against the C model: dynamics(), tension()
 // and observe() at random states and inputs equal dyn_derivs, its tension and nnctrl_inputs to
-// 1e-12 (relative).
+// 1e-12 (relative). Built twice: plain, and with EXPORT_SETS (comma-separated KEY=VALUE, the
+// --set options the export was given: drag and rope damping).
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "config/config.h"
 #include "core/dynamics.h"
@@ -32,6 +34,13 @@ static void test_compiled_dynamics(void) {
     cfg_defaults(cfg);
     ENSURE(cfg_load(cfg, SRC "/config.yaml", err, sizeof err) == 0);
     ENSURE(cfg_load_scenario(cfg, SRC "/controllers/relu_act.yaml", err, sizeof err) == 0);
+#ifdef EXPORT_SETS
+    static char sets[] = EXPORT_SETS;
+    for (char *a = strtok(sets, ","); a != NULL; a = strtok(NULL, ",")) {
+        ENSURE(cfg_set(cfg, a, err, sizeof err) == 0);
+    }
+    ENSURE(cfg->sim.params.rope_damping > 0 && cfg->sim.params.drag_p_quad > 0);
+#endif
     ENSURE(cfg_finish(cfg, err, sizeof err) == 0);
     const SimDef *d = &cfg->sim;
     const NnSpec *sp = &d->nn;
