@@ -29,6 +29,11 @@ static const char usage[] =
 #endif
     "  verify-net prove the network's commands stay in bounds over a box of inputs, or\n"
     "           find an input that breaks them\n"
+#if defined(QT_HAVE_NN)
+    "  export   write the closed loop for other verification tools (ARCH-COMP layout)\n"
+#else
+    "  export   (not built: needs the network loaders, -Dnn)\n"
+#endif
 #if defined(QT_HAVE_RENDER)
     "  render   draw the scenario headless into PNG frames or an MP4 video\n"
 #else
@@ -113,6 +118,15 @@ static int command(const char *cmd, int argc, char **argv) {
     if (strcmp(cmd, "verify-net") == 0) {
         return cmd_verify_net(argc, argv);
     }
+    if (strcmp(cmd, "export") == 0) {
+#if defined(QT_HAVE_NN)
+        return cmd_export(argc, argv);
+#else
+        fprintf(stderr, PROG ": export was not built (it needs protobuf-c, onnx.proto and "
+                             "nettle; reconfigure with -Dnn=enabled)\n");
+        return 2;
+#endif
+    }
     if (strcmp(cmd, "falsify") == 0) {
 #if defined(QT_HAVE_NLOPT)
         return cmd_falsify(argc, argv);
@@ -155,7 +169,7 @@ int main(int argc, char **argv) {
     }
     if (strcmp(cmd, "run") == 0 || strcmp(cmd, "bench") == 0 || strcmp(cmd, "render") == 0 ||
         strcmp(cmd, "campaign") == 0 || strcmp(cmd, "falsify") == 0 ||
-        strcmp(cmd, "verify-net") == 0) {
+        strcmp(cmd, "verify-net") == 0 || strcmp(cmd, "export") == 0) {
         return finish(command(cmd, argc - 2, argv + 2));
     }
     fprintf(stderr, PROG ": unknown command '%s' (see " PROG " --help)\n", cmd);
