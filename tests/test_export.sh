@@ -2,7 +2,7 @@
 # quadtether export from the command line: a real export, its expressions evaluated by Python
 # against an independent transcription of PHYSICS.md when /usr/bin/python3 is there, and bad
 # input (refused wiring, unknown box key, a > b, unwritable --out): one line, exit 2, nothing
-# written.
+# written; the vnnlib folder of verify-net's property (the same network bytes, instances.csv).
 set -u
 qt=${1:?usage: test_export.sh QUADTETHER SRC}
 src=${2:?}
@@ -66,6 +66,37 @@ ls "$out" | grep -q '^\.' && { echo "FAIL temporary files left"; fail=1; }
     { echo "FAIL tanh export"; fail=1; }
 [ -e "$tmp/tanh/mlp_bench.nnet" ] && { echo "FAIL .nnet of a tanh network"; fail=1; }
 grep -q "no .nnet" "$tmp/tanh/README.txt" || { echo "FAIL README of the tanh export"; fail=1; }
+
+# vnnlib: verify-net's property over the network's raw inputs and outputs
+vn=(--format vnnlib --config controllers/relu_bench.yaml)
+box=(--box 'e_x=[-0.5,0.5]' --box 'e_z=[-0.5,0.5]' --box 'theta=[-0.2,0.2]'
+    --box 'xdot_q=[-0.5,0.5]' --box 'zdot_q=[-0.5,0.5]' --box 'thetadot=[-0.5,0.5]'
+    --box 'e_l=[-0.2,0.2]' --box 'phi=[-0.2,0.2]' --box 'ldot=[-0.2,0.2]' --box 'phidot=[-0.5,0.5]')
+refuse "vnnlib without a network" --format vnnlib --out "$tmp/bad" --box 'e_x=[0,1]' \
+    --require 'T1 in [0,1]'
+refuse "vnnlib signal not read" "${vn[@]}" --out "$tmp/bad" "${box[@]}" --box 'foo=[0,1]' \
+    --require 'T1 in [0,8]'
+refuse "vnnlib unknown output" "${vn[@]}" --out "$tmp/bad" "${box[@]}" --require 'T9 in [0,8]'
+refuse "vnnlib with --horizon" "${vn[@]}" --out "$tmp/bad" "${box[@]}" --require 'T1 in [0,8]' \
+    --horizon 5
+refuse "arch with --require" "${relu[@]}" --out "$tmp/bad" --require 'T1 in [0,8]'
+refuse "vnnlib bad --timeout" "${vn[@]}" --out "$tmp/bad" "${box[@]}" --require 'T1 in [0,8]' \
+    --timeout -1
+if ! "$qt" export "${vn[@]}" --out "$tmp/vnn" "${box[@]}" --require 'T1 in [0,8]' \
+    --require 'T2 in [4.8,5]' --timeout 30 >"$tmp/out" 2>"$tmp/err"; then
+    echo "FAIL vnnlib export"; cat "$tmp/err"; exit 1
+fi
+cmp -s "$tmp/vnn/relu_bench.onnx" controllers/relu_bench.onnx ||
+    { echo "FAIL vnnlib: onnx bytes differ"; fail=1; }
+[ "$(cat "$tmp/vnn/instances.csv")" = "relu_bench.onnx,property.vnnlib,30" ] ||
+    { echo "FAIL instances.csv: $(cat "$tmp/vnn/instances.csv")"; fail=1; }
+sha=$(sha256sum controllers/relu_bench.onnx | cut -d' ' -f1)
+grep -q "SHA-256 $sha" "$tmp/vnn/property.vnnlib" || { echo "FAIL vnnlib: no SHA-256"; fail=1; }
+[ "$(grep -c '^(declare-const X_' "$tmp/vnn/property.vnnlib")" = 10 ] &&
+    [ "$(grep -c '^(declare-const Y_' "$tmp/vnn/property.vnnlib")" = 5 ] ||
+    { echo "FAIL vnnlib: declarations"; fail=1; }
+grep -q '(or' "$tmp/vnn/property.vnnlib" || { echo "FAIL vnnlib: no violation stated"; fail=1; }
+ls -A "$tmp/vnn" | grep -q '^\.' && { echo "FAIL vnnlib: temporary files left"; fail=1; }
 
 if [ -x /usr/bin/python3 ]; then
     /usr/bin/python3 "$src/tests/export_check.py" "$out/dynamics.txt" || fail=1

@@ -17,15 +17,15 @@
 #include "core/numfmt.h"
 #include "core/safety.h"
 #include "io/outfile.h"
-
-#define EXPORT_BOXES_MAX 64
+#include "verify/vnnlib.h"
+#include "verify_cli.h"
 
 // what the command line gives a format
 typedef struct {
-    const char *out;                   // --out DIR (NULL: not given)
-    const char *box[EXPORT_BOXES_MAX]; // every --box KEY=[a,b], as given
-    int nbox;
+    const char *out;               // --out DIR (NULL: not given)
+    VerifyWords words;             // every --box KEY=[a,b], --at and --require, as given
     const char *horizon;           // --horizon T (NULL: not given)
+    const char *timeout;           // --timeout S (NULL: not given)
     const char *config, *scenario; // for the texts: what was exported
 } ExportArgs;
 
@@ -39,6 +39,7 @@ typedef struct {
 } ExportFormat;
 
 static int export_arch(const ExportArgs *a, const Config *cfg);
+static int export_vnnlib(const ExportArgs *a, const Config *cfg);
 
 static const ExportFormat export_formats[] = {
     {"arch", "--out DIR [--box initial.KEY=[a,b] ...] [--horizon T]",
@@ -46,6 +47,13 @@ static const ExportFormat export_formats[] = {
      "         expressions, specification, the network in ONNX and .nnet), for a network\n"
      "         that drives the actuators (T1..T4, or T_tot and tau; u_l from it or held)",
      export_arch},
+    {"vnnlib",
+     "--out DIR --box SIGNAL=[a,b] ... [--at SIGNAL=v ...] --require 'OUT in [lo,hi]' ...\n"
+     "         [--timeout S]",
+     "verify-net's property for VNN-COMP's tools: the network (the same bytes),\n"
+     "         property.vnnlib (over its raw inputs and outputs: the violation) and\n"
+     "         instances.csv (timeout S, default 60)",
+     export_vnnlib},
 };
 #define EXPORT_FORMATS ((int)(sizeof export_formats / sizeof export_formats[0]))
 
@@ -57,8 +65,12 @@ static const char export_usage_head[] =
     "  --out DIR              the folder written (made when missing; files in it replaced)\n"
     "  --box KEY=[a,b]        a range (repeatable); the keys each format takes are below\n"
     "                         (arch: initial.x_q .. initial.phidot; keys not boxed start at\n"
-    "                         the config's value)\n"
-    "  --horizon T            the time the specification covers [s] (default sim.duration)\n"
+    "                         the config's value; vnnlib: the network's input signals, as\n"
+    "                         verify-net takes them, with --at and --require)\n"
+    "  --horizon T            (arch) the time the specification covers [s] (default\n"
+    "                         sim.duration)\n"
+    "  --at, --require        (vnnlib) as verify-net takes them\n"
+    "  --timeout S            (vnnlib) the instance's timeout in instances.csv [s] (default 60)\n"
     "  --config, --scenario, --set as for run\n"
     "\n"
     "formats:\n";
@@ -139,8 +151,8 @@ static int parse_boxes(const ExportArgs *a, const State *init, double lo[ST_COUN
     for (int i = 0; i < ST_COUNT; i++) {
         lo[i] = hi[i] = init->s[i];
     }
-    for (int k = 0; k < a->nbox; k++) {
-        const char *b = a->box[k], *eq = strchr(b, '=');
+    for (int k = 0; k < a->words.nbox; k++) {
+        const char *b = a->words.box[k], *eq = strchr(b, '=');
         int idx = -1;
         for (int i = 0; eq && i < ST_COUNT; i++) {
             size_t n = strlen(state_names[i]);
@@ -356,12 +368,37 @@ static void write_readme(FILE *f, const ExportArgs *a, const ArchWiring *w, cons
         f);
 }
 
+// the configured network file's bytes (to free), checked against the SHA-256 of what the
+// config loaded, with its hex SHA-256 and its base name; NULL with the message printed
+static unsigned char *net_bytes(const Config *cfg, size_t *len, char sha[65], char *name,
+                                size_t namesz) {
+    char err[512];
+    unsigned char *bytes = (unsigned char *)cfg_read_all(cfg->nn_model_path, len, err, sizeof err);
+    if (bytes == NULL) {
+        fprintf(stderr, PROG ": %s\n", err);
+        return NULL;
+    }
+    nn_sha256_hex(bytes, *len, sha);
+    if (strcmp(sha, cfg->nn_info.sha256) != 0) {
+        fprintf(stderr, PROG ": %s: the file changed since it was loaded\n", cfg->nn_model_path);
+        free(bytes);
+        return NULL;
+    }
+    const char *base = strrchr(cfg->nn_model_path, '/');
+    snprintf(name, namesz, "%s", base ? base + 1 : cfg->nn_model_path);
+    return bytes;
+}
+
 static int export_arch(const ExportArgs *a, const Config *cfg) {
     const SimDef *d = &cfg->sim;
     char err[512];
     ArchWiring w;
     if (a->out == NULL) {
         fprintf(stderr, PROG " export: --format arch needs --out DIR\n");
+        return 2;
+    }
+    if (a->words.nat > 0 || a->words.nreq > 0 || a->timeout != NULL) {
+        fprintf(stderr, PROG " export: --at, --require and --timeout are for --format vnnlib\n");
         return 2;
     }
     if (arch_wiring(d, &w, err, sizeof err) != 0) {
@@ -394,22 +431,11 @@ static int export_arch(const ExportArgs *a, const Config *cfg) {
     }
     // the network: its bytes, checked against what the config loaded
     size_t len = 0;
-    unsigned char *bytes = (unsigned char *)cfg_read_all(cfg->nn_model_path, &len, err, sizeof err);
+    char sha[65], netname[CFG_PATH_MAX], nnetname[CFG_PATH_MAX + 8];
+    unsigned char *bytes = net_bytes(cfg, &len, sha, netname, sizeof netname);
     if (bytes == NULL) {
-        fprintf(stderr, PROG ": %s\n", err);
         return 1;
     }
-    char sha[65];
-    nn_sha256_hex(bytes, len, sha);
-    if (strcmp(sha, cfg->nn_info.sha256) != 0) {
-        fprintf(stderr, PROG ": %s: the file changed since it was loaded\n", cfg->nn_model_path);
-        free(bytes);
-        return 1;
-    }
-    const char *base = strrchr(cfg->nn_model_path, '/');
-    base = base ? base + 1 : cfg->nn_model_path;
-    char netname[CFG_PATH_MAX], nnetname[CFG_PATH_MAX + 8];
-    snprintf(netname, sizeof netname, "%s", base);
     char why[256] = "";
     bool nnet = cfg->nn_info.format == NN_FORMAT_ONNX &&
                 nn_nnet_write(d->nn.net, NULL, why, sizeof why) == 0;
@@ -506,6 +532,87 @@ fail:
     return rc;
 }
 
+// --- the vnnlib format ----------------------------------------------------------------------
+
+// the folder VNN-COMP's tools take: the network as the simulator flies it (the same bytes),
+// property.vnnlib and instances.csv naming the two
+static int export_vnnlib(const ExportArgs *a, const Config *cfg) {
+    const NnSpec *spec = &cfg->sim.nn;
+    if (a->out == NULL) {
+        fprintf(stderr, PROG " export: --format vnnlib needs --out DIR\n");
+        return 2;
+    }
+    if (a->horizon != NULL) {
+        fprintf(stderr, PROG " export: --horizon is for --format arch (a VNN-LIB property is "
+                             "one evaluation of the network)\n");
+        return 2;
+    }
+    if (spec->net == NULL) {
+        fprintf(stderr, PROG " export: --format vnnlib needs a network (controller.nn.model)\n");
+        return 2;
+    }
+    VerifyProperty prop;
+    if (verify_cli_property(spec, &a->words, &prop) != 0) {
+        return 2;
+    }
+    double timeout = 60.0;
+    if (a->timeout != NULL && (cli_double("--timeout", a->timeout, &timeout) != 0 ||
+                               !(timeout > 0.0) || !isfinite(timeout))) {
+        if (!(timeout > 0.0) || !isfinite(timeout)) {
+            fprintf(stderr, PROG ": --timeout: expected a time > 0, got '%s'\n", a->timeout);
+        }
+        return 2;
+    }
+    size_t len = 0;
+    char sha[65], netname[CFG_PATH_MAX], err[512];
+    unsigned char *bytes = net_bytes(cfg, &len, sha, netname, sizeof netname);
+    if (bytes == NULL) {
+        return 1;
+    }
+    char comment[CFG_PATH_MAX + 128], row[2 * CFG_PATH_MAX + 64];
+    snprintf(comment, sizeof comment, "quadtether export: %s, SHA-256 %s", netname, sha);
+    long n = verify_vnnlib(spec, &prop, comment, NULL, 0, err, sizeof err);
+    char *text = n >= 0 ? malloc((size_t)n + 1) : NULL;
+    int rc = 2;
+    if (n < 0) {
+        fprintf(stderr, PROG " export: %s\n", err);
+        goto out;
+    }
+    if (text == NULL) {
+        fprintf(stderr, PROG ": out of memory\n");
+        rc = 1;
+        goto out;
+    }
+    verify_vnnlib(spec, &prop, comment, text, (size_t)n + 1, err, sizeof err);
+    if (verify_instances_row(netname, "property.vnnlib", timeout, row, sizeof row) < 0) {
+        fprintf(stderr, PROG " export: %s: instances.csv cannot hold a name with a comma\n",
+                netname);
+        goto out;
+    }
+    if (assure_cli_mkdir(a->out) != 0) {
+        goto out;
+    }
+    Folder fo = {.dir = a->out};
+    FILE *f[3] = {folder_open(&fo, netname), NULL, NULL};
+    f[1] = f[0] ? folder_open(&fo, "property.vnnlib") : NULL;
+    f[2] = f[1] ? folder_open(&fo, "instances.csv") : NULL;
+    if (f[2] == NULL) {
+        folder_abort(&fo);
+        goto out;
+    }
+    fwrite(bytes, 1, len, f[0]);
+    fputs(text, f[1]);
+    fputs(row, f[2]);
+    rc = folder_commit(&fo);
+    if (rc == 0) {
+        printf("wrote %s/: %s property.vnnlib instances.csv\n", a->out, netname);
+    }
+out:
+    free(text);
+    free(bytes);
+    return rc;
+}
+
 // --- the command ------------------------------------------------------------------------------
 
 int cmd_export(int argc, char **argv) {
@@ -527,23 +634,10 @@ int cmd_export(int argc, char **argv) {
         fprintf(stderr, PROG ": out of memory\n");
         goto out;
     }
-    // the repeatable --box out of the way of cli_parse
-    for (int i = 0; i < argc; i++) {
-        const char *v = NULL;
-        int r = cli_value(argc, argv, &i, "--box", &v);
-        if (r < 0) {
-            rc = 2;
-            goto out;
-        }
-        if (r == 0) {
-            rest[nrest++] = argv[i];
-        } else if (a.nbox == EXPORT_BOXES_MAX) {
-            fprintf(stderr, PROG ": at most %d --box options\n", EXPORT_BOXES_MAX);
-            rc = 2;
-            goto out;
-        } else {
-            a.box[a.nbox++] = v;
-        }
+    // the repeatable --box, --at and --require out of the way of cli_parse
+    if (verify_cli_words(argc, argv, &a.words, rest, &nrest) != 0) {
+        rc = 2;
+        goto out;
     }
     CliCommon common = {0};
     const char *format = NULL;
@@ -551,6 +645,7 @@ int cmd_export(int argc, char **argv) {
         {"--format", &format, NULL},
         {"--out", &a.out, NULL},
         {"--horizon", &a.horizon, NULL},
+        {"--timeout", &a.timeout, NULL},
         {0},
     };
     int pr = cli_parse(nrest, rest, "export", usage, &common, opts);
