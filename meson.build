@@ -52,6 +52,7 @@ subdir('src/config')
 subdir('src/sim')
 subdir('src/session')
 subdir('src/assure')
+subdir('src/verify')
 if ncurses_dep.found()
   subdir('src/dash')
 endif
@@ -59,9 +60,15 @@ subdir('src/app')
 app_deps += io_dep
 app_deps += session_dep
 app_deps += assure_dep
+app_deps += verify_dep
 if have_nlopt
   app_src += files('src/app/falsify_cmd.c')
   app_args += '-DQT_HAVE_NLOPT=1'
+endif
+# export reads and writes network files
+if have_nn
+  app_src += files('src/app/export_cmd.c') + archexp_src
+  app_args += '-DQT_HAVE_NN=1'
 endif
 if ncurses_dep.found()
   app_deps += dash_dep
