@@ -582,13 +582,21 @@ KINLINE void nn_hold_loops(const Pack *pk, const NnGiven *g, PidStep ps[LOOP_COU
 // change the tether, touch the ground, hit a limit, start or end an event, or is not finite)
 // keeps nothing: its bit in the result is set, and xn holds its state after the integration
 // for the scalar code to finish the step from. Returns the lanes to hand to the scalar code.
-KINLINE unsigned pack_step(Pack *pk, Trig trig, SimBatchIsa isa, bool track,
+// pre (NULL: none): the integration already done (pack_integrate at the state, a network's
+// tick), taken instead of integrating again: the same numbers
+KINLINE unsigned pack_step(Pack *pk, Trig trig, SimBatchIsa isa, bool track, const double (*pre)[W],
                            double xn_out[ST_COUNT][W]) {
     PackConst c;
     pack_const(pk, &c);
     v4d x[ST_COUNT];
-    v4d sc0[4] = {vld(pk->sth), vld(pk->cth), vld(pk->sph), vld(pk->cph)};
-    rk4_pack(pk, &c, trig, isa, sc0, x);
+    if (pre != NULL) {
+        for (int i = 0; i < ST_COUNT; i++) {
+            x[i] = vld(pre[i]);
+        }
+    } else {
+        v4d sc0[4] = {vld(pk->sth), vld(pk->cth), vld(pk->sph), vld(pk->cph)};
+        rk4_pack(pk, &c, trig, isa, sc0, x);
+    }
     for (int i = 0; i < ST_COUNT; i++) {
         vst(xn_out[i], x[i]);
     }
@@ -784,11 +792,13 @@ KINLINE void pack_integrate(const Pack *pk, Trig trig, SimBatchIsa isa, bool at_
 
 // the kernels for each machine
 #define KERNELS(sfx, attr, isa)                                                                    \
-    static attr unsigned pack_step_##sfx(Pack *pk, Trig trig, double xn[ST_COUNT][W]) {            \
-        return pack_step(pk, trig, isa, false, xn);                                                \
+    static attr unsigned pack_step_##sfx(Pack *pk, Trig trig, const double(*pre)[W],               \
+                                         double xn[ST_COUNT][W]) {                                 \
+        return pack_step(pk, trig, isa, false, pre, xn);                                           \
     }                                                                                              \
-    static attr unsigned pack_track_##sfx(Pack *pk, Trig trig, double xn[ST_COUNT][W]) {           \
-        return pack_step(pk, trig, isa, true, xn);                                                 \
+    static attr unsigned pack_track_##sfx(Pack *pk, Trig trig, const double(*pre)[W],              \
+                                          double xn[ST_COUNT][W]) {                                \
+        return pack_step(pk, trig, isa, true, pre, xn);                                            \
     }                                                                                              \
     static attr void pack_integrate_##sfx(const Pack *pk, Trig trig, bool at_state,                \
                                           double xn[ST_COUNT][W]) {                                \
@@ -805,20 +815,21 @@ KERNELS(avx2, __attribute__((target("avx2"))), SIMBATCH_ISA_AVX2)
 KERNELS(avx512, __attribute__((target("avx512f,avx512dq,avx512vl,avx512bw"))), SIMBATCH_ISA_AVX512)
 #endif
 
-static unsigned kern_step(const SimBatch *b, Pack *pk, double xn[ST_COUNT][W]) {
+static unsigned kern_step(const SimBatch *b, Pack *pk, const double (*pre)[W],
+                          double xn[ST_COUNT][W]) {
     Trig trig = (Trig)b->trig;
     bool track = b->worst != NULL;
     switch (b->isa) {
 #if BATCH_X86
     case SIMBATCH_ISA_AVX512:
-        return track ? pack_track_avx512(pk, trig, xn) : pack_step_avx512(pk, trig, xn);
+        return track ? pack_track_avx512(pk, trig, pre, xn) : pack_step_avx512(pk, trig, pre, xn);
     case SIMBATCH_ISA_AVX2:
-        return track ? pack_track_avx2(pk, trig, xn) : pack_step_avx2(pk, trig, xn);
+        return track ? pack_track_avx2(pk, trig, pre, xn) : pack_step_avx2(pk, trig, pre, xn);
     case SIMBATCH_ISA_SSE2:
-        return track ? pack_track_sse2(pk, trig, xn) : pack_step_sse2(pk, trig, xn);
+        return track ? pack_track_sse2(pk, trig, pre, xn) : pack_step_sse2(pk, trig, pre, xn);
 #endif
     default:
-        return track ? pack_track_generic(pk, trig, xn) : pack_step_generic(pk, trig, xn);
+        return track ? pack_track_generic(pk, trig, pre, xn) : pack_step_generic(pk, trig, pre, xn);
     }
 }
 
@@ -1279,8 +1290,9 @@ static void nn_restore(const NnSaved *sv, Sim *sim) {
 }
 
 // (saved: the pack's lanes' NnSaved, W of them)
+// (pre: the pack's integration already done, or NULL)
 static void step_pack_rest(SimBatch *b, int p, unsigned plain, unsigned scalar,
-                           const NnSaved *saved, SimBatchCount *cnt) {
+                           const NnSaved *saved, const double (*pre)[W], SimBatchCount *cnt) {
     Pack *pk = &b->packs[p];
     double xn[ST_COUNT][W];
     bool any = false;
@@ -1288,7 +1300,7 @@ static void step_pack_rest(SimBatch *b, int p, unsigned plain, unsigned scalar,
         any |= pk->in[j];
     }
     if (any) {
-        unsigned back = kern_step(b, pk, xn);
+        unsigned back = kern_step(b, pk, pre, xn);
         nn_lanes_count(pk, back);
         for (int j = 0; j < W; j++) {
             if (back >> j & 1u) {
@@ -1382,7 +1394,10 @@ enum { NN_TICK_PACKS = NN_BATCH_ROWS / W, NN_TICK_WIDTH = 64 };
 // of each network, the outputs stored by nnctrl_store, and the lanes' held commands from them.
 // A lane whose step then is not quiet goes to the scalar code with its network still due, and
 // there evaluates the same again.
-static void nn_ticks(SimBatch *b, int p0, int p1, NnSaved saved[][W]) {
+// The integration of each ticking pack is kept in pre[p - p0] (ticked[p - p0] set) for its
+// pack_step to take.
+static void nn_ticks(SimBatch *b, int p0, int p1, NnSaved saved[][W], double pre[][ST_COUNT][W],
+                     bool *ticked) {
     enum { ROWS = NN_TICK_PACKS * W };
     NnCtrl *who[ROWS];
     int lane[ROWS], np = 0;
@@ -1395,8 +1410,9 @@ static void nn_ticks(SimBatch *b, int p0, int p1, NnSaved saved[][W]) {
         if (due == 0) {
             continue;
         }
-        double xn[ST_COUNT][W];
+        double(*xn)[W] = pre[p - p0];
         kern_integrate(b, pk, true, xn);
+        ticked[p - p0] = true;
         for (int j = 0; j < W; j++) {
             if (!(due >> j & 1u)) {
                 continue;
@@ -1474,15 +1490,18 @@ static void nn_ticks(SimBatch *b, int p0, int p1, NnSaved saved[][W]) {
 static void step_packs(SimBatch *b, int p0, int p1, SimBatchCount *cnt) {
     unsigned plain[NN_TICK_PACKS], scalar[NN_TICK_PACKS];
     NnSaved saved[NN_TICK_PACKS][W];
+    double pre[NN_TICK_PACKS][ST_COUNT][W];
+    bool ticked[NN_TICK_PACKS] = {false};
     for (int p = p0; p < p1; p++) {
         step_pack_lanes(b, p, &plain[p - p0], &scalar[p - p0]);
         for (int j = 0; j < W; j++) {
             saved[p - p0][j].on = false;
         }
     }
-    nn_ticks(b, p0, p1, saved);
+    nn_ticks(b, p0, p1, saved, pre, ticked);
     for (int p = p0; p < p1; p++) {
-        step_pack_rest(b, p, plain[p - p0], scalar[p - p0], saved[p - p0], cnt);
+        step_pack_rest(b, p, plain[p - p0], scalar[p - p0], saved[p - p0],
+                       ticked[p - p0] ? (const double(*)[W])pre[p - p0] : NULL, cnt);
     }
 }
 
