@@ -1530,7 +1530,7 @@ int simbatch_step_range(SimBatch *b, int from, int to, SimBatchCount *out) {
 int simbatch_run_range(SimBatch *b, int from, int to, long steps, SimBatchCount *out) {
     SimBatchCount c = {0}, *cnt = &c;
     // a few packs at a time through all the steps, so that their data stays in cache
-    enum { GROUP = 2 * W };
+    enum { GROUP = NN_TICK_PACKS * W };
     for (int g = from; g < to; g += GROUP) {
         int end = to - g < GROUP ? to : g + GROUP;
         for (long k = 0; k < steps; k++) {
