@@ -232,18 +232,14 @@ KINLINE void vsincos2(Trig trig, SimBatchIsa isa, v4d a, v4d b, v4d *sa, v4d *ca
                       v4d *cb) {
 #if QT_SLEEF_X86
     if (trig != TRIG_NONE && isa == SIMBATCH_ISA_AVX512 && W == 4) {
-        double in[8], so[8], co[8];
-        memcpy(in, &a, sizeof a);
-        memcpy(in + 4, &b, sizeof b);
         qt_v8d v;
-        memcpy(&v, in, sizeof v);
+        memcpy(&v, &a, sizeof a);
+        memcpy((char *)&v + sizeof a, &b, sizeof b);
         QtSleefPair8 r = QT_SINCOSD8(v);
-        memcpy(so, &r.x, sizeof so);
-        memcpy(co, &r.y, sizeof co);
-        memcpy(sa, so, sizeof *sa);
-        memcpy(ca, co, sizeof *ca);
-        memcpy(sb, so + 4, sizeof *sb);
-        memcpy(cb, co + 4, sizeof *cb);
+        memcpy(sa, &r.x, sizeof *sa);
+        memcpy(ca, &r.y, sizeof *ca);
+        memcpy(sb, (const char *)&r.x + sizeof *sa, sizeof *sb);
+        memcpy(cb, (const char *)&r.y + sizeof *ca, sizeof *cb);
         return;
     }
 #endif
