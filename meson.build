@@ -53,6 +53,7 @@ subdir('src/sim')
 subdir('src/session')
 subdir('src/assure')
 subdir('src/verify')
+subdir('src/reach')
 if ncurses_dep.found()
   subdir('src/dash')
 endif
@@ -61,6 +62,7 @@ app_deps += io_dep
 app_deps += session_dep
 app_deps += assure_dep
 app_deps += verify_dep
+app_deps += reach_dep
 if have_nlopt
   app_src += files('src/app/falsify_cmd.c')
   app_args += '-DQT_HAVE_NLOPT=1'

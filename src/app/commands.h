@@ -21,6 +21,7 @@ int cmd_falsify(int argc, char **argv);
 
 // prove a one-step property of the configured network over a box of inputs, or falsify it
 int cmd_verify_net(int argc, char **argv);
+int cmd_verify(int argc, char **argv);
 
 // write the problem the config flies in the formats other verification tools read
 int cmd_export(int argc, char **argv);

@@ -29,6 +29,8 @@ static const char usage[] =
 #endif
     "  verify-net prove the network's commands stay in bounds over a box of inputs, or\n"
     "           find an input that breaks them\n"
+    "  verify   prove every flight from a box of initial states keeps the safety rules\n"
+    "           (closed-loop reachability), or find one that breaks them\n"
 #if defined(QT_HAVE_NN)
     "  export   write the closed loop for other verification tools (ARCH-COMP layout)\n"
 #else
@@ -118,6 +120,9 @@ static int command(const char *cmd, int argc, char **argv) {
     if (strcmp(cmd, "verify-net") == 0) {
         return cmd_verify_net(argc, argv);
     }
+    if (strcmp(cmd, "verify") == 0) {
+        return cmd_verify(argc, argv);
+    }
     if (strcmp(cmd, "export") == 0) {
 #if defined(QT_HAVE_NN)
         return cmd_export(argc, argv);
@@ -169,7 +174,8 @@ int main(int argc, char **argv) {
     }
     if (strcmp(cmd, "run") == 0 || strcmp(cmd, "bench") == 0 || strcmp(cmd, "render") == 0 ||
         strcmp(cmd, "campaign") == 0 || strcmp(cmd, "falsify") == 0 ||
-        strcmp(cmd, "verify-net") == 0 || strcmp(cmd, "export") == 0) {
+        strcmp(cmd, "verify-net") == 0 || strcmp(cmd, "verify") == 0 ||
+        strcmp(cmd, "export") == 0) {
         return finish(command(cmd, argc - 2, argv + 2));
     }
     fprintf(stderr, PROG ": unknown command '%s' (see " PROG " --help)\n", cmd);

@@ -1,6 +1,6 @@
 # the command-line front end; the executable itself is declared at the top level
 app_src = files('main.c', 'cli.c', 'run.c', 'report.c', 'bench.c', 'live.c',
-  'campaign_cmd.c', 'assure_cli.c', 'session_cli.c', 'verify_cmd.c')
+  'campaign_cmd.c', 'assure_cli.c', 'session_cli.c', 'verify_cmd.c', 'reach_cmd.c')
 # the scene description from a config: where the renderer meets the config (with the renderer;
 # the render tests build it too)
 scenecfg_src = files('scenecfg.c')

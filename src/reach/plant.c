@@ -1,0 +1,150 @@
+#include "plant.h"
+
+// 1 / k as an interval
+static Iv inv_int(int k) {
+    return iv_div(iv_pt(1.0), iv_pt((double)k));
+}
+
+// r = sum_{j=0..k} a_j b_{k-j}
+static void cauchy(Dv *r, const Dv *a, const Dv *b, int k, int ng) {
+    dv_mul(r, &a[0], &b[k], ng);
+    for (int j = 1; j <= k; j++) {
+        dv_fma(r, &a[j], &b[k - j], ng);
+    }
+}
+
+// coefficient k of sin a and cos a
+static void sincos_k(Dv *s, Dv *c, const Dv *a, int k, int ng) {
+    if (k == 0) {
+        Iv sv, cv;
+        iv_sincos(a[0].v, &sv, &cv);
+        dv_chain(&s[0], &a[0], sv, cv, ng);
+        dv_chain(&c[0], &a[0], cv, iv_neg(sv), ng);
+        return;
+    }
+    // s_k = 1/k sum j a_j c_{k-j},  c_k = -1/k sum j a_j s_{k-j}
+    Dv ss, cs, t;
+    Dv ja;
+    dv_const(&ss, iv_pt(0.0), ng);
+    dv_const(&cs, iv_pt(0.0), ng);
+    for (int j = 1; j <= k; j++) {
+        dv_scale(&ja, &a[j], iv_pt((double)j), ng);
+        dv_mul(&t, &ja, &c[k - j], ng);
+        dv_add(&ss, &ss, &t, ng);
+        dv_mul(&t, &ja, &s[k - j], ng);
+        dv_add(&cs, &cs, &t, ng);
+    }
+    Iv ik = inv_int(k);
+    dv_scale(&s[k], &ss, ik, ng);
+    dv_scale(&c[k], &cs, iv_neg(ik), ng);
+}
+
+// coefficient k of c = a / b: (a_k - sum_{j=1..k} b_j c_{k-j}) / b_0
+static void div_k(Dv *c, const Dv *a, const Dv *b, int k, int ng) {
+    Dv num = a[k], t;
+    for (int j = 1; j <= k; j++) {
+        dv_mul(&t, &b[j], &c[k - j], ng);
+        dv_sub(&num, &num, &t, ng);
+    }
+    dv_div(&c[k], &num, &b[0], ng);
+}
+
+void plant_fix(PlantFix *f) {
+    int ng = f->ng;
+    Dv a, b, m;
+    dv_add(&a, &f->u[IN_T1], &f->u[IN_T2], ng);
+    dv_add(&b, &f->u[IN_T3], &f->u[IN_T4], ng);
+    dv_add(&f->ttot, &a, &b, ng);
+    Dv diff, dd;
+    dv_sub(&diff, &b, &a, ng);
+    dv_mul(&dd, &diff, &f->par[RP_D], ng);
+    dv_div(&f->tau_i, &dd, &f->par[RP_IQ], ng);
+    Dv one;
+    dv_const(&one, iv_pt(1.0), ng);
+    dv_div(&f->inv_mq, &one, &f->par[RP_MQ], ng);
+    dv_mul(&f->t_mq, &f->ttot, &f->inv_mq, ng);
+    dv_add(&m, &f->par[RP_MQ], &f->par[RP_MP], ng);
+    Dv frac;
+    dv_div(&frac, &f->par[RP_MP], &m, ng);
+    dv_mul(&f->at, &frac, &f->ttot, ng);
+    dv_mul(&f->mu, &frac, &f->par[RP_MQ], ng);
+}
+
+void plant_series(const PlantFix *f, PlantSeries *ps, int K) {
+    int ng = f->ng;
+    Dv (*s)[RK_MAX + 1] = ps->s;
+    Dv t, t2;
+    for (int k = 0; k < K; k++) {
+        // trig of the angles and of their difference
+        sincos_k(ps->sth, ps->cth, s[ST_TH], k, ng);
+        sincos_k(ps->sph, ps->cph, s[ST_PHI], k, ng);
+        dv_sub(&ps->dl[k], &s[ST_PHI][k], &s[ST_TH][k], ng);
+        sincos_k(ps->sd, ps->cd, ps->dl, k, ng);
+
+        // winch: l'' = omega (u_l - l')
+        if (k == 0) {
+            dv_sub(&t, &f->u[IN_UL], &s[ST_LD][0], ng);
+        } else {
+            dv_scale(&t, &s[ST_LD][k], iv_pt(-1.0), ng);
+        }
+        dv_mul(&ps->ldd[k], &f->par[RP_OMEGA], &t, ng);
+
+        // Q = m_p/(m_q+m_p) T_tot cos(phi - theta) + mu (l phi'^2 - l'')
+        cauchy(&ps->pd2[k], s[ST_PHID], s[ST_PHID], k, ng);
+        cauchy(&ps->lp[k], s[ST_L], ps->pd2, k, ng);
+        dv_sub(&t, &ps->lp[k], &ps->ldd[k], ng);
+        dv_mul(&t2, &f->mu, &t, ng);
+        dv_mul(&t, &f->at, &ps->cd[k], ng);
+        dv_add(&ps->q[k], &t, &t2, ng);
+
+        // x'' = (-T_tot sin theta + Q sin phi) / m_q
+        Dv acc, qs;
+        cauchy(&qs, ps->q, ps->sph, k, ng);
+        dv_mul(&t, &f->ttot, &ps->sth[k], ng);
+        dv_sub(&acc, &qs, &t, ng);
+        dv_mul(&t, &acc, &f->inv_mq, ng);
+        dv_scale(&s[ST_XQD][k + 1], &t, inv_int(k + 1), ng);
+
+        // z'' = (T_tot cos theta - Q cos phi) / m_q - g
+        cauchy(&qs, ps->q, ps->cph, k, ng);
+        dv_mul(&t, &f->ttot, &ps->cth[k], ng);
+        dv_sub(&acc, &t, &qs, ng);
+        dv_mul(&t, &acc, &f->inv_mq, ng);
+        if (k == 0) {
+            dv_sub(&t, &t, &f->par[RP_G], ng);
+        }
+        dv_scale(&s[ST_ZQD][k + 1], &t, inv_int(k + 1), ng);
+
+        // phi'' = -(T_tot sin(phi - theta) / m_q + 2 l' phi') / l
+        Dv lpd;
+        cauchy(&lpd, s[ST_LD], s[ST_PHID], k, ng);
+        dv_scale(&lpd, &lpd, iv_pt(2.0), ng);
+        dv_mul(&t, &f->t_mq, &ps->sd[k], ng);
+        dv_add(&ps->w[k], &t, &lpd, ng);
+        div_k(ps->v, ps->w, s[ST_L], k, ng);
+        dv_scale(&s[ST_PHID][k + 1], &ps->v[k], iv_neg(inv_int(k + 1)), ng);
+
+        // theta'' = tau / I_q, constant over the step
+        if (k == 0) {
+            s[ST_THD][1] = f->tau_i;
+        } else {
+            dv_const(&s[ST_THD][k + 1], iv_pt(0.0), ng);
+        }
+        dv_scale(&s[ST_LD][k + 1], &ps->ldd[k], inv_int(k + 1), ng);
+
+        // positions and angles follow their rates
+        Iv ik = inv_int(k + 1);
+        dv_scale(&s[ST_XQ][k + 1], &s[ST_XQD][k], ik, ng);
+        dv_scale(&s[ST_ZQ][k + 1], &s[ST_ZQD][k], ik, ng);
+        dv_scale(&s[ST_TH][k + 1], &s[ST_THD][k], ik, ng);
+        dv_scale(&s[ST_L][k + 1], &s[ST_LD][k], ik, ng);
+        dv_scale(&s[ST_PHI][k + 1], &s[ST_PHID][k], ik, ng);
+    }
+}
+
+Iv plant_tension(const PlantFix *f, const Iv *s) {
+    Iv cd = iv_cos(iv_sub(s[ST_PHI], s[ST_TH]));
+    Iv ldd = iv_mul(f->par[RP_OMEGA].v, iv_sub(f->u[IN_UL].v, s[ST_LD]));
+    Iv lp = iv_mul(s[ST_L], iv_sqr(s[ST_PHID]));
+    return iv_add(iv_mul(f->at.v, cd), iv_mul(f->mu.v, iv_sub(lp, ldd)));
+}
