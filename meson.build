@@ -53,6 +53,7 @@ subdir('src/sim')
 subdir('src/session')
 subdir('src/assure')
 subdir('src/verify')
+subdir('src/reach')
 if ncurses_dep.found()
   subdir('src/dash')
 endif
@@ -114,4 +115,5 @@ summary({
   'render': have_render,
   'python': have_python,
   'nlopt': have_nlopt,
+  'mpfi': have_mpfi,
 }, section: 'features')

@@ -40,6 +40,8 @@ posix='dirent.h fcntl.h langinfo.h spawn.h strings.h unistd.h sys/stat.h sys/typ
 #         for the YAML quoted scalars it shares with the effective config.
 #   verify: the core's network wiring (nnctrl.h, for the vocabularies and the normalisation)
 #         and nn/net.h (it bounds and evaluates a Net); pthreads for its split search.
+#   reach: closed-loop reachability; ival.h/ival.c its interval arithmetic (libc and libm, and
+#         MPFI with MPFR in ival.c alone).
 #   app: everything; it wires the config, the Sim and the viewers together.
 declare -A sees=(
     [core]='nn/net.h'
@@ -55,6 +57,7 @@ declare -A sees=(
     [api]='core/ config/ nn/'
     [assure]='core/ config/ io/ nn/'
     [verify]='core/ nn/net.h'
+    [reach]=''
     [app]='core/ io/ config/ sim/ session/ dash/ render/ nn/ assure/ verify/'
 )
 # module: the system headers it may include beyond C11
@@ -70,6 +73,7 @@ declare -A sys=(
     [api]="$posix"
     [assure]="$posix nlopt.h"
     [verify]="$posix"
+    [reach]='mpfi.h mpfr.h'
     [app]="$posix"
 )
 # third-party headers that belong to one file of their module (the walls inside a module)
@@ -79,6 +83,8 @@ declare -A only_in=(
     [nettle/sha2.h]='nn/load.c'
     [sleef.h]='nn/kernels.c'
     [nlopt.h]='assure/falsify.c'
+    [mpfi.h]='reach/ival.c'
+    [mpfr.h]='reach/ival.c'
     [curses.h]='dash/term.c'
     [png.h]='render/pngio.c'
     [GL/osmesa.h]='render/gl_osmesa.c'

@@ -118,6 +118,9 @@ subdir('nn')
 # verify-net: certified bounds, its search, the property and VNN-LIB
 subdir('verify')
 
+# the reachability's interval arithmetic against MPFR and MPFI at 200 bits
+subdir('reach')
+
 # fuzz harnesses: the corpus replay, and the libFuzzer builds with -Dfuzz=enabled
 subdir('fuzz')
 
