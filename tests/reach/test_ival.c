@@ -8,8 +8,8 @@
 //   (c) each end is within a few ulp outside MPFI's 53-bit result (4 for the arithmetic, 26 for
 //       libm's elementary functions, widened by 8 ulp; 0 for MPFI's own), so a loose result
 //       fails; the worst distances seen are printed.
-// Without MPFI (-Dmpfi=disabled) the arithmetic is checked against long double at ranges where
-// its 64 bits bracket the exact value, and the elementary functions against long double libm.
+// Without MPFI (-Dmpfi=disabled) the sampled values are computed in long double (and its libm),
+// each with a bound of its error, and a result they are surely outside of fails; no tightness.
 // `test_ival bench` prints the cost of iv_mul and iv_sin (no assertion).
 #include <float.h>
 #include <inttypes.h>
@@ -669,8 +669,8 @@ static void check_op(Op op) {
             }
             long double err = 0;
             long double v = ld_point(op, x, d, &err);
-            if (!(isnan(v) || (r.lo <= v - err && v + err <= r.hi) ||
-                  (isinf(v) && (v > 0 ? r.hi == INFINITY : r.lo == -INFINITY)))) {
+            // the exact value is within err of v: outside for sure when past the ends by more
+            if (!isnan(v) && (r.lo > v + err || r.hi < v - err)) {
                 bad = "a sampled value outside";
             }
         }
