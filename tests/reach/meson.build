@@ -1,6 +1,9 @@
 # the interval arithmetic: every operation against MPFR and MPFI at 200 bits (long double
 # without MPFI), its tightness against MPFI at 53 bits; `test_ival bench` prints its cost
 ival_test_args = have_mpfi ? ['-DQT_TEST_MPFI=1'] : []
+if get_option('b_sanitize') != 'none'
+  ival_test_args += '-DQT_IVAL_SANITIZED=1'
+endif
 test_ival = executable('test_ival', 'test_ival.c',
   include_directories: [inc, include_directories('..')],
   c_args: ival_test_args,

@@ -28,10 +28,16 @@
 #include <mpfr.h>
 #endif
 
-#define N_CASES 200000
 // the elementary functions' references cost 5 - 10 us a case at 200 bits: 50k in the suite,
-// the full 200k with QT_IVAL_CASES=200000 in the environment
+// the full 200k with QT_IVAL_CASES=200000 in the environment; a quarter of each in a
+// sanitizer build (QT_IVAL_SANITIZED), which is there for memory and undefined behaviour
+#if defined(QT_IVAL_SANITIZED)
+#define N_CASES 50000
+static int n_elementary = 12500;
+#else
+#define N_CASES 200000
 static int n_elementary = 50000;
+#endif
 
 static uint64_t rng = 0x9e3779b97f4a7c15u;
 
