@@ -162,13 +162,11 @@ typedef enum {
     OP_TANH,
     OP_SIN,
     OP_COS,
-    OP_SINCOS_S,
-    OP_SINCOS_C,
     OP_COUNT
 } Op;
-static const char *const op_names[OP_COUNT] = {
-    "add",   "sub",  "mul", "div",  "fma", "sqr", "add_d",      "mul_d",     "widen",
-    "recip", "sqrt", "exp", "tanh", "sin", "cos", "sincos.sin", "sincos.cos"};
+static const char *const op_names[OP_COUNT] = {"add",  "sub",   "mul",   "div",   "fma",
+                                               "sqr",  "add_d", "mul_d", "widen", "recip",
+                                               "sqrt", "exp",   "tanh",  "sin",   "cos"};
 // arguments: intervals, and a double (add_d, mul_d, widen)
 static int op_arity(Op op) {
     switch (op) {
@@ -191,7 +189,6 @@ static bool op_elementary(Op op) {
 }
 
 static Iv run_op(Op op, const Iv *a, double d) {
-    Iv s, c;
     switch (op) {
     case OP_ADD:
         return iv_add(a[0], a[1]);
@@ -223,12 +220,6 @@ static Iv run_op(Op op, const Iv *a, double d) {
         return iv_sin(a[0]);
     case OP_COS:
         return iv_cos(a[0]);
-    case OP_SINCOS_S:
-        iv_sincos(a[0], &s, &c);
-        return s;
-    case OP_SINCOS_C:
-        iv_sincos(a[0], &s, &c);
-        return c;
     default:
         return iv_mk(NAN, NAN);
     }
@@ -279,13 +270,42 @@ static Iv arg_iv(Op op) {
         return any_iv(moderate);
     case OP_SIN:
     case OP_COS:
-    case OP_SINCOS_S:
-    case OP_SINCOS_C:
         emax_val = 10.0;
         return trig_iv();
     default:
         return any_iv(any_scale);
     }
+}
+
+// the arguments of one case of op: its intervals (the count returned) and its double
+static int draw_case(Op op, Iv *a, double *d) {
+    int n = op_arity(op);
+    for (int j = 0; j < n; j++) {
+        a[j] = arg_iv(op);
+    }
+    if (op == OP_SQRT && a[0].hi < 0) {
+        a[0] = iv_neg(a[0]);
+    }
+    *d = op_has_d(op) ? arg_d(op) : 0.0;
+    return n;
+}
+
+// a sampled point where op has no real value
+static bool undefined_at(Op op, const double *x) {
+    return (op == OP_DIV && x[1] == 0.0) || (op == OP_RECIP && x[0] == 0.0) ||
+           (op == OP_SQRT && x[0] < 0.0);
+}
+
+// one failing case, its arguments and result
+static void show_fail(Op op, const char *bad, const Iv *a, int n, double d, Iv r) {
+    fprintf(stderr, "  %s: %s: [%a, %a]", op_names[op], bad, a[0].lo, a[0].hi);
+    for (int j = 1; j < n; j++) {
+        fprintf(stderr, " [%a, %a]", a[j].lo, a[j].hi);
+    }
+    if (op_has_d(op)) {
+        fprintf(stderr, " d %a", d);
+    }
+    fprintf(stderr, " -> [%a, %a]\n", r.lo, r.hi);
 }
 
 #if defined(QT_TEST_MPFI)
@@ -308,21 +328,18 @@ static double near_extremum(void) {
 static int ref_point(Op op, mpfr_t out, const double *x, double d, mpfr_rnd_t rnd) {
     mpfr_t t;
     int tern;
+    mpfr_set_d(out, x[0], MPFR_RNDN); // exact
     switch (op) {
     case OP_ADD:
-        mpfr_set_d(out, x[0], MPFR_RNDN);
         tern = mpfr_add_d(out, out, x[1], rnd);
         break;
     case OP_SUB:
-        mpfr_set_d(out, x[0], MPFR_RNDN);
         tern = mpfr_sub_d(out, out, x[1], rnd);
         break;
     case OP_MUL:
-        mpfr_set_d(out, x[0], MPFR_RNDN);
         tern = mpfr_mul_d(out, out, x[1], rnd);
         break;
     case OP_DIV:
-        mpfr_set_d(out, x[0], MPFR_RNDN);
         tern = mpfr_div_d(out, out, x[1], rnd);
         break;
     case OP_FMA: // the product of two doubles is exact at 200 bits
@@ -333,41 +350,31 @@ static int ref_point(Op op, mpfr_t out, const double *x, double d, mpfr_rnd_t rn
         mpfr_clear(t);
         break;
     case OP_SQR:
-        mpfr_set_d(out, x[0], MPFR_RNDN);
         tern = mpfr_sqr(out, out, rnd);
         break;
     case OP_ADD_D:
     case OP_WIDEN:
-        mpfr_set_d(out, x[0], MPFR_RNDN);
         tern = mpfr_add_d(out, out, d, rnd);
         break;
     case OP_MUL_D:
-        mpfr_set_d(out, x[0], MPFR_RNDN);
         tern = mpfr_mul_d(out, out, d, rnd);
         break;
     case OP_RECIP:
-        mpfr_set_d(out, x[0], MPFR_RNDN);
         tern = mpfr_d_div(out, 1.0, out, rnd);
         break;
     case OP_SQRT:
-        mpfr_set_d(out, x[0], MPFR_RNDN);
         tern = mpfr_sqrt(out, out, rnd);
         break;
     case OP_EXP:
-        mpfr_set_d(out, x[0], MPFR_RNDN);
         tern = mpfr_exp(out, out, rnd);
         break;
     case OP_TANH:
-        mpfr_set_d(out, x[0], MPFR_RNDN);
         tern = mpfr_tanh(out, out, rnd);
         break;
     case OP_SIN:
-    case OP_SINCOS_S:
-        mpfr_set_d(out, x[0], MPFR_RNDN);
         tern = mpfr_sin(out, out, rnd);
         break;
     default:
-        mpfr_set_d(out, x[0], MPFR_RNDN);
         tern = mpfr_cos(out, out, rnd);
         break;
     }
@@ -427,7 +434,6 @@ static bool ref_encl(Op op, mpfi_t out, const Iv *a, double d) {
         mpfi_tanh(out, x[0]);
         break;
     case OP_SIN:
-    case OP_SINCOS_S:
         mpfi_sin(out, x[0]);
         break;
     default:
@@ -454,7 +460,7 @@ static double ulp_bound(Op op) {
 // the libm backend takes an extremum within |x| 2^-50 of a non-point interval as inside: beyond
 // |x| = 2^24 that is more than an ulp of the value there, and beyond 2^47 it gives [-1, 1]
 static bool loose_by_design(Op op, Iv a) {
-    bool trig = op == OP_SIN || op == OP_COS || op == OP_SINCOS_S || op == OP_SINCOS_C;
+    bool trig = op == OP_SIN || op == OP_COS;
     return trig && strcmp(iv_backend(), "libm") == 0 && a.lo < a.hi && iv_mag(a) > 0x1p24;
 }
 
@@ -484,14 +490,8 @@ static void check_op(Op op) {
     int cases = op_elementary(op) ? n_elementary : N_CASES;
     for (int i = 0; i < cases && fails < 5; i++) {
         Iv a[3];
-        int n = op_arity(op);
-        for (int j = 0; j < n; j++) {
-            a[j] = arg_iv(op);
-        }
-        if (op == OP_SQRT && a[0].hi < 0) {
-            a[0] = iv_neg(a[0]);
-        }
-        double d = op_has_d(op) ? arg_d(op) : 0.0;
+        double d;
+        int n = draw_case(op, a, &d);
         Iv r = run_op(op, a, d);
         const char *bad = NULL;
         if (iv_empty(r)) {
@@ -503,8 +503,7 @@ static void check_op(Op op) {
             for (int j = 0; j < n; j++) {
                 x[j] = sample(a[j]);
             }
-            if ((op == OP_DIV && x[1] == 0.0) || (op == OP_RECIP && x[0] == 0.0) ||
-                (op == OP_SQRT && x[0] < 0.0)) {
+            if (undefined_at(op, x)) {
                 continue;
             }
             // widen: any point within d of a
@@ -544,14 +543,7 @@ static void check_op(Op op) {
         }
         if (bad) {
             fails++;
-            fprintf(stderr, "  %s: %s: [%a, %a]", op_names[op], bad, a[0].lo, a[0].hi);
-            for (int j = 1; j < n; j++) {
-                fprintf(stderr, " [%a, %a]", a[j].lo, a[j].hi);
-            }
-            if (op_has_d(op)) {
-                fprintf(stderr, " d %a", d);
-            }
-            fprintf(stderr, " -> [%a, %a]\n", r.lo, r.hi);
+            show_fail(op, bad, a, n, d, r);
         }
     }
     fprintf(stderr, "  %-10s %d cases, worst end %.0f ulp beyond MPFI 53-bit (%s)\n", op_names[op],
@@ -631,7 +623,6 @@ static long double ld_point(Op op, const double *x, double d, long double *err) 
         v = tanhl(x[0]);
         break;
     case OP_SIN:
-    case OP_SINCOS_S:
         v = sinl(x[0]);
         break;
     default:
@@ -652,14 +643,8 @@ static void check_op(Op op) {
     int cases = op_elementary(op) ? n_elementary : N_CASES;
     for (int i = 0; i < cases && fails < 5; i++) {
         Iv a[3];
-        int n = op_arity(op);
-        for (int j = 0; j < n; j++) {
-            a[j] = arg_iv(op);
-        }
-        if (op == OP_SQRT && a[0].hi < 0) {
-            a[0] = iv_neg(a[0]);
-        }
-        double d = op_has_d(op) ? arg_d(op) : 0.0;
+        double d;
+        int n = draw_case(op, a, &d);
         Iv r = run_op(op, a, d);
         const char *bad = iv_empty(r) ? "empty" : NULL;
         for (int s = 0; s < 2 && bad == NULL; s++) {
@@ -667,10 +652,7 @@ static void check_op(Op op) {
             for (int j = 0; j < n; j++) {
                 x[j] = sample(a[j]);
             }
-            if ((op == OP_DIV && x[1] == 0.0) || (op == OP_RECIP && x[0] == 0.0) ||
-                (op == OP_SQRT && x[0] < 0.0) ||
-                ((op == OP_SIN || op == OP_COS || op == OP_SINCOS_S || op == OP_SINCOS_C) &&
-                 fabs(x[0]) > 1e9)) {
+            if (undefined_at(op, x) || ((op == OP_SIN || op == OP_COS) && fabs(x[0]) > 1e9)) {
                 continue; // long double's sin loses digits beyond
             }
             long double err = 0;
@@ -682,11 +664,10 @@ static void check_op(Op op) {
         }
         if (bad) {
             fails++;
-            fprintf(stderr, "  %s: %s: [%a, %a] -> [%a, %a]\n", op_names[op], bad, a[0].lo, a[0].hi,
-                    r.lo, r.hi);
+            show_fail(op, bad, a, n, d, r);
         }
     }
-    fprintf(stderr, "  %-10s %d cases against long double (%s)\n", op_names[op], N_CASES,
+    fprintf(stderr, "  %-10s %d cases against long double (%s)\n", op_names[op], cases,
             op_elementary(op) ? iv_backend() : "inline");
     if (fails) {
         h_report(__FILE__, __LINE__, "%s: %d failures (first shown)", op_names[op], fails);
