@@ -116,4 +116,5 @@ summary({
   'render': have_render,
   'python': have_python,
   'nlopt': have_nlopt,
+  'mpfi': have_mpfi,
 }, section: 'features')
