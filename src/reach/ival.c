@@ -28,11 +28,10 @@ static bool trig_whole(Iv x) {
     return !(x.lo > -INFINITY && x.hi < INFINITY && x.hi - x.lo < 6.3);
 }
 
-#if defined(QT_HAVE_MPFI)
+// the backend in use: libm (the default, fast) or MPFI, chosen before any thread starts
+static bool use_mpfi;
 
-const char *iv_backend(void) {
-    return "mpfi";
-}
+#if defined(QT_HAVE_MPFI)
 
 typedef int (*MpfiFn)(mpfi_ptr, mpfi_srcptr);
 
@@ -49,27 +48,23 @@ static Iv by_mpfi(MpfiFn f, Iv x) {
     return r;
 }
 
-Iv iv_sin(Iv x) {
+static Iv sin_mpfi(Iv x) {
     return trig_whole(x) ? unit : clamp(by_mpfi(mpfi_sin, x), -1.0, 1.0);
 }
 
-Iv iv_cos(Iv x) {
+static Iv cos_mpfi(Iv x) {
     return trig_whole(x) ? unit : clamp(by_mpfi(mpfi_cos, x), -1.0, 1.0);
 }
 
-Iv iv_tanh(Iv x) {
+static Iv tanh_mpfi(Iv x) {
     return clamp(by_mpfi(mpfi_tanh, x), -1.0, 1.0);
 }
 
-Iv iv_exp(Iv x) {
+static Iv exp_mpfi(Iv x) {
     return clamp(by_mpfi(mpfi_exp, x), 0.0, INFINITY);
 }
 
-#else
-
-const char *iv_backend(void) {
-    return "libm";
-}
+#endif
 
 // r moved down (up) by 8 ulp and 8 of the least subnormal: a libm result within 1 ulp of its
 // exact value stays on the right side of it with room to spare
@@ -110,24 +105,59 @@ static Iv trig_libm(Iv x, int cos_) {
     return clamp(r, -1.0, 1.0);
 }
 
+// tanh and exp increase: their values at the ends
+static Iv tanh_libm(Iv x) {
+    return clamp((Iv){down8(tanh(x.lo)), up8(tanh(x.hi))}, -1.0, 1.0);
+}
+
+static Iv exp_libm(Iv x) {
+    return clamp((Iv){down8(exp(x.lo)), up8(exp(x.hi))}, 0.0, INFINITY);
+}
+
+int iv_use_mpfi(bool on) {
+#if defined(QT_HAVE_MPFI)
+    use_mpfi = on;
+    return 0;
+#else
+    return on ? -1 : 0;
+#endif
+}
+
+const char *iv_backend(void) {
+    return use_mpfi ? "mpfi" : "libm";
+}
+
+#if defined(QT_HAVE_MPFI)
+#define PICK(name, x) (use_mpfi ? name##_mpfi(x) : name##_libm(x))
+#else
+#define PICK(name, x) name##_libm(x)
+#endif
+
 Iv iv_sin(Iv x) {
+#if defined(QT_HAVE_MPFI)
+    if (use_mpfi) {
+        return sin_mpfi(x);
+    }
+#endif
     return trig_whole(x) ? unit : trig_libm(x, 0);
 }
 
 Iv iv_cos(Iv x) {
+#if defined(QT_HAVE_MPFI)
+    if (use_mpfi) {
+        return cos_mpfi(x);
+    }
+#endif
     return trig_whole(x) ? unit : trig_libm(x, 1);
 }
 
-// tanh and exp increase: their values at the ends
 Iv iv_tanh(Iv x) {
-    return clamp((Iv){down8(tanh(x.lo)), up8(tanh(x.hi))}, -1.0, 1.0);
+    return PICK(tanh, x);
 }
 
 Iv iv_exp(Iv x) {
-    return clamp((Iv){down8(exp(x.lo)), up8(exp(x.hi))}, 0.0, INFINITY);
+    return PICK(exp, x);
 }
-
-#endif
 
 void iv_sincos(Iv x, Iv *s, Iv *c) {
     *s = iv_sin(x);

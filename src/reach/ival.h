@@ -174,5 +174,9 @@ Iv iv_tanh(Iv x);  // in [-1, 1]
 Iv iv_exp(Iv x);   // never below 0
 Iv iv_sqrt(Iv x);  // the negative part clipped; empty (NaN ends) when x is all negative
 Iv iv_recip(Iv x); // 1 / x; [-inf, inf] when x contains 0
-// "mpfi" or "libm": how the elementary functions are computed in this build
+// the elementary functions' backend: "libm" (the default: libm at the ends widened by 8 ulp)
+// or "mpfi" (MPFI at 53 bits, proven outward, about 100 times slower)
 const char *iv_backend(void);
+// choose MPFI (on) or libm before any thread uses the functions; -1 when MPFI is not built
+int iv_use_mpfi(bool on);
+

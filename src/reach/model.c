@@ -125,10 +125,33 @@ void reach_fix(const ReachModel *m, const Dv *z, const Dv *u, int ng, PlantFix *
             dv_const(&f->par[k], iv_pt(m->par[k]), ng);
         }
     }
-    for (int i = 0; i < IN_COUNT; i++) {
+    for (int i = 0; i < RU_COUNT; i++) {
         f->u[i] = u[i];
     }
     plant_fix(f);
+}
+
+static void centre(Dv *b, const Dv *pc, const Iv *X, const double *c, int n) {
+    Iv v = pc->v;
+    for (int j = 0; j < n; j++) {
+        v = iv_add(v, iv_mul(b->g[j], iv_sub(X[j], iv_pt(c[j]))));
+    }
+    Iv m = iv_meet(b->v, v);
+    if (!iv_empty(m)) {
+        b->v = m;
+    }
+}
+
+void reach_fix_centre(PlantFix *fb, const PlantFix *fc, const Iv *X, const double *c, int n) {
+    for (int i = 0; i < RU_COUNT; i++) {
+        centre(&fb->u[i], &fc->u[i], X, c, n);
+    }
+    centre(&fb->ttot, &fc->ttot, X, c, n);
+    centre(&fb->tau_i, &fc->tau_i, X, c, n);
+    centre(&fb->t_mq, &fc->t_mq, X, c, n);
+    centre(&fb->at, &fc->at, X, c, n);
+    centre(&fb->mu, &fc->mu, X, c, n);
+    centre(&fb->inv_mq, &fc->inv_mq, X, c, n);
 }
 
 // --- the cascade --------------------------------------------------------------------------
@@ -474,16 +497,26 @@ void reach_control(const ReachModel *m, long k, const Dv *z, Dv *u, Dv *zn, Reac
         pid_dv(m, LOOP_L, k, &r, &z[ST_L], &z[ST_LD], z, zn, &ul, d, box, ng);
     }
 
-    Dv th[4];
+    // the thrusts as the plant sees them: their sum and their torque. Through the mixer
+    // (mixer.c: attitude first, the collective within what is left) every rotor stays in
+    // [0, thrust_max], so sim.c's clamp does not act; T_tot = 4 mean and the torque
+    // 4 d diff keep the mixer's correlation that four separate thrusts would lose
+    Dv dp = dpar(m, z, RP_D, ng);
     if (rotors) {
+        Dv th[4], a, b;
         for (int i = 0; i < 4; i++) {
-            th[i] = gv[NN_OUT_T1 + i];
+            cmd_round(&gv[NN_OUT_T1 + i]);
+            dv_clamp(&th[i], &gv[NN_OUT_T1 + i], 0.0, p->thrust_max, &act, ng);
+            sat |= act;
         }
+        dv_add(&a, &th[0], &th[1], ng);
+        dv_add(&b, &th[2], &th[3], ng);
+        dv_add(&u[RU_TTOT], &a, &b, ng);
+        dv_sub(&t, &b, &a, ng);
+        dv_mul(&u[RU_TAU], &t, &dp, ng);
     } else {
-        // the mixer (mixer.c): attitude first, the collective within what is left
         Dv mean, diff, four, ad, lo, hi, tm;
         dv_scale(&mean, &ttot, iv_pt(0.25), ng);
-        Dv dp = dpar(m, z, RP_D, ng);
         dv_scale(&four, &dp, iv_pt(4.0), ng);
         dv_div(&diff, &tau, &four, ng);
         dv_clamp(&t, &diff, -p->thrust_max / 2.0, p->thrust_max / 2.0, &act, ng);
@@ -497,20 +530,18 @@ void reach_control(const ReachModel *m, long k, const Dv *z, Dv *u, Dv *zn, Reac
         sat |= !(mean.v.lo >= lo.v.hi);
         dv_min(&t2, &t, &hi, ng);
         sat |= !(mean.v.hi <= hi.v.lo);
-        dv_sub(&th[0], &t2, &diff, ng);
-        th[1] = th[0];
-        dv_add(&th[2], &t2, &diff, ng);
-        th[3] = th[2];
-    }
-    // the simulation's actuator limits (sim_apply_limits)
-    for (int i = 0; i < 4; i++) {
-        cmd_round(&th[i]);
-        dv_clamp(&u[IN_T1 + i], &th[i], 0.0, p->thrust_max, &act, ng);
-        sat |= act;
+        dv_scale(&u[RU_TTOT], &t2, iv_pt(4.0), ng);
+        if (act) {
+            dv_mul(&u[RU_TAU], &diff, &four, ng);
+        } else {
+            u[RU_TAU] = tau;
+        }
+        cmd_round(&u[RU_TTOT]);
+        cmd_round(&u[RU_TAU]);
     }
     // (the winch's clamp is not a saturation in sim.c's sense)
     cmd_round(&ul);
-    dv_clamp(&u[IN_UL], &ul, -p->winch_rate_max, p->winch_rate_max, &act, ng);
+    dv_clamp(&u[RU_UL], &ul, -p->winch_rate_max, p->winch_rate_max, &act, ng);
     if (box) {
         d->may_saturate = sat;
     }

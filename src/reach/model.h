@@ -58,7 +58,7 @@ int reach_model_init(ReachModel *m, const SimDef *def, const bool boxed[RP_COUNT
                      size_t errsz);
 
 // one controller update at update number k on z (n entries, values and gradients over ng):
-// the commands after the actuator limits into u (IN_COUNT), the memory entries of zn (the
+// the commands after the actuator limits into u (RU_COUNT: total thrust, torque, winch), the memory entries of zn (the
 // others are not touched). box: this is the box pass, which fills d; otherwise the point
 // pass, which follows d and adds its errors.
 void reach_control(const ReachModel *m, long k, const Dv *z, Dv *u, Dv *zn, ReachDecide *d,
@@ -66,3 +66,9 @@ void reach_control(const ReachModel *m, long k, const Dv *z, Dv *u, Dv *zn, Reac
 
 // the plant's fixed part from z (parameters) and the commands u
 void reach_fix(const ReachModel *m, const Dv *z, const Dv *u, int ng, PlantFix *f);
+
+// tighten the values of the box pass fb (the commands and what follows from them) by the
+// centred form: the point pass's value fc at the centre c plus the gradient over the box X
+// times X - c (the mean-value theorem; interval arithmetic alone loses that T1 and T3 move
+// against each other)
+void reach_fix_centre(PlantFix *fb, const PlantFix *fc, const Iv *X, const double *c, int n);

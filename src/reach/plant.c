@@ -51,14 +51,9 @@ static void div_k(Dv *c, const Dv *a, const Dv *b, int k, int ng) {
 
 void plant_fix(PlantFix *f) {
     int ng = f->ng;
-    Dv a, b, m;
-    dv_add(&a, &f->u[IN_T1], &f->u[IN_T2], ng);
-    dv_add(&b, &f->u[IN_T3], &f->u[IN_T4], ng);
-    dv_add(&f->ttot, &a, &b, ng);
-    Dv diff, dd;
-    dv_sub(&diff, &b, &a, ng);
-    dv_mul(&dd, &diff, &f->par[RP_D], ng);
-    dv_div(&f->tau_i, &dd, &f->par[RP_IQ], ng);
+    Dv m;
+    f->ttot = f->u[RU_TTOT];
+    dv_div(&f->tau_i, &f->u[RU_TAU], &f->par[RP_IQ], ng);
     Dv one;
     dv_const(&one, iv_pt(1.0), ng);
     dv_div(&f->inv_mq, &one, &f->par[RP_MQ], ng);
@@ -83,7 +78,7 @@ void plant_series(const PlantFix *f, PlantSeries *ps, int K) {
 
         // winch: l'' = omega (u_l - l')
         if (k == 0) {
-            dv_sub(&t, &f->u[IN_UL], &s[ST_LD][0], ng);
+            dv_sub(&t, &f->u[RU_UL], &s[ST_LD][0], ng);
         } else {
             dv_scale(&t, &s[ST_LD][k], iv_pt(-1.0), ng);
         }
@@ -144,7 +139,7 @@ void plant_series(const PlantFix *f, PlantSeries *ps, int K) {
 
 Iv plant_tension(const PlantFix *f, const Iv *s) {
     Iv cd = iv_cos(iv_sub(s[ST_PHI], s[ST_TH]));
-    Iv ldd = iv_mul(f->par[RP_OMEGA].v, iv_sub(f->u[IN_UL].v, s[ST_LD]));
+    Iv ldd = iv_mul(f->par[RP_OMEGA].v, iv_sub(f->u[RU_UL].v, s[ST_LD]));
     Iv lp = iv_mul(s[ST_L], iv_sqr(s[ST_PHID]));
     return iv_add(iv_mul(f->at.v, cd), iv_mul(f->mu.v, iv_sub(lp, ldd)));
 }

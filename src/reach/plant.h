@@ -14,13 +14,16 @@
 // the parameters that may range over a box, in the order of ReachParam
 typedef enum { RP_MQ, RP_MP, RP_IQ, RP_G, RP_D, RP_OMEGA, RP_COUNT } ReachParam;
 
+// the commands the plant sees over a step: total thrust, pitch torque, winch command
+typedef enum { RU_TTOT, RU_TAU, RU_UL, RU_COUNT } ReachInput;
+
 // what a step holds fixed: parameters, the held commands and the derived constants
 typedef struct {
     Dv par[RP_COUNT];
-    Dv u[IN_COUNT];
+    Dv u[RU_COUNT];
     // derived by plant_fix
     Dv ttot;  // T1 + T2 + T3 + T4
-    Dv tau_i; // d ((T3 + T4) - (T1 + T2)) / I_q
+    Dv tau_i; // d ((T3 + T4) - (T1 + T2)) / I_q, the torque over the inertia
     Dv t_mq;  // T_tot / m_q
     Dv at;    // m_p / (m_q + m_p) T_tot
     Dv mu;    // m_q m_p / (m_q + m_p)

@@ -52,10 +52,19 @@ int reach_key_find(const char *key) {
 
 // --- one step's flow ----------------------------------------------------------------------
 
-// outward by half the radius, a fifth of the magnitude and a hair: the guess of the slopes
-// over the step
+// the guess of a slope over the step: x outward by a tenth of its radius, a thousandth of its
+// magnitude and a hair
 static Iv inflate(Iv x) {
-    return iv_widen(x, 0.5 * iv_rad(x) + 0.2 * iv_mag(x) + 1e-12);
+    return iv_widen(x, 0.1 * iv_rad(x) + 1e-3 * iv_mag(x) + 1e-12);
+}
+
+// x grown to hold y, with room: twice the excess, a tenth of the radius and a hair
+static Iv grow(Iv x, Iv y) {
+    if (iv_sub_set(y, x)) {
+        return x;
+    }
+    double ex = fmax(x.lo - y.lo, y.hi - x.hi);
+    return iv_widen(iv_hull(x, y), 2.0 * ex + 0.1 * iv_rad(x) + 1e-12);
 }
 
 static bool dv_inside(const Dv *a, const Dv *b, int ng) {
@@ -77,6 +86,13 @@ static void dv_inflate(Dv *a, int ng) {
     }
 }
 
+static void dv_grow(Dv *a, const Dv *b, int ng) {
+    a->v = grow(a->v, b->v);
+    for (int j = 0; j < ng; j++) {
+        a->g[j] = grow(a->g[j], b->g[j]);
+    }
+}
+
 // the flow over [0, h] from x0 (the ten states) with f's commands held: res the enclosure at
 // h (values and gradients: the Jacobian), B an enclosure over the whole step. Returns 0, or
 // -1 when no a-priori enclosure was found.
@@ -93,11 +109,11 @@ static int flow(const PlantFix *f, const Dv *x0, double h, int K, PlantSeries *p
     plant_series(f, ps, 1);
     for (int i = 0; i < ST_COUNT; i++) {
         F[i] = ps->s[i][1];
+        dv_inflate(&F[i], ng);
     }
     bool ok = false;
-    for (int it = 0; it < 10 && !ok; it++) {
+    for (int it = 0; it < 16 && !ok; it++) {
         for (int i = 0; i < ST_COUNT; i++) {
-            dv_inflate(&F[i], ng);
             dv_scale(&t, &F[i], H, ng);
             dv_add(&ps->s[i][0], &x0[i], &t, ng);
         }
@@ -111,7 +127,7 @@ static int flow(const PlantFix *f, const Dv *x0, double h, int K, PlantSeries *p
                 dv_scale(&t, &ps->s[i][1], H, ng);
                 dv_add(&B[i], &x0[i], &t, ng);
             } else {
-                dv_hull(&F[i], &F[i], &ps->s[i][1], ng);
+                dv_grow(&F[i], &ps->s[i][1], ng);
             }
         }
     }
@@ -155,9 +171,10 @@ typedef struct {
     PlantSeries ps;
     ReachNetWork nw;
     Dv z[RD_MAX], zn[RD_MAX], zc[RD_MAX], znc[RD_MAX];
-    Dv u[IN_COUNT], uc[IN_COUNT];
+    Dv u[RU_COUNT], uc[RU_COUNT];
     Dv res[ST_COUNT], B[ST_COUNT], resc[ST_COUNT], Bc[ST_COUNT];
     Iv J[RD_MAX * RD_MAX];
+    double E[RSET_EMAX][RD_MAX];
     ReachRow *rows;
 } Work;
 
@@ -218,7 +235,7 @@ static long box_run(const Ctx *cx, const BoxItem *bi, Work *w, BoxOut *out, bool
         hi[i] = bi->hi[q];
     }
     RSet S;
-    rset_init(&S, n, lo, hi, side, pr->box.n);
+    rset_init(&S, n, lo, hi, side, pr->box.n, w->E);
     for (int r = 0; r < REACH_RULE_COUNT; r++) {
         out->margin[r] = INFINITY;
         out->t_margin[r] = 0.0;
@@ -232,11 +249,6 @@ static long box_run(const Ctx *cx, const BoxItem *bi, Work *w, BoxOut *out, bool
     for (k = 0; k < cx->nsteps; k++) {
         double t = (double)k * h;
         rset_hull(&S, X);
-        if (!isfinite(X[ST_PHI].lo) || X[ST_PHI].hi - X[ST_PHI].lo > 3.0 ||
-            X[ST_TH].hi - X[ST_TH].lo > 3.0) {
-            box_why(out, t, "the enclosure was lost (it grew wider than the model's angles)");
-            break;
-        }
         // the controller over the box, then at the centre following the box's decisions
         ReachDecide dec;
         for (int i = 0; i < n; i++) {
@@ -256,6 +268,7 @@ static long box_run(const Ctx *cx, const BoxItem *bi, Work *w, BoxOut *out, bool
         PlantFix fb, fc;
         reach_fix(m, w->z, w->u, n, &fb);
         reach_fix(m, w->zc, w->uc, 0, &fc);
+        reach_fix_centre(&fb, &fc, X, S.c, n);
         if (flow(&fb, w->z, h, REACH_ORDER_J, &w->ps, w->res, w->B) != 0 ||
             flow(&fc, w->zc, h, REACH_ORDER, &w->ps, w->resc, w->Bc) != 0) {
             box_why(out, t, "no enclosure of a step was found (the flow is too fast for it)");

@@ -1,6 +1,7 @@
 #include "rset.h"
 
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 // an upper bound of a sum of n nonnegative terms computed in round-to-nearest
@@ -13,14 +14,14 @@ static inline double gam(int n) {
     return (double)(2 * n + 8) * 0x1p-53;
 }
 
-void rset_init(RSet *s, int n, const double *lo, const double *hi, const int *side, int p) {
+void rset_init(RSet *s, int n, const double *lo, const double *hi, const int *side, int p,
+               double (*E)[RD_MAX]) {
     memset(s, 0, sizeof *s);
     s->n = n;
     s->p = p;
+    s->E = E;
     for (int i = 0; i < n; i++) {
-        Iv x = iv_mk(lo[i], hi[i]);
-        s->c[i] = iv_mid(x);
-        s->A[i][i] = 1.0;
+        s->c[i] = iv_mid(iv_mk(lo[i], hi[i]));
     }
     for (int q = 0; q < p; q++) {
         int i = side[q];
@@ -32,211 +33,133 @@ void rset_init(RSet *s, int n, const double *lo, const double *hi, const int *si
             is_side |= side[q] == i;
         }
         if (!is_side) {
-            // a fixed entry: its rounding of the centre (none for a double) in b
-            s->b[i] = fmax(s->c[i] - lo[i], hi[i] - s->c[i]);
+            s->H[i] = fmax(s->c[i] - lo[i], hi[i] - s->c[i]);
         }
     }
+}
+
+// the hull's radius of entry i about the centre (an upper bound)
+static double radius(const RSet *s, int i) {
+    double h = s->H[i];
+    for (int q = 0; q < s->p; q++) {
+        h += fabs(s->G[i][q]);
+    }
+    for (int q = 0; q < s->ne; q++) {
+        h += fabs(s->E[q][i]);
+    }
+    return up_sum(h, s->p + s->ne + 1);
 }
 
 void rset_hull(const RSet *s, Iv *x) {
-    int n = s->n;
-    for (int i = 0; i < n; i++) {
-        double h = s->b[i];
-        for (int q = 0; q < s->p; q++) {
-            h += fabs(s->G[i][q]);
-        }
-        for (int k = 0; k < n; k++) {
-            h += fabs(s->A[i][k]) * s->r[k];
-        }
-        h = up_sum(h, s->p + n + 1);
-        x[i] = iv_widen(iv_pt(s->c[i]), h);
+    for (int i = 0; i < s->n; i++) {
+        x[i] = iv_widen(iv_pt(s->c[i]), radius(s, i));
     }
 }
 
-// Householder QR of P (n x n, columns taken largest first): Q into q (orthogonal to rounding)
-static void qr_q(int n, double P[RD_MAX][RD_MAX], double q[RD_MAX][RD_MAX]) {
-    double norm[RD_MAX];
-    int ord[RD_MAX];
-    for (int k = 0; k < n; k++) {
-        double s = 0.0;
+static int cmp_double(const void *a, const void *b) {
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+// past RSET_EMAX columns: the smaller half boxed into H
+static void reduce(RSet *s) {
+    int n = s->n;
+    static _Thread_local double norm[RSET_EMAX], sorted[RSET_EMAX];
+    for (int q = 0; q < s->ne; q++) {
+        double a = 0.0;
         for (int i = 0; i < n; i++) {
-            s += P[i][k] * P[i][k];
+            a += fabs(s->E[q][i]);
         }
-        norm[k] = s;
-        ord[k] = k;
+        norm[q] = sorted[q] = a;
     }
-    for (int a = 1; a < n; a++) {
-        int o = ord[a];
-        int b = a - 1;
-        while (b >= 0 && norm[ord[b]] < norm[o]) {
-            ord[b + 1] = ord[b];
-            b--;
+    qsort(sorted, (size_t)s->ne, sizeof sorted[0], cmp_double);
+    double thr = sorted[s->ne / 2];
+    int m = 0;
+    for (int q = 0; q < s->ne; q++) {
+        if (norm[q] < thr) {
+            for (int i = 0; i < n; i++) {
+                s->H[i] += fabs(s->E[q][i]);
+            }
+        } else {
+            if (m != q) {
+                memcpy(s->E[m], s->E[q], sizeof s->E[0]);
+            }
+            m++;
         }
-        ord[b + 1] = o;
     }
-    double R[RD_MAX][RD_MAX];
     for (int i = 0; i < n; i++) {
-        for (int k = 0; k < n; k++) {
-            R[i][k] = P[i][ord[k]];
-            q[i][k] = i == k ? 1.0 : 0.0;
-        }
+        s->H[i] = up_sum(s->H[i], s->ne);
     }
-    double v[RD_MAX];
-    for (int k = 0; k < n; k++) {
-        double s = 0.0;
-        for (int i = k; i < n; i++) {
-            s += R[i][k] * R[i][k];
-        }
-        double nk = sqrt(s);
-        if (!(nk > 1e-300)) {
-            continue;
-        }
-        double alpha = R[k][k] > 0.0 ? -nk : nk;
-        for (int i = 0; i < n; i++) {
-            v[i] = i < k ? 0.0 : R[i][k];
-        }
-        v[k] -= alpha;
-        double vv = 0.0;
-        for (int i = k; i < n; i++) {
-            vv += v[i] * v[i];
-        }
-        if (!(vv > 0.0)) {
-            continue;
-        }
-        // R <- H R, q <- q H with H = I - 2 v v^T / v^T v
-        for (int j = k; j < n; j++) {
-            double d = 0.0;
-            for (int i = k; i < n; i++) {
-                d += v[i] * R[i][j];
-            }
-            d = 2.0 * d / vv;
-            for (int i = k; i < n; i++) {
-                R[i][j] -= d * v[i];
-            }
-        }
-        for (int i = 0; i < n; i++) {
-            double d = 0.0;
-            for (int j = k; j < n; j++) {
-                d += q[i][j] * v[j];
-            }
-            d = 2.0 * d / vv;
-            for (int j = k; j < n; j++) {
-                q[i][j] -= d * v[j];
-            }
-        }
-    }
+    s->ne = m;
 }
 
 void rset_map(RSet *s, const Iv *fc, const Iv *J) {
     int n = s->n, p = s->p;
-    double hr[RD_MAX], e[RD_MAX];
+    double hr[RD_MAX], e[RD_MAX], Hn[RD_MAX];
     double Jm[RD_MAX][RD_MAX], Jr[RD_MAX][RD_MAX];
     for (int i = 0; i < n; i++) {
-        double h = s->b[i];
-        for (int q = 0; q < p; q++) {
-            h += fabs(s->G[i][q]);
-        }
-        for (int k = 0; k < n; k++) {
-            h += fabs(s->A[i][k]) * s->r[k];
-        }
-        hr[i] = up_sum(h, p + n + 1);
+        hr[i] = radius(s, i);
         for (int j = 0; j < n; j++) {
             Iv x = J[i * RD_MAX + j];
             Jm[i][j] = iv_mid(x);
             Jr[i][j] = iv_rad(x);
         }
     }
-
     // what goes beside the linear part: the centre's enclosure, the Jacobian's spread over
-    // the hull, the residue b mapped, and the rounding of the products below
-    double G2[RD_MAX][RG_MAX], M[RD_MAX][RD_MAX];
+    // the hull, and the rounding of the products below; the block box mapped by |J|
     for (int i = 0; i < n; i++) {
-        double acc = iv_rad(fc[i]);
-        int terms = 1;
+        double acc = iv_rad(fc[i]), mag = 0.0, hb = 0.0;
         for (int j = 0; j < n; j++) {
-            acc += Jr[i][j] * hr[j] + fabs(Jm[i][j]) * s->b[j];
-            terms += 2;
+            acc += Jr[i][j] * hr[j];
+            mag += fabs(Jm[i][j]) * (hr[j] - s->H[j] > 0.0 ? hr[j] - s->H[j] : 0.0);
+            hb += (fabs(Jm[i][j]) + Jr[i][j]) * s->H[j];
         }
-        double rg = 0.0;
-        for (int q = 0; q < p; q++) {
-            double d = 0.0, a = 0.0;
+        acc += gam(n) * mag * (1.0 + 1e-10);
+        e[i] = up_sum(acc, 3 * n + 2);
+        Hn[i] = up_sum(hb + e[i], 2 * n + 1);
+    }
+    // the columns through the linear part
+    double col[RD_MAX];
+    for (int q = 0; q < p; q++) {
+        for (int i = 0; i < n; i++) {
+            double d = 0.0;
             for (int j = 0; j < n; j++) {
                 d += Jm[i][j] * s->G[j][q];
-                a += fabs(Jm[i][j] * s->G[j][q]);
             }
-            G2[i][q] = d;
-            rg += a;
+            col[i] = d;
         }
-        double rm = 0.0;
-        for (int k = 0; k < n; k++) {
-            double d = 0.0, a = 0.0;
+        for (int i = 0; i < n; i++) {
+            s->G[i][q] = col[i];
+        }
+    }
+    for (int q = 0; q < s->ne; q++) {
+        double *g = s->E[q];
+        for (int i = 0; i < n; i++) {
+            double d = 0.0;
             for (int j = 0; j < n; j++) {
-                d += Jm[i][j] * s->A[j][k];
-                a += fabs(Jm[i][j] * s->A[j][k]);
+                d += Jm[i][j] * g[j];
             }
-            M[i][k] = d;
-            rm += a * s->r[k];
+            col[i] = d;
         }
-        acc += gam(n) * (rg + rm) * (1.0 + 1e-10);
-        e[i] = up_sum(acc, terms + 2);
+        memcpy(g, col, sizeof(double) * (size_t)n);
     }
-
-    // the new coordinates: Q of M diag(r), its columns largest first
-    double P[RD_MAX][RD_MAX], Q[RD_MAX][RD_MAX];
-    for (int i = 0; i < n; i++) {
-        for (int k = 0; k < n; k++) {
-            P[i][k] = M[i][k] * s->r[k];
-        }
-    }
-    qr_q(n, P, Q);
-
-    // r' = |Q^T M| r + |Q^T| e, and the residue (I - Q Q^T) of |M| r + e
-    double rn[RD_MAX], sv[RD_MAX];
-    for (int i = 0; i < n; i++) {
-        double a = e[i];
-        for (int k = 0; k < n; k++) {
-            a += fabs(M[i][k]) * s->r[k];
-        }
-        sv[i] = up_sum(a, n + 1);
-    }
-    for (int i = 0; i < n; i++) {
-        double acc = 0.0;
-        for (int k = 0; k < n; k++) {
-            double w = 0.0, wa = 0.0;
-            for (int j = 0; j < n; j++) {
-                w += Q[j][i] * M[j][k];
-                wa += fabs(Q[j][i] * M[j][k]);
-            }
-            acc += (fabs(w) + gam(n) * wa * (1.0 + 1e-10)) * s->r[k];
-        }
-        for (int j = 0; j < n; j++) {
-            acc += fabs(Q[j][i]) * e[j];
-        }
-        rn[i] = up_sum(acc, 2 * n);
-    }
-    double bn[RD_MAX];
-    for (int i = 0; i < n; i++) {
-        double acc = 0.0;
-        for (int j = 0; j < n; j++) {
-            double d = i == j ? 1.0 : 0.0, da = 0.0;
-            for (int k = 0; k < n; k++) {
-                d -= Q[i][k] * Q[j][k];
-                da += fabs(Q[i][k] * Q[j][k]);
-            }
-            acc += (fabs(d) + gam(n + 1) * (da + 1.0) * (1.0 + 1e-10)) * sv[j];
-        }
-        bn[i] = up_sum(acc, n);
-    }
-
     for (int i = 0; i < n; i++) {
         s->c[i] = iv_mid(fc[i]);
-        for (int q = 0; q < p; q++) {
-            s->G[i][q] = G2[i][q];
+        s->H[i] = Hn[i];
+    }
+    // a block's additions join E as columns
+    s->steps++;
+    if (s->steps % RSET_BLOCK == 0) {
+        while (s->ne + n > RSET_EMAX) {
+            reduce(s);
         }
-        for (int k = 0; k < n; k++) {
-            s->A[i][k] = Q[i][k];
+        for (int i = 0; i < n; i++) {
+            if (s->H[i] > 0.0) {
+                memset(s->E[s->ne], 0, sizeof s->E[0]);
+                s->E[s->ne][i] = s->H[i];
+                s->ne++;
+                s->H[i] = 0.0;
+            }
         }
-        s->r[i] = rn[i];
-        s->b[i] = bn[i];
     }
 }

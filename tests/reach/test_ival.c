@@ -892,6 +892,8 @@ static const TestCase cases[] = {
 };
 
 int main(int argc, char **argv) {
+    // the build's strongest backend: MPFI where it is built (the libm build says no)
+    (void)iv_use_mpfi(true);
     if (getenv("QT_IVAL_CASES")) {
         n_elementary = atoi(getenv("QT_IVAL_CASES"));
     }
