@@ -44,6 +44,13 @@ writes controllers/pd_outer_unsafe.onnx instead: the same network with the phi g
 flipped (weight +kp_phi on phi), so the quad tilts away from the swing and pumps it up: a
 deliberately unsafe controller, the test data of the runtime shield (README "Safety
 assurance"). It is checked against the cascade with kp_phi negated.
+
+    /usr/bin/python3 python/tools/make_pd_outer.py --config controllers/reach_c.yaml \
+        --flip-phi --out controllers/reach_c.onnx
+
+flips the signs of both phi gains (weights +kp_phi on phi and +kd_phi on phidot): the swing
+is pumped by the angle and by its rate. It is checked against the cascade with kp_phi and
+kd_phi negated. Issue 14's case C (controllers/README.md, "reach_*.onnx").
 """
 
 import argparse
@@ -72,9 +79,16 @@ def gains(path):
     return x, phi
 
 
-def build(x, phi, source, unsafe=False):
+FLIPS = {  # graph name and doc string tail of each variant
+    None: ("pd_outer", ""),
+    "unsafe": ("pd_outer_unsafe", ", the phi gain's sign flipped (unsafe on purpose)"),
+    "flip_phi": ("pd_outer_flip_phi", ", both phi gains' signs flipped (unsafe on purpose)"),
+}
+
+
+def build(x, phi, source, flip=None):
     w = np.array([[-x["kp"], x["kd"], -phi["kp"], -phi["kd"]]], dtype=np.float64)
-    name = "pd_outer_unsafe" if unsafe else "pd_outer"
+    name, tail = FLIPS[flip]
     b = np.zeros(1, dtype=np.float64)
     lo = np.array(-float(x["out_max"]), dtype=np.float64)
     hi = np.array(-float(x["out_min"]), dtype=np.float64)
@@ -96,8 +110,7 @@ def build(x, phi, source, unsafe=False):
         [helper.make_tensor_value_info("theta_ref", TensorProto.DOUBLE, [1, 1])],
         initializer=inits,
         doc_string="the cascade's x and phi loops as one Gemm and a Clip: input [e_x, xdot_q, "
-                   "phi, phidot], output [theta_ref]; gains from %s%s" % (
-            source, ", the phi gain's sign flipped (unsafe on purpose)" if unsafe else ""))
+                   "phi, phidot], output [theta_ref]; gains from %s%s" % (source, tail))
     model = helper.make_model(graph, producer_name="quadtether make_pd_outer.py",
                               producer_version="1",
                               opset_imports=[helper.make_opsetid("", 13)])
@@ -149,14 +162,25 @@ def main():
     ap.add_argument("--out")
     ap.add_argument("--unsafe", action="store_true",
                     help="flip the sign of the phi gain (the shield's unsafe test network)")
+    ap.add_argument("--flip-phi", action="store_true",
+                    help="flip the signs of both phi gains, kp_phi and kd_phi (needs --out)")
     a = ap.parse_args()
+    if a.unsafe and a.flip_phi:
+        ap.error("--unsafe and --flip-phi exclude each other")
+    if a.flip_phi and a.out is None:
+        ap.error("--flip-phi needs --out")
     if a.out is None:
         a.out = os.path.join(ROOT, "controllers",
                              "pd_outer_unsafe.onnx" if a.unsafe else "pd_outer.onnx")
     x, phi = gains(a.config)
+    flip = None
     if a.unsafe:
         phi = dict(phi, kp=-phi["kp"])  # the weight on phi becomes +kp_phi
-    model = build(x, phi, os.path.basename(a.config), a.unsafe)
+        flip = "unsafe"
+    if a.flip_phi:
+        phi = dict(phi, kp=-phi["kp"], kd=-phi["kd"])  # +kp_phi on phi, +kd_phi on phidot
+        flip = "flip_phi"
+    model = build(x, phi, os.path.basename(a.config), flip)
     onnx.checker.check_model(model)
     n, worst = check(model, x, phi)
     os.makedirs(os.path.dirname(os.path.abspath(a.out)), exist_ok=True)
