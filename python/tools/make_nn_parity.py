@@ -17,12 +17,29 @@ It is deterministic (fixed seeds; torch's CPU float32 kernels on one thread), an
                                         torch.clamp(-0.75, 0.75) exported as Clip
     tests/nn/data/NAME.csv              inputs and outputs for each network
 
+and, for the shipped networks of issue 14's reachability cases (controllers/, not rewritten
+here: make_pd_outer.py and examples/train_reach_b.py write them), only their CSVs:
+
+    tests/nn/data/reach_a.csv           controllers/reach_a.onnx against a torch Linear and
+    tests/nn/data/reach_c.csv           clamp with the issue's gains written out here
+                                        (reach_c: both phi gains' signs flipped)
+    tests/nn/data/reach_b.csv           controllers/reach_b.onnx against torch running the
+                                        file's Gemm and Tanh nodes from its float64 weights
+
+    /usr/bin/python3 python/tools/make_nn_parity.py --only test      the first group only
+    /usr/bin/python3 python/tools/make_nn_parity.py --only shipped   the reach_* CSVs only
+
+(torch's float32 kernels may round the last bit differently on another machine, so rewrite
+only the group whose networks changed).
+
 CSV layout (one header line, then one line per sample, no blank lines, no spaces):
     x0,...,x{n-1},y0,...,y{m-1},y64_0,...,y64_{m-1}
   x     the network input; every value is a float32 number (what torch was given)
   y     torch's output computed in float32, as torch runs the exported module
   y64   torch's output of the same module in float64: the float32 weights cast to double,
         which is what quadtether's evaluator computes (stored weights, double sums)
+The reach_* networks have float64 weights, so their CSVs have x and y64 columns only, and
+their inputs are doubles.
 Every number is Python's repr() of the double (the shortest string that reads back to the
 same double), so a strict strtod reads back exactly what was written.
 
@@ -33,9 +50,11 @@ self-consistent, and a C evaluator that is right can match y64 to about 1e-13 an
 1e-6.
 """
 
+import argparse
 import copy
 import os
 import sys
+import zlib
 
 import numpy as np
 import onnx
@@ -84,13 +103,15 @@ def fmt(v):
 
 
 def write_csv(path, x, y32, y64):
-    n, m = x.shape[1], y32.shape[1]
-    head = ["x%d" % i for i in range(n)] + ["y%d" % j for j in range(m)] + \
-        ["y64_%d" % j for j in range(m)]
+    """y32 None: the x and y64 columns only."""
+    n, m = x.shape[1], y64.shape[1]
+    head = ["x%d" % i for i in range(n)] + \
+        ([] if y32 is None else ["y%d" % j for j in range(m)]) + ["y64_%d" % j for j in range(m)]
     with open(path, "w") as f:
         f.write(",".join(head) + "\n")
-        for a, b, c in zip(x, y32, y64):
-            f.write(",".join(fmt(v) for v in list(a) + list(b) + list(c)) + "\n")
+        for k, (a, c) in enumerate(zip(x, y64)):
+            b = [] if y32 is None else list(y32[k])
+            f.write(",".join(fmt(v) for v in list(a) + b + list(c)) + "\n")
 
 
 def write_nnet(path, weights, biases, input_mins, input_maxes, means, ranges, header):
@@ -169,11 +190,102 @@ def uniform32(rng, lo, hi, n_in):
     return rng.uniform(lo, hi, size=(NSAMPLES, n_in)).astype(np.float32)
 
 
+class PdOuter(nn.Module):
+    """theta_ref = clamp(w . [e_x, xdot_q, phi, phidot], -tilt, tilt), float64."""
+
+    def __init__(self, w, tilt):
+        super().__init__()
+        self.w = torch.tensor(w, dtype=torch.float64)
+        self.tilt = tilt
+
+    def forward(self, x):
+        return torch.clamp(x @ self.w.reshape(-1, 1), -self.tilt, self.tilt)
+
+
+class OnnxGemmTanh(nn.Module):
+    """A file's chain of Gemm (transB = 1, alpha = beta = 1) and Tanh nodes as torch float64
+    Linear layers and torch.tanh, from its initializers (read with onnx, not quadtether)."""
+
+    def __init__(self, m):
+        super().__init__()
+        init = {t.name: onnx.numpy_helper.to_array(t) for t in m.graph.initializer}
+        self.ops = []
+        for node in m.graph.node:
+            if node.op_type == "Tanh":
+                self.ops.append(torch.tanh)
+                continue
+            a = {x.name: onnx.helper.get_attribute_value(x) for x in node.attribute}
+            if node.op_type != "Gemm" or a.get("transB") != 1 or a.get("alpha", 1.0) != 1.0 \
+                    or a.get("beta", 1.0) != 1.0:
+                sys.exit("%s: node %s is not a Gemm (transB 1) or Tanh" % (m.graph.name, node.name))
+            lin = nn.Linear(1, 1).double()
+            lin.weight = nn.Parameter(torch.from_numpy(init[node.input[1]].astype(np.float64)))
+            lin.bias = nn.Parameter(torch.from_numpy(init[node.input[2]].astype(np.float64)))
+            self.add_module("layer%d" % len(self.ops), lin)
+            self.ops.append(lin)
+
+    def forward(self, x):
+        for op in self.ops:
+            x = op(x)
+        return x
+
+
+# issue 14's case A outer loop: theta_ref = clip(-0.25 e_x + 0.375 xdot_q - phi - 0.5 phidot,
+# -0.375, 0.375); case C flips the signs of both phi gains
+REACH_A_W = [-0.25, 0.375, -1.0, -0.5]
+REACH_C_W = [-0.25, 0.375, 1.0, 0.5]
+REACH_TILT = 0.375
+
+
+def make_shipped(name, model, lo, hi):
+    """controllers/NAME.onnx against the float64 torch module model on NSAMPLES double inputs
+    uniform in [lo, hi] (a seed of the file's own): write NAME.csv with x and y64 columns."""
+    rng = np.random.default_rng([20261220, zlib.crc32(name.encode())])
+    x = rng.uniform(lo, hi, size=(NSAMPLES, len(lo)))
+    with torch.no_grad():
+        y64 = model(torch.from_numpy(x)).numpy()
+    m = onnx.load(os.path.join(ROOT, "controllers", name + ".onnx"))
+    onnx.checker.check_model(m)
+    check(name, onnx_ref.evaluate(m, x), y64, "numpy from ONNX vs torch64")
+    write_csv(os.path.join(OUT, name + ".csv"), x, None, y64)
+    ops = sorted({n.op_type for n in m.graph.node})
+    print("  %-16s ops %s, opset %d, |y| max %.3g" % (name, ops, m.opset_import[0].version,
+                                                    float(np.max(np.abs(y64)))))
+    return y64
+
+
+def shipped():
+    # the signals around where the cases fly and past it, so that the clamp acts on about a
+    # third of the samples
+    lo, hi = [-0.6, -0.6, -0.3, -1.0], [0.6, 0.6, 0.3, 1.0]
+    for name, w in (("reach_a", REACH_A_W), ("reach_c", REACH_C_W)):
+        y = make_shipped(name, PdOuter(w, REACH_TILT), lo, hi)
+        n = int(np.sum(np.abs(y) >= REACH_TILT))
+        if not 0 < n < NSAMPLES:
+            sys.exit("%s: the clamp acts on %d of %d samples" % (name, n, NSAMPLES))
+        print("  %-16s the tilt limit acts on %d of %d samples" % (name, n, NSAMPLES))
+    # reach_b's network inputs (signals / controller.nn.input_scale): its training box
+    # [-1, 1]^4 and past it
+    m = onnx.load(os.path.join(ROOT, "controllers", "reach_b.onnx"))
+    make_shipped("reach_b", OnnxGemmTanh(m), [-1.5] * 4, [1.5] * 4)
+
+
 def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--only", choices=["test", "shipped"],
+                    help="rewrite only the test networks' files or only the reach_* CSVs")
+    a = ap.parse_args()
+    os.makedirs(OUT, exist_ok=True)
+    if a.only != "shipped":
+        test_networks()
+    if a.only != "test":
+        shipped()
+
+
+def test_networks():
     torch.manual_seed(20260915)
     torch.set_num_threads(1)
     rng = np.random.default_rng(20260915)
-    os.makedirs(OUT, exist_ok=True)
 
     # (a) the controller shape of the issue, smaller: 10-32-32-5 tanh
     make("mlp_tanh", Mlp([10, 32, 32, 5], torch.tanh), uniform32(rng, -2.0, 2.0, 10),

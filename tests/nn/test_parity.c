@@ -2,7 +2,8 @@
 // tests/nn/data: PyTorch's exports (python/tools/make_nn_parity.py) against torch's own float32
 // outputs (1e-5) and its float64 outputs of the same float32 weights (1e-11 relative).
 // tests/nn/archcomp: the ARCH-COMP AINNCS controller files against a float64 numpy walk of
-// their graphs or the .nnet format (python/tools/make_archcomp_ref.py). controllers/pd_outer.onnx
+// their graphs or the .nnet format (python/tools/make_archcomp_ref.py), and the shipped
+// controllers/reach_*.onnx against torch float64 (the same script). controllers/pd_outer.onnx
 // against the cascade's x and phi loops written out by hand. Every file is loaded with nn_load and
 // run through nn_eval and nn_eval_portable; the largest errors are printed per file.
 #include <ctype.h>
@@ -313,6 +314,9 @@ static void check_file(const ParityFile *f) {
 // margin; against torch's float64 outputs only summation order and libm can differ
 #define TORCH(name, ext, fmt, ir, opset)                                                           \
     { DATA name ext, DATA name ".csv", fmt, ir, opset, 1e-5, 1e-11 }
+#define CTRL QT_SOURCE_DIR "/controllers/"
+#define SHIPPED(name)                                                                              \
+    { CTRL name ".onnx", DATA name ".csv", NN_FORMAT_ONNX, 7, 13, 0.0, 1e-11 }
 
 static const ParityFile torch_files[] = {
     TORCH("mlp_tanh", ".onnx", NN_FORMAT_ONNX, 7, 14),
@@ -320,6 +324,11 @@ static const ParityFile torch_files[] = {
     TORCH("mlp_relu_norm", ".nnet", NN_FORMAT_NNET, 0, 0),
     TORCH("mlp_sigmoid", ".onnx", NN_FORMAT_ONNX, 7, 14),
     TORCH("mlp_leaky_clip", ".onnx", NN_FORMAT_ONNX, 7, 14),
+    // issue 14's reachability cases as shipped in controllers/: float64 weights, so against
+    // torch's float64 outputs only (reach_a and reach_c: the issue's gains written out in torch)
+    SHIPPED("reach_a"),
+    SHIPPED("reach_b"),
+    SHIPPED("reach_c"),
 };
 
 // the numpy references use the same float32 weights in double: only summation order and libm
@@ -354,6 +363,15 @@ static void test_mlp_sigmoid(void) {
 }
 static void test_mlp_leaky_clip(void) {
     check_file(&torch_files[4]);
+}
+static void test_reach_a(void) {
+    check_file(&torch_files[5]);
+}
+static void test_reach_b(void) {
+    check_file(&torch_files[6]);
+}
+static void test_reach_c(void) {
+    check_file(&torch_files[7]);
 }
 static void test_archcomp_acc(void) {
     check_file(&archcomp_files[0]);
@@ -462,6 +480,9 @@ static const TestCase cases[] = {
     {"mlp_relu_norm_nnet", test_mlp_relu_norm_nnet},
     {"mlp_sigmoid", test_mlp_sigmoid},
     {"mlp_leaky_clip", test_mlp_leaky_clip},
+    {"reach_a", test_reach_a},
+    {"reach_b", test_reach_b},
+    {"reach_c", test_reach_c},
     {"archcomp_acc", test_archcomp_acc},
     {"archcomp_tora", test_archcomp_tora},
     {"archcomp_cartpole", test_archcomp_cartpole},
