@@ -28,7 +28,6 @@ Needs torch, onnx and numpy only.
 """
 
 import argparse
-import json
 import os
 import subprocess
 import sys
