@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "io/reach.h"
 #include "render/datadir.h"
 #include "render/encoder.h"
 #include "render/frames.h"
@@ -43,6 +44,9 @@ static const char render_usage[] =
     "                     where it was quit, frame k at k/fps of session time; the HUD lists\n"
     "                     each command as it comes (x.kd 0.35 -> 0.42)\n"
     "  --replay-config F  replay the session's commands over config F instead of its own\n"
+    "  --reach DIR        draw the enclosure quadtether verify --out DIR wrote (DIR/reach.csv)\n"
+    "                     under the flight: the drone's and the package's boxes swept so far,\n"
+    "                     faint, and the current ones outlined; the fixed camera takes it in\n"
     "  --data-dir DIR     folder with shaders/ and assets/ (default: $QUADTETHER_DATA, the\n"
     "                     source tree when run from the build tree, else the installed one)\n"
     "  --quiet            no progress line and no summary\n"
@@ -124,6 +128,8 @@ typedef struct {
     const char *data_dir; // --data-dir or NULL
     bool quiet;
     const Session *session; // --replay: the session to play (NULL: the scenario)
+    const char *reach_dir;  // --reach DIR or NULL
+    const ReachSet *reach;  // what it holds, read before anything is written
 } RenderOpts;
 
 // how long a replayed command stays in the HUD [s of session time]
@@ -192,6 +198,7 @@ static int render_frames(Config *cfg, const RenderOpts *o, const char *data_dir,
         goto out;
     }
     SceneDesc desc = scenecfg_desc(cfg);
+    desc.reach = o->reach;
     history_init(hist, &desc);
 
     // GL context, shaders and font before any frame
@@ -321,6 +328,11 @@ static int render_frames(Config *cfg, const RenderOpts *o, const char *data_dir,
     printf("  tension %.2f .. %.2f N (limit %g N), largest swing %.1f deg, %lu events\n",
            sim->stats.q_min, sim->stats.q_max, cfg->sim.safety.tension_max,
            sim->stats.phi_absmax * 180.0 / QT_PI, sim->log.count);
+    if (o->reach) {
+        const ReachSet *re = o->reach;
+        printf("  enclosure: %zu rows, t = %g .. %g s, from %s\n", re->n, re->rows[0].t0,
+               re->rows[re->n - 1].t1, re->path);
+    }
     if (!o->video) {
         if (stale > total) {
             printf("  note: %s/ also holds older frames from frame_%06ld.png on (left alone)\n",
@@ -372,6 +384,7 @@ int cmd_render(int argc, char **argv) {
         {"-q", NULL, &o.quiet},
         {"--replay", &so.replay, NULL},
         {"--replay-config", &so.config, NULL},
+        {"--reach", &o.reach_dir, NULL}, // the enclosure verify --out wrote
         {0},
     };
     int pr = cli_parse(argc, argv, "render", render_usage, &common, opts);
@@ -443,10 +456,20 @@ int cmd_render(int argc, char **argv) {
         fprintf(stderr, PROG ": %s\n", err);
         return 1;
     }
+    // the enclosure, read whole before the config and before any folder is made
+    ReachSet reach = {0};
+    if (o.reach_dir) {
+        if (reach_load(o.reach_dir, &reach, err, sizeof err) != 0) {
+            fprintf(stderr, PROG ": %s\n", err);
+            return 2;
+        }
+        o.reach = &reach;
+    }
     Config cfg;
     int rc = so.replay ? sess_cli_load(&so, extra, &session, &cfg)
                        : cli_load_config(&common, extra, NULL, &cfg, NULL);
     if (rc != 0) {
+        reach_free(&reach);
         return rc;
     }
     o.session = so.replay ? &session : NULL;
@@ -470,5 +493,6 @@ int cmd_render(int argc, char **argv) {
 out_cfg:
     cfg_fini(&cfg);
     sess_free(&session);
+    reach_free(&reach);
     return rc;
 }

@@ -3,7 +3,7 @@
 # the config module
 render_lib = static_library('qtrender',
   'gl_osmesa.c', 'gl_api.c', 'gfx.c',
-  'batch.c', 'font.c', 'labels.c', 'scene.c', 'renderer.c',
+  'batch.c', 'font.c', 'labels.c', 'cover.c', 'scene.c', 'renderer.c',
   'pngio.c', 'encoder.c', 'frames.c', 'video.c', 'recorder.c', 'datadir.c',
   include_directories: inc,
   c_args: [

@@ -3,8 +3,10 @@
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
+#include "cover.h"
 #include "labels.h"
 
 // --- capture -------------------------------------------------------------
@@ -152,6 +154,14 @@ Camera scene_camera(const SceneDesc *desc, const SceneFrame *f) {
              fb[2] - payload_pad);
     xmin = fmin(xmin, p0[0] - payload_pad);
     xmax = fmax(xmax, p0[0] + payload_pad);
+    if (desc->reach != NULL) {
+        // and the whole enclosure: the drone's boxes with the drone around them, the payload's
+        const ReachBox *q = &desc->reach->all_q, *p = &desc->reach->all_p;
+        xmin = fmin(xmin, fmin(q->x0 - side, p->x0 - payload_pad));
+        xmax = fmax(xmax, fmax(q->x1 + side, p->x1 + payload_pad));
+        zmax = fmax(zmax, fmax(q->z1 + up, p->z1 + payload_pad));
+        zmin = fmin(zmin, fmin(q->z0 - down, p->z0 - payload_pad));
+    }
     double height = zmax - zmin, gz = desc->ground_z;
     if (zmin > gz && zmin - gz < 4.0 * height + 10.0) {
         zmin = gz; // the ground and the target belong in the picture
@@ -195,7 +205,9 @@ static const Rgba TAPE = {0.93f, 0.85f, 0.66f, 1.0f};
 static const Rgba TARGET = {0.99f, 0.80f, 0.10f, 1.0f};
 static const Rgba PLOT_Q = {0.99f, 0.74f, 0.26f, 1.0f};
 static const Rgba PLOT_PHI = {0.40f, 0.82f, 1.0f, 1.0f};
-static const Rgba WIND = {0.93f, 0.30f, 0.75f, 1.0f}; // the wind arrow and its plot trace
+static const Rgba WIND = {0.93f, 0.30f, 0.75f, 1.0f};    // the wind arrow and its plot trace
+static const Rgba REACH_Q = {1.00f, 0.42f, 0.26f, 1.0f}; // the drone's enclosure
+static const Rgba REACH_P = {0.62f, 0.30f, 0.95f, 1.0f}; // the payload's enclosure
 
 // the rope's colour for tension q [N] against the overload limit qmax [N]
 static Rgba rope_color(double q, double qmax) {
@@ -253,6 +265,7 @@ typedef enum {
     HR_CONTROL,
     HR_WIND,
     HR_GUST,
+    HR_REACH, // the enclosure's legend (render --reach): a caption and two rows
     HR_COUNT
 } HudRow;
 
@@ -808,6 +821,86 @@ static void draw_wind(Ctx *c) {
     batch_text(b, c->font, lx, ly, 14.0f * c->tu, txt, ALIGN_CENTER, WHITE, halo_w(c), HALO);
 }
 
+// --- the enclosure (render --reach) ----------------------------------------------------------
+
+// paints the rectangles of a union: the inside faint, the rim brighter
+typedef struct {
+    Batch *b;
+    Rgba inside, rim;
+} CoverPaint;
+
+static void cover_paint(void *user, bool edge, int x0, int y0, int x1, int y1) {
+    const CoverPaint *cp = user;
+    Rgba col = edge ? cp->rim : cp->inside;
+    batch_rect(cp->b, (float)x0, (float)y0, (float)x1, (float)y1, col, col);
+}
+
+// a box [m] on screen [px], as floats, never less than a pixel across
+static void reach_px(const Camera *cam, const ReachBox *r, float *x0, float *y0, float *x1,
+                     float *y1) {
+    const float lim = 1e6f; // far off the frame: kept as ints can hold it
+    camera_project(cam, r->x0, r->z1, x0, y0);
+    camera_project(cam, r->x1, r->z0, x1, y1);
+    *x0 = fminf(fmaxf(*x0, -lim), lim);
+    *x1 = fminf(fmaxf(*x1, -lim), lim);
+    *y0 = fminf(fmaxf(*y0, -lim), lim);
+    *y1 = fminf(fmaxf(*y1, -lim), lim);
+    float cx = 0.5f * (*x0 + *x1), cy = 0.5f * (*y0 + *y1);
+    if (*x1 - *x0 < 1.0f) {
+        *x0 = cx - 0.5f;
+        *x1 = cx + 0.5f;
+    }
+    if (*y1 - *y0 < 1.0f) {
+        *y0 = cy - 0.5f;
+        *y1 = cy + 0.5f;
+    }
+}
+
+// the swept enclosure up to the frame's time, faint, the union of the boxes of every row
+// begun by then (each grown out to whole pixels, so nothing of it is left out); then the
+// current row's boxes, filled a little more and outlined. Drawn under the flight.
+static int draw_reach(Ctx *c) {
+    const ReachSet *set = c->desc->reach;
+    if (set == NULL) {
+        return 0;
+    }
+    size_t n = reach_count(set, c->f->t);
+    int rim = (int)fmaxf(1.0f, roundf(1.5f * c->ui));
+    CoverBox *boxes = malloc((n + 1) * sizeof *boxes);
+    if (boxes == NULL) {
+        return -1;
+    }
+    int rc = 0;
+    for (int k = 1; k >= 0 && rc == 0; k--) {
+        // the payload's first, the drone's over it
+        Rgba col = k == 0 ? REACH_Q : REACH_P;
+        for (size_t i = 0; i < n; i++) {
+            float x0, y0, x1, y1;
+            reach_px(&c->cam, k == 0 ? &set->rows[i].q : &set->rows[i].p, &x0, &y0, &x1, &y1);
+            boxes[i] = (CoverBox){(int)floorf(x0), (int)floorf(y0), (int)ceilf(x1), (int)ceilf(y1)};
+        }
+        CoverPaint cp = {c->b, rgba_alpha(col, 0.24f), rgba_alpha(col, 0.75f)};
+        rc = cover_union(boxes, n, c->cam.w, c->cam.h, rim, cover_paint, &cp);
+    }
+    free(boxes);
+    const ReachRow *r = reach_at(set, c->f->t);
+    for (int k = 1; k >= 0 && r != NULL; k--) {
+        Rgba col = k == 0 ? REACH_Q : REACH_P;
+        float x0, y0, x1, y1;
+        reach_px(&c->cam, k == 0 ? &r->q : &r->p, &x0, &y0, &x1, &y1);
+        float hx = 0.5f * (x1 - x0), hy = 0.5f * (y1 - y0), lw = 1.1f * c->ui;
+        batch_box(c->b, x0 + hx, y0 + hy, hx, hy, 1, 0, 0.0f, rgba_alpha(col, 0.22f));
+        const float xs[5] = {x0, x1, x1, x0, x0}, ys[5] = {y0, y0, y1, y1, y0};
+        for (int pass = 0; pass < 2; pass++) {
+            for (int e = 0; e < 4; e++) {
+                batch_capsule(c->b, xs[e], ys[e], xs[e + 1], ys[e + 1], pass ? lw : 2.0f * lw,
+                              pass ? col : rgba(0.05f, 0.07f, 0.10f, 0.35f));
+            }
+        }
+    }
+    return rc;
+}
+
 // --- labels: placed clear of the drone, the package, the rope and each other --------------
 
 // place text near the anchor (gx, gy clear of it) and draw it; the box joins what the next
@@ -901,15 +994,17 @@ static void event_text(const Font *font, const Event *e, float width, float px, 
 #define HUD_EV   20.0f
 // the most of the frame's height the HUD may take
 #define HUD_MAX_H 0.5f
+// the enclosure's legend: a caption line and two rows
+#define HUD_REACH_H (3.0f * HUD_LINE)
 
 // the HUD's height [design px] with the rows of row, nev events (-1: no list) and, when
 // hidden > 0, a line saying so
 static float hud_height(const bool row[HR_COUNT], int nev, int hidden) {
     float lines = 0.0f;
     for (int i = 0; i < HR_COUNT; i++) {
-        lines += row[i] ? 1.0f : 0.0f;
+        lines += row[i] && i != HR_REACH ? 1.0f : 0.0f;
     }
-    float h = 14.0f + lines * HUD_LINE + 10.0f + 8.0f;
+    float h = 14.0f + lines * HUD_LINE + (row[HR_REACH] ? HUD_REACH_H : 0.0f) + 10.0f + 8.0f;
     if (nev >= 0) {
         h += 38.0f + (float)(nev > 0 ? nev : 1) * HUD_EV;
     }
@@ -921,7 +1016,7 @@ static float hud_height(const bool row[HR_COUNT], int nev, int hidden) {
 
 // the HUD panel's rows and extent, known before anything is drawn. Where the frame is too
 // small, lines drop in this order: the event list, thrust, control, rope, swing, gust,
-// wind, tension; time always stays.
+// wind, the enclosure's legend, tension; time always stays.
 static void hud_layout(Ctx *c) {
     float tu = c->tu;
     const SceneDesc *d = c->desc;
@@ -931,12 +1026,13 @@ static void hud_layout(Ctx *c) {
     c->row[HR_CONTROL] = d->model_sha256[0] != '\0' || c->f->shield.on;
     c->row[HR_WIND] = d->windy;
     c->row[HR_GUST] = d->gusts;
+    c->row[HR_REACH] = d->reach != NULL;
     c->hud_nev = c->f->nev + c->f->nnotes; // the session's commands are lines of the list
     c->hud_hidden = 0;
     c->hud_fits = (HUD_X + HUD_W) * tu <= (float)d->width;
     float budget = HUD_MAX_H * (float)d->height / tu - HUD_Y;
-    static const HudRow drop[] = {HR_THRUST, HR_CONTROL, HR_ROPE,   HR_SWING,
-                                  HR_GUST,   HR_WIND,    HR_TENSION};
+    static const HudRow drop[] = {HR_THRUST, HR_CONTROL, HR_ROPE,  HR_SWING,
+                                  HR_GUST,   HR_WIND,    HR_REACH, HR_TENSION};
     int k = 0;
     while (hud_height(c->row, c->hud_nev, c->hud_hidden) > budget) {
         if (c->hud_nev >= 0) {
@@ -977,6 +1073,61 @@ static bool hud_note(Ctx *c, float by, float x0, const char *note) {
     }
     batch_text(c->b, c->font, right, by, small, note, ALIGN_RIGHT, LABEL, 0, HALO);
     return true;
+}
+
+// a width [m] and a height [m] as "0.12 x 0.03 m", in millimetres when both are small
+static void fmt_extent(char *buf, size_t n, double w, double h) {
+    double big = fmax(w, h);
+    char a[32], b[32];
+    if (big < 0.1) {
+        fmt_num(a, sizeof a, w * 1e3, 1);
+        fmt_num(b, sizeof b, h * 1e3, 1);
+        snprintf(buf, n, "%s x %s mm", a, b);
+        return;
+    }
+    int dec = big < 10.0 ? 2 : 1;
+    fmt_num(a, sizeof a, w, dec);
+    fmt_num(b, sizeof b, h, dec);
+    snprintf(buf, n, "%s x %s m", a, b);
+}
+
+// the enclosure's legend from the baseline by: a caption, then the drone's and the payload's
+// box at the frame's time (width x height) beside a swatch of the colour they are drawn in
+static void hud_reach(Ctx *c, float by) {
+    Batch *b = c->b;
+    const Font *font = c->font;
+    const ReachSet *set = c->desc->reach;
+    float tu = c->tu, small = 14.5f * tu, lx = (HUD_X + 14.0f) * tu;
+    const ReachRow *r = reach_at(set, c->f->t);
+    char cap[96], t[32];
+    if (r != NULL) {
+        snprintf(cap, sizeof cap, "enclosure of every flight, now");
+    } else if (c->f->t < set->rows[0].t0) {
+        fmt_num(t, sizeof t, set->rows[0].t0, 2);
+        snprintf(cap, sizeof cap, "enclosure from %s s", t);
+    } else {
+        fmt_num(t, sizeof t, set->rows[set->n - 1].t1, 2);
+        snprintf(cap, sizeof cap, "enclosure ended at %s s", t);
+    }
+    batch_text(b, font, lx, by, small, cap, ALIGN_LEFT, LABEL, 0, HALO);
+    for (int k = 0; k < 2; k++) {
+        float y = by + (float)(k + 1) * HUD_LINE * tu;
+        Rgba col = k == 0 ? REACH_Q : REACH_P;
+        // the swatch: the fill and the rim of the hull
+        float sx = lx + 6.0f * tu, sy = y - 6.5f * tu, sh = 6.0f * tu;
+        batch_box(b, sx, sy, sh + 1.2f * tu, sh + 1.2f * tu, 1, 0, 1.5f * tu, col);
+        batch_box(b, sx, sy, sh - 0.8f * tu, sh - 0.8f * tu, 1, 0, 1.0f * tu,
+                  rgba_mix(rgba(0.05f, 0.07f, 0.11f, 1), col, 0.45f));
+        batch_text(b, font, lx + 20.0f * tu, y, 18.0f * tu, k == 0 ? "drone" : "package",
+                   ALIGN_LEFT, LABEL, 0, HALO);
+        char v[64] = "-";
+        if (r != NULL) {
+            const ReachBox *bx = k == 0 ? &r->q : &r->p;
+            fmt_extent(v, sizeof v, bx->x1 - bx->x0, bx->z1 - bx->z0);
+        }
+        batch_text(b, font, lx + 110.0f * tu, y, 18.0f * tu, v, ALIGN_LEFT,
+                   r != NULL ? WHITE : rgba(1, 1, 1, 0.6f), 0, HALO);
+    }
 }
 
 static void draw_hud(Ctx *c) {
@@ -1089,6 +1240,10 @@ static void draw_hud(Ctx *c) {
             hud_note(c, by, (HUD_X + 190.0f) * tu, note);
         }
         by += line;
+    }
+    if (c->row[HR_REACH]) {
+        hud_reach(c, by);
+        by += HUD_REACH_H * tu;
     }
     by += 10.0f * tu;
 
@@ -1335,6 +1490,7 @@ int scene_build(const SceneDesc *desc, const Font *font, const SceneFrame *f, Ba
     batch_layer(bg);
     c.b = out;
     draw_streaks(&c);
+    bool reach_oom = draw_reach(&c) != 0;
     draw_shadows(&c);
     draw_trail(&c);
     draw_rope_payload(&c);
@@ -1351,7 +1507,7 @@ int scene_build(const SceneDesc *desc, const Font *font, const SceneFrame *f, Ba
         draw_plot(&c);
         batch_layer(out);
     }
-    if (out->oom || bg->oom || sky->oom) {
+    if (out->oom || bg->oom || sky->oom || reach_oom) {
         snprintf(err, errsz, "out of memory building the frame");
         return -1;
     }

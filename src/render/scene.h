@@ -12,6 +12,7 @@
 #include "core/status.h"
 #include "core/types.h"
 #include "font.h"
+#include "io/reach.h"
 #include "sim/snapshot.h"
 
 #define SCENE_HIST_MAX    1024 // history samples a frame carries
@@ -39,6 +40,8 @@ typedef struct {
     bool has_target;       // world.target_x is a place of its own (else: under the x reference)
     double target_x;       // delivery target [m]
     char model_sha256[65]; // the network's file hash ("" when no network is configured)
+    const ReachSet *reach; // render --reach: the enclosure drawn under the flight (NULL: none;
+                           // the caller's, kept while the scene draws)
 } SceneDesc;
 
 // everything one frame shows, copied out of a Snapshot (no pointers into it)
