@@ -28,3 +28,19 @@ test_labels = executable('test_labels', 'test_labels.c',
   dependencies: [render_dep, m_dep],
 )
 test('labels', test_labels, suite: 'render')
+
+# render --reach (issue 14): the union on the pixel grid, the reach.csv reader, the overlay's
+# frames; and the command's refusals of bad enclosure files
+test_reach = executable('test_reach', 'test_reach.c', scenecfg_src,
+  include_directories: inc,
+  c_args: render_test_args,
+  dependencies: [render_dep, config_dep, m_dep],
+)
+test('reach', test_reach, env: render_test_env, suite: 'render', timeout: 120)
+test('reach_cli', find_program('test_reach_cli.sh'),
+  args: [quadtether.full_path(), meson.project_source_root()],
+  env: render_test_env,
+  depends: quadtether,
+  suite: 'render',
+  timeout: 120,
+)
