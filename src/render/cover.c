@@ -184,17 +184,11 @@ int cover_union(const CoverBox *boxes, size_t n, int w, int h, int rim, CoverEmi
                 sum += diff[x];
                 c[x] = sum > 0;
             }
+            // eroded across: set where all of x - rim .. x + rim is covered
             memset(hr, 0, (size_t)gw);
-            for (int x = 0; x < gw;) {
-                if (!c[x]) {
-                    x++;
-                    continue;
-                }
-                int a = x;
-                while (x < gw && c[x]) {
-                    x++;
-                }
-                for (int k = a + rim; k < x - rim; k++) {
+            int nc = row_runs(c, gw, 0, gw, runs);
+            for (int i = 0; i < nc; i++) {
+                for (int k = runs[i].x0 + rim; k < runs[i].x1 - rim; k++) {
                     hr[k] = 1;
                 }
             }
