@@ -1120,7 +1120,7 @@ static void hud_reach(Ctx *c, float by) {
                   rgba_mix(rgba(0.05f, 0.07f, 0.11f, 1), col, 0.45f));
         batch_text(b, font, lx + 20.0f * tu, y, 18.0f * tu, k == 0 ? "drone" : "package",
                    ALIGN_LEFT, LABEL, 0, HALO);
-        char v[64] = "-";
+        char v[96] = "-";
         if (r != NULL) {
             const ReachBox *bx = k == 0 ? &r->q : &r->p;
             fmt_extent(v, sizeof v, bx->x1 - bx->x0, bx->z1 - bx->z0);
