@@ -267,11 +267,16 @@ static void report_json(FILE *f, const Report *rp) {
         fprintf(f, "%s\"%s\": {\"result\": \"%s\"", first ? "" : ", ", reach_rules[r].name,
                 verdict_names[vd->v[r]]);
         first = false;
-        if (res != NULL && vd->v[r] != V_FALSIFIED) {
+        if (res != NULL && vd->v[r] == V_VERIFIED) {
             fputs(", \"margin\": ", f);
             io_json_num(f, 10, res->margin[r]);
             fputs(", \"t\": ", f);
             io_json_num(f, 10, res->t_margin[r]);
+        } else if (res != NULL && vd->v[r] == V_UNKNOWN) {
+            fputs(", \"t_cross\": ", f);
+            io_json_num(f, 10, res->t_cross[r]);
+            fputs(", \"margin_at_cross\": ", f);
+            io_json_num(f, 10, res->m_cross[r]);
         }
         if (vd->v[r] == V_FALSIFIED) {
             fputs(", \"counterexample\": {", f);
@@ -293,6 +298,8 @@ static void report_json(FILE *f, const Report *rp) {
         widths(res, w);
         fprintf(f, ", \"boxes\": %ld, \"leaves\": %ld, \"leaves_verified\": %ld, \"depth\": %d",
                 res->boxes, res->leaves, res->leaves_proved, res->depth_used);
+        fputs(", \"share_verified\": ", f);
+        io_json_num(f, 6, res->share_proved);
         fprintf(f, ", \"complete\": %s, \"model_note\": \"%s\", \"widths\": {\"drone\": [",
                 res->complete ? "true" : "false", res->why);
         io_json_num(f, 6, w[0]);
@@ -341,10 +348,18 @@ static void report_text(FILE *f, const Report *rp) {
                     vd->cex_margin[r], reach_rules[r].unit);
             fprintf(f, "               replay: " PROG " run --config %s --scenario %s\n",
                     rp->cfg_path, vd->cex_path[r]);
-        } else if (res != NULL) {
+        } else if (res != NULL && vd->v[r] == V_VERIFIED) {
             bound_text(&rp->cfg->sim, r, res->margin[r], b, sizeof b);
             fprintf(f, "%s, margin %.4g %s at t = %.4g s\n", b, res->margin[r],
                     reach_rules[r].unit, res->t_margin[r]);
+        } else if (res != NULL && res->t_cross[r] < INFINITY) {
+            bound_text(&rp->cfg->sim, r, res->m_cross[r], b, sizeof b);
+            fprintf(f,
+                    "the enclosure keeps it until t = %.4g s, where its bound first crosses the "
+                    "limit: %s, %.4g %s past it\n",
+                    res->t_cross[r], b, -res->m_cross[r], reach_rules[r].unit);
+        } else if (res != NULL) {
+            fprintf(f, "the enclosure was lost before the rule was judged everywhere\n");
         } else {
             fputs("\n", f);
         }
@@ -353,9 +368,10 @@ static void report_text(FILE *f, const Report *rp) {
         double w[4];
         widths(res, w);
         fprintf(f,
-                "  enclosure: %ld sub-boxes computed, %ld leaves (%ld verified), deepest split %d; "
-                "%.3g box-steps/s\n",
-                res->boxes, res->leaves, res->leaves_proved, res->depth_used, res->steps_per_s);
+                "  enclosure: %ld sub-boxes computed, %ld leaves (%ld verified, %.1f %% of the box), "
+                "deepest split %d; %.3g box-steps/s\n",
+                res->boxes, res->leaves, res->leaves_proved, 100.0 * res->share_proved,
+                res->depth_used, res->steps_per_s);
         if (res->complete) {
             fprintf(f,
                     "  widths: drone %.3g .. %.3g m, package %.3g .. %.3g m (tightest .. "

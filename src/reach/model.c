@@ -70,6 +70,18 @@ int reach_model_init(ReachModel *m, const SimDef *def, const bool boxed[RP_COUNT
     }
     if (m->net) {
         m->nnet = sp->net;
+        for (int li = 0; li < sp->net->nlayers; li++) {
+            NnLayerKind kd = sp->net->layers[li].kind;
+            m->smooth_net |= kd == NN_TANH || kd == NN_SIGMOID;
+        }
+        // pieces of each input: the most with pieces^n_in <= 81
+        m->net_pieces = 1;
+        for (int per = 2; per <= 9; per++) {
+            double t = pow((double)per, (double)sp->net->n_in);
+            if (t <= 81.0) {
+                m->net_pieces = per;
+            }
+        }
         char e2[200];
         if (nn_outputs_check(sp->out, sp->nout, &m->flown, e2, sizeof e2) != 0) {
             snprintf(err, errsz, "cannot bound this wiring: %s", e2);
@@ -229,75 +241,12 @@ static void cmd_round(Dv *c) {
     c->v = iv_widen(c->v, r);
 }
 
-// the network's inputs, layers and commands over the box (values, gradients, and the bound of
-// nn_eval's own rounding); writes the commands into cmd (sp->nout)
-static void net_dv(const ReachModel *m, const Dv *z, Dv *cmd, ReachDecide *d, bool box, int ng,
-                   ReachNetWork *w) {
-    const NnSpec *sp = &m->def->nn;
-    const Reference *ref = &m->def->ref;
-    const Net *net = m->nnet;
-    Dv *x = w->a, *y = w->b;
-    double *ex = w->ea, *ey = w->eb;
-    for (int i = 0; i < sp->nin; i++) {
-        Dv s, t;
-        int sig = sp->in[i];
-        switch (sig) {
-        case NN_SIG_XREF:
-            dv_const(&s, iv_pt(ref->x), ng);
-            break;
-        case NN_SIG_ZREF:
-            dv_const(&s, iv_pt(ref->z), ng);
-            break;
-        case NN_SIG_LREF:
-            dv_const(&s, iv_pt(ref->l), ng);
-            break;
-        case NN_SIG_EX:
-        case NN_SIG_EZ:
-        case NN_SIG_EL: {
-            int st = sig == NN_SIG_EX ? ST_XQ : (sig == NN_SIG_EZ ? ST_ZQ : ST_L);
-            double r = sig == NN_SIG_EX ? ref->x : (sig == NN_SIG_EZ ? ref->z : ref->l);
-            dv_const(&t, iv_pt(r), ng);
-            dv_sub(&s, &t, &z[st], ng);
-            break;
-        }
-        case NN_SIG_SIN_TH:
-        case NN_SIG_COS_TH:
-        case NN_SIG_SIN_PHI:
-        case NN_SIG_COS_PHI: {
-            const Dv *a = &z[sig == NN_SIG_SIN_TH || sig == NN_SIG_COS_TH ? ST_TH : ST_PHI];
-            Iv sv, cv;
-            iv_sincos(a->v, &sv, &cv);
-            // the simulator's sine and cosine are within 3.5 ulp
-            sv = iv_widen(sv, 4.0 * 0x1p-52), cv = iv_widen(cv, 4.0 * 0x1p-52);
-            if (sig == NN_SIG_SIN_TH || sig == NN_SIG_SIN_PHI) {
-                dv_chain(&s, a, sv, cv, ng);
-            } else {
-                dv_chain(&s, a, cv, iv_neg(sv), ng);
-            }
-            break;
-        }
-        default: // a state
-            s = z[sig];
-            break;
-        }
-        dv_addc(&t, &s, iv_pt(-sp->in_offset[i]), ng);
-        Iv inv = iv_div(iv_pt(1.0), iv_pt(sp->in_scale[i]));
-        dv_scale(&x[i], &t, inv, ng);
-        ex[i] = 4.0 * u_unit * (iv_mag(x[i].v) + fabs(sp->in_offset[i] / sp->in_scale[i]));
-    }
-
-    // part 1's bounds of what nn_eval returns over the box of inputs
-    bool have_b = false;
-    if (box && w->bounder != NULL) {
-        for (int i = 0; i < sp->nin; i++) {
-            w->xlo[i] = x[i].v.lo - ex[i];
-            w->xhi[i] = x[i].v.hi + ex[i];
-        }
-        verify_bounds(w->bounder, w->xlo, w->xhi, w->ylo, w->yhi, NULL, NULL);
-        have_b = true;
-    }
-
-    int width = sp->nin;
+// the layers of net on x (values and gradients over ng, their rounding bounds ex) in the
+// buffers a and b: returns 0 when the outputs are in a (and ea), 1 in b
+static int net_layers(const Net *net, Dv *a, Dv *b, double *ea, double *eb, int ng) {
+    Dv *x = a, *y = b;
+    double *ex = ea, *ey = eb;
+    int in_b = 0;
     for (int li = 0; li < net->nlayers; li++) {
         const NnLayer *L = &net->layers[li];
         int no = L->n_out;
@@ -379,13 +328,149 @@ static void net_dv(const ReachModel *m, const Dv *z, Dv *cmd, ReachDecide *d, bo
         default:
             break;
         }
-        width = no;
         Dv *tx = x;
         x = y, y = tx;
         double *te = ex;
         ex = ey, ey = te;
+        in_b = !in_b;
     }
-    (void)width;
+    return in_b;
+}
+
+// the box pass of a smooth network (tanh, logistic): the gradient over pieces of the inputs'
+// box. Interval arithmetic gives the network's derivatives over a box a width that grows with
+// the box and with every layer's sums; over PIECES^n_in pieces, each a fraction of the box,
+// the hull of the pieces' derivatives is that much tighter. The outputs over z then follow by
+// the chain rule through the inputs' own gradients. Into w->a (values, gradients over ng) and
+// w->ea (the rounding bound: the largest over the pieces, each bounding its own inputs).
+static void net_pieces(const ReachModel *m, Dv *x, double *ex, int ng, ReachNetWork *w) {
+    const Net *net = m->nnet;
+    int nin = net->n_in, nout = net->n_out;
+    int per = m->net_pieces;
+    long total = 1;
+    for (int i = 0; i < nin; i++) {
+        total *= per;
+    }
+    Iv xv[NN_IO_MAX];
+    Dv xg[NN_IO_MAX];
+    double xe[NN_IO_MAX];
+    for (int i = 0; i < nin; i++) {
+        xv[i] = x[i].v;
+        xg[i] = x[i];
+        xe[i] = ex[i];
+    }
+    Iv yv[NN_IO_MAX], yg[NN_IO_MAX][NN_IO_MAX];
+    double ye[NN_IO_MAX] = {0};
+    for (long pc = 0; pc < total; pc++) {
+        long rest = pc;
+        for (int i = 0; i < nin; i++) {
+            int k = (int)(rest % per);
+            rest /= per;
+            double lo = xv[i].lo, hi = xv[i].hi, wd = (hi - lo) / per;
+            Iv piece = {k == 0 ? lo : iv_down(lo + wd * k), k == per - 1 ? hi : iv_up(lo + wd * (k + 1))};
+            piece = iv_meet(piece, xv[i]);
+            dv_var(&w->a[i], piece, i, nin);
+            w->ea[i] = xe[i];
+        }
+        int out = net_layers(net, w->a, w->b, w->ea, w->eb, nin);
+        const Dv *y = out ? w->b : w->a;
+        const double *e = out ? w->eb : w->ea;
+        for (int j = 0; j < nout; j++) {
+            yv[j] = pc == 0 ? y[j].v : iv_hull(yv[j], y[j].v);
+            for (int i = 0; i < nin; i++) {
+                yg[j][i] = pc == 0 ? y[j].g[i] : iv_hull(yg[j][i], y[j].g[i]);
+            }
+            ye[j] = e[j] > ye[j] ? e[j] : ye[j];
+        }
+    }
+    for (int j = 0; j < nout; j++) {
+        Dv r;
+        dv_const(&r, yv[j], ng);
+        for (int i = 0; i < nin; i++) {
+            for (int q = 0; q < ng; q++) {
+                r.g[q] = iv_add(r.g[q], iv_mul(yg[j][i], xg[i].g[q]));
+            }
+        }
+        w->a[j] = r;
+        w->ea[j] = ye[j];
+    }
+}
+
+// the network's inputs, layers and commands over the box (values, gradients, and the bound of
+// nn_eval's own rounding); writes the commands into cmd (sp->nout)
+static void net_dv(const ReachModel *m, const Dv *z, Dv *cmd, ReachDecide *d, bool box, int ng,
+                   ReachNetWork *w) {
+    const NnSpec *sp = &m->def->nn;
+    const Reference *ref = &m->def->ref;
+    const Net *net = m->nnet;
+    Dv *x = w->a;
+    double *ex = w->ea;
+    for (int i = 0; i < sp->nin; i++) {
+        Dv s, t;
+        int sig = sp->in[i];
+        switch (sig) {
+        case NN_SIG_XREF:
+            dv_const(&s, iv_pt(ref->x), ng);
+            break;
+        case NN_SIG_ZREF:
+            dv_const(&s, iv_pt(ref->z), ng);
+            break;
+        case NN_SIG_LREF:
+            dv_const(&s, iv_pt(ref->l), ng);
+            break;
+        case NN_SIG_EX:
+        case NN_SIG_EZ:
+        case NN_SIG_EL: {
+            int st = sig == NN_SIG_EX ? ST_XQ : (sig == NN_SIG_EZ ? ST_ZQ : ST_L);
+            double r = sig == NN_SIG_EX ? ref->x : (sig == NN_SIG_EZ ? ref->z : ref->l);
+            dv_const(&t, iv_pt(r), ng);
+            dv_sub(&s, &t, &z[st], ng);
+            break;
+        }
+        case NN_SIG_SIN_TH:
+        case NN_SIG_COS_TH:
+        case NN_SIG_SIN_PHI:
+        case NN_SIG_COS_PHI: {
+            const Dv *a = &z[sig == NN_SIG_SIN_TH || sig == NN_SIG_COS_TH ? ST_TH : ST_PHI];
+            Iv sv, cv;
+            iv_sincos(a->v, &sv, &cv);
+            // the simulator's sine and cosine are within 3.5 ulp
+            sv = iv_widen(sv, 4.0 * 0x1p-52), cv = iv_widen(cv, 4.0 * 0x1p-52);
+            if (sig == NN_SIG_SIN_TH || sig == NN_SIG_SIN_PHI) {
+                dv_chain(&s, a, sv, cv, ng);
+            } else {
+                dv_chain(&s, a, cv, iv_neg(sv), ng);
+            }
+            break;
+        }
+        default: // a state
+            s = z[sig];
+            break;
+        }
+        dv_addc(&t, &s, iv_pt(-sp->in_offset[i]), ng);
+        Iv inv = iv_div(iv_pt(1.0), iv_pt(sp->in_scale[i]));
+        dv_scale(&x[i], &t, inv, ng);
+        ex[i] = 4.0 * u_unit * (iv_mag(x[i].v) + fabs(sp->in_offset[i] / sp->in_scale[i]));
+    }
+
+    // part 1's bounds of what nn_eval returns over the box of inputs
+    bool have_b = false;
+    if (box && w->bounder != NULL) {
+        for (int i = 0; i < sp->nin; i++) {
+            w->xlo[i] = x[i].v.lo - ex[i];
+            w->xhi[i] = x[i].v.hi + ex[i];
+        }
+        verify_bounds(w->bounder, w->xlo, w->xhi, w->ylo, w->yhi, NULL, NULL);
+        have_b = true;
+    }
+
+    if (box && m->smooth_net) {
+        net_pieces(m, x, ex, ng, w);
+    } else {
+        int out = net_layers(net, w->a, w->b, w->ea, w->eb, ng);
+        x = out ? w->b : w->a;
+        ex = out ? w->eb : w->ea;
+    }
     for (int j = 0; j < sp->nout; j++) {
         Dv c;
         if (have_b) {

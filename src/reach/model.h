@@ -30,6 +30,8 @@ typedef struct {
     unsigned flown;       // loops the cascade flies under the network (bit 1 << Loop)
     bool net;             // a network flies (controller.type nn)
     const Net *nnet;
+    bool smooth_net;      // its layers curve (tanh, logistic): the box pass takes pieces
+    int net_pieces;       // pieces of each input's range then
 } ReachModel;
 
 // what the box pass of an update decided, for the point pass to follow: the branches of the

@@ -180,6 +180,7 @@ typedef struct {
 
 typedef struct {
     double margin[REACH_RULE_COUNT], t_margin[REACH_RULE_COUNT];
+    double t_cross[REACH_RULE_COUNT], m_cross[REACH_RULE_COUNT];
     bool complete;
     double t_why;
     char why[200];
@@ -239,6 +240,8 @@ static long box_run(const Ctx *cx, const BoxItem *bi, Work *w, BoxOut *out, bool
     for (int r = 0; r < REACH_RULE_COUNT; r++) {
         out->margin[r] = INFINITY;
         out->t_margin[r] = 0.0;
+        out->t_cross[r] = INFINITY;
+        out->m_cross[r] = INFINITY;
     }
     out->complete = false;
     out->why[0] = '\0';
@@ -309,6 +312,10 @@ static long box_run(const Ctx *cx, const BoxItem *bi, Work *w, BoxOut *out, bool
                     out->t_margin[r] = t;
                 }
             }
+            if (!(mg[r] > 0.0) && out->t_cross[r] == INFINITY) {
+                out->t_cross[r] = t;
+                out->m_cross[r] = isnan(mg[r]) ? -INFINITY : mg[r];
+            }
             broken |= (pr->rules >> r & 1u) && !(out->margin[r] > 0.0);
         }
         if (p->ground &&
@@ -355,9 +362,15 @@ static long box_run(const Ctx *cx, const BoxItem *bi, Work *w, BoxOut *out, bool
 
 // --- the split search on threads ----------------------------------------------------------
 
-static void merge_leaf(Ctx *cx, const BoxOut *o, const Work *w, long steps) {
+static void merge_leaf(Ctx *cx, const BoxItem *bx, const BoxOut *o, const Work *w, long steps) {
     ReachResult *res = cx->res;
     res->leaves++;
+    for (int r = 0; r < REACH_RULE_COUNT; r++) {
+        if (o->t_cross[r] < res->t_cross[r]) {
+            res->t_cross[r] = o->t_cross[r];
+            res->m_cross[r] = o->m_cross[r];
+        }
+    }
     bool clean = o->complete && o->why[0] == '\0';
     bool all = clean;
     for (int r = 0; r < REACH_RULE_COUNT; r++) {
@@ -371,6 +384,14 @@ static void merge_leaf(Ctx *cx, const BoxOut *o, const Work *w, long steps) {
         }
     }
     res->leaves_proved += all;
+    if (all) {
+        double v = 1.0;
+        for (int q = 0; q < cx->pr->box.n; q++) {
+            double whole = cx->pr->box.hi[q] - cx->pr->box.lo[q];
+            v *= whole > 0.0 ? (bx->hi[q] - bx->lo[q]) / whole : 1.0;
+        }
+        res->share_proved += v;
+    }
     if (o->why[0] != '\0' && (res->why[0] == '\0' || o->t_why < cx->t_why)) {
         cx->t_why = o->t_why;
         snprintf(res->why, sizeof res->why, "%s", o->why);
@@ -449,7 +470,7 @@ static void *worker(void *arg) {
         cx->box_steps += steps;
         cx->res->depth_used = b.depth > cx->res->depth_used ? b.depth : cx->res->depth_used;
         if (ok || last) {
-            merge_leaf(cx, &o, w, steps);
+            merge_leaf(cx, &b, &o, w, steps);
         } else {
             // halve the side widest against the whole box
             int best = 0;
@@ -520,6 +541,8 @@ int reach_run(const ReachProblem *pr, ReachResult *res, char *err, size_t errsz)
     for (int r = 0; r < REACH_RULE_COUNT; r++) {
         res->proved[r] = true;
         res->margin[r] = INFINITY;
+        res->t_cross[r] = INFINITY;
+        res->m_cross[r] = INFINITY;
     }
     res->complete = true;
     pthread_mutex_init(&cx->mu, NULL);

@@ -91,6 +91,11 @@ typedef struct {
     double margin[REACH_RULE_COUNT]; // the least margin of the enclosure (negative: the bound
                                      // crosses the limit), in the rule's unit
     double t_margin[REACH_RULE_COUNT];
+    // where the rule was not proved: the first time a leaf's bound crossed the limit, and
+    // the margin then (how far the bound was past it); INFINITY where it never did
+    double t_cross[REACH_RULE_COUNT];
+    double m_cross[REACH_RULE_COUNT];
+    double share_proved; // the share of the box (by volume) whose leaves proved every rule
     long boxes;        // sub-boxes computed
     long leaves;       // sub-boxes that ended (proved, or at the deepest split)
     long leaves_proved;
