@@ -41,7 +41,8 @@ posix='dirent.h fcntl.h langinfo.h spawn.h strings.h unistd.h sys/stat.h sys/typ
 #   verify: the core's network wiring (nnctrl.h, for the vocabularies and the normalisation)
 #         and nn/net.h (it bounds and evaluates a Net); pthreads for its split search.
 #   reach: closed-loop reachability; ival.h/ival.c its interval arithmetic (libc and libm, and
-#         MPFI with MPFR in ival.c alone).
+#         MPFI with MPFR in ival.c alone); the core (the model it bounds, the Sim its sampled
+#         flights fly), verify/ (part 1's bounds of the network) and nn/net.h; pthreads.
 #   app: everything; it wires the config, the Sim and the viewers together.
 declare -A sees=(
     [core]='nn/net.h'
@@ -57,8 +58,8 @@ declare -A sees=(
     [api]='core/ config/ nn/'
     [assure]='core/ config/ io/ nn/'
     [verify]='core/ nn/net.h'
-    [reach]=''
-    [app]='core/ io/ config/ sim/ session/ dash/ render/ nn/ assure/ verify/'
+    [reach]='core/ verify/ nn/net.h'
+    [app]='core/ io/ config/ sim/ session/ dash/ render/ nn/ assure/ verify/ reach/'
 )
 # module: the system headers it may include beyond C11
 declare -A sys=(
@@ -73,7 +74,7 @@ declare -A sys=(
     [api]="$posix"
     [assure]="$posix nlopt.h"
     [verify]="$posix"
-    [reach]='mpfi.h mpfr.h'
+    [reach]="$posix mpfi.h mpfr.h"
     [app]="$posix"
 )
 # third-party headers that belong to one file of their module (the walls inside a module)

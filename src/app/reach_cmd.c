@@ -128,12 +128,11 @@ static int parse_box(const char *text, ReachBox *box, char *vtext, size_t vsz) {
         }
     }
     if (!ok || !isfinite(a) || !isfinite(b)) {
-        fprintf(stderr, PROG ": --box %s: expected %s=[a,b] with two finite numbers\n", text,
-                key);
+        fprintf(stderr, PROG ": --box %s: expected %s=[a,b] with two finite numbers\n", text, key);
         return 2;
     }
     if (a > b) {
-        fprintf(stderr, PROG ": --box %s: the lower end %.17g is above the upper %.17g\n", text, a,
+        fprintf(stderr, PROG ": --box %s: the lower end %.6g is above the upper %.6g\n", text, a,
                 b);
         return 2;
     }
@@ -350,8 +349,8 @@ static void report_text(FILE *f, const Report *rp) {
                     rp->cfg_path, vd->cex_path[r]);
         } else if (res != NULL && vd->v[r] == V_VERIFIED) {
             bound_text(&rp->cfg->sim, r, res->margin[r], b, sizeof b);
-            fprintf(f, "%s, margin %.4g %s at t = %.4g s\n", b, res->margin[r],
-                    reach_rules[r].unit, res->t_margin[r]);
+            fprintf(f, "%s, margin %.4g %s at t = %.4g s\n", b, res->margin[r], reach_rules[r].unit,
+                    res->t_margin[r]);
         } else if (res != NULL && res->t_cross[r] < INFINITY) {
             bound_text(&rp->cfg->sim, r, res->m_cross[r], b, sizeof b);
             fprintf(f,
@@ -367,11 +366,12 @@ static void report_text(FILE *f, const Report *rp) {
     if (res != NULL) {
         double w[4];
         widths(res, w);
-        fprintf(f,
-                "  enclosure: %ld sub-boxes computed, %ld leaves (%ld verified, %.1f %% of the box), "
-                "deepest split %d; %.3g box-steps/s\n",
-                res->boxes, res->leaves, res->leaves_proved, 100.0 * res->share_proved,
-                res->depth_used, res->steps_per_s);
+        fprintf(
+            f,
+            "  enclosure: %ld sub-boxes computed, %ld leaves (%ld verified, %.1f %% of the box), "
+            "deepest split %d; %.3g box-steps/s\n",
+            res->boxes, res->leaves, res->leaves_proved, 100.0 * res->share_proved, res->depth_used,
+            res->steps_per_s);
         if (res->complete) {
             fprintf(f,
                     "  widths: drone %.3g .. %.3g m, package %.3g .. %.3g m (tightest .. "
@@ -398,8 +398,8 @@ static void report_text(FILE *f, const Report *rp) {
 }
 
 // flights from the box that break a rule not yet judged: corners, centre and random points
-static int search(const ReachProblem *pr, unsigned open, long flights, bool corners,
-                  uint64_t seed, Verdicts *vd, char *err, size_t errsz) {
+static int search(const ReachProblem *pr, unsigned open, long flights, bool corners, uint64_t seed,
+                  Verdicts *vd, char *err, size_t errsz) {
     if (open == 0 || flights <= 0) {
         return 0;
     }
@@ -428,7 +428,7 @@ static int search(const ReachProblem *pr, unsigned open, long flights, bool corn
 int cmd_verify(int argc, char **argv) {
     char **rest = calloc((size_t)argc + 1, sizeof *rest);
     char **vargv = calloc(2 * RG_MAX + 2, sizeof *vargv);
-    char (*vtext)[BOX_TEXT_MAX] = calloc(RG_MAX, sizeof *vtext);
+    char(*vtext)[BOX_TEXT_MAX] = calloc(RG_MAX, sizeof *vtext);
     Vary *vary = calloc(VARY_MAX, sizeof *vary);
     Config *base = malloc(sizeof *base), *cfg = malloc(sizeof *cfg);
     AssureAssign *keep = malloc(sizeof *keep);
@@ -487,7 +487,7 @@ int cmd_verify(int argc, char **argv) {
     const char *horizon = NULL, *splits = NULL, *jobs = NULL, *dir = "verify", *summary = "text";
     const char *sample = NULL, *searchn = NULL, *seed = NULL;
     const CliOpt opts[] = {
-        {"--horizon", &horizon, NULL}, {"--splits", &splits, NULL}, {"--jobs", &jobs, NULL},
+        {"--horizon", &horizon, NULL}, {"--splits", &splits, NULL},   {"--jobs", &jobs, NULL},
         {"--out", &dir, NULL},         {"--summary", &summary, NULL}, {"--sample", &sample, NULL},
         {"--search", &searchn, NULL},  {"--seed", &seed, NULL},       {0},
     };
@@ -497,8 +497,8 @@ int cmd_verify(int argc, char **argv) {
         goto out;
     }
     if (pr.box.n == 0) {
-        fprintf(stderr, PROG " verify: give the box, --box KEY=[a,b] (see " PROG
-                             " verify --help)\n");
+        fprintf(stderr,
+                PROG " verify: give the box, --box KEY=[a,b] (see " PROG " verify --help)\n");
         goto out;
     }
     if (strcmp(summary, "text") != 0 && strcmp(summary, "json") != 0) {

@@ -179,4 +179,3 @@ Iv iv_recip(Iv x); // 1 / x; [-inf, inf] when x contains 0
 const char *iv_backend(void);
 // choose MPFI (on) or libm before any thread uses the functions; -1 when MPFI is not built
 int iv_use_mpfi(bool on);
-

@@ -171,8 +171,7 @@ void reach_fix_centre(PlantFix *fb, const PlantFix *fc, const Iv *X, const doubl
 // one PID loop (pid.c's pid_update) on reference ref, measurement meas and its rate: the
 // output limited to the loop's bounds, the loop's memory into zn
 static void pid_dv(const ReachModel *m, int loop, long k, const Dv *ref, const Dv *meas,
-                   const Dv *rate, const Dv *z, Dv *zn, Dv *out, ReachDecide *d, bool box,
-                   int ng) {
+                   const Dv *rate, const Dv *z, Dv *zn, Dv *out, ReachDecide *d, bool box, int ng) {
     const PidGains *g = &m->def->gains[loop];
     double dt = m->def->control_dt;
     Dv e, draw, u, t;
@@ -367,7 +366,8 @@ static void net_pieces(const ReachModel *m, Dv *x, double *ex, int ng, ReachNetW
             int k = (int)(rest % per);
             rest /= per;
             double lo = xv[i].lo, hi = xv[i].hi, wd = (hi - lo) / per;
-            Iv piece = {k == 0 ? lo : iv_down(lo + wd * k), k == per - 1 ? hi : iv_up(lo + wd * (k + 1))};
+            Iv piece = {k == 0 ? lo : iv_down(lo + wd * k),
+                        k == per - 1 ? hi : iv_up(lo + wd * (k + 1))};
             piece = iv_meet(piece, xv[i]);
             dv_var(&w->a[i], piece, i, nin);
             w->ea[i] = xe[i];

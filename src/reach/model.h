@@ -15,11 +15,11 @@
 
 // the reach state's layout: z index of each quantity, or -1 where it is not in z
 typedef struct {
-    int n;                    // entries of z
-    int par[RP_COUNT];        // parameters that range over the box
-    int iterm[LOOP_COUNT];    // integrators (loops with ki != 0)
-    int dterm[LOOP_COUNT];    // derivative filters (loops with tf > 0)
-    int hold[NN_IO_MAX];      // the network's commands held between its evaluations
+    int n;                 // entries of z
+    int par[RP_COUNT];     // parameters that range over the box
+    int iterm[LOOP_COUNT]; // integrators (loops with ki != 0)
+    int dterm[LOOP_COUNT]; // derivative filters (loops with tf > 0)
+    int hold[NN_IO_MAX];   // the network's commands held between its evaluations
 } ReachLayout;
 
 typedef struct {
@@ -30,8 +30,8 @@ typedef struct {
     unsigned flown;       // loops the cascade flies under the network (bit 1 << Loop)
     bool net;             // a network flies (controller.type nn)
     const Net *nnet;
-    bool smooth_net;      // its layers curve (tanh, logistic): the box pass takes pieces
-    int net_pieces;       // pieces of each input's range then
+    bool smooth_net; // its layers curve (tanh, logistic): the box pass takes pieces
+    int net_pieces;  // pieces of each input's range then
 } ReachModel;
 
 // what the box pass of an update decided, for the point pass to follow: the branches of the
@@ -60,9 +60,9 @@ int reach_model_init(ReachModel *m, const SimDef *def, const bool boxed[RP_COUNT
                      size_t errsz);
 
 // one controller update at update number k on z (n entries, values and gradients over ng):
-// the commands after the actuator limits into u (RU_COUNT: total thrust, torque, winch), the memory entries of zn (the
-// others are not touched). box: this is the box pass, which fills d; otherwise the point
-// pass, which follows d and adds its errors.
+// the commands after the actuator limits into u (RU_COUNT: total thrust, torque, winch), the memory
+// entries of zn (the others are not touched). box: this is the box pass, which fills d; otherwise
+// the point pass, which follows d and adds its errors.
 void reach_control(const ReachModel *m, long k, const Dv *z, Dv *u, Dv *zn, ReachDecide *d,
                    bool box, int ng, ReachNetWork *w);
 

@@ -67,7 +67,7 @@ void plant_fix(PlantFix *f) {
 
 void plant_series(const PlantFix *f, PlantSeries *ps, int K) {
     int ng = f->ng;
-    Dv (*s)[RK_MAX + 1] = ps->s;
+    Dv(*s)[RK_MAX + 1] = ps->s;
     Dv t, t2;
     for (int k = 0; k < K; k++) {
         // trig of the angles and of their difference

@@ -30,14 +30,14 @@ int reach_rule_find(const char *name) {
 }
 
 const ReachKeyInfo reach_keys[] = {
-    {"initial.x_q", REACH_KEY_STATE, ST_XQ},      {"initial.z_q", REACH_KEY_STATE, ST_ZQ},
-    {"initial.theta", REACH_KEY_STATE, ST_TH},    {"initial.xdot_q", REACH_KEY_STATE, ST_XQD},
-    {"initial.zdot_q", REACH_KEY_STATE, ST_ZQD},  {"initial.thetadot", REACH_KEY_STATE, ST_THD},
-    {"initial.l", REACH_KEY_STATE, ST_L},         {"initial.phi", REACH_KEY_STATE, ST_PHI},
-    {"initial.ldot", REACH_KEY_STATE, ST_LD},     {"initial.phidot", REACH_KEY_STATE, ST_PHID},
-    {"model.m_q", REACH_KEY_PARAM, RP_MQ},        {"model.m_p", REACH_KEY_PARAM, RP_MP},
-    {"model.I_q", REACH_KEY_PARAM, RP_IQ},        {"model.g", REACH_KEY_PARAM, RP_G},
-    {"model.d", REACH_KEY_PARAM, RP_D},           {"winch.omega", REACH_KEY_PARAM, RP_OMEGA},
+    {"initial.x_q", REACH_KEY_STATE, ST_XQ},     {"initial.z_q", REACH_KEY_STATE, ST_ZQ},
+    {"initial.theta", REACH_KEY_STATE, ST_TH},   {"initial.xdot_q", REACH_KEY_STATE, ST_XQD},
+    {"initial.zdot_q", REACH_KEY_STATE, ST_ZQD}, {"initial.thetadot", REACH_KEY_STATE, ST_THD},
+    {"initial.l", REACH_KEY_STATE, ST_L},        {"initial.phi", REACH_KEY_STATE, ST_PHI},
+    {"initial.ldot", REACH_KEY_STATE, ST_LD},    {"initial.phidot", REACH_KEY_STATE, ST_PHID},
+    {"model.m_q", REACH_KEY_PARAM, RP_MQ},       {"model.m_p", REACH_KEY_PARAM, RP_MP},
+    {"model.I_q", REACH_KEY_PARAM, RP_IQ},       {"model.g", REACH_KEY_PARAM, RP_G},
+    {"model.d", REACH_KEY_PARAM, RP_D},          {"winch.omega", REACH_KEY_PARAM, RP_OMEGA},
 };
 const int reach_key_count = (int)(sizeof reach_keys / sizeof reach_keys[0]);
 
@@ -96,8 +96,7 @@ static void dv_grow(Dv *a, const Dv *b, int ng) {
 // the flow over [0, h] from x0 (the ten states) with f's commands held: res the enclosure at
 // h (values and gradients: the Jacobian), B an enclosure over the whole step. Returns 0, or
 // -1 when no a-priori enclosure was found.
-static int flow(const PlantFix *f, const Dv *x0, double h, int K, PlantSeries *ps, Dv *res,
-                Dv *B) {
+static int flow(const PlantFix *f, const Dv *x0, double h, int K, PlantSeries *ps, Dv *res, Dv *B) {
     int ng = f->ng;
     Iv H = iv_mk(0.0, h);
     Dv t, F[ST_COUNT];
@@ -318,8 +317,7 @@ static long box_run(const Ctx *cx, const BoxItem *bi, Work *w, BoxOut *out, bool
             }
             broken |= (pr->rules >> r & 1u) && !(out->margin[r] > 0.0);
         }
-        if (p->ground &&
-            (row->zq.lo - p->gear <= p->ground_z || row->zp.lo <= p->ground_z)) {
+        if (p->ground && (row->zq.lo - p->gear <= p->ground_z || row->zp.lo <= p->ground_z)) {
             box_why(out, t, "the enclosure reaches the ground, outside the model");
             break;
         }

@@ -26,7 +26,7 @@
 #include "model.h"
 #include "rset.h"
 
-#define REACH_ORDER 6
+#define REACH_ORDER   6
 #define REACH_ORDER_J 4
 
 // the rules judged over a flight: the safety rules that can apply without a ground, and taut
@@ -41,9 +41,9 @@ typedef enum {
 } ReachRule;
 
 typedef struct {
-    const char *name;  // as --rule spells it
-    int safety;        // its SafetyRule, or -1 (taut: Q > 0)
-    const char *unit;  // of its margin
+    const char *name; // as --rule spells it
+    int safety;       // its SafetyRule, or -1 (taut: Q > 0)
+    const char *unit; // of its margin
 } ReachRuleInfo;
 
 extern const ReachRuleInfo reach_rules[REACH_RULE_COUNT];
@@ -80,10 +80,10 @@ typedef struct {
 typedef struct {
     const SimDef *def; // finished; the box's entries are replaced by their ranges
     ReachBox box;
-    double horizon;    // [s]
-    unsigned rules;    // 1 << ReachRule: the rules to judge
-    int depth;         // the most times a box side may be halved on the way to a sub-box
-    int jobs;          // threads
+    double horizon; // [s]
+    unsigned rules; // 1 << ReachRule: the rules to judge
+    int depth;      // the most times a box side may be halved on the way to a sub-box
+    int jobs;       // threads
 } ReachProblem;
 
 typedef struct {
@@ -96,15 +96,15 @@ typedef struct {
     double t_cross[REACH_RULE_COUNT];
     double m_cross[REACH_RULE_COUNT];
     double share_proved; // the share of the box (by volume) whose leaves proved every rule
-    long boxes;        // sub-boxes computed
-    long leaves;       // sub-boxes that ended (proved, or at the deepest split)
+    long boxes;          // sub-boxes computed
+    long leaves;         // sub-boxes that ended (proved, or at the deepest split)
     long leaves_proved;
-    int depth_used;    // the deepest split reached
-    char why[200];     // the model stopped holding somewhere ("" when not): ground, rope limit,
-                       // an enclosure lost
-    long nrows;        // the horizon's control periods
-    ReachRow *rows;    // the enclosure over time (hull over the leaves), nrows of them; only
-                       // complete when every leaf ran to the horizon (complete)
+    int depth_used; // the deepest split reached
+    char why[200];  // the model stopped holding somewhere ("" when not): ground, rope limit,
+                    // an enclosure lost
+    long nrows;     // the horizon's control periods
+    ReachRow *rows; // the enclosure over time (hull over the leaves), nrows of them; only
+                    // complete when every leaf ran to the horizon (complete)
     bool complete;
     double steps_per_s; // box-steps a second, for the record
 } ReachResult;

@@ -94,7 +94,7 @@ static int fly(SCtx *c, Sim *sim, SimDef *def, const double *x, ReachSampled *lo
                 const char *name;
                 Iv in;
                 double v;
-            } q[] = {{"x_q", rw->xq, st->s[ST_XQ]}, {"z_q", rw->zq, st->s[ST_ZQ]},
+            } q[] = {{"x_q", rw->xq, st->s[ST_XQ]},   {"z_q", rw->zq, st->s[ST_ZQ]},
                      {"phi", rw->phi, st->s[ST_PHI]}, {"x_p", rw->xp, pp[0]},
                      {"z_p", rw->zp, pp[1]},          {"Q", rw->q, sim->q}};
             for (size_t j = 0; j < sizeof q / sizeof q[0] && !out; j++) {

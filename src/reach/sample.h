@@ -9,10 +9,10 @@
 #include "reach.h"
 
 typedef struct {
-    long flights;   // flown
-    bool corners;   // the first points are the box's corners and its centre
-    uint64_t seed;  // the random points' (point i from seed and i alone)
-    int jobs;       // threads
+    long flights;         // flown
+    bool corners;         // the first points are the box's corners and its centre
+    uint64_t seed;        // the random points' (point i from seed and i alone)
+    int jobs;             // threads
     const ReachRow *rows; // the enclosure to check each step against (NULL: none)
     long nrows;
 } ReachSampling;

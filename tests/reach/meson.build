@@ -27,3 +27,21 @@ if have_mpfi
   test('ival_libm', test_ival_libm, suite: 'reach', timeout: 120)
   benchmark('ival_libm_bench', test_ival_libm, args: ['bench'], suite: 'reach')
 endif
+
+# quadtether verify on the three cases (controllers/reach_*.yaml) at reduced horizons: the
+# enclosure against 1,000 simulated flights, case C falsified and replayed, the files, bad
+# input; the threads' part also in suite threads
+if have_nn
+  test('reach_verify', find_program('test_reach_cli.sh'),
+    args: [quadtether.full_path(), meson.project_source_root()],
+    depends: quadtether,
+    suite: 'reach',
+    timeout: 600,
+  )
+  test('reach_verify_threads', find_program('test_reach_cli.sh'),
+    args: [quadtether.full_path(), meson.project_source_root(), 'threads'],
+    depends: quadtether,
+    suite: ['reach', 'threads'],
+    timeout: 600,
+  )
+endif
