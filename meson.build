@@ -62,6 +62,7 @@ app_deps += io_dep
 app_deps += session_dep
 app_deps += assure_dep
 app_deps += verify_dep
+app_deps += reach_dep
 if have_nlopt
   app_src += files('src/app/falsify_cmd.c')
   app_args += '-DQT_HAVE_NLOPT=1'
