@@ -573,7 +573,9 @@ int cmd_verify(int argc, char **argv) {
         bool boxed[RP_COUNT] = {false};
         for (int q = 0; q < pr.box.n; q++) {
             const ReachKeyInfo *ki = &reach_keys[pr.box.key[q]];
-            boxed[ki->index] |= ki->kind == REACH_KEY_PARAM;
+            if (ki->kind == REACH_KEY_PARAM) {
+                boxed[ki->index] = true;
+            }
         }
         if (reach_model_init(&m, pr.def, boxed, err, sizeof err) != 0) {
             fprintf(stderr, PROG " verify: %s\n", err);

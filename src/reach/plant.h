@@ -55,3 +55,9 @@ void plant_series(const PlantFix *f, PlantSeries *ps, int K);
 
 // the tension over the state box s with the commands and parameters of f (values only)
 Iv plant_tension(const PlantFix *f, const Iv *s);
+
+// the flow over [0, h] from x0 (the ten states, values and gradients over f->ng) with f's
+// commands held: res the enclosure at h (order K; the gradients are the Jacobian of the flow),
+// B an enclosure of the whole step (the a-priori enclosure, by Picard iteration). ps is
+// working memory. Returns 0, or -1 when no a-priori enclosure was found.
+int plant_flow(const PlantFix *f, const Dv *x0, double h, int K, PlantSeries *ps, Dv *res, Dv *B);

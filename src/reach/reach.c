@@ -52,113 +52,6 @@ int reach_key_find(const char *key) {
 
 // --- one step's flow ----------------------------------------------------------------------
 
-// the guess of a slope over the step: x outward by a tenth of its radius, a thousandth of its
-// magnitude and a hair
-static Iv inflate(Iv x) {
-    return iv_widen(x, 0.1 * iv_rad(x) + 1e-3 * iv_mag(x) + 1e-12);
-}
-
-// x grown to hold y, with room: twice the excess, a tenth of the radius and a hair
-static Iv grow(Iv x, Iv y) {
-    if (iv_sub_set(y, x)) {
-        return x;
-    }
-    double ex = fmax(x.lo - y.lo, y.hi - x.hi);
-    return iv_widen(iv_hull(x, y), 2.0 * ex + 0.1 * iv_rad(x) + 1e-12);
-}
-
-static bool dv_inside(const Dv *a, const Dv *b, int ng) {
-    if (!iv_sub_set(a->v, b->v)) {
-        return false;
-    }
-    for (int j = 0; j < ng; j++) {
-        if (!iv_sub_set(a->g[j], b->g[j])) {
-            return false;
-        }
-    }
-    return true;
-}
-
-static void dv_inflate(Dv *a, int ng) {
-    a->v = inflate(a->v);
-    for (int j = 0; j < ng; j++) {
-        a->g[j] = inflate(a->g[j]);
-    }
-}
-
-static void dv_grow(Dv *a, const Dv *b, int ng) {
-    a->v = grow(a->v, b->v);
-    for (int j = 0; j < ng; j++) {
-        a->g[j] = grow(a->g[j], b->g[j]);
-    }
-}
-
-// the flow over [0, h] from x0 (the ten states) with f's commands held: res the enclosure at
-// h (values and gradients: the Jacobian), B an enclosure over the whole step. Returns 0, or
-// -1 when no a-priori enclosure was found.
-static int flow(const PlantFix *f, const Dv *x0, double h, int K, PlantSeries *ps, Dv *res, Dv *B) {
-    int ng = f->ng;
-    Iv H = iv_mk(0.0, h);
-    Dv t, F[ST_COUNT];
-    // the a-priori enclosure: slopes F with f(x0 + [0, h] F) inside F, so that the solution
-    // stays in B = x0 + [0, h] f(B) over the whole step (Picard)
-    for (int i = 0; i < ST_COUNT; i++) {
-        ps->s[i][0] = x0[i];
-    }
-    plant_series(f, ps, 1);
-    for (int i = 0; i < ST_COUNT; i++) {
-        F[i] = ps->s[i][1];
-        dv_inflate(&F[i], ng);
-    }
-    bool ok = false;
-    for (int it = 0; it < 16 && !ok; it++) {
-        for (int i = 0; i < ST_COUNT; i++) {
-            dv_scale(&t, &F[i], H, ng);
-            dv_add(&ps->s[i][0], &x0[i], &t, ng);
-        }
-        plant_series(f, ps, 1);
-        ok = true;
-        for (int i = 0; i < ST_COUNT; i++) {
-            ok &= dv_inside(&ps->s[i][1], &F[i], ng);
-        }
-        for (int i = 0; i < ST_COUNT; i++) {
-            if (ok) {
-                dv_scale(&t, &ps->s[i][1], H, ng);
-                dv_add(&B[i], &x0[i], &t, ng);
-            } else {
-                dv_grow(&F[i], &ps->s[i][1], ng);
-            }
-        }
-    }
-    if (!ok) {
-        return -1;
-    }
-    // the remainder: coefficient K over the step's enclosure
-    Dv rem[ST_COUNT];
-    for (int i = 0; i < ST_COUNT; i++) {
-        ps->s[i][0] = B[i];
-    }
-    plant_series(f, ps, K);
-    for (int i = 0; i < ST_COUNT; i++) {
-        rem[i] = ps->s[i][K];
-    }
-    for (int i = 0; i < ST_COUNT; i++) {
-        ps->s[i][0] = x0[i];
-    }
-    plant_series(f, ps, K - 1);
-    Iv hp = iv_pt(h);
-    for (int i = 0; i < ST_COUNT; i++) {
-        // Horner: (((rem h + s_{K-1}) h + s_{K-2}) h ... ) h + s_0
-        Dv acc = rem[i];
-        for (int k = K - 1; k >= 0; k--) {
-            dv_scale(&acc, &acc, hp, ng);
-            dv_add(&acc, &acc, &ps->s[i][k], ng);
-        }
-        res[i] = acc;
-    }
-    return 0;
-}
-
 // --- one box ------------------------------------------------------------------------------
 
 typedef struct {
@@ -271,8 +164,8 @@ static long box_run(const Ctx *cx, const BoxItem *bi, Work *w, BoxOut *out, bool
         reach_fix(m, w->z, w->u, n, &fb);
         reach_fix(m, w->zc, w->uc, 0, &fc);
         reach_fix_centre(&fb, &fc, X, S.c, n);
-        if (flow(&fb, w->z, h, REACH_ORDER_J, &w->ps, w->res, w->B) != 0 ||
-            flow(&fc, w->zc, h, REACH_ORDER, &w->ps, w->resc, w->Bc) != 0) {
+        if (plant_flow(&fb, w->z, h, REACH_ORDER_J, &w->ps, w->res, w->B) != 0 ||
+            plant_flow(&fc, w->zc, h, REACH_ORDER, &w->ps, w->resc, w->Bc) != 0) {
             box_why(out, t, "no enclosure of a step was found (the flow is too fast for it)");
             break;
         }

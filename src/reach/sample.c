@@ -60,7 +60,7 @@ static int fly(SCtx *c, Sim *sim, SimDef *def, const double *x, ReachSampled *lo
     }
     def->duration = pr->horizon + 1.0;
     if (sim_init(sim, def) != 0) {
-        snprintf(c->err, sizeof c->err, "a flight cannot be set up: %s", sim->reason);
+        snprintf(c->err, sizeof c->err, "a flight cannot be set up: %.160s", sim->reason);
         return -1;
     }
     long n = (long)floor(pr->horizon / def->control_dt + 0.5);
@@ -118,7 +118,7 @@ static int fly(SCtx *c, Sim *sim, SimDef *def, const double *x, ReachSampled *lo
         if (sim_step(sim) != SIM_OK) {
             loc->failed++;
             if (loc->failed == 1) {
-                snprintf(loc->fail_reason, sizeof loc->fail_reason, "%s", sim->reason);
+                snprintf(loc->fail_reason, sizeof loc->fail_reason, "%.190s", sim->reason);
             }
             break;
         }

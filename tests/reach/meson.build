@@ -28,6 +28,14 @@ if have_mpfi
   benchmark('ival_libm_bench', test_ival_libm, args: ['bench'], suite: 'reach')
 endif
 
+# the engine's step against the core's model (dynamics.c): the series, one step's enclosures
+# and Jacobian against a fine RK4 flow, the set's map against sampled points
+test_reach = executable('test_reach', 'test_reach.c',
+  include_directories: [inc, include_directories('..')],
+  dependencies: [reach_dep],
+)
+test('reach_step', test_reach, suite: 'reach', timeout: 120)
+
 # quadtether verify on the three cases (controllers/reach_*.yaml) at reduced horizons: the
 # enclosure against 1,000 simulated flights, case C falsified and replayed, the files, bad
 # input; the threads' part also in suite threads
