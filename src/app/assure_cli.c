@@ -7,6 +7,8 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "io/outfile.h"
+
 int assure_cli_vary(int argc, char **argv, bool sampled, Vary *vary, int *nvary, char **rest,
                     int *nrest) {
     *nvary = 0;
@@ -139,4 +141,29 @@ int assure_cli_mkdir(const char *dir) {
         return 1;
     }
     return 0;
+}
+
+int assure_cli_write_point(const Config *base, const Vary *vary, int nvary, const double *values,
+                           const char *path, char *err, size_t errsz) {
+    Config *cfg = malloc(sizeof *cfg);
+    AssureAssign *keep = malloc(sizeof *keep);
+    char *text = NULL;
+    size_t len = 0;
+    int rc = -1;
+    IoOut o = {0};
+    if (cfg == NULL || keep == NULL) {
+        snprintf(err, errsz, "out of memory");
+    } else {
+        rc = assure_config(base, vary, nvary, values, base->sim.seed, cfg, keep, err, errsz);
+        rc = rc ? rc : cfg_effective_text(cfg, &text, &len, err, errsz);
+        cfg_fini(cfg);
+        if (rc == 0 && (rc = io_out_open(&o, path, 0, err, errsz)) == 0) {
+            fwrite(text, 1, len, o.f);
+            rc = io_out_commit(&o, err, errsz);
+        }
+    }
+    free(text);
+    free(keep);
+    free(cfg);
+    return rc;
 }

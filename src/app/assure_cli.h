@@ -24,3 +24,9 @@ int assure_cli_base(const CliCommon *c, Vary *vary, int *nvary, bool from_config
 
 // make folder dir (and no parents) unless it is there; prints and returns 1 on failure
 int assure_cli_mkdir(const char *dir);
+
+// the flight at values (one per vary) laid over base, as its effective config, into path
+// (whole or not at all): the counterexample overlay falsify and verify write, which run,
+// render and live replay. Returns 0, or -1 with one line in err.
+int assure_cli_write_point(const Config *base, const Vary *vary, int nvary, const double *values,
+                           const char *path, char *err, size_t errsz);

@@ -182,27 +182,7 @@ int cmd_falsify(int argc, char **argv) {
     snprintf(path, sizeof path, "%s/counterexample.yaml", dir);
     rc = 0;
     if (res.found) {
-        Config *cfg = malloc(sizeof *cfg);
-        AssureAssign *keep = malloc(sizeof *keep);
-        size_t len = 0;
-        int wr = cfg && keep ? 0 : -1;
-        if (wr == 0) {
-            wr =
-                assure_config(base, vary, nvary, res.x, base->sim.seed, cfg, keep, err, sizeof err);
-            wr = wr ? wr : cfg_effective_text(cfg, &text, &len, err, sizeof err);
-            cfg_fini(cfg);
-        } else {
-            snprintf(err, sizeof err, "out of memory");
-        }
-        free(keep);
-        free(cfg);
-        if (wr == 0 && io_out_open(&cex, path, 0, err, sizeof err) == 0) {
-            fwrite(text, 1, len, cex.f);
-            wr = io_out_commit(&cex, err, sizeof err);
-        } else {
-            wr = -1;
-        }
-        if (wr != 0) {
+        if (assure_cli_write_point(base, vary, nvary, res.x, path, err, sizeof err) != 0) {
             fprintf(stderr, PROG ": %s\n", err);
             rc = 1;
             goto out;

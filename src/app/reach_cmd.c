@@ -176,32 +176,6 @@ static int write_rows(const char *path, const ReachResult *r, char *err, size_t 
     return io_out_commit(&o, err, errsz);
 }
 
-// the counterexample of rule r as its effective config
-static int write_cex(const Config *base, const Vary *vary, int nvary, const double *x,
-                     const char *path, char *err, size_t errsz) {
-    Config *cfg = malloc(sizeof *cfg);
-    AssureAssign *keep = malloc(sizeof *keep);
-    char *text = NULL;
-    size_t len = 0;
-    int rc = -1;
-    IoOut o = {0};
-    if (cfg == NULL || keep == NULL) {
-        snprintf(err, errsz, "out of memory");
-    } else {
-        rc = assure_config(base, vary, nvary, x, base->sim.seed, cfg, keep, err, errsz);
-        rc = rc ? rc : cfg_effective_text(cfg, &text, &len, err, errsz);
-        cfg_fini(cfg);
-        if (rc == 0 && (rc = io_out_open(&o, path, 0, err, errsz)) == 0) {
-            fwrite(text, 1, len, o.f);
-            rc = io_out_commit(&o, err, errsz);
-        }
-    }
-    free(text);
-    free(keep);
-    free(cfg);
-    return rc;
-}
-
 // a rule's bound in words: what the enclosure keeps the rule's quantity within
 static void bound_text(const SimDef *def, int r, double margin, char *buf, size_t n) {
     const SafetyLimits *l = &def->safety;
@@ -644,7 +618,7 @@ int cmd_verify(int argc, char **argv) {
         snprintf(path, sizeof path, "%s/counterexample_%s.yaml", dir, reach_rules[r].name);
         if (vd->v[r] == V_FALSIFIED) {
             snprintf(vd->cex_path[r], sizeof vd->cex_path[r], "%s", path);
-            if (write_cex(base, vary, nvary, vd->cex[r], path, err, sizeof err) != 0) {
+            if (assure_cli_write_point(base, vary, nvary, vd->cex[r], path, err, sizeof err) != 0) {
                 fprintf(stderr, PROG ": %s\n", err);
                 goto out;
             }
