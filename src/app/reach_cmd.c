@@ -332,7 +332,7 @@ static void report_text(FILE *f, const Report *rp) {
                     "limit: %s, %.4g %s past it\n",
                     res->t_cross[r], b, -res->m_cross[r], reach_rules[r].unit);
         } else if (res != NULL) {
-            fprintf(f, "the enclosure was lost before the rule was judged everywhere\n");
+            fprintf(f, "not proved: the model stops holding before the horizon (below)\n");
         } else {
             fputs("\n", f);
         }
