@@ -49,6 +49,7 @@ GAINS = [-0.25, 0.375, -1.0, -0.5]  # the teacher's weights on [e_x, xdot_q, phi
 TILT = 0.375                        # its tilt limit [rad]
 HIDDEN = 32
 SEED = 20261220
+DECAY = 0.0  # the weight decay of the shipped network (see --decay)
 
 
 def teacher(s):
@@ -71,7 +72,13 @@ def mlp():
         torch.nn.Linear(HIDDEN, 1)).double()
 
 
-def fit(net, X, Y, epochs=60, lr=3e-3, batch=256, lbfgs_steps=3000):
+def penalty(net, decay):
+    """decay times the squared weights (not the biases): small weights keep the network near
+    the linear part of its tanh units, which is what a verifier's bounds need"""
+    return decay * sum(torch.sum(m.weight ** 2) for m in net if isinstance(m, torch.nn.Linear))
+
+
+def fit(net, X, Y, epochs=60, lr=3e-3, batch=256, lbfgs_steps=3000, decay=0.0):
     X, Y = torch.from_numpy(X), torch.from_numpy(Y)
     opt = torch.optim.Adam(net.parameters(), lr=lr)
     n = len(X)
@@ -81,7 +88,7 @@ def fit(net, X, Y, epochs=60, lr=3e-3, batch=256, lbfgs_steps=3000):
         perm = torch.randperm(n)
         for i in range(0, n, batch):
             idx = perm[i:i + batch]
-            loss = torch.mean((net(X[idx]) - Y[idx]) ** 2)
+            loss = torch.mean((net(X[idx]) - Y[idx]) ** 2) + penalty(net, decay)
             opt.zero_grad()
             loss.backward()
             opt.step()
@@ -91,7 +98,7 @@ def fit(net, X, Y, epochs=60, lr=3e-3, batch=256, lbfgs_steps=3000):
 
     def closure():
         opt.zero_grad()
-        loss = torch.mean((net(X) - Y) ** 2)
+        loss = torch.mean((net(X) - Y) ** 2) + penalty(net, decay)
         loss.backward()
         return loss
 
@@ -138,6 +145,9 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--out", default=os.path.join(SRC, "controllers", "reach_b.onnx"))
     ap.add_argument("--no-fly", action="store_true", help="do not fly the corner flights")
+    ap.add_argument("--decay", type=float, default=DECAY,
+                    help="weight decay: this times the sum of the squared weights is added to "
+                         "the loss (default %(default)g)")
     a = ap.parse_args()
     t0, c0 = time.time(), time.process_time()
     torch.set_num_threads(1)
@@ -146,7 +156,7 @@ def main():
     X, Y = samples(np.random.default_rng(SEED), 16384)
     Xh, Yh = samples(np.random.default_rng(SEED + 1), 65536)
     net = mlp()
-    loss = fit(net, X, Y)
+    loss = fit(net, X, Y, decay=a.decay)
     with torch.no_grad():  # the hover is an equilibrium: theta_ref(0) = 0
         net[-1].bias -= net(torch.zeros(1, len(INPUTS), dtype=torch.float64))[0]
     err = predict(net, Xh) - Yh

@@ -530,7 +530,8 @@ void reach_control(const ReachModel *m, long k, const Dv *z, Dv *u, Dv *zn, Reac
     bool rotors = has & CASCADE_ROTORS;
     bool torque = rotors || (has & CASCADE_TAU);
     bool sat = false, act;
-    Dv theta_ref, ttot, tau, ul, t, t2, r;
+    // (zeroed: the branches below set each one the wiring uses)
+    Dv theta_ref = {0}, ttot = {0}, tau = {0}, ul = {0}, t, t2, r;
 
     // outer position loop and swing damping, both as a tilt toward +x
     if (has & CASCADE_THETA_REF) {
