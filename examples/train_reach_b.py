@@ -49,7 +49,8 @@ GAINS = [-0.25, 0.375, -1.0, -0.5]  # the teacher's weights on [e_x, xdot_q, phi
 TILT = 0.375                        # its tilt limit [rad]
 HIDDEN = 32
 SEED = 20261220
-DECAY = 0.0  # the weight decay of the shipped network (see --decay)
+DECAY = 1e-3  # the weight decay of the shipped network (see --decay): small weights for the
+#                verifier; 1e-4 fits 1.4x closer but leaves the box unverifiable at depth 8
 
 
 def teacher(s):
