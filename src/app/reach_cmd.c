@@ -33,7 +33,7 @@ static const char verify_usage[] =
     "                    initial.l, initial.phi, initial.ldot, initial.phidot, model.m_q,\n"
     "                    model.m_p, model.I_q, model.g, model.d, winch.omega\n"
     "  --horizon T       seconds (default sim.duration)\n"
-    "  --rule NAME       swing_limit, tension_low, overload, tilt_limit, saturation, taut\n"
+    "  --rule NAME       swing_limit, tension_low, overload, tilt_limit, saturation_long, taut\n"
     "                    (Q > 0 throughout); repeatable; default all of them\n"
     "  --splits N        the most times a side is halved on the way to a sub-box (default\n"
     "                    10, 0..30)\n"
@@ -237,7 +237,7 @@ static void report_json(FILE *f, const Report *rp) {
             continue;
         }
         const Verdicts *vd = rp->vd;
-        fprintf(f, "%s\"%s\": {\"result\": \"%s\"", first ? "" : ", ", reach_rules[r].name,
+        fprintf(f, "%s\"%s\": {\"result\": \"%s\"", first ? "" : ", ", reach_rule_name(r),
                 verdict_names[vd->v[r]]);
         first = false;
         if (res != NULL && vd->v[r] == V_VERIFIED) {
@@ -310,7 +310,7 @@ static void report_text(FILE *f, const Report *rp) {
             continue;
         }
         char b[160];
-        fprintf(f, "  %-12s %-10s ", reach_rules[r].name, verdict_names[vd->v[r]]);
+        fprintf(f, "  %-12s %-10s ", reach_rule_name(r), verdict_names[vd->v[r]]);
         if (vd->v[r] == V_FALSIFIED) {
             fputs("the flight from", f);
             for (int q = 0; q < pr->box.n; q++) {
@@ -318,19 +318,19 @@ static void report_text(FILE *f, const Report *rp) {
                         vd->cex[r][q]);
             }
             fprintf(f, " breaks it at t = %.4g s (margin %.4g %s)\n", vd->cex_t[r],
-                    vd->cex_margin[r], reach_rules[r].unit);
+                    vd->cex_margin[r], reach_rule_unit(r));
             fprintf(f, "               replay: " PROG " run --config %s --scenario %s\n",
                     rp->cfg_path, vd->cex_path[r]);
         } else if (res != NULL && vd->v[r] == V_VERIFIED) {
             bound_text(&rp->cfg->sim, r, res->margin[r], b, sizeof b);
-            fprintf(f, "%s, margin %.4g %s at t = %.4g s\n", b, res->margin[r], reach_rules[r].unit,
+            fprintf(f, "%s, margin %.4g %s at t = %.4g s\n", b, res->margin[r], reach_rule_unit(r),
                     res->t_margin[r]);
         } else if (res != NULL && res->t_cross[r] < INFINITY) {
             bound_text(&rp->cfg->sim, r, res->m_cross[r], b, sizeof b);
             fprintf(f,
                     "the enclosure keeps it until t = %.4g s, where its bound first crosses the "
                     "limit: %s, %.4g %s past it\n",
-                    res->t_cross[r], b, -res->m_cross[r], reach_rules[r].unit);
+                    res->t_cross[r], b, -res->m_cross[r], reach_rule_unit(r));
         } else if (res != NULL) {
             fprintf(f, "not proved: the model stops holding before the horizon (below)\n");
         } else {
@@ -448,7 +448,7 @@ int cmd_verify(int argc, char **argv) {
                         ground ? PROG ": --rule %s: it judges ground contact, which the "
                                       "taut-rope model of verify leaves out\n"
                                : PROG ": --rule: no rule '%s' (swing_limit, tension_low, "
-                                      "overload, tilt_limit, saturation, taut)\n",
+                                      "overload, tilt_limit, saturation_long, taut)\n",
                         v);
                 goto out;
             }
@@ -615,7 +615,7 @@ int cmd_verify(int argc, char **argv) {
     // the files
     char path[CFG_PATH_MAX + 64];
     for (int r = 0; r < REACH_RULE_COUNT; r++) {
-        snprintf(path, sizeof path, "%s/counterexample_%s.yaml", dir, reach_rules[r].name);
+        snprintf(path, sizeof path, "%s/counterexample_%s.yaml", dir, reach_rule_name(r));
         if (vd->v[r] == V_FALSIFIED) {
             snprintf(vd->cex_path[r], sizeof vd->cex_path[r], "%s", path);
             if (assure_cli_write_point(base, vary, nvary, vd->cex[r], path, err, sizeof err) != 0) {
@@ -655,7 +655,7 @@ int cmd_verify(int argc, char **argv) {
     fputs("benchmark,instance,result,time\n", o.f);
     for (int r = 0; r < REACH_RULE_COUNT; r++) {
         if (pr.rules >> r & 1u) {
-            fprintf(o.f, "%s,%s,%s,%.3f\n", cfg->scenario_name, reach_rules[r].name,
+            fprintf(o.f, "%s,%s,%s,%.3f\n", cfg->scenario_name, reach_rule_name(r),
                     verdict_names[vd->v[r]], wall);
         }
     }

@@ -12,17 +12,27 @@
 // --- the tables ---------------------------------------------------------------------------
 
 const ReachRuleInfo reach_rules[REACH_RULE_COUNT] = {
-    [REACH_SWING] = {"swing_limit", SAFETY_RULE_SWING, "rad"},
-    [REACH_TENSION] = {"tension_low", SAFETY_RULE_TENSION, "N"},
-    [REACH_OVERLOAD] = {"overload", SAFETY_RULE_OVERLOAD, "N"},
-    [REACH_TILT] = {"tilt_limit", SAFETY_RULE_TILT, "rad"},
-    [REACH_SATURATION] = {"saturation", SAFETY_RULE_SATURATION, "s"},
-    [REACH_TAUT] = {"taut", -1, "N"},
+    [REACH_SWING] = {SAFETY_RULE_SWING, NULL, NULL},
+    [REACH_TENSION] = {SAFETY_RULE_TENSION, NULL, NULL},
+    [REACH_OVERLOAD] = {SAFETY_RULE_OVERLOAD, NULL, NULL},
+    [REACH_TILT] = {SAFETY_RULE_TILT, NULL, NULL},
+    [REACH_SATURATION] = {SAFETY_RULE_SATURATION, NULL, NULL},
+    [REACH_TAUT] = {-1, "taut", "N"},
 };
+
+const char *reach_rule_name(int r) {
+    int s = reach_rules[r].safety;
+    return s >= 0 ? event_info[safety_rules[s].kind].name : reach_rules[r].name;
+}
+
+const char *reach_rule_unit(int r) {
+    int s = reach_rules[r].safety;
+    return s >= 0 ? event_info[safety_rules[s].kind].unit : reach_rules[r].unit;
+}
 
 int reach_rule_find(const char *name) {
     for (int r = 0; r < REACH_RULE_COUNT; r++) {
-        if (strcmp(reach_rules[r].name, name) == 0) {
+        if (strcmp(reach_rule_name(r), name) == 0) {
             return r;
         }
     }

@@ -41,12 +41,17 @@ typedef enum {
 } ReachRule;
 
 typedef struct {
-    const char *name; // as --rule spells it
-    int safety;       // its SafetyRule, or -1 (taut: Q > 0)
-    const char *unit; // of its margin
+    int safety;       // its SafetyRule (its name and unit are the safety table's), or -1
+    const char *name; // the name of a rule that is not a safety rule (taut: Q > 0)
+    const char *unit; // and the unit of its margin
 } ReachRuleInfo;
 
 extern const ReachRuleInfo reach_rules[REACH_RULE_COUNT];
+
+// rule r's name as --rule spells it (a safety rule's as falsify and the events spell it) and
+// the unit of its margin
+const char *reach_rule_name(int r);
+const char *reach_rule_unit(int r);
 
 // the rule named name, or -1
 int reach_rule_find(const char *name);
