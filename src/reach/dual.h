@@ -83,12 +83,10 @@ static inline void dv_fma(Dv *r, const Dv *a, const Dv *b, int ng) {
 // r = a / b (b's value away from 0, else the result is the whole line)
 static inline void dv_div(Dv *r, const Dv *a, const Dv *b, int ng) {
     Iv q = iv_div(a->v, b->v);
-    Iv b2 = iv_sqr(b->v);
     for (int j = 0; j < ng; j++) {
         // (a' b - a b') / b^2 = (a' - q b') / b
         r->g[j] = iv_div(iv_sub(a->g[j], iv_mul(q, b->g[j])), b->v);
     }
-    (void)b2;
     r->v = q;
 }
 

@@ -11,17 +11,23 @@
 
 static const double u_unit = 0x1p-53;
 
+double *reach_param(Params *p, ReachParam k) {
+    double *const f[RP_COUNT] = {
+        [RP_MQ] = &p->m_q, [RP_MP] = &p->m_p, [RP_IQ] = &p->I_q,
+        [RP_G] = &p->g,    [RP_D] = &p->d,    [RP_OMEGA] = &p->winch_omega,
+    };
+    return f[k];
+}
+
 int reach_model_init(ReachModel *m, const SimDef *def, const bool boxed[RP_COUNT], char *err,
                      size_t errsz) {
     const Params *p = &def->params;
     const Disturb *d = &def->disturb;
     *m = (ReachModel){.def = def, .every = 1};
-    m->par[RP_MQ] = p->m_q;
-    m->par[RP_MP] = p->m_p;
-    m->par[RP_IQ] = p->I_q;
-    m->par[RP_G] = p->g;
-    m->par[RP_D] = p->d;
-    m->par[RP_OMEGA] = p->winch_omega;
+    Params pv = *p;
+    for (int k = 0; k < RP_COUNT; k++) {
+        m->par[k] = *reach_param(&pv, (ReachParam)k);
+    }
 
     // what the model leaves out, each a reason
     const char *why = NULL;

@@ -53,6 +53,9 @@ typedef struct {
     double xlo[NN_IO_MAX], xhi[NN_IO_MAX], ylo[NN_IO_MAX], yhi[NN_IO_MAX];
 } ReachNetWork;
 
+// parameter k's field in p (the row of ReachParam it stands for)
+double *reach_param(Params *p, ReachParam k);
+
 // set up m for def (finished config) with the box's entries marked in boxed (one per
 // ReachParam, true where the parameter ranges). Returns 0, or -1 with one line in err: a
 // wiring the reachability cannot bound.

@@ -53,9 +53,7 @@ static int fly(SCtx *c, Sim *sim, SimDef *def, const double *x, ReachSampled *lo
         if (ki->kind == REACH_KEY_STATE) {
             def->initial.s[ki->index] = x[q];
         } else {
-            double *p[RP_COUNT] = {&def->params.m_q, &def->params.m_p, &def->params.I_q,
-                                   &def->params.g,   &def->params.d,   &def->params.winch_omega};
-            *p[ki->index] = x[q];
+            *reach_param(&def->params, (ReachParam)ki->index) = x[q];
         }
     }
     def->duration = pr->horizon + 1.0;
@@ -150,8 +148,7 @@ static void *sworker(void *arg) {
     SimDef *def = malloc(sizeof *def);
     ReachSampled loc;
     result_init(&loc);
-    long first_out = -1, nout_before = 0;
-    (void)nout_before;
+    long first_out = -1;
     bool ok = sim != NULL && def != NULL;
     for (;;) {
         pthread_mutex_lock(&c->mu);
